@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.16)
+project(wifi_map_merge)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra)
+
+set(WMM_CATKIN_COMPONENTS
+  roscpp rospy std_msgs std_srvs geometry_msgs sensor_msgs nav_msgs visualization_msgs
+  diagnostic_msgs tf2 tf2_ros tf2_geometry_msgs nodelet pluginlib rosbag cv_bridge)
+find_package(catkin REQUIRED COMPONENTS ${WMM_CATKIN_COMPONENTS} message_generation)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs ml features2d flann calib3d)
+find_package(Eigen3 REQUIRED)
+
+add_message_files(FILES WifiAccessPoint.msg WifiScan.msg LocatedWifiScan.msg WifiMap.msg)
+add_service_files(FILES SaveMap.srv)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES wmm_core
+  CATKIN_DEPENDS ${WMM_CATKIN_COMPONENTS} message_runtime)
+
+# ---------------------------------------------------------------------------
+# The merging engine: no ROS header, no ROS library (see include/wifi_map_merge/core).
+file(GLOB WMM_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
+add_library(wmm_core ${WMM_CORE_SOURCES})
+target_include_directories(wmm_core PUBLIC include ${EIGEN3_INCLUDE_DIR})
+target_include_directories(wmm_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(wmm_core PUBLIC ${OpenCV_LIBS})
+set_target_properties(wmm_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The offline command behind scripts/wmm.
+file(GLOB WMM_TOOL_SOURCES CONFIGURE_DEPENDS src/tools/*.cpp)
+add_executable(wmm ${WMM_TOOL_SOURCES})
+target_link_libraries(wmm wmm_core)
+
+# ---------------------------------------------------------------------------
+# Components around the engine; each owns one fragment under cmake/.
+foreach(component sim lcm grid_mapper appearance merger)
+  include(cmake/${component}.cmake OPTIONAL)
+endforeach()
+
+# ---------------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING)
+  file(GLOB WMM_CORE_TESTS CONFIGURE_DEPENDS test/core/*.cpp)
+  catkin_add_gtest(wmm_core_test test/test_main.cpp ${WMM_CORE_TESTS}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(wmm_core_test wmm_core)
+  target_compile_definitions(wmm_core_test PRIVATE
+    WMM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    WMM_TOOL_PATH="$<TARGET_FILE:wmm>")
+  add_dependencies(wmm_core_test wmm)
+endif()
+
+install(TARGETS wmm_core wmm
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/wifi_map_merge/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY launch_xml config maps DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

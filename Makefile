@@ -1,0 +1,50 @@
+# wifi_map_merge: the two commands a user needs are `make demo` and `make test`.
+SHELL := /bin/bash
+# ROS tools and catkin need Debian's python, not a pyenv one that may come first on PATH.
+export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
+ROOT := $(CURDIR)
+WS ?= $(ROOT)/.ws
+JOBS ?= 2
+OUT ?= $(ROOT)/out
+DEBS := $(shell grep -v '^\#' $(ROOT)/.ci/debs.txt)
+SETUP := source $(WS)/devel/setup.bash
+CATKIN := catkin_make -C $(WS) -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3
+
+.PHONY: deps build test demo bench clean format
+
+# Idempotent: only asks apt when a package is missing.
+deps:
+	@missing=$$(for p in $(DEBS); do dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "deps: installing" $$missing; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $(DEBS); \
+	else echo "deps: all system packages present"; fi
+	@bash $(ROOT)/.ci/pip_deps.sh
+
+$(WS)/src/wifi_map_merge:
+	mkdir -p $(WS)/src
+	ln -sfn $(ROOT) $(WS)/src/wifi_map_merge
+
+# TARGETS narrows the build, e.g. `make build TARGETS=wmm`.
+TARGETS ?= all
+build: $(WS)/src/wifi_map_merge
+	$(CATKIN) -j$(JOBS) $(TARGETS)
+
+# Every test: gtest and rostest through catkin, then the Python suites.
+test: deps build
+	$(CATKIN) -j$(JOBS) tests
+	$(SETUP) && $(CATKIN) -j1 run_tests > $(WS)/run_tests.log 2>&1 || (tail -50 $(WS)/run_tests.log; true)
+	$(SETUP) && catkin_test_results --verbose $(WS)/build/test_results
+	$(SETUP) && if ls test/python/test_*.py >/dev/null 2>&1; then /usr/bin/python3 -m pytest -q test/python; fi
+
+demo: deps build
+	$(SETUP) && bash scripts/demo.sh $(OUT)
+
+bench: deps build
+	$(SETUP) && bash bench/run.sh
+
+format:
+	find include src test -name '*.h' -o -name '*.cpp' | xargs clang-format -i
+
+clean:
+	rm -rf $(WS)

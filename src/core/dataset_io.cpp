@@ -1,0 +1,430 @@
+#include "wifi_map_merge/core/dataset_io.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace wifi_map_merge
+{
+namespace
+{
+std::string describe(const std::string& file, std::size_t line, const std::string& reason)
+{
+  std::ostringstream out;
+  out << file;
+  if (line > 0) out << ":" << line;
+  out << ": " << reason;
+  return out.str();
+}
+
+/// Splits one CSV line on commas (the contract has no quoted fields).
+std::vector<std::string> splitCsv(const std::string& line)
+{
+  std::vector<std::string> fields;
+  std::string field;
+  std::istringstream in(line);
+  while (std::getline(in, field, ',')) fields.push_back(field);
+  if (!line.empty() && line.back() == ',') fields.emplace_back();
+  return fields;
+}
+
+std::string stripCr(std::string line)
+{
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  return line;
+}
+
+/// A CSV file read line by line, checking its header against the contract's columns.
+class CsvReader
+{
+public:
+  CsvReader(const std::string& path, const std::vector<std::string>& columns)
+    : path_(path), in_(path), columns_(columns)
+  {
+    if (!in_) throw InputError(path_, 0, "cannot open file");
+    std::string header;
+    if (!std::getline(in_, header)) throw InputError(path_, 1, "empty file, expected a header");
+    line_number_ = 1;
+    const auto names = splitCsv(stripCr(header));
+    for (std::size_t i = 0; i < columns_.size(); ++i)
+      if (i >= names.size() || names[i] != columns_[i])
+        throw InputError(path_, 1, "missing column '" + columns_[i] + "' at position " +
+                                       std::to_string(i + 1) + " of the header");
+  }
+
+  /// Next non-blank row, with at least the contract's columns; false at the end.
+  bool next(std::vector<std::string>& fields)
+  {
+    std::string line;
+    while (std::getline(in_, line))
+    {
+      ++line_number_;
+      line = stripCr(line);
+      if (line.find_first_not_of(" \t") == std::string::npos) continue;
+      fields = splitCsv(line);
+      if (fields.size() < columns_.size())
+        fail("expected " + std::to_string(columns_.size()) + " columns, found " +
+             std::to_string(fields.size()));
+      return true;
+    }
+    return false;
+  }
+
+  [[noreturn]] void fail(const std::string& reason) const
+  {
+    throw InputError(path_, line_number_, reason);
+  }
+
+  double number(const std::string& text, const std::string& column) const
+  {
+    std::size_t used = 0;
+    double value = 0.0;
+    try
+    {
+      value = std::stod(text, &used);
+    }
+    catch (const std::exception&)
+    {
+      used = 0;
+    }
+    if (text.empty() || used != text.size() || !std::isfinite(value))
+      fail("column '" + column + "' is not a finite number: '" + text + "'");
+    return value;
+  }
+
+  VertexId vertexId(const std::string& text, const std::string& column) const
+  {
+    if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos ||
+        text.size() > 19)
+      fail("column '" + column + "' is not a non-negative integer id: '" + text + "'");
+    return std::stoull(text);
+  }
+
+  double rssi(const std::string& text) const
+  {
+    const double value = number(text, "rssi");
+    if (value < kMinRssi || value > kMaxRssi)
+      fail("rssi " + text + " is outside [-120, 0] dBm");
+    return value;
+  }
+
+  void checkBssid(const std::string& text) const
+  {
+    // The contract's BSSID; dataset AP names (e.g. "AP001" for the fingerprint databases)
+    // are accepted too since those carry no MAC addresses.
+    static const std::regex mac("^([0-9a-f]{2}:){5}[0-9a-f]{2}$");
+    static const std::regex name("^[A-Za-z0-9_.-]+$");
+    if (!std::regex_match(text, mac) && !std::regex_match(text, name))
+      fail("bssid '" + text + "' is not six lower-case hex pairs joined by ':'");
+  }
+
+private:
+  std::string path_;
+  std::ifstream in_;
+  std::vector<std::string> columns_;
+  std::size_t line_number_ = 0;
+};
+
+std::string formatNumber(double value, int decimals)
+{
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(decimals);
+  out << value;
+  return out.str();
+}
+
+/// Writes through a temporary file and a rename, so a reader never sees half a file.
+void writeAtomically(const std::string& path, const std::string& content)
+{
+  const std::string temporary = path + ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::trunc);
+    if (!out) throw std::runtime_error(path + ": cannot write");
+    out << content;
+    if (!out.flush()) throw std::runtime_error(path + ": write failed");
+  }
+  fs::rename(temporary, path);
+}
+
+void appendReadings(std::ostringstream& out, const std::string& prefix,
+                    const std::vector<WifiReading>& readings)
+{
+  for (const WifiReading& reading : readings)
+    out << prefix << reading.bssid << "," << formatNumber(reading.rssi, 1) << "\n";
+}
+}  // namespace
+
+InputError::InputError(const std::string& file, std::size_t line, const std::string& reason)
+  : std::runtime_error(describe(file, line, reason)), file_(file), line_(line)
+{
+}
+
+bool isValidMapName(const std::string& name)
+{
+  static const std::regex pattern("^[a-z0-9_]+$");
+  return std::regex_match(name, pattern);
+}
+
+GridWifiMap readGridWifiCsv(const std::string& path, const std::string& name)
+{
+  CsvReader csv(path, {"stamp", "x", "y", "bssid", "rssi"});
+  GridWifiMap map;
+  map.name = name;
+  std::vector<std::string> f;
+  std::set<std::string> bssids_of_scan;
+  while (csv.next(f))
+  {
+    const double stamp = csv.number(f[0], "stamp");
+    const Eigen::Vector2d position(csv.number(f[1], "x"), csv.number(f[2], "y"));
+    csv.checkBssid(f[3]);
+    const double rssi = csv.rssi(f[4]);
+    const bool same_scan = !map.scans.empty() && map.scans.back().stamp == stamp;
+    if (same_scan && map.scans.back().position != position)
+      csv.fail("rows of scan " + f[0] + " disagree on x,y");
+    if (!same_scan)
+    {
+      map.scans.push_back(GridScan{stamp, position, {}});
+      bssids_of_scan.clear();
+    }
+    if (!bssids_of_scan.insert(f[3]).second)
+      csv.fail("bssid " + f[3] + " appears twice in scan " + f[0]);
+    map.scans.back().readings.push_back(WifiReading{f[3], rssi});
+  }
+  if (map.scans.empty()) throw InputError(path, 0, "no WiFi scans");
+  return map;
+}
+
+AppearanceMap readAppearanceMap(const std::string& directory, const std::string& name)
+{
+  AppearanceMap map;
+  map.name = name;
+  const std::string vertices_path = directory + "/vertices.csv";
+  CsvReader vertices(vertices_path, {"id", "stamp", "bssid", "rssi"});
+  std::map<VertexId, std::size_t> index_of;
+  std::set<std::string> bssids_of_vertex;
+  std::vector<std::string> f;
+  while (vertices.next(f))
+  {
+    const VertexId id = vertices.vertexId(f[0], "id");
+    const double stamp = vertices.number(f[1], "stamp");
+    auto found = index_of.find(id);
+    if (found == index_of.end())
+    {
+      found = index_of.emplace(id, map.vertices.size()).first;
+      map.vertices.push_back(AppearanceVertex{id, stamp, {}});
+      bssids_of_vertex.clear();
+    }
+    else if (found->second + 1 != map.vertices.size())
+      vertices.fail("rows of vertex " + f[0] + " are not contiguous");
+    AppearanceVertex& vertex = map.vertices[found->second];
+    if (f[2].empty() && f[3].empty()) continue;  // a vertex that heard no access point
+    vertices.checkBssid(f[2]);
+    if (!bssids_of_vertex.insert(f[2]).second)
+      vertices.fail("bssid " + f[2] + " appears twice in vertex " + f[0]);
+    vertex.readings.push_back(WifiReading{f[2], vertices.rssi(f[3])});
+  }
+  if (map.vertices.empty()) throw InputError(vertices_path, 0, "no vertices");
+
+  const std::string edges_path = directory + "/edges.csv";
+  if (!fs::exists(edges_path)) throw InputError(edges_path, 0, "missing file");
+  CsvReader edges(edges_path, {"source", "target", "weight"});
+  std::set<std::pair<VertexId, VertexId>> seen;
+  while (edges.next(f))
+  {
+    const VertexId source = edges.vertexId(f[0], "source");
+    const VertexId target = edges.vertexId(f[1], "target");
+    const double weight = edges.number(f[2], "weight");
+    if (!index_of.count(source)) edges.fail("edge source " + f[0] + " is not a vertex id");
+    if (!index_of.count(target)) edges.fail("edge target " + f[1] + " is not a vertex id");
+    if (source == target) edges.fail("edge joins vertex " + f[0] + " to itself");
+    if (weight <= 0.0) edges.fail("edge weight must be > 0, got " + f[2]);
+    if (!seen.insert(std::minmax(source, target)).second)
+      edges.fail("duplicated edge " + f[0] + "-" + f[1]);
+    map.edges.push_back(AppearanceEdge{source, target, weight});
+  }
+  return map;
+}
+
+Dataset readDataset(const std::string& directory)
+{
+  if (!fs::is_directory(directory)) throw InputError(directory, 0, "not a dataset directory");
+  std::vector<fs::path> entries;
+  for (const auto& entry : fs::directory_iterator(directory)) entries.push_back(entry.path());
+  std::sort(entries.begin(), entries.end());
+
+  Dataset dataset;
+  for (const fs::path& path : entries)
+  {
+    const std::string folder = path.filename().string();
+    if (!fs::is_directory(path)) continue;
+    for (const std::string prefix : {"grid_", "appearance_"})
+    {
+      if (folder.rfind(prefix, 0) != 0) continue;
+      const std::string name = folder.substr(prefix.size());
+      if (!isValidMapName(name))
+        throw InputError(path.string(), 0, "map name '" + name + "' is not [a-z0-9_]+");
+      if (prefix == std::string("grid_"))
+        dataset.grid_maps.push_back(readGridWifiCsv((path / "wifi.csv").string(), name));
+      else
+        dataset.appearance_maps.push_back(readAppearanceMap(path.string(), name));
+    }
+  }
+  if (dataset.grid_maps.empty()) throw InputError(directory, 0, "no grid_<name>/ map");
+  if (dataset.appearance_maps.empty())
+    throw InputError(directory, 0, "no appearance_<name>/ map");
+  return dataset;
+}
+
+void writeGridWifiCsv(const GridWifiMap& map, const std::string& path)
+{
+  std::ostringstream out;
+  out << "stamp,x,y,bssid,rssi\n";
+  for (const GridScan& scan : map.scans)
+    appendReadings(out,
+                   formatNumber(scan.stamp, 3) + "," + formatNumber(scan.position.x(), 3) + "," +
+                       formatNumber(scan.position.y(), 3) + ",",
+                   scan.readings);
+  writeAtomically(path, out.str());
+}
+
+void writeAppearanceMap(const AppearanceMap& map, const std::string& directory)
+{
+  fs::create_directories(directory);
+  std::ostringstream vertices;
+  vertices << "id,stamp,bssid,rssi\n";
+  for (const AppearanceVertex& vertex : map.vertices)
+  {
+    const std::string prefix = std::to_string(vertex.id) + "," + formatNumber(vertex.stamp, 3) + ",";
+    if (vertex.readings.empty()) vertices << prefix << ",\n";
+    appendReadings(vertices, prefix, vertex.readings);
+  }
+  writeAtomically(directory + "/vertices.csv", vertices.str());
+  std::ostringstream edges;
+  edges << "source,target,weight\n";
+  for (const AppearanceEdge& edge : map.edges)
+    edges << edge.source << "," << edge.target << "," << formatNumber(edge.weight, 0) << "\n";
+  writeAtomically(directory + "/edges.csv", edges.str());
+}
+
+void writeDataset(const Dataset& dataset, const std::string& directory)
+{
+  for (const GridWifiMap& map : dataset.grid_maps)
+  {
+    const std::string folder = directory + "/grid_" + map.name;
+    fs::create_directories(folder);
+    writeGridWifiCsv(map, folder + "/wifi.csv");
+  }
+  for (const AppearanceMap& map : dataset.appearance_maps)
+    writeAppearanceMap(map, directory + "/appearance_" + map.name);
+}
+
+void writeMergedCsv(const std::vector<VertexPlacement>& placements, const std::string& path,
+                    bool qualify_ids)
+{
+  std::ostringstream out;
+  out << "id,map,x,y,confidence,sigma\n";
+  for (const VertexPlacement& p : placements)
+  {
+    if (qualify_ids) out << p.appearance_map << "/";
+    out << p.id << "," << p.grid_map << ",";
+    if (p.placed())
+      out << formatNumber(p.position.x(), 3) << "," << formatNumber(p.position.y(), 3) << ","
+          << formatNumber(p.overlap_confidence, 3) << "," << formatNumber(p.position_sigma, 3);
+    else
+      out << ",," << formatNumber(p.overlap_confidence, 3) << ",";
+    out << "\n";
+  }
+  writeAtomically(path, out.str());
+}
+
+namespace
+{
+/// Splits "<appearance>/<id>" (or a bare id) of merged.csv and truth files.
+std::pair<std::string, std::string> splitQualifiedId(const std::string& text)
+{
+  const auto slash = text.find('/');
+  if (slash == std::string::npos) return {"", text};
+  return {text.substr(0, slash), text.substr(slash + 1)};
+}
+}  // namespace
+
+std::vector<VertexPlacement> readMergedCsv(const std::string& path)
+{
+  CsvReader csv(path, {"id", "map", "x", "y"});
+  std::vector<VertexPlacement> placements;
+  std::vector<std::string> f;
+  while (csv.next(f))
+  {
+    VertexPlacement p;
+    const auto [appearance, id] = splitQualifiedId(f[0]);
+    p.appearance_map = appearance;
+    p.id = csv.vertexId(id, "id");
+    p.grid_map = f[1];
+    if (p.placed()) p.position = {csv.number(f[2], "x"), csv.number(f[3], "y")};
+    if (f.size() > 4 && !f[4].empty()) p.overlap_confidence = csv.number(f[4], "confidence");
+    if (f.size() > 5 && !f[5].empty()) p.position_sigma = csv.number(f[5], "sigma");
+    placements.push_back(p);
+  }
+  return placements;
+}
+
+std::vector<TruthVertex> readTruth(const std::string& dataset_directory)
+{
+  std::vector<TruthVertex> truth;
+  const fs::path folder = fs::path(dataset_directory) / "truth";
+  if (!fs::is_directory(folder)) return truth;
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(folder))
+  {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("appearance_", 0) == 0 && entry.path().extension() == ".csv")
+      files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  for (const fs::path& file : files)
+  {
+    const std::string map_name = file.stem().string().substr(std::string("appearance_").size());
+    CsvReader csv(file.string(), {"id", "map", "x", "y", "world_x", "world_y"});
+    std::vector<std::string> f;
+    while (csv.next(f))
+    {
+      TruthVertex t;
+      t.appearance_map = map_name;
+      t.id = csv.vertexId(f[0], "id");
+      t.grid_map = f[1];
+      if (!t.grid_map.empty()) t.position = {csv.number(f[2], "x"), csv.number(f[3], "y")};
+      t.world = {csv.number(f[4], "world_x"), csv.number(f[5], "world_y")};
+      truth.push_back(t);
+    }
+  }
+  return truth;
+}
+
+void writeTruth(const std::vector<TruthVertex>& truth, const std::string& dataset_directory)
+{
+  const fs::path folder = fs::path(dataset_directory) / "truth";
+  fs::create_directories(folder);
+  std::map<std::string, std::ostringstream> files;
+  for (const TruthVertex& t : truth)
+  {
+    std::ostringstream& out = files[t.appearance_map];
+    if (out.tellp() == 0) out << "id,map,x,y,world_x,world_y\n";
+    out << t.id << "," << t.grid_map << ",";
+    if (!t.grid_map.empty())
+      out << formatNumber(t.position.x(), 3) << "," << formatNumber(t.position.y(), 3);
+    else
+      out << ",";
+    out << "," << formatNumber(t.world.x(), 3) << "," << formatNumber(t.world.y(), 3) << "\n";
+  }
+  for (auto& [name, out] : files)
+    writeAtomically((folder / ("appearance_" + name + ".csv")).string(), out.str());
+}
+
+}  // namespace wifi_map_merge
