@@ -33,15 +33,27 @@ target_include_directories(wmm_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(wmm_core PUBLIC ${OpenCV_LIBS})
 set_target_properties(wmm_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# The offline command behind scripts/wmm.
-file(GLOB WMM_TOOL_SOURCES CONFIGURE_DEPENDS src/tools/*.cpp)
-add_executable(wmm ${WMM_TOOL_SOURCES})
+# The offline command behind scripts/wmm: the engine's commands here, each component's
+# commands (src/tools/cmd_*.cpp, listed below) only when that component is built.
+add_executable(wmm src/tools/wmm_main.cpp src/tools/engine_options.cpp src/tools/cmd_merge.cpp
+  src/tools/cmd_tune.cpp)
 target_link_libraries(wmm wmm_core)
+target_compile_definitions(wmm PRIVATE WMM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 # ---------------------------------------------------------------------------
 # Components around the engine; each owns one fragment under cmake/.
-foreach(component sim lcm grid_mapper appearance merger)
+set(WMM_COMPONENTS "sim;lcm;grid_mapper;appearance;merger" CACHE STRING
+  "components around the engine to build (cmake/<component>.cmake)")
+set(WMM_TOOLS_sim cmd_gen.cpp cmd_realdata.cpp cmd_simulate.cpp)
+set(WMM_TOOLS_grid_mapper cmd_slam.cpp)
+set(WMM_TOOLS_appearance cmd_appearance.cpp)
+foreach(component ${WMM_COMPONENTS})
   include(cmake/${component}.cmake OPTIONAL)
+  foreach(tool ${WMM_TOOLS_${component}})
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/tools/${tool})
+      target_sources(wmm PRIVATE src/tools/${tool})
+    endif()
+  endforeach()
 endforeach()
 
 # ---------------------------------------------------------------------------

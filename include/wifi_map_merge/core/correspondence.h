@@ -1,0 +1,73 @@
+// Correspondence between an observation and a grid map's clusters (Sec. IV-B): a random
+// forest's vote distribution becomes a Gaussian mixture over the cluster centroids (Alg. 1).
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "wifi_map_merge/core/features.h"
+
+namespace wifi_map_merge
+{
+struct ForestOptions
+{
+  int trees = 250;        ///< the paper's 250
+  int max_depth = 30;
+  int min_sample_count = 1;
+  int active_variables = 0;  ///< features tried per split; 0: sqrt(feature count)
+  int seed = 0;
+};
+
+/// One mixture component: the cluster's centroid with weight phi.
+struct GmmComponent
+{
+  int cluster = 0;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  double weight = 0.0;
+};
+
+/// Isotropic mixture sum_j phi_j N(mean_j, sigma^2 I). Components of zero weight are left out.
+struct Gmm
+{
+  std::vector<GmmComponent> components;
+  double sigma = 1.0;
+
+  double pdf(const Eigen::Vector2d& point) const;
+  double totalWeight() const;
+  /// Scales the weights to sum to one (no-op for an empty mixture).
+  void normalise();
+  Eigen::Vector2d weightedMean() const;
+};
+
+/// Random forest over WiFi features with cluster labels (OpenCV's RTrees).
+class WifiForest
+{
+public:
+  WifiForest();
+  ~WifiForest();
+  WifiForest(WifiForest&&) noexcept;
+  WifiForest& operator=(WifiForest&&) noexcept;
+
+  void train(const FeatureMatrix& features, const std::vector<int>& labels, int label_count,
+             const ForestOptions& options);
+  bool trained() const;
+  int labelCount() const { return label_count_; }
+  /// For each query row, the fraction of trees voting for each label (rows sum to 1).
+  Eigen::MatrixXf voteDistribution(const FeatureMatrix& queries) const;
+
+private:
+  struct Model;
+  std::unique_ptr<Model> model_;
+  int label_count_ = 0;
+};
+
+/// Algorithm 1: a mixture with a component per cluster, weights = votes.
+Gmm buildGmm(const Eigen::Ref<const Eigen::VectorXf>& votes,
+             const std::vector<Eigen::Vector2d>& centroids, double sigma);
+
+/// The paper's choice of sigma, "approximately the distance between the clusters' centres":
+/// the median distance from each centroid to its nearest other centroid.
+double defaultGmmSigma(const std::vector<Eigen::Vector2d>& centroids);
+
+}  // namespace wifi_map_merge

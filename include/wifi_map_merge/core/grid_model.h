@@ -1,0 +1,120 @@
+// Everything learned from one grid map's WiFi log, trained once and shared read-only: the
+// position clusters, the forest over cluster labels, the overlap model and its calibration.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "wifi_map_merge/core/clustering.h"
+#include "wifi_map_merge/core/correspondence.h"
+#include "wifi_map_merge/core/features.h"
+#include "wifi_map_merge/core/one_class.h"
+#include "wifi_map_merge/core/wifi_types.h"
+
+namespace wifi_map_merge
+{
+struct OverlapOptions
+{
+  /// "calibrated" (default: distance to the k nearest scans, threshold calibrated on the grid
+  /// map itself at boundary_radius) or a one-class classifier of the paper: svm, pca,
+  /// kmeans, nnratio, gaussian.
+  std::string method = "calibrated";
+  std::string parameters_file;  ///< the classifiers' parameters; empty: built-in defaults
+  double boundary_radius = 2.0;  ///< metres from the grid robot's log that still count as inside
+  double boundary_quantile = 0.5;
+  int neighbours = 3;            ///< k of the distance score
+  bool estimate_card_offset = true;
+  bool graph_smoothing = true;
+  double smoothing_strength = 0.6;
+};
+
+struct EngineOptions
+{
+  ClusteringParams clustering;
+  FeatureOptions features;  ///< rssi_offset_db is set per map pair by the card estimate
+  ForestOptions forest;
+  OverlapOptions overlap;
+  double gmm_sigma = 0.0;          ///< 0: from the spacing of neighbouring centroids
+  int regression_neighbours = 8;   ///< k of Algorithm 2
+  /// "gmm" (the paper's forest, mixture and regression) or "knn": plain weighted k-NN
+  /// fingerprinting with k = baseline_neighbours on dBm features, for comparison.
+  std::string placement = "gmm";
+  int baseline_neighbours = 3;
+  bool refine = true;              ///< Algorithm 3
+  double refine_epsilon = 0.01;    ///< metres: stop when the mean move is below it
+  int refine_max_iterations = 20;
+  double neighbour_weight = 1.0;   ///< scale of an edge's weight in the aggregated mixture
+
+  /// Throws std::invalid_argument naming the option to fix.
+  void validate() const;
+  /// The paper's pipeline: dBm features, one-class SVM, no card estimate, no smoothing.
+  static EngineOptions paper();
+};
+
+/// The k nearest grid scans of a query in signal space.
+struct Neighbours
+{
+  std::vector<int> scans;           ///< ascending distance
+  std::vector<float> distances;
+};
+
+class GridModel
+{
+public:
+  /// Trains everything for one grid map. Throws std::invalid_argument for an empty map.
+  static std::shared_ptr<const GridModel> train(const GridWifiMap& map, const EngineOptions& options);
+
+  const std::string& name() const { return name_; }
+  const AccessPointIndex& accessPoints() const { return access_points_; }
+  const FeatureMatrix& features() const { return features_; }
+  const std::vector<Eigen::Vector2d>& positions() const { return positions_; }
+  const std::vector<PositionCluster>& clusters() const { return clusters_; }
+  const std::vector<Eigen::Vector2d>& centroids() const { return centroids_; }
+  const WifiForest& forest() const { return forest_; }
+  double gmmSigma() const { return gmm_sigma_; }
+  const std::vector<GridScan>& scans() const { return scans_; }
+  /// The scans' readings in dBm, kUnheardRssi where not heard (for the card-offset estimate).
+  const FeatureMatrix& rssi() const { return rssi_; }
+  const EngineOptions& options() const { return options_; }
+
+  /// Scans nearest to a feature row; `outside_energy` counts access points this map never heard.
+  Neighbours nearest(const FeatureVector& row, float outside_energy, int count) const;
+
+  /// Nearest scans by plain dBm distance (the k-NN fingerprinting baseline).
+  Neighbours nearestInDbm(const FeatureVector& dbm_row, int count) const;
+
+  /// Calibrated overlap margin: > 0 inside, in units of the calibration spread.
+  double overlapMargin(const FeatureVector& row, float outside_energy) const;
+  /// The paper's one-class decision (> 0 inside); only for a classifier method.
+  double classifierDecision(const FeatureVector& row) const;
+  bool usesClassifier() const { return classifier_ != nullptr; }
+
+  double calibrationThreshold() const { return threshold_; }
+  double calibrationSpread() const { return spread_; }
+
+private:
+  GridModel() = default;
+  void calibrate();
+  double distanceScore(const Neighbours& neighbours) const;
+
+  std::string name_;
+  EngineOptions options_;
+  std::vector<GridScan> scans_;
+  AccessPointIndex access_points_;
+  FeatureMatrix features_;
+  FeatureMatrix rssi_;
+  Eigen::VectorXf feature_norms_;
+  Eigen::VectorXf rssi_norms_;
+  std::vector<Eigen::Vector2d> positions_;
+  std::vector<PositionCluster> clusters_;
+  std::vector<Eigen::Vector2d> centroids_;
+  std::vector<int> cluster_of_scan_;
+  WifiForest forest_;
+  double gmm_sigma_ = 1.0;
+  double threshold_ = 0.0;
+  double spread_ = 1.0;
+  std::unique_ptr<OneClassClassifier> classifier_;
+};
+
+}  // namespace wifi_map_merge

@@ -1,0 +1,83 @@
+// The merging API (after multirobot_map_merge's small verb set): feed grid maps and
+// appearance maps, decide overlap, place, refine, read the placements. Incremental: adding
+// vertices to a merged appearance map re-evaluates only them and their neighbourhoods.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "wifi_map_merge/core/grid_model.h"
+#include "wifi_map_merge/core/placement.h"
+#include "wifi_map_merge/core/wifi_types.h"
+
+namespace wifi_map_merge
+{
+/// The overlap decision for one appearance map against every grid map.
+struct OverlapSummary
+{
+  std::string appearance_map;
+  std::size_t vertices = 0;
+  std::map<std::string, std::size_t> vertices_in;  ///< grid map -> vertices judged inside it
+  std::size_t vertices_outside = 0;
+  std::map<std::string, double> card_offset_db;    ///< grid map -> estimated card offset
+  double mean_confidence = 0.0;
+};
+
+/// Time spent in each stage by the last calls, seconds.
+struct StageTimes
+{
+  double train = 0.0;
+  double evaluate = 0.0;  ///< per-vertex features, overlap margins, votes, neighbours
+  double overlap = 0.0;
+  double place = 0.0;
+};
+
+class Merger
+{
+public:
+  explicit Merger(const EngineOptions& options = EngineOptions());
+  ~Merger();
+
+  // --- feed
+  /// Adds or replaces a grid map; trains its model now.
+  void setGridMap(const GridWifiMap& map);
+  /// Adds or replaces a grid map whose model was trained elsewhere (e.g. in a worker thread).
+  void setGridModel(std::shared_ptr<const GridModel> model);
+  void removeGridMap(const std::string& name);
+  /// Adds vertices and edges to an appearance map (created when new). Edges may join new and
+  /// old vertices; a vertex id already present is replaced. Throws std::invalid_argument for
+  /// an edge to an unknown vertex or a weight <= 0, adding nothing of that call.
+  void addVertices(const std::string& appearance_map, const std::vector<AppearanceVertex>& vertices,
+                   const std::vector<AppearanceEdge>& edges);
+  void addAppearanceMap(const AppearanceMap& map) { addVertices(map.name, map.vertices, map.edges); }
+
+  // --- verbs (each does only what changed since the last call)
+  void decideOverlap();
+  void place();
+  void merge() { decideOverlap(); place(); }
+
+  // --- read
+  std::vector<VertexPlacement> placements() const;
+  std::vector<OverlapSummary> overlapSummaries() const;
+  std::vector<std::string> gridMapNames() const;
+  std::shared_ptr<const GridModel> gridModel(const std::string& name) const;
+  const StageTimes& stageTimes() const { return times_; }
+  const EngineOptions& options() const { return options_; }
+
+private:
+  struct AppearanceState;
+  void evaluate(AppearanceState& state);
+  void estimateCardOffsets(AppearanceState& state);
+  void smoothLabels(AppearanceState& state);
+  void placeInMap(AppearanceState& state, std::size_t map);
+  void placeByFingerprinting(AppearanceState& state, const std::vector<int>& members, std::size_t map);
+
+  EngineOptions options_;
+  std::vector<std::shared_ptr<const GridModel>> grid_models_;
+  std::map<std::string, std::unique_ptr<AppearanceState>> appearance_;
+  StageTimes times_;
+};
+
+}  // namespace wifi_map_merge

@@ -1,0 +1,72 @@
+// Placement of appearance vertices in a grid map (Sec. IV-B/C): the mixture of a vertex
+// aggregated with its neighbours', k-NN regression weighted by it (Algorithm 2), and the
+// iterative pruning of far components (Algorithm 3).
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "wifi_map_merge/core/correspondence.h"
+#include "wifi_map_merge/core/grid_model.h"
+
+namespace wifi_map_merge
+{
+/// What placement needs of one vertex in one grid map.
+struct VertexEvidence
+{
+  Gmm gmm;                ///< Algorithm 1 from the forest's votes
+  Neighbours neighbours;  ///< nearest grid scans in signal space (for Algorithm 2)
+};
+
+/// An edge of the appearance graph between two vertices placed in the same grid map.
+struct PlacementEdge
+{
+  int neighbour = 0;    ///< index into the placed vertices
+  double weight = 1.0;  ///< already scaled (see aggregationWeights)
+};
+
+struct PlacementResult
+{
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  double sigma = 0.0;  ///< weighted spread of the regression's samples, metres
+};
+
+/// Algorithm 2: weighted mean of the nearest scans' positions, each weighted by the
+/// aggregated mixture's density there. Falls back to inverse-distance weights where the
+/// mixture gives no density to any of them.
+PlacementResult regressPosition(const Gmm& aggregated, const Neighbours& neighbours,
+                                const GridModel& model);
+
+/// The aggregated mixture of vertex i: its own plus each neighbour's, scaled by the edge
+/// weight; neighbours whose position lies at r_max or more from i's position, and components
+/// at r_max or more from it, are left out (Algorithm 3's pruning) when `positions` is given.
+Gmm aggregateGmm(int vertex, const std::vector<VertexEvidence>& evidence,
+                 const std::vector<std::vector<PlacementEdge>>& adjacency,
+                 const std::vector<Eigen::Vector2d>* positions, double r_max);
+
+/// Scales raw similarity weights to [0, neighbour_weight]: w / median(w), capped at 1.
+std::vector<std::vector<PlacementEdge>> aggregationWeights(
+    const std::vector<std::vector<std::pair<int, double>>>& raw, double neighbour_weight);
+
+/// r_max = mean + 3 std of the distances between placed neighbours.
+double maximumNeighbourDistance(const std::vector<Eigen::Vector2d>& positions,
+                                const std::vector<std::vector<PlacementEdge>>& adjacency);
+
+struct RefinementOptions
+{
+  bool use_edges = true;   ///< false: each vertex alone (no aggregation, no pruning)
+  bool prune = true;       ///< Algorithm 3's iterations
+  double epsilon = 0.01;
+  int max_iterations = 20;
+};
+
+/// Places every vertex: aggregated regression, then Algorithm 3 until the mean move < epsilon.
+/// `active` (optional) restricts the work to those vertices, the others keeping `positions`.
+std::vector<PlacementResult> placeVertices(const std::vector<VertexEvidence>& evidence,
+                                           const std::vector<std::vector<PlacementEdge>>& adjacency,
+                                           const GridModel& model, const RefinementOptions& options,
+                                           std::vector<PlacementResult> previous = {},
+                                           const std::vector<int>* active = nullptr,
+                                           double* r_max_used = nullptr);
+
+}  // namespace wifi_map_merge

@@ -1,0 +1,333 @@
+#include "wifi_map_merge/core/correspondence.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+#include <random>
+#include <thread>
+#include <stdexcept>
+
+namespace wifi_map_merge
+{
+double Gmm::pdf(const Eigen::Vector2d& point) const
+{
+  const double inv_two_var = 1.0 / (2.0 * sigma * sigma);
+  const double norm = 1.0 / (2.0 * M_PI * sigma * sigma);
+  double sum = 0.0;
+  for (const GmmComponent& c : components)
+    sum += c.weight * std::exp(-(point - c.mean).squaredNorm() * inv_two_var);
+  return norm * sum;
+}
+
+double Gmm::totalWeight() const
+{
+  double total = 0.0;
+  for (const GmmComponent& c : components) total += c.weight;
+  return total;
+}
+
+void Gmm::normalise()
+{
+  const double total = totalWeight();
+  if (total <= 0.0) return;
+  for (GmmComponent& c : components) c.weight /= total;
+}
+
+Eigen::Vector2d Gmm::weightedMean() const
+{
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  for (const GmmComponent& c : components) sum += c.weight * c.mean;
+  const double total = totalWeight();
+  return total > 0.0 ? Eigen::Vector2d(sum / total) : sum;
+}
+
+// A hand-written forest rather than cv::ml::RTrees: OpenCV's takes ~1.5 s for the paper's
+// problem (1000 scans, 230 labels, 250 trees) where this one, with incremental Gini sums,
+// integer-friendly sorts and one thread per core, takes a small fraction of that. Trees are
+// classic CART on a bootstrap sample with sqrt(features) candidates per split; a tree votes
+// for the majority label of the leaf reached, as OpenCV's getVotes() counts.
+namespace
+{
+struct TreeNode
+{
+  int feature = -1;  ///< -1: leaf
+  float threshold = 0.0f;
+  int left = -1;
+  int right = -1;
+  int label = 0;
+};
+using Tree = std::vector<TreeNode>;
+
+int leafLabel(const Tree& tree, const float* row)
+{
+  int node = 0;
+  while (tree[node].feature >= 0)
+    node = row[tree[node].feature] <= tree[node].threshold ? tree[node].left : tree[node].right;
+  return tree[node].label;
+}
+}  // namespace
+
+/// Each feature's values replaced by their rank among the column's distinct values: WiFi
+/// readings take few distinct values, so nodes sort their samples by counting.
+struct RankedFeatures
+{
+  std::vector<std::uint16_t> rank;          ///< row-major, like the features
+  std::vector<std::vector<float>> values;   ///< per column: distinct values, ascending
+  int cols = 0;
+
+  explicit RankedFeatures(const FeatureMatrix& x) : rank(static_cast<std::size_t>(x.size())), values(x.cols()), cols(static_cast<int>(x.cols()))
+  {
+    for (int f = 0; f < cols; ++f)
+    {
+      std::vector<float>& distinct = values[f];
+      distinct.clear();
+      for (Eigen::Index r = 0; r < x.rows(); ++r) distinct.push_back(x(r, f));
+      std::sort(distinct.begin(), distinct.end());
+      distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+      for (Eigen::Index r = 0; r < x.rows(); ++r)
+        rank[static_cast<std::size_t>(r) * cols + f] = static_cast<std::uint16_t>(
+            std::lower_bound(distinct.begin(), distinct.end(), x(r, f)) - distinct.begin());
+    }
+  }
+  int at(int row, int f) const { return rank[static_cast<std::size_t>(row) * cols + f]; }
+};
+
+struct WifiForest::Model
+{
+  std::vector<Tree> trees;
+};
+
+namespace
+{
+/// Grows one tree; all scratch space is per call so trees grow in parallel.
+class TreeGrower
+{
+public:
+  TreeGrower(const FeatureMatrix& x, const RankedFeatures& ranked, const std::vector<int>& y,
+             int label_count, const ForestOptions& options, int active, unsigned seed)
+    : x_(x), ranked_(ranked), y_(y), labels_(label_count), options_(options), active_(active), rng_(seed),
+      left_(label_count, 0), right_(label_count, 0)
+  {
+  }
+
+  Tree grow()
+  {
+    const int n = static_cast<int>(y_.size());
+    std::uniform_int_distribution<int> pick(0, n - 1);
+    std::vector<int> samples(n);
+    for (int& s : samples) s = pick(rng_);
+    tree_.clear();
+    tree_.emplace_back();
+    struct Task
+    {
+      int node, begin, end, depth;
+    };
+    std::vector<Task> stack{{0, 0, n, 0}};
+    while (!stack.empty())
+    {
+      const Task task = stack.back();
+      stack.pop_back();
+      int feature = -1;
+      float threshold = 0.0f;
+      const int majority = majorityLabel(samples, task.begin, task.end);
+      if (task.depth < options_.max_depth && task.end - task.begin > options_.min_sample_count &&
+          !pure(samples, task.begin, task.end))
+        findSplit(samples, task.begin, task.end, feature, threshold);
+      tree_[task.node].label = majority;
+      if (feature < 0) continue;
+      const auto middle = std::partition(samples.begin() + task.begin, samples.begin() + task.end,
+                                         [&](int s) { return x_(s, feature) <= threshold; });
+      const int split = static_cast<int>(middle - samples.begin());
+      tree_[task.node].feature = feature;
+      tree_[task.node].threshold = threshold;
+      tree_[task.node].left = static_cast<int>(tree_.size());
+      tree_[task.node].right = static_cast<int>(tree_.size()) + 1;
+      tree_.emplace_back();
+      tree_.emplace_back();
+      stack.push_back({tree_[task.node].left, task.begin, split, task.depth + 1});
+      stack.push_back({tree_[task.node].right, split, task.end, task.depth + 1});
+    }
+    return std::move(tree_);
+  }
+
+private:
+  bool pure(const std::vector<int>& s, int begin, int end) const
+  {
+    for (int i = begin + 1; i < end; ++i)
+      if (y_[s[i]] != y_[s[begin]]) return false;
+    return true;
+  }
+
+  int majorityLabel(const std::vector<int>& s, int begin, int end)
+  {
+    int best = y_[s[begin]];
+    for (int i = begin; i < end; ++i)
+      if (++left_[y_[s[i]]] > left_[best]) best = y_[s[i]];
+    for (int i = begin; i < end; ++i) left_[y_[s[i]]] = 0;
+    return best;
+  }
+
+  /// Fills order_ with the node's (rank, label) pairs in ascending rank: by counting when
+  /// the node has more samples than the feature has distinct values.
+  void sortByRank(const std::vector<int>& s, int begin, int end, int f)
+  {
+    const int n = end - begin;
+    const int distinct = static_cast<int>(ranked_.values[f].size());
+    order_.resize(n);
+    if (n <= distinct)
+    {
+      for (int i = 0; i < n; ++i) order_[i] = {ranked_.at(s[begin + i], f), y_[s[begin + i]]};
+      std::sort(order_.begin(), order_.end());
+      return;
+    }
+    bin_start_.assign(distinct + 1, 0);
+    for (int i = begin; i < end; ++i) ++bin_start_[ranked_.at(s[i], f) + 1];
+    for (int r = 0; r < distinct; ++r) bin_start_[r + 1] += bin_start_[r];
+    for (int i = begin; i < end; ++i)
+    {
+      const int r = ranked_.at(s[i], f);
+      order_[bin_start_[r]++] = {r, y_[s[i]]};
+    }
+  }
+
+  /// Best Gini split over `active_` random features; feature = -1 when none separates.
+  void findSplit(const std::vector<int>& s, int begin, int end, int& best_feature, float& best_threshold)
+  {
+    const int n = end - begin;
+    const int features = static_cast<int>(x_.cols());
+    candidates_.resize(features);
+    std::iota(candidates_.begin(), candidates_.end(), 0);
+    double best_score = -1.0;
+    double parent_sq = 0.0;
+    for (int i = begin; i < end; ++i) ++right_[y_[s[i]]];
+    for (int i = begin; i < end; ++i)  // sum of squared class counts; resets as it goes
+    {
+      int& count = right_[y_[s[i]]];
+      parent_sq += static_cast<double>(count) * count;
+      count = 0;
+    }
+    const double parent_score = parent_sq / n;
+    // Draw features until `active_` non-constant ones were tried (as scikit-learn does).
+    int tried = 0;
+    for (int k = 0; k < features && tried < active_; ++k)
+    {
+      std::uniform_int_distribution<int> pick(k, features - 1);
+      std::swap(candidates_[k], candidates_[pick(rng_)]);
+      const int f = candidates_[k];
+      sortByRank(s, begin, end, f);
+      if (order_.front().first == order_.back().first) continue;
+      ++tried;
+      for (const auto& [value, label] : order_) ++right_[label];
+      double left_sq = 0.0, right_sq = parent_sq;
+      for (int i = 0; i + 1 < n; ++i)
+      {
+        const int c = order_[i].second;
+        left_sq += 2.0 * left_[c] + 1.0;
+        right_sq -= 2.0 * right_[c] - 1.0;
+        ++left_[c];
+        --right_[c];
+        if (order_[i].first == order_[i + 1].first) continue;
+        const double score = left_sq / (i + 1) + right_sq / (n - i - 1);
+        if (score > best_score + 1e-12)
+        {
+          best_score = score;
+          best_feature = f;
+          best_threshold = 0.5f * (ranked_.values[f][order_[i].first] + ranked_.values[f][order_[i + 1].first]);
+        }
+      }
+      for (const auto& [value, label] : order_) left_[label] = right_[label] = 0;
+    }
+    if (best_score <= parent_score + 1e-12) best_feature = -1;
+  }
+
+  const FeatureMatrix& x_;
+  const RankedFeatures& ranked_;
+  const std::vector<int>& y_;
+  int labels_;
+  const ForestOptions& options_;
+  int active_;
+  std::mt19937 rng_;
+  std::vector<int> left_, right_, candidates_;
+  std::vector<std::pair<int, int>> order_;  ///< (rank, label) of a node's samples
+  std::vector<int> bin_start_;
+  Tree tree_;
+};
+}  // namespace
+
+WifiForest::WifiForest() = default;
+WifiForest::~WifiForest() = default;
+WifiForest::WifiForest(WifiForest&&) noexcept = default;
+WifiForest& WifiForest::operator=(WifiForest&&) noexcept = default;
+
+bool WifiForest::trained() const { return model_ && !model_->trees.empty(); }
+
+void WifiForest::train(const FeatureMatrix& features, const std::vector<int>& labels,
+                       int label_count, const ForestOptions& options)
+{
+  if (features.rows() != static_cast<Eigen::Index>(labels.size()) || labels.empty())
+    throw std::invalid_argument("forest: one label per feature row is needed");
+  if (options.trees < 1) throw std::invalid_argument("forest: trees must be >= 1");
+  for (const int label : labels)
+    if (label < 0 || label >= label_count) throw std::invalid_argument("forest: label out of range");
+  const int active = options.active_variables > 0
+                         ? options.active_variables
+                         : std::max(1, static_cast<int>(std::lround(std::sqrt(features.cols()))));
+  const RankedFeatures ranked(features);
+  auto model = std::make_unique<Model>();
+  model->trees.resize(static_cast<std::size_t>(options.trees));
+  const unsigned workers = std::max(1u, std::min(std::thread::hardware_concurrency(), 8u));
+  std::vector<std::thread> threads;
+  for (unsigned w = 0; w < workers; ++w)
+    threads.emplace_back([&, w] {
+      for (std::size_t t = w; t < model->trees.size(); t += workers)
+      {
+        TreeGrower grower(features, ranked, labels, label_count, options, active,
+                          static_cast<unsigned>(options.seed) * 7919u + static_cast<unsigned>(t));
+        model->trees[t] = grower.grow();
+      }
+    });
+  for (std::thread& thread : threads) thread.join();
+  model_ = std::move(model);
+  label_count_ = label_count;
+}
+
+Eigen::MatrixXf WifiForest::voteDistribution(const FeatureMatrix& queries) const
+{
+  if (!trained()) throw std::logic_error("forest: voteDistribution() before train()");
+  Eigen::MatrixXf distribution = Eigen::MatrixXf::Zero(queries.rows(), label_count_);
+  const float vote = 1.0f / static_cast<float>(model_->trees.size());
+  for (Eigen::Index q = 0; q < queries.rows(); ++q)
+    for (const Tree& tree : model_->trees)
+      distribution(q, leafLabel(tree, queries.row(q).data())) += vote;
+  return distribution;
+}
+
+Gmm buildGmm(const Eigen::Ref<const Eigen::VectorXf>& votes,
+             const std::vector<Eigen::Vector2d>& centroids, double sigma)
+{
+  Gmm gmm;
+  gmm.sigma = sigma;
+  for (Eigen::Index j = 0; j < votes.size(); ++j)
+    if (votes[j] > 0.0f)
+      gmm.components.push_back(GmmComponent{static_cast<int>(j), centroids[static_cast<std::size_t>(j)],
+                                            static_cast<double>(votes[j])});
+  return gmm;
+}
+
+double defaultGmmSigma(const std::vector<Eigen::Vector2d>& centroids)
+{
+  if (centroids.size() < 2) return 1.0;
+  std::vector<double> nearest;
+  for (std::size_t a = 0; a < centroids.size(); ++a)
+  {
+    double best = std::numeric_limits<double>::max();
+    for (std::size_t b = 0; b < centroids.size(); ++b)
+      if (a != b) best = std::min(best, (centroids[a] - centroids[b]).squaredNorm());
+    nearest.push_back(std::sqrt(best));
+  }
+  std::nth_element(nearest.begin(), nearest.begin() + nearest.size() / 2, nearest.end());
+  return std::max(nearest[nearest.size() / 2], 1e-3);
+}
+
+}  // namespace wifi_map_merge

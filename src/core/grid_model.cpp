@@ -1,0 +1,206 @@
+#include "wifi_map_merge/core/grid_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace wifi_map_merge
+{
+namespace
+{
+double median(std::vector<double> values)
+{
+  if (values.empty()) return 0.0;
+  const auto middle = values.begin() + static_cast<long>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
+
+double quantile(std::vector<double> values, double q)
+{
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const double position = q * static_cast<double>(values.size() - 1);
+  const std::size_t low = static_cast<std::size_t>(std::floor(position));
+  const std::size_t high = std::min(low + 1, values.size() - 1);
+  return values[low] + (position - static_cast<double>(low)) * (values[high] - values[low]);
+}
+
+void require(bool condition, const std::string& message)
+{
+  if (!condition) throw std::invalid_argument(message);
+}
+}  // namespace
+
+void EngineOptions::validate() const
+{
+  require(clustering.max_diameter > 0.0, "option max_diameter (d_max) must be > 0");
+  require(clustering.min_size >= 1, "option min_size (s_min) must be >= 1");
+  require(forest.trees >= 1, "option trees must be >= 1");
+  require(forest.max_depth >= 1, "option max_depth must be >= 1");
+  require(gmm_sigma >= 0.0, "option gmm_sigma must be >= 0 (0: automatic)");
+  require(regression_neighbours >= 1, "option regression_neighbours (k) must be >= 1");
+  require(placement == "gmm" || placement == "knn", "option placement must be gmm or knn");
+  require(baseline_neighbours >= 1, "option baseline_neighbours must be >= 1");
+  require(refine_epsilon > 0.0, "option refine_epsilon must be > 0");
+  require(refine_max_iterations >= 1, "option refine_max_iterations must be >= 1");
+  require(neighbour_weight >= 0.0, "option neighbour_weight must be >= 0");
+  require(overlap.boundary_radius > 0.0, "option boundary_radius must be > 0");
+  require(overlap.boundary_quantile > 0.0 && overlap.boundary_quantile < 1.0,
+          "option boundary_quantile must be in (0, 1)");
+  require(overlap.neighbours >= 1, "option overlap neighbours must be >= 1");
+  require(overlap.smoothing_strength >= 0.0, "option smoothing_strength must be >= 0");
+  if (overlap.method != "calibrated") makeOneClassClassifier(overlap.method);  // throws if unknown
+}
+
+EngineOptions EngineOptions::paper()
+{
+  EngineOptions options;
+  options.features.representation = Representation::kDbm;
+  options.overlap.method = "svm";
+  options.overlap.estimate_card_offset = false;
+  options.overlap.graph_smoothing = false;
+  return options;
+}
+
+std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map, const EngineOptions& options)
+{
+  options.validate();
+  if (map.scans.empty()) throw std::invalid_argument("grid map '" + map.name + "' has no scans");
+  std::shared_ptr<GridModel> model(new GridModel());
+  model->name_ = map.name;
+  model->options_ = options;
+  model->options_.features.rssi_offset_db = 0.0;  // the grid robot's card is the reference
+  model->scans_ = map.scans;
+  model->access_points_ = indexAccessPoints(map.scans);
+  model->features_ = featureMatrix(map.scans, model->access_points_, model->options_.features);
+  model->feature_norms_ = model->features_.rowwise().squaredNorm();
+  FeatureOptions dbm;
+  dbm.representation = Representation::kDbm;
+  model->rssi_ = featureMatrix(map.scans, model->access_points_, dbm);
+  model->rssi_norms_ = model->rssi_.rowwise().squaredNorm();
+  for (const GridScan& scan : map.scans) model->positions_.push_back(scan.position);
+
+  model->clusters_ = binarySplitClustering(model->positions_, options.clustering);
+  model->cluster_of_scan_.assign(map.scans.size(), 0);
+  for (std::size_t c = 0; c < model->clusters_.size(); ++c)
+  {
+    model->centroids_.push_back(model->clusters_[c].centroid);
+    for (const std::size_t member : model->clusters_[c].members)
+      model->cluster_of_scan_[member] = static_cast<int>(c);
+  }
+  model->gmm_sigma_ = options.gmm_sigma > 0.0 ? options.gmm_sigma : defaultGmmSigma(model->centroids_);
+  model->forest_.train(model->features_, model->cluster_of_scan_,
+                       static_cast<int>(model->clusters_.size()), options.forest);
+
+  if (options.overlap.method == "calibrated")
+    model->calibrate();
+  else
+  {
+    model->classifier_ = makeOneClassClassifier(options.overlap.method);
+    if (!options.overlap.parameters_file.empty())
+    {
+      const auto parameters = loadOneClassParameters(options.overlap.parameters_file);
+      const auto found = parameters.find(options.overlap.method);
+      if (found == parameters.end())
+        throw std::invalid_argument(options.overlap.parameters_file + ": no section '" +
+                                    options.overlap.method + "'");
+      model->classifier_->setParameters(found->second);
+    }
+    model->classifier_->train(model->features_);
+  }
+  return model;
+}
+
+namespace
+{
+/// Brute force with the |a|^2 - 2ab + |b|^2 expansion: one matrix-vector product, which
+/// beats a tree index at ~75 dimensions.
+Neighbours nearestRows(const FeatureMatrix& rows, const Eigen::VectorXf& norms, const FeatureVector& query,
+                       float extra_energy, int count)
+{
+  const Eigen::VectorXf d2 =
+      (norms.array() - 2.0f * (rows * query.transpose()).array() + query.squaredNorm() + extra_energy).max(0.0f);
+  const int k = std::min<int>(count, static_cast<int>(d2.size()));
+  std::vector<int> order(static_cast<std::size_t>(d2.size()));
+  for (int i = 0; i < static_cast<int>(order.size()); ++i) order[static_cast<std::size_t>(i)] = i;
+  std::partial_sort(order.begin(), order.begin() + k, order.end(), [&](int a, int b) { return d2[a] < d2[b]; });
+  Neighbours result;
+  for (int i = 0; i < k; ++i)
+  {
+    result.scans.push_back(order[static_cast<std::size_t>(i)]);
+    result.distances.push_back(std::sqrt(d2[order[static_cast<std::size_t>(i)]]));
+  }
+  return result;
+}
+}  // namespace
+
+Neighbours GridModel::nearest(const FeatureVector& row, float outside_energy, int count) const
+{
+  return nearestRows(features_, feature_norms_, row, outside_energy, count);
+}
+
+Neighbours GridModel::nearestInDbm(const FeatureVector& dbm_row, int count) const
+{
+  return nearestRows(rssi_, rssi_norms_, dbm_row, 0.0f, count);
+}
+
+double GridModel::distanceScore(const Neighbours& neighbours) const
+{
+  double sum = 0.0;
+  for (const float d : neighbours.distances) sum += d;
+  return neighbours.distances.empty() ? 0.0 : sum / static_cast<double>(neighbours.distances.size());
+}
+
+void GridModel::calibrate()
+{
+  // What a vertex at the boundary of the map looks like: a scan of the map scored against
+  // the scans farther than boundary_radius from it. The threshold is a quantile of those
+  // scores, the spread their median absolute deviation.
+  const double radius2 = options_.overlap.boundary_radius * options_.overlap.boundary_radius;
+  const int k = options_.overlap.neighbours;
+  const std::size_t count = scans_.size();
+  const std::size_t stride = std::max<std::size_t>(1, count / 400);
+  std::vector<double> scores;
+  for (std::size_t i = 0; i < count; i += stride)
+  {
+    const Eigen::VectorXf d2 = (feature_norms_.array() -
+                                2.0f * (features_ * features_.row(static_cast<Eigen::Index>(i)).transpose()).array() +
+                                feature_norms_[static_cast<Eigen::Index>(i)])
+                                   .max(0.0f);
+    std::vector<float> far;
+    for (std::size_t j = 0; j < count; ++j)
+      if ((positions_[j] - positions_[i]).squaredNorm() >= radius2) far.push_back(d2[static_cast<Eigen::Index>(j)]);
+    if (static_cast<int>(far.size()) < k) continue;
+    std::partial_sort(far.begin(), far.begin() + k, far.end());
+    double sum = 0.0;
+    for (int j = 0; j < k; ++j) sum += std::sqrt(far[j]);
+    scores.push_back(sum / k);
+  }
+  if (scores.empty())
+  {
+    // A map smaller than the boundary disc: fall back to the plain nearest-scan distances.
+    for (std::size_t i = 0; i < count; i += stride)
+      scores.push_back(distanceScore(nearest(features_.row(static_cast<Eigen::Index>(i)), 0.0f, k + 1)) * 2.0);
+  }
+  threshold_ = quantile(scores, options_.overlap.boundary_quantile);
+  std::vector<double> deviations;
+  for (const double s : scores) deviations.push_back(std::abs(s - threshold_));
+  spread_ = std::max(median(deviations), 1e-6);
+}
+
+double GridModel::overlapMargin(const FeatureVector& row, float outside_energy) const
+{
+  const double score = distanceScore(nearest(row, outside_energy, options_.overlap.neighbours));
+  return (threshold_ - score) / spread_;
+}
+
+double GridModel::classifierDecision(const FeatureVector& row) const
+{
+  if (!classifier_) throw std::logic_error("grid model '" + name_ + "' has no one-class classifier");
+  FeatureMatrix one(1, row.size());
+  one.row(0) = row;
+  return classifier_->decision(one)[0];
+}
+
+}  // namespace wifi_map_merge

@@ -1,0 +1,457 @@
+#include "wifi_map_merge/core/merger.h"
+
+#include "wifi_map_merge/core/dataset_io.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <stdexcept>
+#include <unordered_map>
+
+namespace wifi_map_merge
+{
+namespace
+{
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point start)
+{
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+double medianOf(std::vector<double> values)
+{
+  if (values.empty()) return 0.0;
+  const auto middle = values.begin() + static_cast<long>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
+
+constexpr double kMarginClip = 3.0;
+}  // namespace
+
+/// One vertex's evidence in one grid map.
+struct MapEvidence
+{
+  FeatureVector row;
+  float outside_energy = 0.0f;
+  double margin = -std::numeric_limits<double>::infinity();
+  VertexEvidence placement;
+};
+
+struct Merger::AppearanceState
+{
+  std::string name;
+  std::vector<AppearanceVertex> vertices;
+  std::unordered_map<VertexId, int> index_of;
+  std::vector<std::vector<std::pair<int, double>>> adjacency;  ///< raw similarity weights
+  std::vector<std::vector<MapEvidence>> evidence;              ///< [vertex][grid map]
+  std::vector<char> evaluated;
+  std::vector<int> label;  ///< -1: the null label; else an index into grid_models_
+  std::vector<double> confidence;
+  std::vector<PlacementResult> placement;
+  std::vector<char> placement_stale;
+  std::vector<double> offsets;  ///< per grid map: dB added to this robot's readings
+  std::size_t offsets_vertex_count = 0;
+  bool offsets_stale = true;
+
+  void markStale(int v)
+  {
+    placement_stale[static_cast<std::size_t>(v)] = 1;
+    for (const auto& [n, w] : adjacency[static_cast<std::size_t>(v)]) placement_stale[static_cast<std::size_t>(n)] = 1;
+  }
+  void invalidateAll()
+  {
+    std::fill(evaluated.begin(), evaluated.end(), 0);
+    std::fill(placement_stale.begin(), placement_stale.end(), 1);
+    offsets_stale = true;
+  }
+};
+
+Merger::Merger(const EngineOptions& options) : options_(options) { options_.validate(); }
+Merger::~Merger() = default;
+
+void Merger::setGridMap(const GridWifiMap& map)
+{
+  const auto start = Clock::now();
+  setGridModel(GridModel::train(map, options_));
+  times_.train += secondsSince(start);
+}
+
+void Merger::setGridModel(std::shared_ptr<const GridModel> model)
+{
+  if (!model) throw std::invalid_argument("setGridModel: null model");
+  if (!isValidMapName(model->name()))
+    throw std::invalid_argument("grid map name '" + model->name() + "' is not [a-z0-9_]+");
+  const auto same = std::find_if(grid_models_.begin(), grid_models_.end(),
+                                 [&](const auto& m) { return m->name() == model->name(); });
+  if (same != grid_models_.end())
+    *same = std::move(model);
+  else
+    grid_models_.push_back(std::move(model));
+  for (auto& [name, state] : appearance_) state->invalidateAll();
+}
+
+void Merger::removeGridMap(const std::string& name)
+{
+  const auto before = grid_models_.size();
+  grid_models_.erase(std::remove_if(grid_models_.begin(), grid_models_.end(),
+                                    [&](const auto& m) { return m->name() == name; }),
+                     grid_models_.end());
+  if (grid_models_.size() == before) return;
+  for (auto& [appearance, state] : appearance_)
+  {
+    state->invalidateAll();
+    std::fill(state->label.begin(), state->label.end(), -1);
+  }
+}
+
+void Merger::addVertices(const std::string& appearance_map, const std::vector<AppearanceVertex>& vertices,
+                         const std::vector<AppearanceEdge>& edges)
+{
+  auto& slot = appearance_[appearance_map];
+  if (!slot)
+  {
+    slot = std::make_unique<AppearanceState>();
+    slot->name = appearance_map;
+  }
+  AppearanceState& state = *slot;
+  // Validate the whole call first so a bad edge adds nothing.
+  std::set<VertexId> known;
+  for (const auto& v : vertices) known.insert(v.id);
+  for (const AppearanceEdge& e : edges)
+  {
+    for (const VertexId end : {e.source, e.target})
+      if (!known.count(end) && !state.index_of.count(end))
+        throw std::invalid_argument("appearance map '" + appearance_map + "': edge " +
+                                    std::to_string(e.source) + "-" + std::to_string(e.target) +
+                                    " names unknown vertex " + std::to_string(end));
+    if (!(e.weight > 0.0) || !std::isfinite(e.weight))
+      throw std::invalid_argument("appearance map '" + appearance_map + "': edge " +
+                                  std::to_string(e.source) + "-" + std::to_string(e.target) +
+                                  " has weight <= 0");
+    if (e.source == e.target)
+      throw std::invalid_argument("appearance map '" + appearance_map + "': edge joins vertex " +
+                                  std::to_string(e.source) + " to itself");
+  }
+  for (const AppearanceVertex& vertex : vertices)
+  {
+    const auto found = state.index_of.find(vertex.id);
+    int index = 0;
+    if (found != state.index_of.end())
+    {
+      index = found->second;
+      state.vertices[static_cast<std::size_t>(index)] = vertex;
+      state.evaluated[static_cast<std::size_t>(index)] = 0;
+    }
+    else
+    {
+      index = static_cast<int>(state.vertices.size());
+      state.index_of.emplace(vertex.id, index);
+      state.vertices.push_back(vertex);
+      state.adjacency.emplace_back();
+      state.evidence.emplace_back();
+      state.evaluated.push_back(0);
+      state.label.push_back(-1);
+      state.confidence.push_back(0.0);
+      state.placement.emplace_back();
+      state.placement_stale.push_back(1);
+    }
+    state.markStale(index);
+  }
+  for (const AppearanceEdge& e : edges)
+  {
+    const int a = state.index_of.at(e.source);
+    const int b = state.index_of.at(e.target);
+    auto& edges_of_a = state.adjacency[static_cast<std::size_t>(a)];
+    const auto existing = std::find_if(edges_of_a.begin(), edges_of_a.end(), [&](const auto& p) { return p.first == b; });
+    if (existing != edges_of_a.end())
+    {
+      existing->second = e.weight;
+      auto& edges_of_b = state.adjacency[static_cast<std::size_t>(b)];
+      std::find_if(edges_of_b.begin(), edges_of_b.end(), [&](const auto& p) { return p.first == a; })->second = e.weight;
+    }
+    else
+    {
+      edges_of_a.emplace_back(b, e.weight);
+      state.adjacency[static_cast<std::size_t>(b)].emplace_back(a, e.weight);
+    }
+    state.markStale(a);
+    state.markStale(b);
+  }
+}
+
+void Merger::estimateCardOffsets(AppearanceState& state)
+{
+  // Cards differ by a few dB (Sec. II's hardware differences); a constant shift moves every
+  // reading of one robot and defeats distance-based overlap tests. Estimate it as the median
+  // difference between the robot's readings and those of the grid scans nearest in signal
+  // space, over the access points both heard, using the better-matching half of the vertices.
+  state.offsets.assign(grid_models_.size(), 0.0);
+  state.offsets_vertex_count = state.vertices.size();
+  state.offsets_stale = false;
+  if (!options_.overlap.estimate_card_offset) return;
+  const std::size_t stride = std::max<std::size_t>(1, state.vertices.size() / 300);
+  for (std::size_t m = 0; m < grid_models_.size(); ++m)
+  {
+    const GridModel& model = *grid_models_[m];
+    FeatureOptions features = model.options().features;
+    double offset = 0.0;
+    for (int iteration = 0; iteration < 3; ++iteration)
+    {
+      features.rssi_offset_db = offset;
+      std::vector<std::pair<double, double>> residual_by_distance;  // (nearest distance, residual)
+      for (std::size_t v = 0; v < state.vertices.size(); v += stride)
+      {
+        const auto& readings = state.vertices[v].readings;
+        float outside = 0.0f;
+        const FeatureVector row = featureRow(readings, model.accessPoints(), features, &outside);
+        const Neighbours nearest = model.nearest(row, outside, 3);
+        std::vector<double> differences;
+        for (const WifiReading& reading : readings)
+        {
+          const int column = model.accessPoints().find(reading.bssid);
+          if (column < 0) continue;
+          for (const int scan : nearest.scans)
+          {
+            const float heard = model.rssi()(scan, column);
+            if (heard > static_cast<float>(kUnheardRssi)) differences.push_back(reading.rssi + offset - heard);
+          }
+        }
+        if (differences.size() >= 3 && !nearest.distances.empty())
+          residual_by_distance.emplace_back(nearest.distances[0], medianOf(differences));
+      }
+      if (residual_by_distance.size() < 3) break;
+      std::sort(residual_by_distance.begin(), residual_by_distance.end());
+      std::vector<double> residuals;
+      for (std::size_t i = 0; i < (residual_by_distance.size() + 1) / 2; ++i)
+        residuals.push_back(residual_by_distance[i].second);
+      offset -= medianOf(residuals);
+    }
+    state.offsets[m] = offset;
+  }
+}
+
+void Merger::evaluate(AppearanceState& state)
+{
+  const std::size_t count = state.vertices.size();
+  const bool grew = count >= state.offsets_vertex_count + std::max<std::size_t>(8, state.offsets_vertex_count / 2);
+  if (state.offsets_stale || grew || state.offsets.size() != grid_models_.size())
+  {
+    estimateCardOffsets(state);
+    std::fill(state.evaluated.begin(), state.evaluated.end(), 0);
+  }
+  for (std::size_t v = 0; v < count; ++v)
+  {
+    if (state.evaluated[v]) continue;
+    state.evidence[v].assign(grid_models_.size(), MapEvidence());
+    for (std::size_t m = 0; m < grid_models_.size(); ++m)
+    {
+      const GridModel& model = *grid_models_[m];
+      FeatureOptions features = model.options().features;
+      features.rssi_offset_db = state.offsets[m];
+      MapEvidence& e = state.evidence[v][m];
+      e.row = featureRow(state.vertices[v].readings, model.accessPoints(), features, &e.outside_energy);
+      e.margin = model.usesClassifier() ? model.classifierDecision(e.row) : model.overlapMargin(e.row, e.outside_energy);
+      e.placement.neighbours = model.nearest(e.row, e.outside_energy, options_.regression_neighbours);
+      FeatureMatrix one(1, e.row.size());
+      one.row(0) = e.row;
+      const Eigen::MatrixXf votes = model.forest().voteDistribution(one);
+      e.placement.gmm = buildGmm(votes.row(0).transpose(), model.centroids(), model.gmmSigma());
+    }
+    state.evaluated[v] = 1;
+    state.markStale(static_cast<int>(v));
+  }
+}
+
+void Merger::smoothLabels(AppearanceState& state)
+{
+  const std::size_t count = state.vertices.size();
+  const std::size_t maps = grid_models_.size();
+  // Unary cost of each label: the negated, clipped margin; the null label costs 0.
+  auto unary = [&](std::size_t v, int label) {
+    return label < 0 ? 0.0 : -std::clamp(state.evidence[v][static_cast<std::size_t>(label)].margin, -kMarginClip, kMarginClip);
+  };
+  std::vector<std::vector<PlacementEdge>> scaled = aggregationWeights(state.adjacency, 1.0);
+  const double lambda = options_.overlap.graph_smoothing ? options_.overlap.smoothing_strength : 0.0;
+  auto cost = [&](std::size_t v, int label, const std::vector<int>& labels) {
+    double c = unary(v, label);
+    for (const PlacementEdge& edge : scaled[v]) c += lambda * edge.weight * (labels[static_cast<std::size_t>(edge.neighbour)] != label);
+    return c;
+  };
+  std::vector<int> labels(count, -1);
+  for (std::size_t v = 0; v < count; ++v)
+    for (int m = 0; m < static_cast<int>(maps); ++m)
+      if (unary(v, m) < unary(v, labels[v])) labels[v] = m;
+  // Iterated conditional modes: neighbouring images tend to lie on the same side of a map's
+  // boundary; a weighted Potts term pulls each vertex towards its neighbours' label.
+  for (int sweep = 0; sweep < 20 && lambda > 0.0; ++sweep)
+  {
+    bool changed = false;
+    for (std::size_t v = 0; v < count; ++v)
+    {
+      int best = labels[v];
+      for (int l = -1; l < static_cast<int>(maps); ++l)
+        if (cost(v, l, labels) < cost(v, best, labels) - 1e-12) best = l;
+      changed |= best != labels[v];
+      labels[v] = best;
+    }
+    if (!changed) break;
+  }
+  for (std::size_t v = 0; v < count; ++v)
+  {
+    double alternative = std::numeric_limits<double>::infinity();
+    for (int l = -1; l < static_cast<int>(maps); ++l)
+      if (l != labels[v]) alternative = std::min(alternative, cost(v, l, labels));
+    const double gap = std::isfinite(alternative) ? alternative - cost(v, labels[v], labels) : kMarginClip;
+    state.confidence[v] = 1.0 / (1.0 + std::exp(-1.5 * gap));
+    if (labels[v] != state.label[v])
+    {
+      state.label[v] = labels[v];
+      state.markStale(static_cast<int>(v));
+    }
+  }
+}
+
+void Merger::decideOverlap()
+{
+  auto start = Clock::now();
+  for (auto& [name, state] : appearance_) evaluate(*state);
+  times_.evaluate += secondsSince(start);
+  start = Clock::now();
+  for (auto& [name, state] : appearance_)
+    if (!grid_models_.empty()) smoothLabels(*state);
+  times_.overlap += secondsSince(start);
+}
+
+void Merger::placeInMap(AppearanceState& state, std::size_t map)
+{
+  std::vector<int> members;  // vertices of the appearance map placed in this grid map
+  std::vector<int> local(state.vertices.size(), -1);
+  for (std::size_t v = 0; v < state.vertices.size(); ++v)
+    if (state.label[v] == static_cast<int>(map))
+    {
+      local[v] = static_cast<int>(members.size());
+      members.push_back(static_cast<int>(v));
+    }
+  if (members.empty()) return;
+  std::vector<VertexEvidence> evidence;
+  std::vector<std::vector<std::pair<int, double>>> raw(members.size());
+  std::vector<PlacementResult> previous;
+  std::vector<int> active;
+  for (std::size_t i = 0; i < members.size(); ++i)
+  {
+    const std::size_t v = static_cast<std::size_t>(members[i]);
+    evidence.push_back(state.evidence[v][map].placement);
+    previous.push_back(state.placement[v]);
+    if (state.placement_stale[v]) active.push_back(static_cast<int>(i));
+    for (const auto& [n, w] : state.adjacency[v])
+      if (local[static_cast<std::size_t>(n)] >= 0) raw[i].emplace_back(local[static_cast<std::size_t>(n)], w);
+  }
+  if (active.empty()) return;
+  if (options_.placement == "knn")
+  {
+    placeByFingerprinting(state, members, map);
+    return;
+  }
+  RefinementOptions refinement;
+  refinement.use_edges = options_.refine;
+  refinement.epsilon = options_.refine_epsilon;
+  refinement.max_iterations = options_.refine_max_iterations;
+  const auto adjacency = aggregationWeights(raw, options_.neighbour_weight);
+  const bool everything = active.size() == members.size();
+  const auto results = placeVertices(evidence, adjacency, *grid_models_[map], refinement, previous,
+                                     everything ? nullptr : &active);
+  for (std::size_t i = 0; i < members.size(); ++i) state.placement[static_cast<std::size_t>(members[i])] = results[i];
+}
+
+void Merger::placeByFingerprinting(AppearanceState& state, const std::vector<int>& members, std::size_t map)
+{
+  const GridModel& model = *grid_models_[map];
+  FeatureOptions dbm;
+  dbm.representation = Representation::kDbm;
+  for (const int v : members)
+  {
+    const FeatureVector row = featureRow(state.vertices[static_cast<std::size_t>(v)].readings, model.accessPoints(), dbm);
+    const Gmm empty;  // no mixture: regressPosition falls back to inverse-distance weights
+    state.placement[static_cast<std::size_t>(v)] = regressPosition(empty, model.nearestInDbm(row, options_.baseline_neighbours), model);
+  }
+}
+
+void Merger::place()
+{
+  const auto start = Clock::now();
+  for (auto& [name, state] : appearance_)
+  {
+    for (std::size_t m = 0; m < grid_models_.size(); ++m) placeInMap(*state, m);
+    std::fill(state->placement_stale.begin(), state->placement_stale.end(), 0);
+  }
+  times_.place += secondsSince(start);
+}
+
+std::vector<VertexPlacement> Merger::placements() const
+{
+  std::vector<VertexPlacement> result;
+  for (const auto& [name, state] : appearance_)
+    for (std::size_t v = 0; v < state->vertices.size(); ++v)
+    {
+      VertexPlacement p;
+      p.appearance_map = name;
+      p.id = state->vertices[v].id;
+      p.overlap_confidence = state->confidence[v];
+      const int label = state->label[v];
+      if (label >= 0 && static_cast<std::size_t>(label) < grid_models_.size())
+      {
+        p.grid_map = grid_models_[static_cast<std::size_t>(label)]->name();
+        p.position = state->placement[v].position;
+        p.position_sigma = state->placement[v].sigma;
+      }
+      result.push_back(p);
+    }
+  return result;
+}
+
+std::vector<OverlapSummary> Merger::overlapSummaries() const
+{
+  std::vector<OverlapSummary> summaries;
+  for (const auto& [name, state] : appearance_)
+  {
+    OverlapSummary s;
+    s.appearance_map = name;
+    s.vertices = state->vertices.size();
+    for (const auto& model : grid_models_) s.vertices_in[model->name()] = 0;
+    double confidence = 0.0;
+    for (std::size_t v = 0; v < state->vertices.size(); ++v)
+    {
+      const int label = state->label[v];
+      if (label >= 0 && static_cast<std::size_t>(label) < grid_models_.size())
+        ++s.vertices_in[grid_models_[static_cast<std::size_t>(label)]->name()];
+      else
+        ++s.vertices_outside;
+      confidence += state->confidence[v];
+    }
+    for (std::size_t m = 0; m < state->offsets.size() && m < grid_models_.size(); ++m)
+      s.card_offset_db[grid_models_[m]->name()] = state->offsets[m];
+    s.mean_confidence = s.vertices ? confidence / static_cast<double>(s.vertices) : 0.0;
+    summaries.push_back(s);
+  }
+  return summaries;
+}
+
+std::vector<std::string> Merger::gridMapNames() const
+{
+  std::vector<std::string> names;
+  for (const auto& model : grid_models_) names.push_back(model->name());
+  return names;
+}
+
+std::shared_ptr<const GridModel> Merger::gridModel(const std::string& name) const
+{
+  for (const auto& model : grid_models_)
+    if (model->name() == name) return model;
+  return nullptr;
+}
+
+}  // namespace wifi_map_merge

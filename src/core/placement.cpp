@@ -1,0 +1,177 @@
+#include "wifi_map_merge/core/placement.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+namespace wifi_map_merge
+{
+PlacementResult regressPosition(const Gmm& aggregated, const Neighbours& neighbours,
+                                const GridModel& model)
+{
+  PlacementResult result;
+  const auto& positions = model.positions();
+  std::vector<double> weights;
+  double total = 0.0;
+  for (const int scan : neighbours.scans)
+  {
+    weights.push_back(aggregated.pdf(positions[static_cast<std::size_t>(scan)]));
+    total += weights.back();
+  }
+  if (!(total > 1e-300))
+  {
+    weights.clear();
+    total = 0.0;
+    for (const float d : neighbours.distances)
+    {
+      weights.push_back(1.0 / (static_cast<double>(d) + 1e-6));
+      total += weights.back();
+    }
+  }
+  if (!(total > 0.0)) return result;
+  for (std::size_t i = 0; i < weights.size(); ++i)
+    result.position += weights[i] / total * positions[static_cast<std::size_t>(neighbours.scans[i])];
+  double spread = 0.0;
+  for (std::size_t i = 0; i < weights.size(); ++i)
+    spread += weights[i] / total *
+              (positions[static_cast<std::size_t>(neighbours.scans[i])] - result.position).squaredNorm();
+  result.sigma = std::sqrt(spread);
+  return result;
+}
+
+Gmm aggregateGmm(int vertex, const std::vector<VertexEvidence>& evidence,
+                 const std::vector<std::vector<PlacementEdge>>& adjacency,
+                 const std::vector<Eigen::Vector2d>* positions, double r_max)
+{
+  const std::size_t self = static_cast<std::size_t>(vertex);
+  // (cluster, weight) pairs of the vertex and its neighbours, summed per cluster below.
+  std::vector<std::pair<int, double>> weights;
+  auto add = [&](const Gmm& gmm, double scale) {
+    for (const GmmComponent& c : gmm.components) weights.emplace_back(c.cluster, c.weight * scale);
+  };
+  add(evidence[self].gmm, 1.0);
+  for (const PlacementEdge& edge : adjacency[self])
+  {
+    if (positions &&
+        ((*positions)[self] - (*positions)[static_cast<std::size_t>(edge.neighbour)]).norm() >= r_max)
+      continue;
+    add(evidence[static_cast<std::size_t>(edge.neighbour)].gmm, edge.weight);
+  }
+  std::sort(weights.begin(), weights.end());
+  Gmm aggregated;
+  aggregated.sigma = evidence[self].gmm.sigma;
+  for (std::size_t i = 0; i < weights.size();)
+  {
+    GmmComponent component;
+    component.cluster = weights[i].first;
+    for (; i < weights.size() && weights[i].first == component.cluster; ++i) component.weight += weights[i].second;
+    aggregated.components.push_back(component);
+  }
+  return aggregated;
+}
+
+std::vector<std::vector<PlacementEdge>> aggregationWeights(
+    const std::vector<std::vector<std::pair<int, double>>>& raw, double neighbour_weight)
+{
+  std::vector<double> all;
+  for (const auto& edges : raw)
+    for (const auto& [neighbour, weight] : edges) all.push_back(weight);
+  double median = 1.0;
+  if (!all.empty())
+  {
+    std::nth_element(all.begin(), all.begin() + static_cast<long>(all.size() / 2), all.end());
+    median = std::max(all[all.size() / 2], 1e-9);
+  }
+  std::vector<std::vector<PlacementEdge>> scaled(raw.size());
+  for (std::size_t v = 0; v < raw.size(); ++v)
+    for (const auto& [neighbour, weight] : raw[v])
+      scaled[v].push_back(PlacementEdge{neighbour, neighbour_weight * std::min(1.0, weight / median)});
+  return scaled;
+}
+
+double maximumNeighbourDistance(const std::vector<Eigen::Vector2d>& positions,
+                                const std::vector<std::vector<PlacementEdge>>& adjacency)
+{
+  std::vector<double> distances;
+  for (std::size_t v = 0; v < adjacency.size(); ++v)
+    for (const PlacementEdge& edge : adjacency[v])
+      if (static_cast<std::size_t>(edge.neighbour) > v)
+        distances.push_back((positions[v] - positions[static_cast<std::size_t>(edge.neighbour)]).norm());
+  if (distances.empty()) return std::numeric_limits<double>::infinity();
+  const double mean = std::accumulate(distances.begin(), distances.end(), 0.0) / distances.size();
+  double variance = 0.0;
+  for (const double d : distances) variance += (d - mean) * (d - mean);
+  variance /= static_cast<double>(distances.size());
+  return mean + 3.0 * std::sqrt(variance);
+}
+
+namespace
+{
+/// Leaves out the components at r_max or more from the vertex's position; keeps the
+/// mixture whole when that would leave nothing.
+Gmm pruneFarComponents(const Gmm& gmm, const Eigen::Vector2d& position, double r_max,
+                       const std::vector<Eigen::Vector2d>& centroids)
+{
+  Gmm kept;
+  kept.sigma = gmm.sigma;
+  for (const GmmComponent& c : gmm.components)
+    if ((centroids[static_cast<std::size_t>(c.cluster)] - position).norm() < r_max) kept.components.push_back(c);
+  return kept.components.empty() ? gmm : kept;
+}
+
+Gmm withMeans(Gmm gmm, const std::vector<Eigen::Vector2d>& centroids)
+{
+  for (GmmComponent& c : gmm.components) c.mean = centroids[static_cast<std::size_t>(c.cluster)];
+  gmm.normalise();
+  return gmm;
+}
+}  // namespace
+
+std::vector<PlacementResult> placeVertices(const std::vector<VertexEvidence>& evidence,
+                                           const std::vector<std::vector<PlacementEdge>>& adjacency,
+                                           const GridModel& model, const RefinementOptions& options,
+                                           std::vector<PlacementResult> previous,
+                                           const std::vector<int>* active, double* r_max_used)
+{
+  const std::size_t count = evidence.size();
+  const auto& centroids = model.centroids();
+  const std::vector<std::vector<PlacementEdge>> no_edges(options.use_edges ? 0 : count);
+  const auto& graph = options.use_edges ? adjacency : no_edges;
+
+  std::vector<int> all(count);
+  std::iota(all.begin(), all.end(), 0);
+  const std::vector<int>& work = active ? *active : all;
+  std::vector<PlacementResult> results = previous.size() == count ? std::move(previous)
+                                                                  : std::vector<PlacementResult>(count);
+  // Initial estimate: the aggregated mixture without pruning (the paper's bootstrap).
+  for (const int v : work)
+    results[static_cast<std::size_t>(v)] = regressPosition(
+        withMeans(aggregateGmm(v, evidence, graph, nullptr, 0.0), centroids),
+        evidence[static_cast<std::size_t>(v)].neighbours, model);
+  if (!options.use_edges || !options.prune || work.empty()) return results;
+
+  std::vector<Eigen::Vector2d> positions(count);
+  for (std::size_t v = 0; v < count; ++v) positions[v] = results[v].position;
+  const double r_max = maximumNeighbourDistance(positions, graph);
+  if (r_max_used) *r_max_used = r_max;
+  for (int iteration = 0; iteration < options.max_iterations; ++iteration)
+  {
+    double moved = 0.0;
+    std::vector<PlacementResult> next = results;
+    for (const int v : work)
+    {
+      const std::size_t i = static_cast<std::size_t>(v);
+      const Gmm aggregated = withMeans(aggregateGmm(v, evidence, graph, &positions, r_max), centroids);
+      next[i] = regressPosition(pruneFarComponents(aggregated, positions[i], r_max, centroids),
+                                evidence[i].neighbours, model);
+      moved += (next[i].position - positions[i]).norm();
+    }
+    results = std::move(next);
+    for (const int v : work) positions[static_cast<std::size_t>(v)] = results[static_cast<std::size_t>(v)].position;
+    if (moved / static_cast<double>(work.size()) < options.epsilon) break;
+  }
+  return results;
+}
+
+}  // namespace wifi_map_merge

@@ -1,0 +1,91 @@
+// `wmm merge DATASET_DIR --out merged.csv`: the whole engine on a dataset of the contract.
+#include <chrono>
+#include <iostream>
+
+#include "wifi_map_merge/core/dataset_io.h"
+#include "wifi_map_merge/core/evaluation.h"
+#include "wifi_map_merge/core/merger.h"
+#include "wifi_map_merge/tools/command.h"
+#include "wifi_map_merge/tools/engine_options.h"
+
+namespace wifi_map_merge
+{
+namespace tools
+{
+namespace
+{
+int runMerge(const CommandArgs& args)
+{
+  const OptionParser options(args);
+  if (options.positional().size() != 1 || !options.has("out"))
+  {
+    std::cerr << "usage: wmm merge DATASET_DIR --out merged.csv " << engineOptionsUsage() << " [--times]\n";
+    return 2;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const EngineOptions engine = engineOptionsFrom(options);
+  Dataset dataset;
+  try
+  {
+    dataset = readDataset(options.positional()[0]);
+  }
+  catch (const InputError& error)
+  {
+    std::cerr << "wmm merge: " << error.what() << "\n";
+    return 1;
+  }
+  const auto read = std::chrono::steady_clock::now();
+  Merger merger(engine);
+  for (const GridWifiMap& map : dataset.grid_maps) merger.setGridMap(map);
+  for (const AppearanceMap& map : dataset.appearance_maps) merger.addAppearanceMap(map);
+  merger.merge();
+  writeMergedCsv(merger.placements(), options.get("out", ""), dataset.appearance_maps.size() > 1);
+
+  for (const OverlapSummary& s : merger.overlapSummaries())
+  {
+    std::cerr << "appearance map '" << s.appearance_map << "': " << s.vertices << " vertices";
+    for (const auto& [grid, count] : s.vertices_in)
+    {
+      std::cerr << ", " << count << " in '" << grid << "'";
+      const auto offset = s.card_offset_db.find(grid);
+      if (offset != s.card_offset_db.end()) std::cerr << " (card offset " << offset->second << " dB)";
+    }
+    std::cerr << ", " << s.vertices_outside << " outside every grid map\n";
+    for (const auto& [grid, count] : s.vertices_in)
+      if (count == 0) std::cerr << "  note: appearance map '" << s.appearance_map << "' does not overlap grid map '" << grid << "'\n";
+  }
+  if (options.has("times"))
+  {
+    const StageTimes& t = merger.stageTimes();
+    const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::cerr << "times_s: read " << std::chrono::duration<double>(read - start).count() << " train " << t.train
+              << " evaluate " << t.evaluate << " overlap " << t.overlap << " place " << t.place << " total "
+              << total << "\n";
+  }
+  return 0;
+}
+
+int runEval(const CommandArgs& args)
+{
+  const OptionParser options(args);
+  if (options.positional().size() != 2)
+  {
+    std::cerr << "usage: wmm eval DATASET_DIR merged.csv\n";
+    return 2;
+  }
+  const auto truth = readTruth(options.positional()[0]);
+  if (truth.empty())
+  {
+    std::cerr << "wmm eval: " << options.positional()[0] << "/truth has no appearance_<name>.csv\n";
+    return 1;
+  }
+  std::cout << formatEvaluation(evaluateMerge(readMergedCsv(options.positional()[1]), truth));
+  return 0;
+}
+}  // namespace
+
+WMM_REGISTER_COMMAND("merge", "merge a dataset directory: grid maps + appearance maps -> merged.csv", runMerge);
+WMM_REGISTER_COMMAND("eval", "compare merged.csv with the dataset's truth/", runEval);
+
+}  // namespace tools
+}  // namespace wifi_map_merge

@@ -1,0 +1,58 @@
+#include "wifi_map_merge/tools/engine_options.h"
+
+#include <filesystem>
+#include <stdexcept>
+
+namespace wifi_map_merge
+{
+namespace tools
+{
+namespace
+{
+/// The tuned parameter file shipped with the package (config/occ_params.yaml).
+std::string defaultParametersFile()
+{
+#ifdef WMM_SOURCE_DIR
+  const std::string path = std::string(WMM_SOURCE_DIR) + "/config/occ_params.yaml";
+  if (std::filesystem::exists(path)) return path;
+#endif
+  return "";
+}
+}  // namespace
+
+std::string engineOptionsUsage()
+{
+  return "[--mode paper|improved] [--occ calibrated|svm|pca|kmeans|nnratio|gaussian] [--occ-params FILE] "
+         "[--seed N] [--trees N] [--sigma M] [--k N] [--place gmm|knn] [--no-refine] [--no-card-offset] "
+         "[--no-smoothing] [--smoothing X] [--boundary-radius M] [--d-max M] [--s-min N] [--repr dbm|powed]";
+}
+
+EngineOptions engineOptionsFrom(const OptionParser& o)
+{
+  const std::string mode = o.get("mode", "improved");
+  if (mode != "paper" && mode != "improved") throw std::invalid_argument("option --mode must be paper or improved");
+  EngineOptions e = mode == "paper" ? EngineOptions::paper() : EngineOptions();
+  e.overlap.method = o.get("occ", e.overlap.method);
+  e.overlap.parameters_file = o.get("occ-params", defaultParametersFile());
+  const long seed = o.getInt("seed", 0);
+  e.forest.seed = static_cast<int>(seed);
+  e.clustering.seed = static_cast<unsigned>(seed);
+  e.forest.trees = static_cast<int>(o.getInt("trees", e.forest.trees));
+  e.gmm_sigma = o.getDouble("sigma", e.gmm_sigma);
+  e.regression_neighbours = static_cast<int>(o.getInt("k", e.regression_neighbours));
+  e.placement = o.get("place", e.placement);
+  if (o.has("no-refine")) e.refine = false;
+  if (o.has("no-card-offset")) e.overlap.estimate_card_offset = false;
+  if (o.has("no-smoothing")) e.overlap.graph_smoothing = false;
+  e.overlap.smoothing_strength = o.getDouble("smoothing", e.overlap.smoothing_strength);
+  e.overlap.boundary_radius = o.getDouble("boundary-radius", e.overlap.boundary_radius);
+  e.overlap.boundary_quantile = o.getDouble("boundary-quantile", e.overlap.boundary_quantile);
+  e.clustering.max_diameter = o.getDouble("d-max", e.clustering.max_diameter);
+  e.clustering.min_size = static_cast<std::size_t>(o.getInt("s-min", static_cast<long>(e.clustering.min_size)));
+  if (o.has("repr")) e.features.representation = parseRepresentation(o.get("repr", ""));
+  e.validate();
+  return e;
+}
+
+}  // namespace tools
+}  // namespace wifi_map_merge
