@@ -49,6 +49,11 @@ void EngineOptions::validate() const
   require(overlap.boundary_quantile > 0.0 && overlap.boundary_quantile < 1.0,
           "option boundary_quantile must be in (0, 1)");
   require(overlap.neighbours >= 1, "option overlap neighbours must be >= 1");
+  require(overlap.score == "distance" || overlap.score == "excess" || overlap.score == "combined",
+          "option overlap score must be distance, excess or combined");
+  require(overlap.excess_quantile > 0.0 && overlap.excess_quantile < 1.0,
+          "option excess_quantile must be in (0, 1)");
+  require(overlap.excess_tolerance_db >= 0.0, "option excess_tolerance_db must be >= 0");
   require(overlap.smoothing_strength >= 0.0, "option smoothing_strength must be >= 0");
   if (overlap.method != "calibrated") makeOneClassClassifier(overlap.method);  // throws if unknown
 }
@@ -79,6 +84,7 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map, const 
   dbm.representation = Representation::kDbm;
   model->rssi_ = featureMatrix(map.scans, model->access_points_, dbm);
   model->rssi_norms_ = model->rssi_.rowwise().squaredNorm();
+  model->loudest_ = model->rssi_.colwise().maxCoeff().transpose();
   for (const GridScan& scan : map.scans) model->positions_.push_back(scan.position);
 
   model->clusters_ = binarySplitClustering(model->positions_, options.clustering);
@@ -161,8 +167,11 @@ void GridModel::calibrate()
   const int k = options_.overlap.neighbours;
   const std::size_t count = scans_.size();
   const std::size_t stride = std::max<std::size_t>(1, count / 400);
+  std::vector<std::size_t> samples;
+  for (std::size_t i = 0; i < count; i += stride) samples.push_back(i);
+  calibrateExcess(samples);
   std::vector<double> scores;
-  for (std::size_t i = 0; i < count; i += stride)
+  for (const std::size_t i : samples)
   {
     const Eigen::VectorXf d2 = (feature_norms_.array() -
                                 2.0f * (features_ * features_.row(static_cast<Eigen::Index>(i)).transpose()).array() +
@@ -189,10 +198,64 @@ void GridModel::calibrate()
   spread_ = std::max(median(deviations), 1e-6);
 }
 
-double GridModel::overlapMargin(const FeatureVector& row, float outside_energy) const
+void GridModel::calibrateExcess(const std::vector<std::size_t>& samples)
 {
-  const double score = distanceScore(nearest(row, outside_energy, options_.overlap.neighbours));
-  return (threshold_ - score) / spread_;
+  // As for the distance: a scan of the map against the loudest readings of the scans farther
+  // than boundary_radius from it is what a vertex just outside the map's log looks like.
+  const double radius2 = options_.overlap.boundary_radius * options_.overlap.boundary_radius;
+  const double tolerance = options_.overlap.excess_tolerance_db;
+  const Eigen::Index columns = rssi_.cols();
+  std::vector<double> excesses;
+  for (const std::size_t i : samples)
+  {
+    Eigen::VectorXf loudest_far = Eigen::VectorXf::Constant(columns, static_cast<float>(kUnheardRssi));
+    bool any_far = false;
+    for (std::size_t j = 0; j < positions_.size(); ++j)
+      if ((positions_[j] - positions_[i]).squaredNorm() >= radius2)
+      {
+        loudest_far = loudest_far.cwiseMax(rssi_.row(static_cast<Eigen::Index>(j)).transpose());
+        any_far = true;
+      }
+    if (!any_far) continue;
+    double excess = 0.0;
+    for (Eigen::Index k = 0; k < columns; ++k)
+    {
+      const float heard = rssi_(static_cast<Eigen::Index>(i), k);
+      if (heard > static_cast<float>(kUnheardRssi)) excess += std::max(0.0, heard - loudest_far[k] - tolerance);
+    }
+    excesses.push_back(excess);
+  }
+  if (excesses.empty()) excesses.push_back(1.0);  // a map smaller than the boundary disc
+  excess_threshold_ = quantile(excesses, options_.overlap.excess_quantile);
+  std::vector<double> deviations;
+  for (const double e : excesses) deviations.push_back(std::abs(e - excess_threshold_));
+  excess_spread_ = std::max(median(deviations), 1.0);
+}
+
+double GridModel::excessStrength(const std::vector<WifiReading>& readings, double offset_db) const
+{
+  double excess = 0.0;
+  for (const WifiReading& reading : readings)
+  {
+    const int column = access_points_.find(reading.bssid);
+    const double loudest = column >= 0 ? loudest_[column] : kUnheardRssi;
+    excess += std::max(0.0, reading.rssi + offset_db - loudest - options_.overlap.excess_tolerance_db);
+  }
+  return excess;
+}
+
+double GridModel::overlapMargin(const FeatureVector& row, float outside_energy,
+                                const std::vector<WifiReading>& readings, double offset_db) const
+{
+  const std::string& score = options_.overlap.score;
+  const double distance =
+      score == "excess" ? 0.0
+                        : (threshold_ - distanceScore(nearest(row, outside_energy, options_.overlap.neighbours))) / spread_;
+  const double excess =
+      score == "distance" ? 0.0 : (excess_threshold_ - excessStrength(readings, offset_db)) / excess_spread_;
+  if (score == "distance") return distance;
+  if (score == "excess") return excess;
+  return 0.5 * (distance + excess);
 }
 
 double GridModel::classifierDecision(const FeatureVector& row) const

@@ -254,7 +254,9 @@ void Merger::evaluate(AppearanceState& state)
       features.rssi_offset_db = state.offsets[m];
       MapEvidence& e = state.evidence[v][m];
       e.row = featureRow(state.vertices[v].readings, model.accessPoints(), features, &e.outside_energy);
-      e.margin = model.usesClassifier() ? model.classifierDecision(e.row) : model.overlapMargin(e.row, e.outside_energy);
+      e.margin = model.usesClassifier()
+                     ? model.classifierDecision(e.row)
+                     : model.overlapMargin(e.row, e.outside_energy, state.vertices[v].readings, state.offsets[m]);
       e.placement.neighbours = model.nearest(e.row, e.outside_energy, options_.regression_neighbours);
       FeatureMatrix one(1, e.row.size());
       one.row(0) = e.row;

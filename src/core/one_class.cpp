@@ -88,6 +88,23 @@ std::vector<std::vector<float>> nearestSquaredDistances(const FeatureMatrix& ref
   return result;
 }
 
+double quantileOf(std::vector<double> values, double q)
+{
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  return values[static_cast<std::size_t>(q * static_cast<double>(values.size() - 1))];
+}
+
+/// The automatic distance threshold (parameter 0): 1.5 times the 95th percentile of the
+/// training rows' own distances, so that defaults follow the features' scale.
+double automaticThreshold(const std::vector<std::vector<float>>& squared_distances)
+{
+  std::vector<double> d;
+  for (const auto& n : squared_distances)
+    if (!n.empty()) d.push_back(std::sqrt(n[0]));
+  return std::max(1.5 * quantileOf(d, 0.95), 1e-9);
+}
+
 /// Range of nearest-neighbour distances within the training data: the "logical range"
 /// of distance thresholds.
 std::pair<double, double> nnDistanceRange(const FeatureMatrix& positives)
@@ -112,7 +129,16 @@ public:
     svm_->setType(cv::ml::SVM::ONE_CLASS);
     svm_->setKernel(cv::ml::SVM::RBF);
     svm_->setNu(nu_);
-    svm_->setGamma(1.0 / (2.0 * h_ * h_));
+    // h = 0: scikit-learn's "scale" bandwidth, gamma = 1 / (features * variance).
+    double h = h_;
+    if (h <= 0.0)
+    {
+      const Eigen::ArrayXXf centred = positives.array().rowwise() - positives.colwise().mean().array();
+      const double variance = std::max<double>(centred.square().mean(), 1e-12);
+      h = std::sqrt(0.5 * static_cast<double>(positives.cols()) * variance);
+    }
+    effective_h_ = h;
+    svm_->setGamma(1.0 / (2.0 * h * h));
     svm_->setTermCriteria(cv::TermCriteria(cv::TermCriteria::MAX_ITER + cv::TermCriteria::EPS, 10000, 1e-6));
     cv::Mat labels = cv::Mat::ones(static_cast<int>(positives.rows()), 1, CV_32S);
     svm_->train(asCvMat(positives), cv::ml::ROW_SAMPLE, labels);
@@ -121,16 +147,17 @@ public:
   {
     cv::Mat raw;
     svm_->predict(asCvMat(queries), raw, cv::ml::StatModel::RAW_OUTPUT);
-    // OpenCV's raw one-class output is the negated decision function f(Z) = w.Phi(Z) - rho.
+    // OpenCV's raw one-class output is the decision function f(Z) = w.Phi(Z) - rho, > 0 inside
+    // (checked by the test with a shifted distribution).
     std::vector<double> values(static_cast<std::size_t>(raw.rows));
-    for (int i = 0; i < raw.rows; ++i) values[i] = -raw.at<float>(i);
+    for (int i = 0; i < raw.rows; ++i) values[i] = raw.at<float>(i);
     return values;
   }
-  ParameterSet parameters() const override { return {{"h", h_}, {"nu", nu_}}; }
+  ParameterSet parameters() const override { return {{"h", h_ > 0.0 ? h_ : effective_h_}, {"nu", nu_}}; }
   void setParameters(const ParameterSet& p) override
   {
     checkKnown(p, name(), {"h", "nu"});
-    h_ = require(p, name(), "h", 1e-9, 1e9);
+    h_ = require(p, name(), "h", 0.0, 1e9);
     nu_ = require(p, name(), "nu", 1e-4, 1.0);
   }
   std::vector<ParameterSet> parameterGrid(const FeatureMatrix& positives) const override
@@ -144,7 +171,8 @@ public:
   }
 
 private:
-  double h_ = 30.0;
+  double h_ = 0.0;  ///< 0: automatic
+  double effective_h_ = 0.0;
   double nu_ = 0.05;
   cv::Ptr<cv::ml::SVM> svm_;
 };
@@ -160,18 +188,20 @@ public:
     pca_ = cv::PCA(asCvMat(positives), cv::Mat(), cv::PCA::DATA_AS_ROW, std::max(kept, 1));
     cv::Mat projected = pca_.project(asCvMat(positives));
     projected_ = toEigen(projected);
+    effective_threshold_ =
+        threshold_ > 0.0 ? threshold_ : automaticThreshold(nearestSquaredDistances(projected_, projected_, 1, true));
   }
   std::vector<double> decision(const FeatureMatrix& queries) const override
   {
     const FeatureMatrix projected = toEigen(pca_.project(asCvMat(queries)));
     const auto nearest = nearestSquaredDistances(projected_, projected, 1);
     std::vector<double> values;
-    for (const auto& n : nearest) values.push_back(threshold_ - std::sqrt(n[0]));
+    for (const auto& n : nearest) values.push_back(effective_threshold_ - std::sqrt(n[0]));
     return values;
   }
   ParameterSet parameters() const override
   {
-    return {{"components", static_cast<double>(components_)}, {"d", threshold_}};
+    return {{"components", static_cast<double>(components_)}, {"d", threshold_ > 0.0 ? threshold_ : effective_threshold_}};
   }
   void setParameters(const ParameterSet& p) override
   {
@@ -197,7 +227,8 @@ private:
     return Eigen::Map<const FeatureMatrix>(contiguous.ptr<float>(), contiguous.rows, contiguous.cols);
   }
   int components_ = 10;
-  double threshold_ = 30.0;
+  double threshold_ = 0.0;  ///< 0: automatic
+  double effective_threshold_ = 0.0;
   cv::PCA pca_;
   FeatureMatrix projected_;
 };
@@ -216,15 +247,20 @@ public:
                cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-4), 3,
                cv::KMEANS_PP_CENTERS, centres);
     centres_ = Eigen::Map<const FeatureMatrix>(centres.ptr<float>(), centres.rows, centres.cols);
+    effective_threshold_ =
+        threshold_ > 0.0 ? threshold_ : automaticThreshold(nearestSquaredDistances(centres_, positives, 1));
   }
   std::vector<double> decision(const FeatureMatrix& queries) const override
   {
     const auto nearest = nearestSquaredDistances(centres_, queries, 1);
     std::vector<double> values;
-    for (const auto& n : nearest) values.push_back(threshold_ - std::sqrt(n[0]));
+    for (const auto& n : nearest) values.push_back(effective_threshold_ - std::sqrt(n[0]));
     return values;
   }
-  ParameterSet parameters() const override { return {{"k", static_cast<double>(k_)}, {"d", threshold_}}; }
+  ParameterSet parameters() const override
+  {
+    return {{"k", static_cast<double>(k_)}, {"d", threshold_ > 0.0 ? threshold_ : effective_threshold_}};
+  }
   void setParameters(const ParameterSet& p) override
   {
     checkKnown(p, name(), {"k", "d"});
@@ -242,7 +278,8 @@ public:
 
 private:
   int k_ = 20;
-  double threshold_ = 40.0;
+  double threshold_ = 0.0;  ///< 0: automatic
+  double effective_threshold_ = 0.0;
   FeatureMatrix centres_;
 };
 
@@ -277,7 +314,7 @@ public:
   }
 
 private:
-  double threshold_ = 0.9;
+  double threshold_ = 0.95;
   FeatureMatrix data_;
 };
 
@@ -298,6 +335,14 @@ public:
     cholesky_.compute(covariance);
     const Eigen::MatrixXd l = cholesky_.matrixL();
     log_normaliser_ = -0.5 * data.cols() * std::log(2.0 * M_PI) - l.diagonal().array().log().sum();
+    if (automatic_threshold_)
+    {
+      // Below the 2nd percentile of the training rows' own log-densities by half their spread.
+      log_threshold_ = 0.0;
+      const std::vector<double> own = decision(positives);
+      const double low = quantileOf(own, 0.02);
+      log_threshold_ = low - 0.5 * (quantileOf(own, 0.5) - low);
+    }
   }
   std::vector<double> decision(const FeatureMatrix& queries) const override
   {
@@ -314,6 +359,7 @@ public:
   void setParameters(const ParameterSet& p) override
   {
     checkKnown(p, name(), {"log_d", "ridge"});
+    automatic_threshold_ = false;
     log_threshold_ = require(p, name(), "log_d", -1e9, 1e9);
     ridge_ = require(p, name(), "ridge", 1e-6, 100.0);
   }
@@ -324,6 +370,7 @@ public:
     {
       GaussianOneClass probe;
       probe.ridge_ = ridge;
+      probe.automatic_threshold_ = false;
       probe.log_threshold_ = 0.0;
       probe.train(positives);
       std::vector<double> own = probe.decision(positives);
@@ -335,7 +382,8 @@ public:
   }
 
 private:
-  double log_threshold_ = -300.0;
+  double log_threshold_ = 0.0;
+  bool automatic_threshold_ = true;  ///< until set: from the training data
   double ridge_ = 0.1;
   Eigen::VectorXd mean_;
   Eigen::LLT<Eigen::MatrixXd> cholesky_;

@@ -45,10 +45,14 @@ Gmm aggregateGmm(int vertex, const std::vector<VertexEvidence>& evidence,
                  const std::vector<Eigen::Vector2d>* positions, double r_max)
 {
   const std::size_t self = static_cast<std::size_t>(vertex);
-  // (cluster, weight) pairs of the vertex and its neighbours, summed per cluster below.
-  std::vector<std::pair<int, double>> weights;
+  // Components of the vertex and its neighbours, summed per cluster below.
+  std::vector<GmmComponent> weights;
   auto add = [&](const Gmm& gmm, double scale) {
-    for (const GmmComponent& c : gmm.components) weights.emplace_back(c.cluster, c.weight * scale);
+    for (GmmComponent c : gmm.components)
+    {
+      c.weight *= scale;
+      weights.push_back(c);
+    }
   };
   add(evidence[self].gmm, 1.0);
   for (const PlacementEdge& edge : adjacency[self])
@@ -58,14 +62,14 @@ Gmm aggregateGmm(int vertex, const std::vector<VertexEvidence>& evidence,
       continue;
     add(evidence[static_cast<std::size_t>(edge.neighbour)].gmm, edge.weight);
   }
-  std::sort(weights.begin(), weights.end());
+  std::sort(weights.begin(), weights.end(), [](const auto& a, const auto& b) { return a.cluster < b.cluster; });
   Gmm aggregated;
   aggregated.sigma = evidence[self].gmm.sigma;
   for (std::size_t i = 0; i < weights.size();)
   {
-    GmmComponent component;
-    component.cluster = weights[i].first;
-    for (; i < weights.size() && weights[i].first == component.cluster; ++i) component.weight += weights[i].second;
+    GmmComponent component = weights[i];
+    component.weight = 0.0;
+    for (; i < weights.size() && weights[i].cluster == component.cluster; ++i) component.weight += weights[i].weight;
     aggregated.components.push_back(component);
   }
   return aggregated;
@@ -110,19 +114,17 @@ namespace
 {
 /// Leaves out the components at r_max or more from the vertex's position; keeps the
 /// mixture whole when that would leave nothing.
-Gmm pruneFarComponents(const Gmm& gmm, const Eigen::Vector2d& position, double r_max,
-                       const std::vector<Eigen::Vector2d>& centroids)
+Gmm pruneFarComponents(const Gmm& gmm, const Eigen::Vector2d& position, double r_max)
 {
   Gmm kept;
   kept.sigma = gmm.sigma;
   for (const GmmComponent& c : gmm.components)
-    if ((centroids[static_cast<std::size_t>(c.cluster)] - position).norm() < r_max) kept.components.push_back(c);
+    if ((c.mean - position).norm() < r_max) kept.components.push_back(c);
   return kept.components.empty() ? gmm : kept;
 }
 
-Gmm withMeans(Gmm gmm, const std::vector<Eigen::Vector2d>& centroids)
+Gmm normalised(Gmm gmm)
 {
-  for (GmmComponent& c : gmm.components) c.mean = centroids[static_cast<std::size_t>(c.cluster)];
   gmm.normalise();
   return gmm;
 }
@@ -135,7 +137,6 @@ std::vector<PlacementResult> placeVertices(const std::vector<VertexEvidence>& ev
                                            const std::vector<int>* active, double* r_max_used)
 {
   const std::size_t count = evidence.size();
-  const auto& centroids = model.centroids();
   const std::vector<std::vector<PlacementEdge>> no_edges(options.use_edges ? 0 : count);
   const auto& graph = options.use_edges ? adjacency : no_edges;
 
@@ -147,7 +148,7 @@ std::vector<PlacementResult> placeVertices(const std::vector<VertexEvidence>& ev
   // Initial estimate: the aggregated mixture without pruning (the paper's bootstrap).
   for (const int v : work)
     results[static_cast<std::size_t>(v)] = regressPosition(
-        withMeans(aggregateGmm(v, evidence, graph, nullptr, 0.0), centroids),
+        normalised(aggregateGmm(v, evidence, graph, nullptr, 0.0)),
         evidence[static_cast<std::size_t>(v)].neighbours, model);
   if (!options.use_edges || !options.prune || work.empty()) return results;
 
@@ -162,8 +163,8 @@ std::vector<PlacementResult> placeVertices(const std::vector<VertexEvidence>& ev
     for (const int v : work)
     {
       const std::size_t i = static_cast<std::size_t>(v);
-      const Gmm aggregated = withMeans(aggregateGmm(v, evidence, graph, &positions, r_max), centroids);
-      next[i] = regressPosition(pruneFarComponents(aggregated, positions[i], r_max, centroids),
+      const Gmm aggregated = normalised(aggregateGmm(v, evidence, graph, &positions, r_max));
+      next[i] = regressPosition(pruneFarComponents(aggregated, positions[i], r_max),
                                 evidence[i].neighbours, model);
       moved += (next[i].position - positions[i]).norm();
     }

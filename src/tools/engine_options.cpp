@@ -24,7 +24,7 @@ std::string engineOptionsUsage()
 {
   return "[--mode paper|improved] [--occ calibrated|svm|pca|kmeans|nnratio|gaussian] [--occ-params FILE] "
          "[--seed N] [--trees N] [--sigma M] [--k N] [--place gmm|knn] [--no-refine] [--no-card-offset] "
-         "[--no-smoothing] [--smoothing X] [--boundary-radius M] [--d-max M] [--s-min N] [--repr dbm|powed]";
+         "[--no-smoothing] [--smoothing X] [--boundary-radius M] [--score distance|excess|combined] [--excess-tolerance DB] [--excess-quantile Q] [--d-max M] [--s-min N] [--repr dbm|powed]";
 }
 
 EngineOptions engineOptionsFrom(const OptionParser& o)
@@ -47,6 +47,9 @@ EngineOptions engineOptionsFrom(const OptionParser& o)
   e.overlap.smoothing_strength = o.getDouble("smoothing", e.overlap.smoothing_strength);
   e.overlap.boundary_radius = o.getDouble("boundary-radius", e.overlap.boundary_radius);
   e.overlap.boundary_quantile = o.getDouble("boundary-quantile", e.overlap.boundary_quantile);
+  e.overlap.score = o.get("score", e.overlap.score);
+  e.overlap.excess_quantile = o.getDouble("excess-quantile", e.overlap.excess_quantile);
+  e.overlap.excess_tolerance_db = o.getDouble("excess-tolerance", e.overlap.excess_tolerance_db);
   e.clustering.max_diameter = o.getDouble("d-max", e.clustering.max_diameter);
   e.clustering.min_size = static_cast<std::size_t>(o.getInt("s-min", static_cast<long>(e.clustering.min_size)));
   if (o.has("repr")) e.features.representation = parseRepresentation(o.get("repr", ""));

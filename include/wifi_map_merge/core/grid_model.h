@@ -22,8 +22,15 @@ struct OverlapOptions
   std::string method = "calibrated";
   std::string parameters_file;  ///< the classifiers' parameters; empty: built-in defaults
   double boundary_radius = 2.0;  ///< metres from the grid robot's log that still count as inside
-  double boundary_quantile = 0.5;
+  double boundary_quantile = 0.8;
   int neighbours = 3;            ///< k of the distance score
+  /// What the calibrated margin looks at: "distance" (signal distance to the k nearest
+  /// scans), "excess" (dB by which a vertex hears access points louder than the grid robot
+  /// ever did: robust to holes in the log, since being near a map never makes a reading
+  /// stronger than the loudest the map saw) or "combined" (the mean of both margins).
+  std::string score = "combined";
+  double excess_tolerance_db = 0.0;  ///< dB of excess forgiven per access point
+  double excess_quantile = 0.9;      ///< of the boundary scans' excess: the threshold
   bool estimate_card_offset = true;
   bool graph_smoothing = true;
   double smoothing_strength = 0.6;
@@ -85,7 +92,11 @@ public:
   Neighbours nearestInDbm(const FeatureVector& dbm_row, int count) const;
 
   /// Calibrated overlap margin: > 0 inside, in units of the calibration spread.
-  double overlapMargin(const FeatureVector& row, float outside_energy) const;
+  double overlapMargin(const FeatureVector& row, float outside_energy,
+                       const std::vector<WifiReading>& readings, double offset_db) const;
+  /// Sum over the readings of the dB by which each exceeds the loudest the map heard of
+  /// that access point (kUnheardRssi for one it never heard), less the tolerance.
+  double excessStrength(const std::vector<WifiReading>& readings, double offset_db) const;
   /// The paper's one-class decision (> 0 inside); only for a classifier method.
   double classifierDecision(const FeatureVector& row) const;
   bool usesClassifier() const { return classifier_ != nullptr; }
@@ -96,6 +107,7 @@ public:
 private:
   GridModel() = default;
   void calibrate();
+  void calibrateExcess(const std::vector<std::size_t>& samples);
   double distanceScore(const Neighbours& neighbours) const;
 
   std::string name_;
@@ -114,6 +126,9 @@ private:
   double gmm_sigma_ = 1.0;
   double threshold_ = 0.0;
   double spread_ = 1.0;
+  Eigen::VectorXf loudest_;  ///< per access point, dBm
+  double excess_threshold_ = 0.0;
+  double excess_spread_ = 1.0;
   std::unique_ptr<OneClassClassifier> classifier_;
 };
 

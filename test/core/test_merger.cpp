@@ -1,0 +1,166 @@
+// The Merger's verbs on synthetic radio: overlap, many maps, incremental additions, bad input.
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "synthetic_radio.h"
+#include "wifi_map_merge/core/merger.h"
+
+using namespace wifi_map_merge;
+using test::segment;
+
+namespace
+{
+EngineOptions fastOptions()
+{
+  EngineOptions options;
+  options.forest.trees = 60;
+  return options;
+}
+
+std::map<VertexId, VertexPlacement> byId(const std::vector<VertexPlacement>& placements)
+{
+  std::map<VertexId, VertexPlacement> result;
+  for (const auto& p : placements) result[p.id] = p;
+  return result;
+}
+}  // namespace
+
+// The paper's Fig. 5: one appearance map crossing two grid maps that do not overlap each other,
+// and leaving both. Each vertex gets one map or none.
+TEST(Merger, OneAppearanceMapJoinsTwoGridMapsAndLeavesBoth)
+{
+  test::SyntheticRadio radio(-5, 75, -5, 8, 5.0, 7);
+  Merger merger(fastOptions());
+  merger.setGridMap(radio.gridMap("a", 0, 20, 0, 3));
+  merger.setGridMap(radio.gridMap("b", 50, 70, 0, 3));
+  // 0..39 in a, 40..59 between the maps (x 30..40), 60..99 in b; camera card 3 dB hotter.
+  auto points = segment({2, 1.5}, {18, 1.5}, 40);
+  const auto gap = segment({29, 1.5}, {41, 1.5}, 20);
+  const auto in_b = segment({52, 1.5}, {68, 1.5}, 40);
+  points.insert(points.end(), gap.begin(), gap.end());
+  points.insert(points.end(), in_b.begin(), in_b.end());
+  merger.addAppearanceMap(radio.chain("cam", points, 3.0));
+  merger.merge();
+
+  int right = 0;
+  double error = 0.0;
+  int placed_right = 0;
+  for (const VertexPlacement& p : merger.placements())
+  {
+    const std::string truth = p.id < 40 ? "a" : p.id < 60 ? "" : "b";
+    right += p.grid_map == truth;
+    if (p.placed() && p.grid_map == truth)
+    {
+      error += (p.position - points[p.id]).norm();
+      ++placed_right;
+    }
+    EXPECT_GE(p.overlap_confidence, 0.0);
+    EXPECT_LE(p.overlap_confidence, 1.0);
+  }
+  EXPECT_GE(right, 90) << "of 100 vertices";
+  ASSERT_GT(placed_right, 60);
+  EXPECT_LT(error / placed_right, 1.5);
+
+  const auto summaries = merger.overlapSummaries();
+  ASSERT_EQ(summaries.size(), 1u);
+  EXPECT_GT(summaries[0].vertices_in.at("a"), 30u);
+  EXPECT_GT(summaries[0].vertices_in.at("b"), 30u);
+  EXPECT_NEAR(summaries[0].card_offset_db.at("a"), -3.0, 1.5) << "the card estimate";
+}
+
+TEST(Merger, AnAppearanceMapThatNeverOverlapsIsLeftOutside)
+{
+  test::SyntheticRadio radio(-5, 75, -5, 8, 5.0, 8);
+  Merger merger(fastOptions());
+  merger.setGridMap(radio.gridMap("a", 0, 20, 0, 3));
+  merger.addAppearanceMap(radio.chain("far", segment({45, 1}, {70, 1}, 40)));
+  merger.merge();
+  for (const auto& p : merger.placements()) EXPECT_FALSE(p.placed()) << "vertex " << p.id;
+  EXPECT_EQ(merger.overlapSummaries()[0].vertices_outside, 40u);
+}
+
+TEST(Merger, AddingVerticesKeepsModelsAndMovesOnlyTheNeighbourhood)
+{
+  test::SyntheticRadio radio(-5, 25, -5, 8, 5.0, 9);
+  Merger merger(fastOptions());
+  merger.setGridMap(radio.gridMap("a", 0, 20, 0, 3));
+  const auto points = segment({1, 1}, {19, 1}, 60);
+  AppearanceMap map = radio.chain("cam", points);
+  AppearanceMap first = map;
+  first.vertices.resize(59);
+  first.edges.resize(58);
+  merger.addAppearanceMap(first);
+  merger.merge();
+  const auto model = merger.gridModel("a");
+  const auto before = byId(merger.placements());
+
+  merger.addVertices("cam", {map.vertices[59]}, {map.edges[58]});
+  merger.merge();
+  EXPECT_EQ(merger.gridModel("a"), model) << "a vertex retrained the grid model";
+  const auto after = byId(merger.placements());
+  ASSERT_EQ(after.size(), 60u);
+  EXPECT_TRUE(after.at(59).placed());
+  EXPECT_LT((after.at(59).position - points[59]).norm(), 2.0);
+  for (VertexId id = 0; id < 40; ++id)
+    EXPECT_EQ(after.at(id).position, before.at(id).position) << "far vertex " << id << " moved";
+}
+
+TEST(Merger, ABadEdgeAddsNothingOfItsCall)
+{
+  test::SyntheticRadio radio(0, 20, 0, 4, 5.0, 10);
+  Merger merger(fastOptions());
+  AppearanceMap map = radio.chain("cam", segment({1, 1}, {5, 1}, 3));
+  map.edges.push_back({2, 99, 10.0});
+  EXPECT_THROW(merger.addAppearanceMap(map), std::invalid_argument);
+  EXPECT_TRUE(merger.placements().empty());
+  map.edges.back() = {0, 2, -1.0};
+  EXPECT_THROW(merger.addAppearanceMap(map), std::invalid_argument);
+  map.edges.back() = {1, 1, 3.0};
+  EXPECT_THROW(merger.addAppearanceMap(map), std::invalid_argument);
+  map.edges.pop_back();
+  EXPECT_NO_THROW(merger.addAppearanceMap(map));
+  EXPECT_EQ(merger.placements().size(), 3u);
+}
+
+TEST(Merger, RefusesEmptyAndBadlyNamedGridMaps)
+{
+  Merger merger(fastOptions());
+  EXPECT_THROW(merger.setGridMap(GridWifiMap{"a", {}}), std::invalid_argument);
+  test::SyntheticRadio radio(0, 20, 0, 4, 5.0, 11);
+  EXPECT_THROW(merger.setGridMap(radio.gridMap("Bad Name", 0, 5, 0, 1)), std::invalid_argument);
+  EXPECT_TRUE(merger.gridMapNames().empty());
+}
+
+TEST(Merger, RemovingAGridMapSendsItsVerticesToTheNullLabel)
+{
+  test::SyntheticRadio radio(0, 20, 0, 4, 5.0, 12);
+  Merger merger(fastOptions());
+  merger.setGridMap(radio.gridMap("a", 0, 20, 0, 3));
+  merger.addAppearanceMap(radio.chain("cam", segment({2, 1}, {18, 1}, 20)));
+  merger.merge();
+  int placed = 0;
+  for (const auto& p : merger.placements()) placed += p.placed();
+  EXPECT_GT(placed, 15);
+  merger.removeGridMap("a");
+  merger.merge();
+  for (const auto& p : merger.placements()) EXPECT_FALSE(p.placed());
+}
+
+TEST(Merger, PaperModeRunsTheOneClassSvm)
+{
+  test::SyntheticRadio radio(-5, 75, -5, 8, 5.0, 13);
+  EngineOptions options = EngineOptions::paper();
+  options.forest.trees = 60;
+  Merger merger(options);
+  merger.setGridMap(radio.gridMap("a", 0, 20, 0, 3));
+  ASSERT_TRUE(merger.gridModel("a")->usesClassifier());
+  auto points = segment({2, 1.5}, {18, 1.5}, 30);
+  const auto far = segment({50, 1.5}, {70, 1.5}, 30);
+  points.insert(points.end(), far.begin(), far.end());
+  merger.addAppearanceMap(radio.chain("cam", points));
+  merger.merge();
+  int right = 0;
+  for (const auto& p : merger.placements()) right += p.placed() == (p.id < 30);
+  EXPECT_GE(right, 48) << "of 60 with the same card on both robots";
+}

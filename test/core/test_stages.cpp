@@ -1,0 +1,401 @@
+// Known answers for each stage of the engine: clustering, the five one-class classifiers,
+// the forest and its mixture, and the placement with Algorithm 3's pruning.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <set>
+
+#include "synthetic_radio.h"
+#include "wifi_map_merge/core/clustering.h"
+#include "wifi_map_merge/core/correspondence.h"
+#include "wifi_map_merge/core/evaluation.h"
+#include "wifi_map_merge/core/grid_model.h"
+#include "wifi_map_merge/core/one_class.h"
+#include "wifi_map_merge/core/placement.h"
+
+using namespace wifi_map_merge;
+
+namespace
+{
+std::vector<Eigen::Vector2d> blob(const Eigen::Vector2d& centre, double radius, int count, unsigned seed)
+{
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<double> u(-radius, radius);
+  std::vector<Eigen::Vector2d> points;
+  while (static_cast<int>(points.size()) < count)
+  {
+    const Eigen::Vector2d offset(u(random), u(random));
+    if (offset.norm() <= radius) points.push_back(centre + offset);
+  }
+  return points;
+}
+
+FeatureMatrix gaussianRows(int rows, int columns, float mean, float sigma, unsigned seed)
+{
+  std::mt19937 random(seed);
+  std::normal_distribution<float> n(mean, sigma);
+  FeatureMatrix m(rows, columns);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < columns; ++c) m(r, c) = n(random);
+  return m;
+}
+}  // namespace
+
+// --- clustering -------------------------------------------------------------------------
+
+TEST(Clustering, PartitionsThePointsWithCentroidsAtTheMembersMean)
+{
+  auto points = blob({0, 0}, 5.0, 300, 1);
+  const auto clusters = binarySplitClustering(points, {1.0, 3, 0});
+  std::vector<int> seen(points.size(), 0);
+  for (const auto& c : clusters)
+  {
+    ASSERT_FALSE(c.members.empty());
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (const auto m : c.members)
+    {
+      ++seen[m];
+      mean += points[m];
+    }
+    mean /= static_cast<double>(c.members.size());
+    EXPECT_NEAR((mean - c.centroid).norm(), 0.0, 1e-9);
+  }
+  for (const int s : seen) EXPECT_EQ(s, 1);
+}
+
+TEST(Clustering, SplitsOnlyWhatIsWiderThanDmaxAndKeepsHalvesOfAtLeastSmin)
+{
+  auto points = blob({0, 0}, 5.0, 300, 2);
+  const ClusteringParams params{1.0, 3, 0};
+  const auto clusters = binarySplitClustering(points, params);
+  EXPECT_GT(clusters.size(), 20u);  // a 10 m disc in ~1 m pieces
+  for (const auto& c : clusters) EXPECT_GE(c.members.size(), params.min_size) << "a split left a half below s_min";
+  // A larger s_min keeps clusters larger; a larger d_max splits less.
+  EXPECT_LT(binarySplitClustering(points, {1.0, 20, 0}).size(), clusters.size());
+  EXPECT_LT(binarySplitClustering(points, {3.0, 3, 0}).size(), clusters.size());
+}
+
+TEST(Clustering, ATightBlobStaysOneClusterAndSeparateBlobsNeverMix)
+{
+  const auto tight = blob({3, 3}, 0.4, 50, 3);
+  EXPECT_EQ(binarySplitClustering(tight, {1.0, 3, 0}).size(), 1u);
+
+  auto points = blob({0, 0}, 0.3, 40, 4);
+  const auto far = blob({30, 0}, 0.3, 40, 5);
+  points.insert(points.end(), far.begin(), far.end());
+  const auto clusters = binarySplitClustering(points, {1.0, 3, 0});
+  ASSERT_EQ(clusters.size(), 2u);
+  for (const auto& c : clusters)
+  {
+    std::set<bool> sides;
+    for (const auto m : c.members) sides.insert(points[m].x() > 15.0);
+    EXPECT_EQ(sides.size(), 1u);
+  }
+}
+
+TEST(Clustering, RefusesParametersOutOfRange)
+{
+  const auto points = blob({0, 0}, 1.0, 10, 6);
+  EXPECT_THROW(binarySplitClustering(points, {0.0, 3, 0}), std::invalid_argument);
+  EXPECT_THROW(binarySplitClustering(points, {1.0, 0, 0}), std::invalid_argument);
+}
+
+// --- one-class classifiers -----------------------------------------------------------------
+
+class EveryClassifier : public ::testing::TestWithParam<std::string>
+{
+};
+
+TEST_P(EveryClassifier, AcceptsHeldOutPositivesAndRejectsAShiftedDistribution)
+{
+  const FeatureMatrix train = gaussianRows(300, 8, 0.0f, 1.0f, 11);
+  const FeatureMatrix held_out = gaussianRows(200, 8, 0.0f, 1.0f, 12);
+  const FeatureMatrix shifted = gaussianRows(200, 8, 6.0f, 1.0f, 13);
+  auto classifier = makeOneClassClassifier(GetParam());
+  ASSERT_EQ(classifier->name(), GetParam());
+  classifier->train(train);
+  int accepted = 0;
+  for (const double d : classifier->decision(held_out)) accepted += d > 0.0;
+  int rejected = 0;
+  for (const double d : classifier->decision(shifted)) rejected += d <= 0.0;
+  // The NN ratio is the paper's weakest: in 8 dimensions first and second neighbours lie at
+  // similar distances, so its bar is lower.
+  EXPECT_GE(accepted, GetParam() == "nnratio" ? 90 : 140) << GetParam() << " accepts too few held-out positives";
+  EXPECT_GE(rejected, 190) << GetParam() << " accepts a distribution 6 sigma away";
+}
+
+TEST_P(EveryClassifier, TuningPicksParametersAtLeastAsGoodAsTheDefaults)
+{
+  OneClassSplit split;
+  split.train_positives = gaussianRows(150, 6, 0.0f, 1.0f, 21);
+  split.test_positives = gaussianRows(100, 6, 0.0f, 1.0f, 22);
+  split.test_negatives = gaussianRows(100, 6, 3.0f, 1.0f, 23);
+  auto defaults = makeOneClassClassifier(GetParam());
+  defaults->train(split.train_positives);
+  const double default_accuracy = oneClassAccuracy(*defaults, split);
+  auto tuned = makeOneClassClassifier(GetParam());
+  const double tuned_accuracy = tuneOneClass(*tuned, split);
+  EXPECT_GE(tuned_accuracy + 1e-9, default_accuracy);
+  EXPECT_NEAR(oneClassAccuracy(*tuned, split), tuned_accuracy, 1e-9) << "left trained with the best";
+  EXPECT_GT(tuned_accuracy, GetParam() == "nnratio" ? 0.7 : 0.8);
+}
+
+TEST_P(EveryClassifier, RefusesUnknownParameters)
+{
+  auto classifier = makeOneClassClassifier(GetParam());
+  EXPECT_THROW(classifier->setParameters({{"no_such_parameter", 1.0}}), std::invalid_argument);
+}
+
+INSTANTIATE_TEST_SUITE_P(Paper, EveryClassifier,
+                         ::testing::Values("svm", "pca", "kmeans", "nnratio", "gaussian"));
+
+TEST(OneClass, UnknownNameIsRefused)
+{
+  EXPECT_THROW(makeOneClassClassifier("forest"), std::invalid_argument);
+  EXPECT_EQ(oneClassClassifierNames().size(), 5u);
+}
+
+TEST(OneClass, ParameterFileRoundTripsAndBadFilesNameThemselves)
+{
+  const std::string path = std::filesystem::temp_directory_path() / "wmm_occ_params.yaml";
+  std::map<std::string, ParameterSet> parameters;
+  for (const auto& name : oneClassClassifierNames()) parameters[name] = makeOneClassClassifier(name)->parameters();
+  parameters["svm"]["nu"] = 0.25;
+  saveOneClassParameters(parameters, path);
+  const auto loaded = loadOneClassParameters(path);
+  ASSERT_EQ(loaded.size(), parameters.size());
+  EXPECT_DOUBLE_EQ(loaded.at("svm").at("nu"), 0.25);
+
+  std::ofstream(path) << "%YAML:1.0\nsvm:\n   h: 1.0\n   nu: -3\n";
+  try
+  {
+    const auto bad = loadOneClassParameters(path);
+    auto svm = makeOneClassClassifier("svm");
+    svm->setParameters(bad.at("svm"));
+    FAIL() << "nu = -3 accepted";
+  }
+  catch (const std::exception& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("nu"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(loadOneClassParameters("/nonexistent/params.yaml"), std::runtime_error);
+  std::filesystem::remove(path);
+}
+
+TEST(OneClass, SpatialSplitKeepsHalvesApartAlongTheLongestAxis)
+{
+  test::SyntheticRadio radio(0, 20, 0, 4, 4.0, 31);
+  const GridWifiMap map = radio.gridMap("a", 0, 20, 0, 2);
+  const OneClassSplit split = spatialSplit(map.scans, FeatureOptions(), 1);
+  EXPECT_GT(split.train_positives.rows(), 0);
+  EXPECT_GT(split.test_positives.rows(), 0);
+  EXPECT_EQ(split.test_negatives.rows(), split.test_positives.rows());
+}
+
+// --- correspondence: forest and mixture ------------------------------------------------------
+
+TEST(Gmm, DensityEqualsTheClosedForm)
+{
+  Gmm gmm;
+  gmm.sigma = 0.7;
+  gmm.components = {{0, {0.0, 0.0}, 0.25}, {1, {2.0, -1.0}, 0.75}};
+  const Eigen::Vector2d x(0.5, -0.2);
+  const double s2 = 0.49;
+  const double expected = 0.25 / (2 * M_PI * s2) * std::exp(-(0.25 + 0.04) / (2 * s2)) +
+                          0.75 / (2 * M_PI * s2) * std::exp(-(2.25 + 0.64) / (2 * s2));
+  EXPECT_NEAR(gmm.pdf(x), expected, 1e-12);
+  EXPECT_NEAR(gmm.totalWeight(), 1.0, 1e-12);
+  EXPECT_NEAR((gmm.weightedMean() - Eigen::Vector2d(1.5, -0.75)).norm(), 0.0, 1e-12);
+}
+
+TEST(Gmm, BuiltFromVotesWithMeansAtCentroidsAndZeroWeightsLeftOut)
+{
+  const std::vector<Eigen::Vector2d> centroids = {{0, 0}, {2, 0}, {4, 0}};
+  Eigen::VectorXf votes(3);
+  votes << 0.6f, 0.0f, 0.4f;
+  const Gmm gmm = buildGmm(votes, centroids, 1.5);
+  ASSERT_EQ(gmm.components.size(), 2u);
+  EXPECT_EQ(gmm.components[0].cluster, 0);
+  EXPECT_NEAR(gmm.components[0].weight, 0.6, 1e-6);
+  EXPECT_EQ(gmm.components[1].mean, centroids[2]);
+  EXPECT_DOUBLE_EQ(gmm.sigma, 1.5);
+}
+
+TEST(Gmm, DefaultSigmaIsTheMedianNearestCentroidSpacing)
+{
+  std::vector<Eigen::Vector2d> centroids;
+  for (int i = 0; i < 10; ++i) centroids.emplace_back(2.0 * i, 0.0);
+  centroids.emplace_back(100.0, 0.0);  // an outlier does not move the median
+  EXPECT_NEAR(defaultGmmSigma(centroids), 2.0, 1e-9);
+}
+
+TEST(Forest, VotesForTheLabelOfTheNearestTrainingRows)
+{
+  // Three well separated label classes.
+  FeatureMatrix features(90, 4);
+  std::vector<int> labels;
+  std::mt19937 random(5);
+  std::normal_distribution<float> noise(0.0f, 0.3f);
+  for (int r = 0; r < 90; ++r)
+  {
+    const int label = r % 3;
+    labels.push_back(label);
+    for (int c = 0; c < 4; ++c) features(r, c) = (c == label ? 5.0f : 0.0f) + noise(random);
+  }
+  WifiForest forest;
+  ForestOptions options;
+  options.trees = 50;
+  forest.train(features, labels, 3, options);
+  ASSERT_TRUE(forest.trained());
+  FeatureMatrix queries(3, 4);
+  queries << 5, 0, 0, 0, 0, 5, 0, 0, 0, 0, 5, 0;
+  const Eigen::MatrixXf votes = forest.voteDistribution(queries);
+  for (int q = 0; q < 3; ++q)
+  {
+    EXPECT_NEAR(votes.row(q).sum(), 1.0f, 1e-5f);
+    Eigen::Index best = 0;
+    votes.row(q).maxCoeff(&best);
+    EXPECT_EQ(best, q);
+    EXPECT_GT(votes(q, q), 0.8f);
+  }
+}
+
+// --- placement ---------------------------------------------------------------------------------
+
+class PlacementTest : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    test::SyntheticRadio radio(0, 20, 0, 4, 4.0, 41);
+    options_.forest.trees = 60;
+    model_ = GridModel::train(radio.gridMap("a", 0, 20, 0, 3), options_);
+  }
+
+  /// Evidence for a vertex observed at `p`: its scan's neighbours and mixture.
+  VertexEvidence evidenceAt(test::SyntheticRadio& radio, const Eigen::Vector2d& p) const
+  {
+    VertexEvidence e;
+    float outside = 0.0f;
+    const FeatureVector row = featureRow(radio.scan(p), model_->accessPoints(), model_->options().features, &outside);
+    e.neighbours = model_->nearest(row, outside, options_.regression_neighbours);
+    FeatureMatrix one(1, row.size());
+    one.row(0) = row;
+    e.gmm = buildGmm(model_->forest().voteDistribution(one).row(0).transpose(), model_->centroids(), model_->gmmSigma());
+    return e;
+  }
+
+  EngineOptions options_;
+  std::shared_ptr<const GridModel> model_;
+};
+
+TEST_F(PlacementTest, RegressionLandsNearTheTruePosition)
+{
+  test::SyntheticRadio radio(0, 20, 0, 4, 4.0, 42);
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(3, 1), Eigen::Vector2d(10, 2), Eigen::Vector2d(17, 0.5)})
+  {
+    const VertexEvidence e = evidenceAt(radio, p);
+    const PlacementResult r = regressPosition(e.gmm, e.neighbours, *model_);
+    EXPECT_LT((r.position - p).norm(), 2.0) << "at " << p.transpose();
+  }
+}
+
+TEST_F(PlacementTest, PruningDropsTheComponentsOfAWronglyPlacedNeighbour)
+{
+  test::SyntheticRadio radio(0, 20, 0, 4, 4.0, 43);
+  // A chain of 30 images from x = 2 to x = 8 and a false "perceptual aliasing" edge from the
+  // middle one (15) to an image at x = 18 (30).
+  std::vector<VertexEvidence> evidence;
+  std::vector<std::vector<std::pair<int, double>>> raw(31);
+  for (const auto& p : test::segment({2, 1}, {8, 1}, 30)) evidence.push_back(evidenceAt(radio, p));
+  evidence.push_back(evidenceAt(radio, {18, 1}));
+  for (int i = 1; i < 30; ++i)
+  {
+    raw[i - 1].emplace_back(i, 100.0);
+    raw[i].emplace_back(i - 1, 100.0);
+  }
+  raw[15].emplace_back(30, 100.0);
+  raw[30].emplace_back(15, 100.0);
+  const auto adjacency = aggregationWeights(raw, 1.0);
+  auto farComponents = [](const Gmm& gmm) {
+    double weight = 0.0;
+    for (const auto& c : gmm.components) weight += c.mean.x() > 12.0 ? c.weight : 0.0;
+    return weight;
+  };
+  const Gmm unpruned = aggregateGmm(15, evidence, adjacency, nullptr, 0.0);
+  EXPECT_GT(farComponents(unpruned), 0.2) << "the aliased neighbour's mixture is aggregated";
+
+  const auto placed = placeVertices(evidence, adjacency, *model_, RefinementOptions());
+  std::vector<Eigen::Vector2d> positions;
+  for (const auto& p : placed) positions.push_back(p.position);
+  const double r_max = maximumNeighbourDistance(positions, adjacency);
+  const Gmm pruned = aggregateGmm(15, evidence, adjacency, &positions, r_max);
+  // What may be left far away is stray forest votes of the true neighbours, not the aliased one's.
+  EXPECT_LT(farComponents(pruned), 0.05) << "r_max = " << r_max;
+  EXPECT_LT(std::abs(placed[15].position.x() - (2.0 + 15 * 6.0 / 29)), 1.5);
+  EXPECT_GT(placed[30].position.x(), 14.0) << "vertex 30 itself stays where its WiFi says";
+}
+
+TEST(Placement, RmaxIsMeanPlusThreeSigmaOfNeighbourDistances)
+{
+  const std::vector<Eigen::Vector2d> positions = {{0, 0}, {1, 0}, {3, 0}};
+  std::vector<std::vector<PlacementEdge>> adjacency(3);
+  adjacency[0] = {{1, 1.0}};
+  adjacency[1] = {{0, 1.0}, {2, 1.0}};
+  adjacency[2] = {{1, 1.0}};
+  // distances 1 and 2: mean 1.5, std 0.5 (population) -> 3.0
+  EXPECT_NEAR(maximumNeighbourDistance(positions, adjacency), 3.0, 1e-9);
+}
+
+TEST_F(PlacementTest, AggregationWeightsAreScaledByTheMedianAndCapped)
+{
+  const std::vector<std::vector<std::pair<int, double>>> raw = {{{1, 50}, {2, 400}}, {{0, 50}}, {{0, 400}}};
+  const auto scaled = aggregationWeights(raw, 1.0);
+  // median of {50, 400, 50, 400} by nth_element at n/2 = 400: 50 -> 0.125, 400 -> 1
+  EXPECT_NEAR(scaled[0][0].weight, 0.125, 1e-9);
+  EXPECT_NEAR(scaled[0][1].weight, 1.0, 1e-9);
+}
+
+TEST(Evaluation, CountsOverlapAndErrorsAgainstTruth)
+{
+  std::vector<TruthVertex> truth(3);
+  truth[0] = {"cam", 0, "a", {0, 0}, {0, 0}};
+  truth[1] = {"cam", 1, "a", {1, 0}, {1, 0}};
+  truth[2] = {"cam", 2, "", {0, 0}, {9, 9}};
+  std::vector<VertexPlacement> placements(3);
+  placements[0] = {"cam", 0, "a", {0, 3}, 0.9, 0.1};  // right map, 3 m off
+  placements[1] = {"cam", 1, "", {0, 0}, 0.6, 0.0};   // missed
+  placements[2] = {"cam", 2, "", {0, 0}, 0.8, 0.0};   // rightly outside
+  const MergeEvaluation e = evaluateMerge(placements, truth);
+  EXPECT_EQ(e.vertices, 3u);
+  EXPECT_NEAR(e.overlap_accuracy, 2.0 / 3.0, 1e-9);
+  EXPECT_NEAR(e.precision, 1.0, 1e-9);
+  EXPECT_NEAR(e.recall, 0.5, 1e-9);
+  EXPECT_EQ(e.placed_right, 1u);
+  EXPECT_NEAR(e.mean_error, 3.0, 1e-9);
+}
+
+TEST(EngineOptions, ValidationNamesTheOptionToFix)
+{
+  EngineOptions o;
+  o.clustering.max_diameter = -1;
+  try
+  {
+    o.validate();
+    FAIL();
+  }
+  catch (const std::invalid_argument& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("max_diameter"), std::string::npos);
+  }
+  o = EngineOptions();
+  o.overlap.method = "nope";
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  o = EngineOptions();
+  o.overlap.score = "nope";
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  EXPECT_NO_THROW(EngineOptions::paper().validate());
+}
