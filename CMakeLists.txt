@@ -36,7 +36,7 @@ set_target_properties(wmm_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The offline command behind scripts/wmm: the engine's commands here, each component's
 # commands (src/tools/cmd_*.cpp, listed below) only when that component is built.
 add_executable(wmm src/tools/wmm_main.cpp src/tools/engine_options.cpp src/tools/cmd_merge.cpp
-  src/tools/cmd_tune.cpp)
+  src/tools/cmd_tune.cpp src/tools/cmd_bench.cpp)
 target_link_libraries(wmm wmm_core)
 target_compile_definitions(wmm PRIVATE WMM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
@@ -44,11 +44,15 @@ target_compile_definitions(wmm PRIVATE WMM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DI
 # Components around the engine; each owns one fragment under cmake/.
 set(WMM_COMPONENTS "sim;lcm;grid_mapper;appearance;merger" CACHE STRING
   "components around the engine to build (cmake/<component>.cmake)")
-set(WMM_TOOLS_sim cmd_gen.cpp cmd_realdata.cpp cmd_simulate.cpp)
+set(WMM_TOOLS_sim cmd_gen.cpp cmd_realdata.cpp cmd_simulate.cpp cmd_fig3.cpp)
 set(WMM_TOOLS_grid_mapper cmd_slam.cpp)
 set(WMM_TOOLS_appearance cmd_appearance.cpp)
 foreach(component ${WMM_COMPONENTS})
-  include(cmake/${component}.cmake OPTIONAL)
+  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cmake/${component}.cmake)
+    message(STATUS "wifi_map_merge: component ${component} is not in this tree")
+    continue()
+  endif()
+  include(cmake/${component}.cmake)
   foreach(tool ${WMM_TOOLS_${component}})
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/tools/${tool})
       target_sources(wmm PRIVATE src/tools/${tool})

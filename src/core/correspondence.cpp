@@ -119,21 +119,25 @@ public:
     for (int& s : samples) s = pick(rng_);
     tree_.clear();
     tree_.emplace_back();
+    candidates_.resize(static_cast<std::size_t>(x_.cols()));
+    std::iota(candidates_.begin(), candidates_.end(), 0);
     struct Task
     {
       int node, begin, end, depth;
+      int known_constant;  ///< candidates_[0, known_constant) are constant in this node
     };
-    std::vector<Task> stack{{0, 0, n, 0}};
+    std::vector<Task> stack{{0, 0, n, 0, 0}};
     while (!stack.empty())
     {
       const Task task = stack.back();
       stack.pop_back();
       int feature = -1;
       float threshold = 0.0f;
+      int constant = task.known_constant;
       const int majority = majorityLabel(samples, task.begin, task.end);
       if (task.depth < options_.max_depth && task.end - task.begin > options_.min_sample_count &&
           !pure(samples, task.begin, task.end))
-        findSplit(samples, task.begin, task.end, feature, threshold);
+        findSplit(samples, task.begin, task.end, constant, feature, threshold);
       tree_[task.node].label = majority;
       if (feature < 0) continue;
       const auto middle = std::partition(samples.begin() + task.begin, samples.begin() + task.end,
@@ -145,8 +149,8 @@ public:
       tree_[task.node].right = static_cast<int>(tree_.size()) + 1;
       tree_.emplace_back();
       tree_.emplace_back();
-      stack.push_back({tree_[task.node].left, task.begin, split, task.depth + 1});
-      stack.push_back({tree_[task.node].right, split, task.end, task.depth + 1});
+      stack.push_back({tree_[task.node].left, task.begin, split, task.depth + 1, constant});
+      stack.push_back({tree_[task.node].right, split, task.end, task.depth + 1, constant});
     }
     return std::move(tree_);
   }
@@ -191,13 +195,13 @@ private:
     }
   }
 
-  /// Best Gini split over `active_` random features; feature = -1 when none separates.
-  void findSplit(const std::vector<int>& s, int begin, int end, int& best_feature, float& best_threshold)
+  /// Best Gini split over `active_` random non-constant features; feature = -1 when none
+  /// separates. Features found constant here stay constant in the children: they move into
+  /// candidates_[0, constant) and are never sorted again below this node (scikit-learn's
+  /// bookkeeping; it matters when each part of a building hears only its own access points).
+  void findSplit(const std::vector<int>& s, int begin, int end, int& constant, int& best_feature, float& best_threshold)
   {
     const int n = end - begin;
-    const int features = static_cast<int>(x_.cols());
-    candidates_.resize(features);
-    std::iota(candidates_.begin(), candidates_.end(), 0);
     double best_score = -1.0;
     double parent_sq = 0.0;
     for (int i = begin; i < end; ++i) ++right_[y_[s[i]]];
@@ -208,16 +212,32 @@ private:
       count = 0;
     }
     const double parent_score = parent_sq / n;
-    // Draw features until `active_` non-constant ones were tried (as scikit-learn does).
-    int tried = 0;
-    for (int k = 0; k < features && tried < active_; ++k)
+    const int known_constant = constant;
+    int unvisited_end = static_cast<int>(candidates_.size());  // [unvisited_end, F): tried here
+    int found_constant = 0, drawn_constant = 0, visited = 0;
+    while (unvisited_end > constant && (visited < active_ || visited <= found_constant + drawn_constant))
     {
-      std::uniform_int_distribution<int> pick(k, features - 1);
-      std::swap(candidates_[k], candidates_[pick(rng_)]);
-      const int f = candidates_[k];
+      ++visited;
+      std::uniform_int_distribution<int> pick(drawn_constant, unvisited_end - found_constant - 1);
+      int j = pick(rng_);
+      if (j < known_constant)
+      {
+        std::swap(candidates_[static_cast<std::size_t>(drawn_constant)], candidates_[static_cast<std::size_t>(j)]);
+        ++drawn_constant;
+        continue;
+      }
+      j += found_constant;
+      const int f = candidates_[static_cast<std::size_t>(j)];
       sortByRank(s, begin, end, f);
-      if (order_.front().first == order_.back().first) continue;
-      ++tried;
+      if (order_.front().first == order_.back().first)
+      {
+        std::swap(candidates_[static_cast<std::size_t>(j)], candidates_[static_cast<std::size_t>(constant)]);
+        ++found_constant;
+        ++constant;
+        continue;
+      }
+      --unvisited_end;
+      std::swap(candidates_[static_cast<std::size_t>(unvisited_end)], candidates_[static_cast<std::size_t>(j)]);
       for (const auto& [value, label] : order_) ++right_[label];
       double left_sq = 0.0, right_sq = parent_sq;
       for (int i = 0; i + 1 < n; ++i)

@@ -4,7 +4,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -27,11 +26,39 @@ std::string describe(const std::string& file, std::size_t line, const std::strin
 std::vector<std::string> splitCsv(const std::string& line)
 {
   std::vector<std::string> fields;
-  std::string field;
-  std::istringstream in(line);
-  while (std::getline(in, field, ',')) fields.push_back(field);
-  if (!line.empty() && line.back() == ',') fields.emplace_back();
+  std::size_t begin = 0;
+  for (std::size_t comma; (comma = line.find(',', begin)) != std::string::npos; begin = comma + 1)
+    fields.emplace_back(line, begin, comma - begin);
+  fields.emplace_back(line, begin);
   return fields;
+}
+
+// Character checks by hand: libstdc++'s std::regex costs microseconds a match, which made
+// reading a 70,000-line WiFi log take a quarter of a second.
+bool isHexPair(const std::string& text, std::size_t at)
+{
+  auto hex = [](char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'); };
+  return hex(text[at]) && hex(text[at + 1]);
+}
+
+bool isMacAddress(const std::string& text)
+{
+  if (text.size() != 17) return false;
+  for (std::size_t i = 0; i < 17; i += 3)
+    if (!isHexPair(text, i) || (i + 2 < 17 && text[i + 2] != ':')) return false;
+  return true;
+}
+
+bool isPlainName(const std::string& text, bool lower_case_only)
+{
+  if (text.empty()) return false;
+  for (const char c : text)
+  {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
+                    (!lower_case_only && ((c >= 'A' && c <= 'Z') || c == '.' || c == '-'));
+    if (!ok) return false;
+  }
+  return true;
 }
 
 std::string stripCr(std::string line)
@@ -118,9 +145,7 @@ public:
   {
     // The contract's BSSID; dataset AP names (e.g. "AP001" for the fingerprint databases)
     // are accepted too since those carry no MAC addresses.
-    static const std::regex mac("^([0-9a-f]{2}:){5}[0-9a-f]{2}$");
-    static const std::regex name("^[A-Za-z0-9_.-]+$");
-    if (!std::regex_match(text, mac) && !std::regex_match(text, name))
+    if (!isMacAddress(text) && !isPlainName(text, false))
       fail("bssid '" + text + "' is not six lower-case hex pairs joined by ':'");
   }
 
@@ -168,8 +193,7 @@ InputError::InputError(const std::string& file, std::size_t line, const std::str
 
 bool isValidMapName(const std::string& name)
 {
-  static const std::regex pattern("^[a-z0-9_]+$");
-  return std::regex_match(name, pattern);
+  return isPlainName(name, true);
 }
 
 GridWifiMap readGridWifiCsv(const std::string& path, const std::string& name)

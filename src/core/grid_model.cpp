@@ -79,11 +79,11 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map, const 
   model->scans_ = map.scans;
   model->access_points_ = indexAccessPoints(map.scans);
   model->features_ = featureMatrix(map.scans, model->access_points_, model->options_.features);
-  model->feature_norms_ = model->features_.rowwise().squaredNorm();
+  model->feature_index_ = SignalIndex(model->features_, unheardFeatureValue(model->options_.features));
   FeatureOptions dbm;
   dbm.representation = Representation::kDbm;
   model->rssi_ = featureMatrix(map.scans, model->access_points_, dbm);
-  model->rssi_norms_ = model->rssi_.rowwise().squaredNorm();
+  model->rssi_index_ = SignalIndex(model->rssi_, static_cast<float>(kUnheardRssi));
   model->loudest_ = model->rssi_.colwise().maxCoeff().transpose();
   for (const GridScan& scan : map.scans) model->positions_.push_back(scan.position);
 
@@ -118,37 +118,14 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map, const 
   return model;
 }
 
-namespace
-{
-/// Brute force with the |a|^2 - 2ab + |b|^2 expansion: one matrix-vector product, which
-/// beats a tree index at ~75 dimensions.
-Neighbours nearestRows(const FeatureMatrix& rows, const Eigen::VectorXf& norms, const FeatureVector& query,
-                       float extra_energy, int count)
-{
-  const Eigen::VectorXf d2 =
-      (norms.array() - 2.0f * (rows * query.transpose()).array() + query.squaredNorm() + extra_energy).max(0.0f);
-  const int k = std::min<int>(count, static_cast<int>(d2.size()));
-  std::vector<int> order(static_cast<std::size_t>(d2.size()));
-  for (int i = 0; i < static_cast<int>(order.size()); ++i) order[static_cast<std::size_t>(i)] = i;
-  std::partial_sort(order.begin(), order.begin() + k, order.end(), [&](int a, int b) { return d2[a] < d2[b]; });
-  Neighbours result;
-  for (int i = 0; i < k; ++i)
-  {
-    result.scans.push_back(order[static_cast<std::size_t>(i)]);
-    result.distances.push_back(std::sqrt(d2[order[static_cast<std::size_t>(i)]]));
-  }
-  return result;
-}
-}  // namespace
-
 Neighbours GridModel::nearest(const FeatureVector& row, float outside_energy, int count) const
 {
-  return nearestRows(features_, feature_norms_, row, outside_energy, count);
+  return feature_index_.nearest(feature_index_.query(row), outside_energy, count);
 }
 
 Neighbours GridModel::nearestInDbm(const FeatureVector& dbm_row, int count) const
 {
-  return nearestRows(rssi_, rssi_norms_, dbm_row, 0.0f, count);
+  return rssi_index_.nearest(rssi_index_.query(dbm_row), 0.0f, count);
 }
 
 double GridModel::distanceScore(const Neighbours& neighbours) const
@@ -171,15 +148,13 @@ void GridModel::calibrate()
   for (std::size_t i = 0; i < count; i += stride) samples.push_back(i);
   calibrateExcess(samples);
   std::vector<double> scores;
+  std::vector<float> d2;
   for (const std::size_t i : samples)
   {
-    const Eigen::VectorXf d2 = (feature_norms_.array() -
-                                2.0f * (features_ * features_.row(static_cast<Eigen::Index>(i)).transpose()).array() +
-                                feature_norms_[static_cast<Eigen::Index>(i)])
-                                   .max(0.0f);
+    feature_index_.squaredDistances(feature_index_.queryOfRow(static_cast<int>(i)), 0.0f, d2);
     std::vector<float> far;
     for (std::size_t j = 0; j < count; ++j)
-      if ((positions_[j] - positions_[i]).squaredNorm() >= radius2) far.push_back(d2[static_cast<Eigen::Index>(j)]);
+      if ((positions_[j] - positions_[i]).squaredNorm() >= radius2) far.push_back(d2[j]);
     if (static_cast<int>(far.size()) < k) continue;
     std::partial_sort(far.begin(), far.begin() + k, far.end());
     double sum = 0.0;
@@ -204,24 +179,21 @@ void GridModel::calibrateExcess(const std::vector<std::size_t>& samples)
   // than boundary_radius from it is what a vertex just outside the map's log looks like.
   const double radius2 = options_.overlap.boundary_radius * options_.overlap.boundary_radius;
   const double tolerance = options_.overlap.excess_tolerance_db;
-  const Eigen::Index columns = rssi_.cols();
   std::vector<double> excesses;
+  std::vector<char> far(positions_.size());
   for (const std::size_t i : samples)
   {
-    Eigen::VectorXf loudest_far = Eigen::VectorXf::Constant(columns, static_cast<float>(kUnheardRssi));
     bool any_far = false;
     for (std::size_t j = 0; j < positions_.size(); ++j)
-      if ((positions_[j] - positions_[i]).squaredNorm() >= radius2)
-      {
-        loudest_far = loudest_far.cwiseMax(rssi_.row(static_cast<Eigen::Index>(j)).transpose());
-        any_far = true;
-      }
+      any_far |= far[j] = (positions_[j] - positions_[i]).squaredNorm() >= radius2;
     if (!any_far) continue;
     double excess = 0.0;
-    for (Eigen::Index k = 0; k < columns; ++k)
+    for (const auto& [column, value] : rssi_index_.row(static_cast<int>(i)))
     {
-      const float heard = rssi_(static_cast<Eigen::Index>(i), k);
-      if (heard > static_cast<float>(kUnheardRssi)) excess += std::max(0.0, heard - loudest_far[k] - tolerance);
+      float loudest_far = 0.0f;  // shifted: 0 is unheard
+      for (const auto& [j, other] : rssi_index_.postings(column))
+        if (far[static_cast<std::size_t>(j)]) loudest_far = std::max(loudest_far, other);
+      excess += std::max(0.0, static_cast<double>(value - loudest_far) - tolerance);
     }
     excesses.push_back(excess);
   }

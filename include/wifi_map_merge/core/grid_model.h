@@ -10,6 +10,7 @@
 #include "wifi_map_merge/core/correspondence.h"
 #include "wifi_map_merge/core/features.h"
 #include "wifi_map_merge/core/one_class.h"
+#include "wifi_map_merge/core/signal_index.h"
 #include "wifi_map_merge/core/wifi_types.h"
 
 namespace wifi_map_merge
@@ -57,13 +58,6 @@ struct EngineOptions
   void validate() const;
   /// The paper's pipeline: dBm features, one-class SVM, no card estimate, no smoothing.
   static EngineOptions paper();
-};
-
-/// The k nearest grid scans of a query in signal space.
-struct Neighbours
-{
-  std::vector<int> scans;           ///< ascending distance
-  std::vector<float> distances;
 };
 
 class GridModel
@@ -116,8 +110,8 @@ private:
   AccessPointIndex access_points_;
   FeatureMatrix features_;
   FeatureMatrix rssi_;
-  Eigen::VectorXf feature_norms_;
-  Eigen::VectorXf rssi_norms_;
+  SignalIndex feature_index_;
+  SignalIndex rssi_index_;
   std::vector<Eigen::Vector2d> positions_;
   std::vector<PositionCluster> clusters_;
   std::vector<Eigen::Vector2d> centroids_;

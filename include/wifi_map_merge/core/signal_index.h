@@ -1,0 +1,58 @@
+// Nearest scans in signal space through an inverted index (access point -> scans that heard
+// it). A scan hears a few dozen of a building's access points, so the distance expansion
+// |q - s|^2 = |q|^2 + |s|^2 - 2 q.s needs q.s only over the access points both heard; with
+// values shifted so that "unheard" is 0, a query costs the postings of its access points plus
+// one pass over the scans, instead of scans x access points. Neither OpenCV's FLANN nor Eigen
+// offers an exact sparse k-NN of this kind, hence the hand-written index.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "wifi_map_merge/core/features.h"
+
+namespace wifi_map_merge
+{
+/// The k nearest rows of a query, ascending distance.
+struct Neighbours
+{
+  std::vector<int> scans;
+  std::vector<float> distances;
+};
+
+/// A query: (column, value - unheard) for every access point heard, and its squared norm.
+struct SparseQuery
+{
+  std::vector<std::pair<int, float>> entries;
+  float squared_norm = 0.0f;
+};
+
+class SignalIndex
+{
+public:
+  SignalIndex() = default;
+  /// Indexes the rows; `unheard` is the value of an access point a row did not hear.
+  SignalIndex(const FeatureMatrix& rows, float unheard);
+
+  SparseQuery query(const FeatureVector& row) const;
+  /// The query of indexed row `row`.
+  SparseQuery queryOfRow(int row) const;
+
+  /// Squared distances from the query to every row; `extra_energy` is added to each (the
+  /// query's energy in columns the index does not have).
+  void squaredDistances(const SparseQuery& query, float extra_energy, std::vector<float>& out) const;
+  Neighbours nearest(const SparseQuery& query, float extra_energy, int count) const;
+
+  int rows() const { return static_cast<int>(squared_norms_.size()); }
+  /// Rows that heard column `column`, with their shifted values.
+  const std::vector<std::pair<int, float>>& postings(int column) const { return postings_[column]; }
+  const std::vector<std::pair<int, float>>& row(int r) const { return rows_[r]; }
+
+private:
+  float unheard_ = 0.0f;
+  std::vector<std::vector<std::pair<int, float>>> postings_;  ///< per column: (row, value)
+  std::vector<std::vector<std::pair<int, float>>> rows_;      ///< per row: (column, value)
+  std::vector<float> squared_norms_;
+};
+
+}  // namespace wifi_map_merge

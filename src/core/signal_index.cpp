@@ -1,0 +1,74 @@
+#include "wifi_map_merge/core/signal_index.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace wifi_map_merge
+{
+SignalIndex::SignalIndex(const FeatureMatrix& rows, float unheard)
+  : unheard_(unheard),
+    postings_(static_cast<std::size_t>(rows.cols())),
+    rows_(static_cast<std::size_t>(rows.rows())),
+    squared_norms_(static_cast<std::size_t>(rows.rows()), 0.0f)
+{
+  for (Eigen::Index r = 0; r < rows.rows(); ++r)
+    for (Eigen::Index c = 0; c < rows.cols(); ++c)
+    {
+      const float value = rows(r, c) - unheard;
+      if (value == 0.0f) continue;
+      postings_[static_cast<std::size_t>(c)].emplace_back(static_cast<int>(r), value);
+      rows_[static_cast<std::size_t>(r)].emplace_back(static_cast<int>(c), value);
+      squared_norms_[static_cast<std::size_t>(r)] += value * value;
+    }
+}
+
+SparseQuery SignalIndex::query(const FeatureVector& row) const
+{
+  SparseQuery q;
+  for (Eigen::Index c = 0; c < row.size(); ++c)
+  {
+    const float value = row[c] - unheard_;
+    if (value == 0.0f) continue;
+    q.entries.emplace_back(static_cast<int>(c), value);
+    q.squared_norm += value * value;
+  }
+  return q;
+}
+
+SparseQuery SignalIndex::queryOfRow(int row) const
+{
+  SparseQuery q;
+  q.entries = rows_[static_cast<std::size_t>(row)];
+  q.squared_norm = squared_norms_[static_cast<std::size_t>(row)];
+  return q;
+}
+
+void SignalIndex::squaredDistances(const SparseQuery& query, float extra_energy, std::vector<float>& out) const
+{
+  out.assign(squared_norms_.size(), 0.0f);
+  for (const auto& [column, value] : query.entries)
+    for (const auto& [row, stored] : postings_[static_cast<std::size_t>(column)]) out[static_cast<std::size_t>(row)] += value * stored;
+  const float base = query.squared_norm + extra_energy;
+  for (std::size_t r = 0; r < out.size(); ++r) out[r] = std::max(0.0f, base + squared_norms_[r] - 2.0f * out[r]);
+}
+
+Neighbours SignalIndex::nearest(const SparseQuery& query, float extra_energy, int count) const
+{
+  std::vector<float> d2;
+  squaredDistances(query, extra_energy, d2);
+  const int k = std::min<int>(count, static_cast<int>(d2.size()));
+  std::vector<int> order(d2.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::partial_sort(order.begin(), order.begin() + k, order.end(),
+                    [&](int a, int b) { return d2[static_cast<std::size_t>(a)] < d2[static_cast<std::size_t>(b)]; });
+  Neighbours result;
+  for (int i = 0; i < k; ++i)
+  {
+    result.scans.push_back(order[static_cast<std::size_t>(i)]);
+    result.distances.push_back(std::sqrt(d2[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])]));
+  }
+  return result;
+}
+
+}  // namespace wifi_map_merge
