@@ -69,16 +69,18 @@ int leafLabel(const Tree& tree, const float* row)
 }  // namespace
 
 /// Each feature's values replaced by their rank among the column's distinct values: WiFi
-/// readings take few distinct values, so nodes sort their samples by counting.
+/// readings take few distinct values, so nodes sort their samples by counting. Stored
+/// column by column: a node reads one feature for all its samples.
 struct RankedFeatures
 {
-  std::vector<std::uint16_t> rank;          ///< row-major, like the features
+  std::vector<std::uint16_t> rank;          ///< column-major
   std::vector<std::vector<float>> values;   ///< per column: distinct values, ascending
-  int cols = 0;
+  int rows = 0;
 
-  explicit RankedFeatures(const FeatureMatrix& x) : rank(static_cast<std::size_t>(x.size())), values(x.cols()), cols(static_cast<int>(x.cols()))
+  explicit RankedFeatures(const FeatureMatrix& x)
+    : rank(static_cast<std::size_t>(x.size())), values(x.cols()), rows(static_cast<int>(x.rows()))
   {
-    for (int f = 0; f < cols; ++f)
+    for (int f = 0; f < static_cast<int>(x.cols()); ++f)
     {
       std::vector<float>& distinct = values[f];
       distinct.clear();
@@ -86,11 +88,12 @@ struct RankedFeatures
       std::sort(distinct.begin(), distinct.end());
       distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
       for (Eigen::Index r = 0; r < x.rows(); ++r)
-        rank[static_cast<std::size_t>(r) * cols + f] = static_cast<std::uint16_t>(
+        rank[static_cast<std::size_t>(f) * rows + static_cast<std::size_t>(r)] = static_cast<std::uint16_t>(
             std::lower_bound(distinct.begin(), distinct.end(), x(r, f)) - distinct.begin());
     }
   }
-  int at(int row, int f) const { return rank[static_cast<std::size_t>(row) * cols + f]; }
+  const std::uint16_t* column(int f) const { return rank.data() + static_cast<std::size_t>(f) * rows; }
+  int at(int row, int f) const { return column(f)[row]; }
 };
 
 struct WifiForest::Model
@@ -133,15 +136,16 @@ public:
       stack.pop_back();
       int feature = -1;
       float threshold = 0.0f;
+      int threshold_rank = 0;  ///< samples of rank <= it go left: the same test as the value's
       int constant = task.known_constant;
       const int majority = majorityLabel(samples, task.begin, task.end);
       if (task.depth < options_.max_depth && task.end - task.begin > options_.min_sample_count &&
           !pure(samples, task.begin, task.end))
-        findSplit(samples, task.begin, task.end, constant, feature, threshold);
+        findSplit(samples, task.begin, task.end, constant, feature, threshold, threshold_rank);
       tree_[task.node].label = majority;
       if (feature < 0) continue;
       const auto middle = std::partition(samples.begin() + task.begin, samples.begin() + task.end,
-                                         [&](int s) { return x_(s, feature) <= threshold; });
+                                         [&, column = ranked_.column(feature)](int s) { return column[s] <= threshold_rank; });
       const int split = static_cast<int>(middle - samples.begin());
       tree_[task.node].feature = feature;
       tree_[task.node].threshold = threshold;
@@ -172,6 +176,15 @@ private:
     return best;
   }
 
+  bool isConstant(const std::vector<int>& s, int begin, int end, int f) const
+  {
+    const std::uint16_t* column = ranked_.column(f);
+    const std::uint16_t first = column[s[begin]];
+    for (int i = begin + 1; i < end; ++i)
+      if (column[s[i]] != first) return false;
+    return true;
+  }
+
   /// Fills order_ with the node's (rank, label) pairs in ascending rank: by counting when
   /// the node has more samples than the feature has distinct values.
   void sortByRank(const std::vector<int>& s, int begin, int end, int f)
@@ -185,13 +198,26 @@ private:
       std::sort(order_.begin(), order_.end());
       return;
     }
+    // Rank 0 (the unheard value, the lowest) is most samples' value of most access points:
+    // it is counted by subtraction and placed through a register, since incrementing one
+    // memory counter over and over serialises the loop.
+    const std::uint16_t* column = ranked_.column(f);
     bin_start_.assign(distinct + 1, 0);
-    for (int i = begin; i < end; ++i) ++bin_start_[ranked_.at(s[i], f) + 1];
-    for (int r = 0; r < distinct; ++r) bin_start_[r + 1] += bin_start_[r];
+    int heard = 0;
     for (int i = begin; i < end; ++i)
     {
-      const int r = ranked_.at(s[i], f);
-      order_[bin_start_[r]++] = {r, y_[s[i]]};
+      const int r = column[s[i]];
+      if (r == 0) continue;
+      ++bin_start_[r + 1];
+      ++heard;
+    }
+    bin_start_[1] = n - heard;
+    for (int r = 1; r < distinct; ++r) bin_start_[r + 1] += bin_start_[r];
+    int next_unheard = 0;
+    for (int i = begin; i < end; ++i)
+    {
+      const int r = column[s[i]];
+      order_[r == 0 ? next_unheard++ : bin_start_[r]++] = {r, y_[s[i]]};
     }
   }
 
@@ -199,7 +225,8 @@ private:
   /// separates. Features found constant here stay constant in the children: they move into
   /// candidates_[0, constant) and are never sorted again below this node (scikit-learn's
   /// bookkeeping; it matters when each part of a building hears only its own access points).
-  void findSplit(const std::vector<int>& s, int begin, int end, int& constant, int& best_feature, float& best_threshold)
+  void findSplit(const std::vector<int>& s, int begin, int end, int& constant, int& best_feature,
+                 float& best_threshold, int& best_rank)
   {
     const int n = end - begin;
     double best_score = -1.0;
@@ -213,9 +240,15 @@ private:
     }
     const double parent_score = parent_sq / n;
     const int known_constant = constant;
+    // sqrt of the features not known to be constant here: a part of a large building hears
+    // only its own access points, and sqrt of all of them would make every split there try
+    // three times as many features as a forest trained on that part alone.
+    const int active = active_ > 0 ? active_
+                                   : std::max(1, static_cast<int>(std::lround(std::sqrt(
+                                                     static_cast<double>(candidates_.size()) - known_constant))));
     int unvisited_end = static_cast<int>(candidates_.size());  // [unvisited_end, F): tried here
     int found_constant = 0, drawn_constant = 0, visited = 0;
-    while (unvisited_end > constant && (visited < active_ || visited <= found_constant + drawn_constant))
+    while (unvisited_end > constant && (visited < active || visited <= found_constant + drawn_constant))
     {
       ++visited;
       std::uniform_int_distribution<int> pick(drawn_constant, unvisited_end - found_constant - 1);
@@ -228,8 +261,7 @@ private:
       }
       j += found_constant;
       const int f = candidates_[static_cast<std::size_t>(j)];
-      sortByRank(s, begin, end, f);
-      if (order_.front().first == order_.back().first)
+      if (isConstant(s, begin, end, f))
       {
         std::swap(candidates_[static_cast<std::size_t>(j)], candidates_[static_cast<std::size_t>(constant)]);
         ++found_constant;
@@ -238,6 +270,7 @@ private:
       }
       --unvisited_end;
       std::swap(candidates_[static_cast<std::size_t>(unvisited_end)], candidates_[static_cast<std::size_t>(j)]);
+      sortByRank(s, begin, end, f);
       for (const auto& [value, label] : order_) ++right_[label];
       double left_sq = 0.0, right_sq = parent_sq;
       for (int i = 0; i + 1 < n; ++i)
@@ -254,6 +287,7 @@ private:
           best_score = score;
           best_feature = f;
           best_threshold = 0.5f * (ranked_.values[f][order_[i].first] + ranked_.values[f][order_[i + 1].first]);
+          best_rank = order_[i].first;
         }
       }
       for (const auto& [value, label] : order_) left_[label] = right_[label] = 0;
@@ -266,7 +300,7 @@ private:
   const std::vector<int>& y_;
   int labels_;
   const ForestOptions& options_;
-  int active_;
+  int active_;  ///< features tried per split; 0: sqrt of the node's non-constant ones
   std::mt19937 rng_;
   std::vector<int> left_, right_, candidates_;
   std::vector<std::pair<int, int>> order_;  ///< (rank, label) of a node's samples
@@ -290,9 +324,7 @@ void WifiForest::train(const FeatureMatrix& features, const std::vector<int>& la
   if (options.trees < 1) throw std::invalid_argument("forest: trees must be >= 1");
   for (const int label : labels)
     if (label < 0 || label >= label_count) throw std::invalid_argument("forest: label out of range");
-  const int active = options.active_variables > 0
-                         ? options.active_variables
-                         : std::max(1, static_cast<int>(std::lround(std::sqrt(features.cols()))));
+  const int active = std::max(0, options.active_variables);
   const RankedFeatures ranked(features);
   auto model = std::make_unique<Model>();
   model->trees.resize(static_cast<std::size_t>(options.trees));

@@ -15,7 +15,7 @@ struct ForestOptions
   int trees = 250;        ///< the paper's 250
   int max_depth = 30;
   int min_sample_count = 1;
-  int active_variables = 0;  ///< features tried per split; 0: sqrt(feature count)
+  int active_variables = 0;  ///< features tried per split; 0: sqrt of the non-constant ones
   int seed = 0;
 };
 

@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# `make bench`: speed, memory and accuracy of the engine and the components, written to
+# out/bench/ (summary.txt and the figures). Timings belong here, never in tests.
+# WMM_BENCH_QUICK=1 skips the slow parts (10x size, Fig. 3 with 50 repetitions).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+out=${BENCH_OUT:-$root/out/bench}
+wmm=${WMM:-$root/.ws/devel/lib/wifi_map_merge/wmm}
+data=${WMM_DATA:-$root/../shared/data/torres-sospedra-collection}
+quick=${WMM_BENCH_QUICK:-0}
+mkdir -p "$out"
+summary=$out/summary.txt
+: > "$summary"
+say() { echo "$*" | tee -a "$summary"; }
+
+# Wall time and peak memory of one command: "<seconds> <KB>".
+measure() { /usr/bin/time -f "%e %M" -o "$out/.time" "$@" > "$out/.stdout" 2> "$out/.stderr"; cat "$out/.time"; }
+
+say "# wifi_map_merge benchmarks, $(date -u +%F' '%T) UTC, $(nproc) cores"
+"$wmm" gen --world office --seed 1 --out "$out/office" > /dev/null
+scans=$(tail -n +2 "$out/office/grid_a/wifi.csv" | cut -d, -f1 | sort -u | wc -l)
+aps=$(tail -n +2 "$out/office/grid_a/wifi.csv" | cut -d, -f4 | sort -u | wc -l)
+vertices=$(tail -n +2 "$out/office/appearance_cam/vertices.csv" | cut -d, -f1 | sort -u | wc -l)
+say "## paper-sized problem: $scans scans, $aps access points, $vertices vertices"
+
+best=""
+for run in 1 2 3 4 5; do
+  read -r seconds kb < <(measure "$wmm" merge "$out/office" --out "$out/office/merged.csv" --times)
+  say "merge run $run: ${seconds} s wall, peak ${kb} KB; $(grep times_s "$out/.stderr")"
+  if [ -z "$best" ] || awk -v a="$seconds" -v b="$best" 'BEGIN{exit !(a<b)}'; then best=$seconds; fi
+done
+say "merge best of 5: ${best} s wall (target <= 0.5 s)"
+"$wmm" incremental "$out/office" --add 50 | sed 's/^/incremental: /' | tee -a "$summary"
+
+if [ "$quick" != 1 ]; then
+  for times in 10; do
+    "$wmm" tile "$out/office" --times $times --out "$out/office_x$times"
+    read -r seconds kb < <(measure "$wmm" merge "$out/office_x$times" --out "$out/office_x$times/merged.csv" --times)
+    say "## ${times}x: ${seconds} s wall, peak ${kb} KB; $(grep times_s "$out/.stderr")"
+    "$wmm" incremental "$out/office_x$times" --add 20 | sed "s/^/${times}x incremental: /" | tee -a "$summary"
+  done
+fi
+
+say "## accuracy (3 seeds per scenario): improved | paper mode | plain k-NN (k = 3) | no refinement"
+for variant in "" "--mode paper" "--place knn" "--no-refine"; do
+  say "### ${variant:-improved}"
+  WMM="$wmm" bash "$root/bench/accuracy.sh" 3 -- $variant | grep MEAN | tee -a "$summary"
+done
+
+if [ -d "$data" ]; then
+  repetitions=50; [ "$quick" = 1 ] && repetitions=5
+  say "## Fig. 3: one-class accuracy against observations per location (LIB1, $repetitions repetitions)"
+  "$wmm" fig3 --data "$data" --set LIB1 --max-n 20 --repetitions $repetitions --out "$out/fig3.csv"
+  /usr/bin/python3 "$root/bench/plot_fig3.py" "$out/fig3.csv" "$out/fig3.png" | tee -a "$summary"
+fi
+
+for component in grid_mapper appearance lcm merger; do
+  if [ -x "$root/bench/$component.sh" ]; then
+    say "## $component"
+    bash "$root/bench/$component.sh" "$out/$component" 2>&1 | tee -a "$summary"
+  fi
+done
+rm -f "$out/.time" "$out/.stdout" "$out/.stderr"
+echo "bench: results in $out"
