@@ -1,0 +1,132 @@
+// `wmm merge` and `wmm eval` as a user runs them: bad input of each kind is refused with the
+// file, the line and the reason, a non-zero exit and no result file; good input merges.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "synthetic_radio.h"
+#include "wifi_map_merge/core/dataset_io.h"
+
+namespace fs = std::filesystem;
+using namespace wifi_map_merge;
+
+namespace
+{
+struct CommandRun
+{
+  int status = -1;
+  std::string output;  ///< stdout and stderr
+};
+
+CommandRun run(const std::string& arguments)
+{
+  CommandRun result;
+  const std::string command = std::string(WMM_TOOL_PATH) + " " + arguments + " 2>&1";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  std::array<char, 512> buffer{};
+  while (pipe && std::fgets(buffer.data(), buffer.size(), pipe)) result.output += buffer.data();
+  const int raw = pipe ? ::pclose(pipe) : -1;
+  result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return result;
+}
+
+class WmmCli : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    dir_ = fs::temp_directory_path() / ("wmm_cli_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    test::SyntheticRadio radio(-5, 45, -5, 8, 5.0, 3);
+    Dataset dataset;
+    dataset.grid_maps.push_back(radio.gridMap("a", 0, 20, 0, 3));
+    auto points = test::segment({2, 1}, {18, 1}, 20);
+    const auto outside = test::segment({32, 1}, {42, 1}, 10);
+    points.insert(points.end(), outside.begin(), outside.end());
+    dataset.appearance_maps.push_back(radio.chain("cam", points));
+    writeDataset(dataset, dir_.string());
+    std::vector<TruthVertex> truth;
+    for (std::size_t i = 0; i < points.size(); ++i)
+      truth.push_back({"cam", i, i < 20 ? "a" : "", points[i], points[i]});
+    writeTruth(truth, dir_.string());
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  void overwrite(const std::string& relative, const std::string& content) { std::ofstream(dir_ / relative) << content; }
+  std::string merged() const { return (dir_ / "merged.csv").string(); }
+  CommandRun merge() const { return run("merge " + dir_.string() + " --out " + merged() + " --trees 30"); }
+
+  fs::path dir_;
+};
+}  // namespace
+
+TEST_F(WmmCli, MergesAndEvaluatesAGoodDataset)
+{
+  const CommandRun merged_run = merge();
+  ASSERT_EQ(merged_run.status, 0) << merged_run.output;
+  ASSERT_TRUE(fs::exists(merged()));
+  const CommandRun eval = run("eval " + dir_.string() + " " + merged());
+  ASSERT_EQ(eval.status, 0) << eval.output;
+  EXPECT_NE(eval.output.find("overlap_accuracy: "), std::string::npos);
+  const auto placements = readMergedCsv(merged());
+  EXPECT_EQ(placements.size(), 30u);
+}
+
+TEST_F(WmmCli, RefusesABadRssiNamingFileAndLine)
+{
+  overwrite("grid_a/wifi.csv", "stamp,x,y,bssid,rssi\n1.0,0,0,02:00:00:00:00:01,-50\n2.0,1,0,02:00:00:00:00:01,loud\n");
+  const CommandRun r = merge();
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("grid_a/wifi.csv:3"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(merged()));
+}
+
+TEST_F(WmmCli, RefusesAMissingHeaderColumn)
+{
+  overwrite("appearance_cam/vertices.csv", "id,stamp,bssid\n0,1.0,02:00:00:00:00:01\n");
+  const CommandRun r = merge();
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("vertices.csv:1"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(merged()));
+}
+
+TEST_F(WmmCli, RefusesAnEdgeToAnUnknownVertex)
+{
+  std::ofstream(dir_ / "appearance_cam/edges.csv", std::ios::app) << "0,999,10\n";
+  const CommandRun r = merge();
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("edges.csv"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("999"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(merged()));
+}
+
+TEST_F(WmmCli, RefusesADatasetWithoutGridMaps)
+{
+  fs::remove_all(dir_ / "grid_a");
+  const CommandRun r = merge();
+  EXPECT_NE(r.status, 0);
+  EXPECT_FALSE(fs::exists(merged()));
+}
+
+TEST_F(WmmCli, RefusesABadOptionNamingIt)
+{
+  const CommandRun r = run("merge " + dir_.string() + " --out " + merged() + " --occ forest");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("forest"), std::string::npos) << r.output;
+  const CommandRun k = run("merge " + dir_.string() + " --out " + merged() + " --k zero");
+  EXPECT_NE(k.status, 0);
+  EXPECT_NE(k.output.find("k"), std::string::npos) << k.output;
+  EXPECT_FALSE(fs::exists(merged()));
+}
+
+TEST_F(WmmCli, PrintsUsageForMissingArguments)
+{
+  EXPECT_EQ(run("merge").status, 2);
+  EXPECT_EQ(run("eval " + dir_.string()).status, 2);
+  EXPECT_NE(run("no-such-command").status, 0);
+}
