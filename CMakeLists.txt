@@ -10,7 +10,7 @@ add_compile_options(-Wall -Wextra)
 
 set(WMM_CATKIN_COMPONENTS
   roscpp rospy std_msgs std_srvs geometry_msgs sensor_msgs nav_msgs visualization_msgs
-  diagnostic_msgs tf2 tf2_ros tf2_geometry_msgs nodelet pluginlib rosbag cv_bridge)
+  diagnostic_msgs tf2 tf2_msgs tf2_ros tf2_geometry_msgs nodelet pluginlib rosbag cv_bridge)
 find_package(catkin REQUIRED COMPONENTS ${WMM_CATKIN_COMPONENTS} message_generation)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs ml features2d flann calib3d)
 find_package(Eigen3 REQUIRED)
@@ -70,6 +70,10 @@ if(CATKIN_ENABLE_TESTING)
     WMM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     WMM_TOOL_PATH="$<TARGET_FILE:wmm>")
   add_dependencies(wmm_core_test wmm)
+  # End to end on the world generator's worlds, when the simulated team is built.
+  if(TARGET wmm_sim)
+    target_sources(wmm_core_test PRIVATE test/core/end_to_end/test_generated_world.cpp)
+  endif()
 endif()
 
 install(TARGETS wmm_core wmm

@@ -1,0 +1,46 @@
+// Two-robot datasets from real WiFi fingerprints (the Torres-Sospedra collection in
+// shared/data): the grid robot is the training records in part of one floor, the camera robot
+// the test records in walking order. ROS-free.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "wifi_map_merge/core/wifi_types.h"
+#include "wifi_map_merge/sim/team.h"
+
+namespace wifi_map_merge
+{
+namespace sim
+{
+struct FingerprintRecord
+{
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< X_m, Y_m
+  double height = 0.0;                                 ///< Z_m
+  int floor = 0;
+  int building = 0;
+  std::vector<WifiReading> readings;  ///< the column name (AP001..) is the BSSID
+};
+
+/// Reads one gzipped CSV database (header AP001..APnnn,X_m,Y_m,Z_m,FLOOR,BUILDING; 100 is "not
+/// detected"). Throws InputError naming the file and line of a malformed row.
+std::vector<FingerprintRecord> readFingerprintCsvGz(const std::string& path);
+
+struct RealDataOptions
+{
+  std::string name;  ///< DSI1, TUT5, LIB1, ...
+  std::string data_directory = "/work/shared/data/torres-sospedra-collection";
+  std::uint64_t seed = 1;
+  int floor = -1;               ///< -1: the floor with the most training records
+  double grid_fraction = 0.65;  ///< share of the floor's extent the grid robot covers
+  double inside_radius = 2.0;
+  double edge_max_distance = 3.0;  ///< consecutive test records closer than this are joined
+  bool random_frames = false;      ///< true: the grid map gets a random rigid frame
+};
+
+SimulatedDataset convertRealData(const RealDataOptions& options);
+
+}  // namespace sim
+}  // namespace wifi_map_merge

@@ -1,0 +1,289 @@
+#include "wifi_map_merge/sim/team.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "wifi_map_merge/sim/rng.h"
+
+namespace wifi_map_merge
+{
+namespace sim
+{
+namespace
+{
+constexpr double kAliasingMinDistance = 8.0;  // false edges join places at least this far apart
+
+void validate(const TeamOptions& o)
+{
+  const auto require = [](bool ok, const std::string& what)
+  {
+    if (!ok) throw std::invalid_argument("simulated team: " + what);
+  };
+  require(o.grid_scans >= 1, "grid-scans must be >= 1");
+  require(o.vertices >= 1, "vertices must be >= 1");
+  require(o.access_points >= 1, "aps must be >= 1");
+  require(o.missed_probability >= 0.0 && o.missed_probability < 1.0, "missed must be in [0, 1)");
+  require(o.inside_radius > 0.0, "inside-radius must be > 0");
+  require(o.speed > 0.0 && o.scan_rate_hz > 0.0 && o.vertex_spacing > 0.0,
+          "speed, scan rate and vertex spacing must be > 0");
+  require(o.edge_radius > 0.0, "edge radius must be > 0");
+  require(std::isnan(o.camera_card_offset_db) || std::abs(o.camera_card_offset_db) <= 30.0,
+          "card-offset-db must be within +-30 dB");
+}
+
+MapFrame drawFrame(const std::string& map, bool random, Rng& rng)
+{
+  MapFrame frame;
+  frame.map = map;
+  // Draw even for identity frames, so --frames does not change anything else of a seed.
+  const double theta = rng.uniform(-M_PI, M_PI);
+  const Eigen::Vector2d t(rng.uniform(-20.0, 20.0), rng.uniform(-20.0, 20.0));
+  if (random)
+  {
+    frame.theta = theta;
+    frame.translation = t;
+  }
+  return frame;
+}
+
+/// A plausible number of image features shared by two camera views: many when close and
+/// facing the same way, fewer with distance and with the angle between the views.
+double sharedFeatures(double distance, double heading_difference, Rng& rng)
+{
+  const double facing = 0.35 + 0.65 * 0.5 * (1.0 + std::cos(heading_difference));
+  return std::round(20.0 + 280.0 * std::exp(-distance / 0.8) * facing * rng.uniform(0.85, 1.15));
+}
+
+std::vector<AppearanceEdge> appearanceEdges(const World& world, const RobotRun& camera,
+                                            const TeamOptions& o, Rng& rng)
+{
+  std::vector<AppearanceEdge> edges;
+  std::set<std::pair<VertexId, VertexId>> joined;
+  std::vector<std::pair<VertexId, VertexId>> look_alike;
+  const std::size_t n = camera.samples.size();
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j)
+    {
+      const Pose2& a = camera.samples[i];
+      const Pose2& b = camera.samples[j];
+      const double distance = (a.position - b.position).norm();
+      if (distance <= o.edge_radius && world.lineOfSight(a.position, b.position))
+      {
+        edges.push_back({i, j, sharedFeatures(distance, b.heading - a.heading, rng)});
+        joined.insert({i, j});
+      }
+      else if (distance >= kAliasingMinDistance &&
+               world.lookAlikeClass(a.position) == world.lookAlikeClass(b.position))
+        look_alike.push_back({i, j});
+    }
+  // Perceptual aliasing: a few false edges between distant places that look alike.
+  for (std::size_t k = 0; k < o.aliasing_edges && !look_alike.empty(); ++k)
+  {
+    const std::size_t pick = rng.index(look_alike.size());
+    const auto [i, j] = look_alike[pick];
+    look_alike[pick] = look_alike.back();
+    look_alike.pop_back();
+    if (joined.insert({i, j}).second) edges.push_back({i, j, std::round(rng.uniform(20.0, 80.0))});
+  }
+  return edges;
+}
+
+RobotRun driveRobot(const std::string& name, bool camera, const Card& card, const Polyline& route,
+                    std::size_t samples, double period, const TeamOptions& o, Rng& path_rng)
+{
+  const double length = (static_cast<double>(samples) - 1.0) * period * o.speed + 1e-3;
+  RobotRun run{name, camera, card, lapPath(route, length, o.lap_jitter, path_rng)};
+  run.speed = o.speed;
+  run.start_stamp = o.start_stamp;
+  for (std::size_t i = 0; i < samples; ++i)
+  {
+    run.stamps.push_back(o.start_stamp + static_cast<double>(i) * period);
+    run.samples.push_back(run.poseAt(run.stamps.back()));
+  }
+  return run;
+}
+
+void scanAlong(const RadioModel& radio, RobotRun& run, Rng& rng)
+{
+  for (const Pose2& pose : run.samples)
+    run.scans.push_back(radio.scanAccessPoints(pose.position, run.card, rng));
+}
+
+std::string formatRow(const char* format, double a, double b, double c, double d)
+{
+  char line[160];
+  std::snprintf(line, sizeof line, format, a, b, c, d);
+  return line;
+}
+
+void writeText(const std::filesystem::path& path, const std::string& text)
+{
+  std::ofstream out(path, std::ios::trunc);
+  out << text;
+  if (!out.flush()) throw std::runtime_error(path.string() + ": cannot write");
+}
+
+}  // namespace
+
+Eigen::Vector2d MapFrame::toMap(const Eigen::Vector2d& world) const
+{
+  const double c = std::cos(theta), s = std::sin(theta);
+  return {c * world.x() - s * world.y() + translation.x(),
+          s * world.x() + c * world.y() + translation.y()};
+}
+
+Eigen::Vector2d MapFrame::toWorld(const Eigen::Vector2d& map_point) const
+{
+  const Eigen::Vector2d d = map_point - translation;
+  const double c = std::cos(theta), s = std::sin(theta);
+  return {c * d.x() + s * d.y(), -s * d.x() + c * d.y()};
+}
+
+std::vector<TruthVertex> labelVertices(const SimulatedDataset& data, const std::string& appearance,
+                                       const std::vector<VertexId>& ids,
+                                       const std::vector<Eigen::Vector2d>& world_positions,
+                                       double radius)
+{
+  std::vector<TruthVertex> truth;
+  for (std::size_t i = 0; i < ids.size(); ++i)
+  {
+    TruthVertex t;
+    t.appearance_map = appearance;
+    t.id = ids[i];
+    t.world = world_positions[i];
+    double nearest = radius;
+    for (const MapFrame& frame : data.frames)
+    {
+      const auto poses = data.grid_truth.find(frame.map);
+      if (poses == data.grid_truth.end()) continue;
+      for (const GridPoseTruth& pose : poses->second)
+      {
+        const double distance = (pose.world - t.world).norm();
+        if (distance <= nearest)
+        {
+          nearest = distance;
+          t.grid_map = frame.map;
+          t.position = frame.toMap(t.world);
+        }
+      }
+    }
+    truth.push_back(t);
+  }
+  return truth;
+}
+
+SimulatedTeam simulateTeam(const TeamOptions& o)
+{
+  validate(o);
+  const World world = makeWorld(o.world);
+  Rng root(o.seed);
+  RadioParams params;
+  params.access_points = o.access_points;
+  params.missed_probability = o.missed_probability;
+  SimulatedTeam team{world, RadioModel(world, params, root.fork(1).next()), {}, {}};
+  Rng frame_rng = root.fork(2), path_rng = root.fork(3), scan_rng = root.fork(4);
+  Rng edge_rng = root.fork(5), card_rng = root.fork(6);
+
+  const double drawn_offset = (card_rng.bernoulli(0.5) ? 1.0 : -1.0) * card_rng.uniform(2.0, 4.0);
+  const double camera_offset =
+      std::isnan(o.camera_card_offset_db) ? drawn_offset : o.camera_card_offset_db;
+
+  SimulatedDataset& data = team.data;
+  for (const RobotRoute& route : world.grid_routes)
+  {
+    RobotRun run = driveRobot(route.map, false, Card{"grid_" + route.map, 0.0}, route.waypoints,
+                              o.grid_scans, 1.0 / o.scan_rate_hz, o, path_rng);
+    scanAlong(team.radio, run, scan_rng);
+    run.frame = drawFrame(route.map, o.random_frames, frame_rng);
+    GridWifiMap map;
+    map.name = route.map;
+    std::vector<GridPoseTruth>& truth = data.grid_truth[route.map];
+    for (std::size_t i = 0; i < run.samples.size(); ++i)
+    {
+      const Eigen::Vector2d in_map = run.frame.toMap(run.samples[i].position);
+      map.scans.push_back({run.stamps[i], in_map, team.radio.toReadings(run.scans[i])});
+      truth.push_back({run.stamps[i], in_map, run.samples[i].position});
+    }
+    data.dataset.grid_maps.push_back(std::move(map));
+    data.frames.push_back(run.frame);
+    team.robots.push_back(std::move(run));
+  }
+
+  RobotRun camera = driveRobot("cam", true, Card{"camera", camera_offset}, world.camera_route,
+                               o.vertices, o.vertex_spacing / o.speed, o, path_rng);
+  scanAlong(team.radio, camera, scan_rng);
+  AppearanceMap appearance;
+  appearance.name = camera.name;
+  std::vector<VertexId> ids;
+  std::vector<Eigen::Vector2d> positions;
+  for (std::size_t i = 0; i < camera.samples.size(); ++i)
+  {
+    appearance.vertices.push_back({i, camera.stamps[i], team.radio.toReadings(camera.scans[i])});
+    ids.push_back(i);
+    positions.push_back(camera.samples[i].position);
+  }
+  appearance.edges = appearanceEdges(world, camera, o, edge_rng);
+  data.dataset.appearance_maps.push_back(std::move(appearance));
+  data.truth = labelVertices(data, camera.name, ids, positions, o.inside_radius);
+  team.robots.push_back(std::move(camera));
+  return team;
+}
+
+void writeSimulatedDataset(const SimulatedDataset& data, const std::string& directory)
+{
+  namespace fs = std::filesystem;
+  writeDataset(data.dataset, directory);
+  writeTruth(data.truth, directory);
+  const fs::path truth = fs::path(directory) / "truth";
+  fs::create_directories(truth);
+  for (const auto& [map, poses] : data.grid_truth)
+  {
+    std::ostringstream out;
+    out << "stamp,x,y,world_x,world_y\n";
+    for (const GridPoseTruth& p : poses)
+      out << formatRow("%.3f,%.3f,%.3f,%.3f", p.stamp, p.map_position.x(), p.map_position.y(),
+                       p.world.x())
+          << formatRow(",%.3f\n", p.world.y(), 0, 0, 0);
+    writeText(truth / ("grid_" + map + ".csv"), out.str());
+  }
+  std::ostringstream frames;
+  frames << "map,tx,ty,theta\n";
+  for (const MapFrame& f : data.frames)
+    frames << f.map
+           << formatRow(",%.4f,%.4f,%.6f\n", f.translation.x(), f.translation.y(), f.theta, 0);
+  writeText(truth / "frames.csv", frames.str());
+}
+
+std::vector<SurveyLocation> surveyLocations(const RadioModel& radio, const Card& card,
+                                            std::size_t count,
+                                            std::size_t observations_per_location, Rng& rng)
+{
+  std::vector<SurveyLocation> locations;
+  for (const Eigen::Vector2d& p : spacedPoints(radio.world().survey_routes, count))
+  {
+    SurveyLocation location;
+    location.position = p;
+    for (std::size_t k = 0; k < observations_per_location; ++k)
+      location.observations.push_back(radio.scan(p, card, rng));
+    locations.push_back(std::move(location));
+  }
+  return locations;
+}
+
+std::vector<SurveyLocation> surveyLocations(const std::string& world, std::size_t count,
+                                            std::size_t observations_per_location,
+                                            std::uint64_t seed)
+{
+  Rng root(seed);
+  const RadioModel radio(makeWorld(world), RadioParams{}, root.fork(1).next());
+  Rng scan_rng = root.fork(4);
+  return surveyLocations(radio, Card{"survey", 0.0}, count, observations_per_location, scan_rng);
+}
+
+}  // namespace sim
+}  // namespace wifi_map_merge

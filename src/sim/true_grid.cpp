@@ -1,0 +1,96 @@
+#include "wifi_map_merge/sim/true_grid.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+namespace wifi_map_merge
+{
+namespace sim
+{
+namespace
+{
+struct Beam
+{
+  Eigen::Vector2d from;  ///< map frame
+  Eigen::Vector2d to;
+  bool hit = false;  ///< false: no wall within range, `to` is at the maximum range
+};
+}  // namespace
+
+void writeTrueGridMap(const World& world, const RobotRun& robot, const TrueGridOptions& o,
+                      const std::string& folder)
+{
+  if (o.resolution <= 0.0 || o.spacing <= 0.0)
+    throw std::invalid_argument("true grid map: resolution and spacing must be > 0");
+  if (robot.stamps.empty())
+    throw std::invalid_argument("true grid map: robot " + robot.name + " has no scan");
+  // The drive between the first and the last WiFi scan, one sweep every `spacing` metres.
+  const double first = (robot.stamps.front() - robot.start_stamp) * robot.speed;
+  const double last = (robot.stamps.back() - robot.start_stamp) * robot.speed;
+  std::vector<Beam> beams;
+  Eigen::Vector2d low = Eigen::Vector2d::Constant(std::numeric_limits<double>::max()), high = -low;
+  for (double s = first; s <= last + 1e-9; s += o.spacing)
+  {
+    const Pose2 pose = robot.path.at(s);
+    const Eigen::Vector2d origin = robot.frame.toMap(pose.position);
+    for (int i = 0; i < o.laser.beams; ++i)
+    {
+      const double angle = pose.heading + o.laser.angle_min + i * o.laser.angleIncrement();
+      RayHit hit;
+      const bool found = world.castRay(pose.position, angle, o.laser.range_max, &hit);
+      const double range = found ? hit.range : o.laser.range_max;
+      const Eigen::Vector2d end =
+          pose.position + range * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+      beams.push_back({origin, robot.frame.toMap(end), found});
+      low = low.cwiseMin(origin).cwiseMin(beams.back().to);
+      high = high.cwiseMax(origin).cwiseMax(beams.back().to);
+    }
+  }
+  const Eigen::Vector2d map_origin = low - Eigen::Vector2d::Constant(0.5);
+  const int cols = static_cast<int>(std::ceil((high.x() - map_origin.x() + 0.5) / o.resolution));
+  const int rows = static_cast<int>(std::ceil((high.y() - map_origin.y() + 0.5) / o.resolution));
+  // map_server convention: row 0 is the top (largest y).
+  cv::Mat image(rows, cols, CV_8UC1, cv::Scalar(205));
+  const auto pixel = [&](const Eigen::Vector2d& p)
+  {
+    return cv::Point(
+        static_cast<int>(std::floor((p.x() - map_origin.x()) / o.resolution)),
+        rows - 1 - static_cast<int>(std::floor((p.y() - map_origin.y()) / o.resolution)));
+  };
+  // Free along every beam first, then the end points of beams that hit, so walls stay walls.
+  for (const Beam& b : beams)
+    cv::line(image, pixel(b.from), pixel(b.to), cv::Scalar(254), 1, cv::LINE_8);
+  for (const Beam& b : beams)
+    if (b.hit) image.at<std::uint8_t>(pixel(b.to)) = 0;
+
+  namespace fs = std::filesystem;
+  fs::create_directories(folder);
+  const std::string pgm = (fs::path(folder) / "map.pgm").string();
+  if (!cv::imwrite(pgm, image, {cv::IMWRITE_PXM_BINARY, 1}))
+    throw std::runtime_error(pgm + ": cannot write");
+  const std::string yaml_path = (fs::path(folder) / "map.yaml").string();
+  std::ofstream yaml(yaml_path);
+  char line[256];
+  std::snprintf(line, sizeof line, "image: map.pgm\nresolution: %.3f\norigin: [%.3f, %.3f, 0.0]\n",
+                o.resolution, map_origin.x(), map_origin.y());
+  yaml << line << "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  if (!yaml.flush()) throw std::runtime_error(yaml_path + ": cannot write");
+}
+
+void writeTrueGridMaps(const SimulatedTeam& team, const std::string& directory,
+                       const TrueGridOptions& options)
+{
+  for (const RobotRun& robot : team.robots)
+    if (!robot.camera)
+      writeTrueGridMap(team.world, robot, options,
+                       (std::filesystem::path(directory) / ("grid_" + robot.name)).string());
+}
+
+}  // namespace sim
+}  // namespace wifi_map_merge
