@@ -485,9 +485,8 @@ TEST(SimCommand, GenWritesADatasetAndRefusesBadOptions)
 
 TEST(SimRealData, Dsi1BecomesATwoRobotDataset)
 {
-  const fs::path data =
-      fs::path(WMM_SOURCE_DIR) / ".." / "shared" / "data" / "torres-sospedra-collection";
-  if (!fs::exists(data / "DSI1_train.csv.gz")) GTEST_SKIP() << "no " << data;
+  // The copy in test/data: the test runs without ../shared.
+  const fs::path data = fs::path(WMM_SOURCE_DIR) / "test" / "data" / "fingerprints";
   RealDataOptions o;
   o.name = "DSI1";
   o.data_directory = data.string();
