@@ -54,7 +54,7 @@ if [ -d "$data" ]; then
   /usr/bin/python3 "$root/bench/plot_fig3.py" "$out/fig3.csv" "$out/fig3.png" | tee -a "$summary"
 fi
 
-for component in grid_mapper appearance lcm merger; do
+for component in sim grid_mapper appearance lcm merger; do
   if [ -x "$root/bench/$component.sh" ]; then
     say "## $component"
     bash "$root/bench/$component.sh" "$out/$component" 2>&1 | tee -a "$summary"
