@@ -35,6 +35,9 @@
   <depend>cv_bridge</depend>
   <depend>eigen</depend>
   <depend>mrpt2</depend>
+  <depend>lcm</depend>
+  <depend>libssl-dev</depend>
+  <depend>zlib</depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>

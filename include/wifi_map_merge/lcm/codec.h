@@ -1,0 +1,56 @@
+// Between the wire and the engine: signing and verifying wmm messages, decoding them without
+// trusting a byte, and checking every field against the contract (shared/contract/FORMATS.md)
+// and the Limits. Each check returns an empty string or the reason a message is refused.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <wmm/heartbeat_t.hpp>
+#include <wmm/resend_request_t.hpp>
+#include <wmm/result_t.hpp>
+#include <wmm/vertex_t.hpp>
+
+#include "wifi_map_merge/core/wifi_types.h"
+#include "wifi_map_merge/lcm/auth.h"
+#include "wifi_map_merge/lcm/options.h"
+
+namespace wifi_map_merge::lcm_link
+{
+enum class DecodeStatus
+{
+  kOk,
+  kMalformed,  ///< not a message of this type, or a field breaks the rules
+  kBadTag      ///< authentication on and the tag is missing or wrong
+};
+
+/// Fills header.tag (or leaves it empty when auth is off) and encodes.
+template <class Message>
+Bytes encodeSigned(Message& message, const Authenticator& auth);
+
+/// Decodes exactly `size` bytes, checks the header and, when auth is on, the tag. `why` gets
+/// the reason of a refusal. Never throws.
+template <class Message>
+DecodeStatus decodeVerified(const std::uint8_t* data, std::size_t size, const Limits& limits,
+                            const Authenticator& auth, Message& message, std::string& why);
+
+std::string checkHeader(const wmm::header_t& header, const Limits& limits);
+/// `[a-z0-9_]+` up to max_length: robot ids become appearance-map names.
+bool isValidRobotId(const std::string& id, std::size_t max_length);
+std::string checkVertex(const wmm::vertex_t& message, const Limits& limits);
+std::string checkHeartbeat(const wmm::heartbeat_t& message, const Limits& limits);
+std::string checkResend(const wmm::resend_request_t& message, const Limits& limits);
+std::string checkResult(const wmm::result_t& message, const Limits& limits);
+/// Shared by heartbeat and resend: sorted, disjoint, non-negative, equal lengths.
+std::string checkRanges(const std::vector<std::int64_t>& first,
+                        const std::vector<std::int64_t>& last, const Limits& limits);
+bool looksLikeJpeg(const std::vector<std::uint8_t>& bytes);
+
+AppearanceVertex toAppearanceVertex(const wmm::vertex_t& message);
+/// Edges of the message as engine edges, source = the message's vertex.
+std::vector<AppearanceEdge> toAppearanceEdges(const wmm::vertex_t& message);
+
+}  // namespace wifi_map_merge::lcm_link
+
+#include "wifi_map_merge/lcm/codec_impl.h"

@@ -1,0 +1,525 @@
+#include "wifi_map_merge/lcm/vertex_receiver.h"
+
+#include <algorithm>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+
+#include "wifi_map_merge/lcm/codec.h"
+#include "wifi_map_merge/lcm/replay_window.h"
+
+namespace wifi_map_merge::lcm_link
+{
+namespace
+{
+bool inRanges(std::int64_t id, const std::vector<std::int64_t>& first,
+              const std::vector<std::int64_t>& last)
+{
+  const auto it = std::upper_bound(first.begin(), first.end(), id);
+  if (it == first.begin()) return false;
+  return last[static_cast<std::size_t>(it - first.begin()) - 1] >= id;
+}
+}  // namespace
+
+struct VertexReceiver::Impl
+{
+  struct Stream
+  {
+    StreamKey key;
+    std::set<std::int64_t> delivered;
+    std::map<std::int64_t, wmm::vertex_t> held;  ///< waiting for an edge's target
+    RangeSet missing;
+    std::int64_t announced = -1;
+    Bytes announced_digest;
+    bool superseded = false;
+    double backoff = 0.0;
+    double next_request = 0.0;
+    std::int64_t result_id = 0;  ///< latest published, 0: none
+    std::int64_t result_id_received = -1;
+    std::vector<wmm::result_t> result_parts;
+    double next_result_repeat = 0.0;
+  };
+  /// What a locked section found to report; fired after the lock is released.
+  struct Events
+  {
+    VertexCallback vertex_callback;
+    SessionCallback session_callback;
+    std::vector<ReceivedVertex> vertices;
+    std::vector<std::pair<StreamKey, std::optional<StreamKey>>> sessions;
+  };
+
+  Impl(Transport& transport, ReceiverOptions options);
+  std::int64_t publishResult(const StreamKey& stream,
+                             const std::vector<VertexPlacement>& placements);
+  void poll();
+  std::vector<StreamStatus> streams() const;
+  void handleVertex(const std::uint8_t* data, std::size_t size);
+  void handleHeartbeat(const std::uint8_t* data, std::size_t size);
+  bool admit(const wmm::header_t& header, DecodeStatus status, const std::string& why,
+             const char* what);
+  Stream* findOrCreateStream(const wmm::header_t& header, Events& events);
+  void acceptVertex(Stream& stream, wmm::vertex_t&& message, Events& events);
+  void deliver(Stream& stream, const wmm::vertex_t& message, Events& events);
+  void releaseHeld(Stream& stream, Events& events);
+  void applyHeartbeat(Stream& stream, const wmm::heartbeat_t& message, Events& events);
+  void requestMissing(Stream& stream, double now);
+  void repeatResult(Stream& stream, double now);
+  void fire(Events& events);
+  wmm::header_t nextHeader();
+  void log(LogLevel level, const std::string& text) const;
+
+  Transport& transport_;
+  ReceiverOptions options_;
+  StreamKey self_;
+  Authenticator auth_;
+  mutable std::mutex mutex_;
+  std::int64_t sequence_ = 0;
+  ReplayGuard replay_;
+  std::map<StreamKey, Stream> streams_;
+  std::map<std::string, std::int64_t> newest_session_;  ///< robot -> largest session id seen
+  VertexCallback vertex_callback_;
+  SessionCallback session_callback_;
+  ReceiverCounters counters_;
+};
+
+VertexReceiver::Impl::Impl(Transport& transport, ReceiverOptions options)
+    : transport_(transport),
+      options_(std::move(options)),
+      auth_(options_.key),
+      replay_(options_.limits.max_streams)
+{
+  if (!isValidRobotId(options_.robot_id, options_.limits.max_text_length))
+    throw std::invalid_argument("ReceiverOptions.robot_id '" + options_.robot_id +
+                                "' is not [a-z0-9_]+");
+  if (options_.session_id < 0)
+    throw std::invalid_argument("ReceiverOptions.session_id must not be negative");
+  if (!(options_.resend_initial_backoff > 0.0) ||
+      options_.resend_max_backoff < options_.resend_initial_backoff)
+    throw std::invalid_argument(
+        "ReceiverOptions.resend_initial_backoff must be > 0 and <= resend_max_backoff");
+  if (options_.session_id == 0) options_.session_id = newSessionId();
+  if (!options_.logger) options_.logger = stderrLogger();
+  if (!options_.clock) options_.clock = steadyClock();
+  self_ = {options_.robot_id, options_.session_id};
+  transport_.subscribe(options_.channels.vertex,
+                       [this](const std::string&, const std::uint8_t* data, std::size_t size)
+                       { handleVertex(data, size); });
+  transport_.subscribe(options_.channels.heartbeat,
+                       [this](const std::string&, const std::uint8_t* data, std::size_t size)
+                       { handleHeartbeat(data, size); });
+}
+
+void VertexReceiver::Impl::log(LogLevel level, const std::string& text) const
+{
+  options_.logger(level, "receiver: " + text);
+}
+
+wmm::header_t VertexReceiver::Impl::nextHeader()
+{
+  wmm::header_t header;
+  header.robot_id = self_.robot_id;
+  header.session_id = self_.session_id;
+  header.sequence = ++sequence_;
+  header.tag_size = 0;
+  return header;
+}
+
+bool VertexReceiver::Impl::admit(const wmm::header_t& header, DecodeStatus status,
+                                 const std::string& why, const char* what)
+{
+  if (status != DecodeStatus::kOk)
+  {
+    ++(status == DecodeStatus::kBadTag ? counters_.rejected_auth : counters_.rejected_malformed);
+    log(LogLevel::kWarn, std::string("refused ") + what + ": " + why);
+    return false;
+  }
+  if (!replay_.accept(header.robot_id, header.session_id, header.sequence))
+  {
+    ++counters_.replayed;
+    log(LogLevel::kDebug, std::string("dropped ") + what + " of " + header.robot_id + "/" +
+                              std::to_string(header.session_id) + " #" +
+                              std::to_string(header.sequence) + ": sequence seen before");
+    return false;
+  }
+  return true;
+}
+
+VertexReceiver::Impl::Stream* VertexReceiver::Impl::findOrCreateStream(const wmm::header_t& header,
+                                                                       Events& events)
+{
+  const StreamKey key{header.robot_id, header.session_id};
+  auto found = streams_.find(key);
+  if (found != streams_.end()) return &found->second;
+  if (streams_.size() >= options_.limits.max_streams)
+  {
+    ++counters_.rejected_limits;
+    log(LogLevel::kError, "refused stream " + key.str() + ": already " +
+                              std::to_string(streams_.size()) + " streams (Limits.max_streams)");
+    return nullptr;
+  }
+  Stream& stream = streams_[key];
+  stream.key = key;
+  ++counters_.streams;
+  std::optional<StreamKey> superseded;
+  const auto newest = newest_session_.find(key.robot_id);
+  if (newest == newest_session_.end() || newest->second < key.session_id)
+  {
+    if (newest != newest_session_.end())
+    {
+      superseded = StreamKey{key.robot_id, newest->second};
+      streams_[*superseded].superseded = true;
+      ++counters_.sessions_superseded;
+    }
+    newest_session_[key.robot_id] = key.session_id;
+  }
+  else
+  {
+    stream.superseded = true;  // a late start of a session older than one we know
+    ++counters_.sessions_superseded;
+  }
+  log(LogLevel::kInfo, "new stream " + key.str() +
+                           (superseded ? ", supersedes " + superseded->str() : std::string()));
+  events.sessions.emplace_back(key, superseded);
+  return &stream;
+}
+
+void VertexReceiver::Impl::handleVertex(const std::uint8_t* data, std::size_t size)
+{
+  wmm::vertex_t message;
+  std::string why;
+  DecodeStatus status = decodeVerified(data, size, options_.limits, auth_, message, why);
+  if (status == DecodeStatus::kOk)
+  {
+    why = checkVertex(message, options_.limits);
+    if (!why.empty()) status = DecodeStatus::kMalformed;
+  }
+  Events events;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++counters_.received;
+    if (!admit(message.header, status, why, "vertex")) return;
+    Stream* stream = findOrCreateStream(message.header, events);
+    if (stream != nullptr) acceptVertex(*stream, std::move(message), events);
+    events.vertex_callback = vertex_callback_;
+    events.session_callback = session_callback_;
+  }
+  fire(events);
+}
+
+void VertexReceiver::Impl::acceptVertex(Stream& stream, wmm::vertex_t&& message, Events& events)
+{
+  const std::int64_t id = message.vertex_id;
+  if (stream.delivered.count(id) != 0 || stream.held.count(id) != 0)
+  {
+    ++counters_.duplicates;
+    return;
+  }
+  if (stream.delivered.size() + stream.held.size() >= options_.limits.max_vertices_per_stream)
+  {
+    ++counters_.rejected_limits;
+    log(LogLevel::kError, "refused vertex " + std::to_string(id) + " of " + stream.key.str() +
+                              ": Limits.max_vertices_per_stream reached");
+    return;
+  }
+  if (stream.missing.contains(id))
+  {
+    stream.missing.erase(id);
+    stream.backoff = 0.0;  // progress: the next gap is asked for after the initial backoff
+  }
+  std::vector<std::int64_t> absent;
+  for (const std::int64_t target : message.edge_target)
+    if (stream.delivered.count(target) == 0) absent.push_back(target);
+  if (absent.empty())
+  {
+    deliver(stream, message, events);
+    releaseHeld(stream, events);
+    return;
+  }
+  if (stream.held.size() >= options_.limits.max_held_vertices)
+  {
+    ++counters_.rejected_limits;
+    log(LogLevel::kError, "refused vertex " + std::to_string(id) + " of " + stream.key.str() +
+                              ": Limits.max_held_vertices wait for edges already");
+    return;
+  }
+  // Edges only point to vertices the sender published before, so the absent ones are lost
+  // or late: hold this vertex and ask for them.
+  for (const std::int64_t target : absent)
+    if (stream.held.count(target) == 0) stream.missing.insert({target, target});
+  stream.held.emplace(id, std::move(message));
+  ++counters_.held;
+}
+
+void VertexReceiver::Impl::deliver(Stream& stream, const wmm::vertex_t& message, Events& events)
+{
+  stream.delivered.insert(message.vertex_id);
+  ++counters_.delivered;
+  events.vertices.push_back(
+      {stream.key, toAppearanceVertex(message), toAppearanceEdges(message), message.thumbnail});
+}
+
+void VertexReceiver::Impl::releaseHeld(Stream& stream, Events& events)
+{
+  // Targets have smaller ids, so one pass in id order releases whole chains.
+  for (auto it = stream.held.begin(); it != stream.held.end();)
+  {
+    const auto& targets = it->second.edge_target;
+    const bool ready = std::all_of(targets.begin(), targets.end(), [&stream](std::int64_t t)
+                                   { return stream.delivered.count(t) != 0; });
+    if (!ready)
+    {
+      ++it;
+      continue;
+    }
+    deliver(stream, it->second, events);
+    it = stream.held.erase(it);
+  }
+}
+
+void VertexReceiver::Impl::handleHeartbeat(const std::uint8_t* data, std::size_t size)
+{
+  wmm::heartbeat_t message;
+  std::string why;
+  DecodeStatus status = decodeVerified(data, size, options_.limits, auth_, message, why);
+  if (status == DecodeStatus::kOk)
+  {
+    why = checkHeartbeat(message, options_.limits);
+    if (!why.empty()) status = DecodeStatus::kMalformed;
+  }
+  Events events;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++counters_.received;
+    if (!admit(message.header, status, why, "heartbeat")) return;
+    Stream* stream = findOrCreateStream(message.header, events);
+    if (stream != nullptr) applyHeartbeat(*stream, message, events);
+    events.vertex_callback = vertex_callback_;
+    events.session_callback = session_callback_;
+  }
+  fire(events);
+}
+
+void VertexReceiver::Impl::applyHeartbeat(Stream& stream, const wmm::heartbeat_t& message,
+                                          Events& events)
+{
+  ++counters_.heartbeats;
+  const double now = options_.clock();
+  stream.announced = message.vertex_count;
+  stream.result_id_received = std::max(stream.result_id_received, message.result_id_received);
+  stream.announced_digest.assign(message.ranges_digest, message.ranges_digest + 32);
+  if (message.num_ranges > 0 || message.total_ranges == 0)
+  {
+    // The ids this page speaks for: everything from the previous page's end to its own end.
+    const bool first_page = message.first_range_index == 0;
+    const bool last_page = message.first_range_index + message.num_ranges == message.total_ranges;
+    const std::int64_t span_first = first_page ? 0 : message.range_first.front();
+    const std::int64_t span_last =
+        last_page ? std::numeric_limits<std::int64_t>::max() : message.range_last.back();
+    stream.missing.eraseSpan(span_first, span_last);
+    for (int i = 0; i < message.num_ranges; ++i)
+      for (const IdRange& gap : missingIn({message.range_first[i], message.range_last[i]},
+                                          stream.delivered, options_.limits.max_ranges_per_message))
+        stream.missing.insert(gap);
+    for (auto& [id, held] : stream.held)
+    {
+      stream.missing.erase(id);
+      // An edge to an id this page says was never sent can never be satisfied.
+      for (std::size_t e = 0; e < held.edge_target.size();)
+      {
+        const std::int64_t target = held.edge_target[e];
+        if (target < span_first || target > span_last || stream.delivered.count(target) != 0 ||
+            inRanges(target, message.range_first, message.range_last))
+        {
+          ++e;
+          continue;
+        }
+        ++counters_.edges_rejected;
+        log(LogLevel::kWarn, "vertex " + std::to_string(id) + " of " + stream.key.str() +
+                                 ": dropped its edge to " + std::to_string(target) +
+                                 ", a vertex the robot never sent");
+        held.edge_target.erase(held.edge_target.begin() + static_cast<long>(e));
+        held.edge_weight.erase(held.edge_weight.begin() + static_cast<long>(e));
+        held.num_edges = static_cast<std::int16_t>(held.edge_target.size());
+        stream.missing.erase(target);
+      }
+    }
+    releaseHeld(stream, events);
+  }
+  requestMissing(stream, now);
+  if (message.result_id_received < stream.result_id) repeatResult(stream, now);
+}
+
+void VertexReceiver::Impl::requestMissing(Stream& stream, double now)
+{
+  if (stream.superseded || stream.missing.empty() || now < stream.next_request) return;
+  const std::vector<IdRange> ranges = stream.missing.ranges(options_.limits.max_ranges_per_message);
+  wmm::resend_request_t message;
+  message.header = nextHeader();
+  message.target_robot_id = stream.key.robot_id;
+  message.target_session_id = stream.key.session_id;
+  for (const IdRange& range : ranges)
+  {
+    message.range_first.push_back(range.first);
+    message.range_last.push_back(range.last);
+    counters_.resend_ids_requested += static_cast<std::uint64_t>(range.last - range.first) + 1;
+  }
+  message.num_ranges = static_cast<std::int16_t>(ranges.size());
+  transport_.publish(options_.channels.resend, encodeSigned(message, auth_));
+  ++counters_.resend_requests_sent;
+  stream.backoff = stream.backoff == 0.0
+                       ? options_.resend_initial_backoff
+                       : std::min(2.0 * stream.backoff, options_.resend_max_backoff);
+  stream.next_request = now + stream.backoff;
+}
+
+std::int64_t VertexReceiver::Impl::publishResult(const StreamKey& key,
+                                                 const std::vector<VertexPlacement>& placements)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto found = streams_.find(key);
+  if (found == streams_.end())
+    throw std::invalid_argument("publishResult: unknown stream " + key.str());
+  Stream& stream = found->second;
+  const std::size_t per_part = options_.limits.max_placements_per_part;
+  const std::size_t num_parts =
+      std::max<std::size_t>(1, (placements.size() + per_part - 1) / per_part);
+  if (num_parts > options_.limits.max_result_parts)
+    throw std::invalid_argument("publishResult: " + std::to_string(placements.size()) +
+                                " placements need more than Limits.max_result_parts parts");
+  std::vector<wmm::result_t> parts(num_parts);
+  for (std::size_t p = 0; p < num_parts; ++p)
+  {
+    wmm::result_t& part = parts[p];
+    part.header.robot_id = self_.robot_id;  // sized like the header repeatResult() writes
+    part.header.session_id = self_.session_id;
+    part.header.sequence = 1;
+    part.header.tag_size = 0;
+    part.target_robot_id = key.robot_id;
+    part.target_session_id = key.session_id;
+    part.result_id = stream.result_id + 1;
+    part.part = static_cast<std::int16_t>(p);
+    part.num_parts = static_cast<std::int16_t>(num_parts);
+    const std::size_t end = std::min(placements.size(), (p + 1) * per_part);
+    for (std::size_t i = p * per_part; i < end; ++i)
+    {
+      const VertexPlacement& in = placements[i];
+      wmm::placement_t out;
+      out.vertex_id = static_cast<std::int64_t>(in.id);
+      out.map_name = in.grid_map;
+      out.x = in.placed() ? in.position.x() : 0.0;
+      out.y = in.placed() ? in.position.y() : 0.0;
+      out.confidence = in.overlap_confidence;
+      out.sigma = in.position_sigma;
+      part.placements.push_back(out);
+    }
+    part.num_placements = static_cast<std::int16_t>(part.placements.size());
+    const std::string error = checkResult(part, options_.limits);
+    if (!error.empty())
+      throw std::invalid_argument("publishResult for " + key.str() + ": " + error);
+    if (static_cast<std::size_t>(part.getEncodedSize()) + kTagSize >
+        options_.limits.max_message_bytes)
+      throw std::invalid_argument("publishResult for " + key.str() +
+                                  ": a part exceeds Limits.max_message_bytes");
+  }
+  stream.result_id += 1;
+  stream.result_parts = std::move(parts);
+  stream.next_result_repeat = 0.0;
+  repeatResult(stream, options_.clock());
+  return stream.result_id;
+}
+
+void VertexReceiver::Impl::repeatResult(Stream& stream, double now)
+{
+  if (stream.result_id == 0 || now < stream.next_result_repeat) return;
+  for (wmm::result_t& part : stream.result_parts)
+  {
+    part.header = nextHeader();
+    transport_.publish(options_.channels.result, encodeSigned(part, auth_));
+    ++counters_.results_published;
+  }
+  stream.next_result_repeat = now + options_.result_repeat_interval;
+}
+
+void VertexReceiver::Impl::poll()
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  const double now = options_.clock();
+  for (auto& entry : streams_) requestMissing(entry.second, now);
+}
+
+void VertexReceiver::Impl::fire(Events& events)
+{
+  if (events.session_callback)
+    for (const auto& [stream, superseded] : events.sessions)
+      events.session_callback(stream, superseded);
+  if (events.vertex_callback)
+    for (const ReceivedVertex& vertex : events.vertices) events.vertex_callback(vertex);
+}
+
+std::vector<StreamStatus> VertexReceiver::Impl::streams() const
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<StreamStatus> out;
+  for (const auto& [key, stream] : streams_)
+  {
+    StreamStatus status;
+    status.stream = key;
+    status.delivered = stream.delivered.size();
+    status.held = stream.held.size();
+    status.announced = stream.announced;
+    status.in_sync = stream.announced >= 0 &&
+                     static_cast<std::int64_t>(stream.delivered.size()) == stream.announced &&
+                     rangesDigest(toRanges(stream.delivered)) == stream.announced_digest;
+    status.superseded = stream.superseded;
+    status.missing = stream.missing.ranges(std::numeric_limits<std::size_t>::max());
+    status.result_id = stream.result_id;
+    status.result_id_received = stream.result_id_received;
+    out.push_back(status);
+  }
+  return out;
+}
+
+VertexReceiver::VertexReceiver(Transport& transport, ReceiverOptions options)
+    : impl_(std::make_unique<Impl>(transport, std::move(options)))
+{
+}
+
+VertexReceiver::~VertexReceiver() = default;
+
+void VertexReceiver::onVertex(VertexCallback callback)
+{
+  std::lock_guard<std::mutex> lock(impl_->mutex_);
+  impl_->vertex_callback_ = std::move(callback);
+}
+
+void VertexReceiver::onSession(SessionCallback callback)
+{
+  std::lock_guard<std::mutex> lock(impl_->mutex_);
+  impl_->session_callback_ = std::move(callback);
+}
+
+std::int64_t VertexReceiver::publishResult(const StreamKey& stream,
+                                           const std::vector<VertexPlacement>& placements)
+{
+  return impl_->publishResult(stream, placements);
+}
+
+void VertexReceiver::poll()
+{
+  impl_->poll();
+}
+
+ReceiverCounters VertexReceiver::counters() const
+{
+  std::lock_guard<std::mutex> lock(impl_->mutex_);
+  return impl_->counters_;
+}
+
+std::vector<StreamStatus> VertexReceiver::streams() const
+{
+  return impl_->streams();
+}
+
+}  // namespace wifi_map_merge::lcm_link

@@ -1,0 +1,178 @@
+// rostest of the appearance_mapper node (test/appearance/appearance_mapper.test) and of the
+// nodelet (appearance_mapper_nodelet.test): publishes a procedural camera sequence and WiFi
+// scans once the mapper has subscribed, then checks ~status, the folder ~save writes (read back
+// by the engine's reader), the vertices published over LCM, that a bad image is rejected
+// without losing anything, and that a mapper given a bad parameter does not start.
+#include <diagnostic_msgs/DiagnosticStatus.h>
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/image_encodings.h>
+#include <unistd.h>
+
+#include <cv_bridge/cv_bridge.h>
+#include <filesystem>
+#include <map>
+#include <mutex>
+
+#include "wifi_map_merge/SaveMap.h"
+#include "wifi_map_merge/WifiScan.h"
+#include "wifi_map_merge/appearance/synthetic_scenes.h"
+#include "wifi_map_merge/core/dataset_io.h"
+#include "wifi_map_merge/lcm/lcm_transport.h"
+#include "wifi_map_merge/lcm/vertex_receiver.h"
+
+namespace
+{
+namespace app = wifi_map_merge::appearance;
+namespace ll = wifi_map_merge::lcm_link;
+
+/// Spins until `done` or the bound (a bound on a failing test, not a speed requirement).
+template <class Done>
+bool spinUntil(Done done, double bound_seconds = 120.0)
+{
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(bound_seconds);
+  while (!done() && ros::ok() && ros::WallTime::now() < end)
+  {
+    ros::spinOnce();
+    ros::WallDuration(0.02).sleep();
+  }
+  return done();
+}
+
+std::string valueOf(const diagnostic_msgs::DiagnosticStatus& status, const std::string& key)
+{
+  for (const auto& entry : status.values)
+    if (entry.key == key) return entry.value;
+  return "";
+}
+
+wifi_map_merge::WifiScan scanAt(double stamp, int i)
+{
+  wifi_map_merge::WifiScan scan;
+  scan.header.stamp = ros::Time(stamp);
+  wifi_map_merge::WifiAccessPoint access_point;
+  access_point.bssid = "a4:2b:8c:00:00:01";
+  access_point.rssi = -40.0f - static_cast<float>(i);
+  scan.access_points.push_back(access_point);
+  return scan;
+}
+}  // namespace
+
+TEST(AppearanceMapperNode, BuildsSavesAndPublishesOverLcm)
+{
+  ros::NodeHandle nh;
+  // The URL the mapper under test publishes on (the .test file gives each variant its own).
+  const std::string url =
+      ros::NodeHandle("~").param<std::string>("lcm_url", "udpm://239.255.76.67:7683?ttl=0");
+  ll::LcmTransport transport(url);
+  ll::ReceiverOptions options;
+  options.channels = ll::Channels::withPrefix("RTEST_");
+  ll::VertexReceiver receiver(transport, options);
+  std::mutex mutex;
+  std::map<wifi_map_merge::VertexId, ll::ReceivedVertex> over_lcm;
+  receiver.onVertex(
+      [&](const ll::ReceivedVertex& vertex)
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        over_lcm[vertex.vertex.id] = vertex;
+      });
+  ll::LcmLoop loop(transport, [&] { receiver.poll(); });
+
+  diagnostic_msgs::DiagnosticStatus status;
+  ros::Subscriber status_subscriber = nh.subscribe<diagnostic_msgs::DiagnosticStatus>(
+      "appearance_mapper/status", 10,
+      [&](const diagnostic_msgs::DiagnosticStatusConstPtr& message) { status = *message; });
+  ros::Publisher images = nh.advertise<sensor_msgs::Image>("camera/image_raw", 50);
+  ros::Publisher wifi = nh.advertise<wifi_map_merge::WifiScan>("wifi", 50);
+  ASSERT_TRUE(spinUntil(
+      [&]
+      {
+        return images.getNumSubscribers() > 0 && wifi.getNumSubscribers() > 0 &&
+               status_subscriber.getNumPublishers() > 0;
+      }))
+      << "appearance_mapper did not subscribe";
+
+  const std::vector<cv::Mat> frames = app::SyntheticWorld(5).sequence(10, 40.0);
+  const double t0 = 1000.0;
+  // A mono8 image with a height but no pixels: rejected, counted, and nothing lost.
+  sensor_msgs::Image broken;
+  broken.header.stamp = ros::Time(t0 - 5.0);
+  broken.encoding = sensor_msgs::image_encodings::MONO8;
+  broken.width = broken.height = broken.step = 64;
+  images.publish(broken);
+  for (std::size_t i = 0; i < frames.size(); ++i)
+  {
+    wifi.publish(scanAt(t0 + i - 0.1, static_cast<int>(i)));
+    std_msgs::Header header;
+    header.stamp = ros::Time(t0 + i);
+    images.publish(cv_bridge::CvImage(header, "bgr8", frames[i]).toImageMsg());
+    ros::WallDuration(0.05).sleep();  // pacing only: the node's queue keeps 20 keyframes
+  }
+  wifi.publish(scanAt(t0 + frames.size(), 50));  // settles the last vertex
+
+  ASSERT_TRUE(spinUntil([&] { return valueOf(status, "settled_vertices") == "10"; }))
+      << "settled: " << valueOf(status, "settled_vertices");
+  EXPECT_EQ(valueOf(status, "rejected"), "1");
+  EXPECT_EQ(status.level, diagnostic_msgs::DiagnosticStatus::WARN);
+
+  const std::string folder = (std::filesystem::temp_directory_path() /
+                              ("wmm_rostest_" + std::to_string(getpid())) / "appearance_rt")
+                                 .string();
+  wifi_map_merge::SaveMap save;
+  save.request.directory = folder;
+  ASSERT_TRUE(ros::service::call("appearance_mapper/save", save));
+  ASSERT_TRUE(save.response.success) << save.response.message;
+  const wifi_map_merge::AppearanceMap map = wifi_map_merge::readAppearanceMap(folder, "rt");
+  ASSERT_EQ(map.vertices.size(), 10u);
+  for (const auto& vertex : map.vertices)
+  {
+    ASSERT_EQ(vertex.readings.size(), 1u);
+    EXPECT_DOUBLE_EQ(vertex.readings[0].rssi, -40.0 - static_cast<double>(vertex.id));
+    EXPECT_TRUE(std::filesystem::exists(folder + "/images/" + std::to_string(vertex.id) + ".jpg"));
+  }
+  std::map<std::pair<wifi_map_merge::VertexId, wifi_map_merge::VertexId>, double> edges;
+  for (const auto& edge : map.edges)
+    edges[{std::min(edge.source, edge.target), std::max(edge.source, edge.target)}] = edge.weight;
+  for (wifi_map_merge::VertexId i = 0; i + 1 < 10; ++i)
+    EXPECT_TRUE(edges.count({i, i + 1})) << "no edge " << i << "-" << i + 1;
+
+  // Every vertex over LCM, with the same WiFi, edges and a thumbnail.
+  ASSERT_TRUE(spinUntil(
+      [&]
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        return over_lcm.size() == 10;
+      }))
+      << "vertices over LCM: " << over_lcm.size();
+  std::lock_guard<std::mutex> lock(mutex);
+  std::size_t lcm_edges = 0;
+  for (const auto& [id, vertex] : over_lcm)
+  {
+    EXPECT_EQ(vertex.stream.robot_id, "rt_cam");
+    ASSERT_EQ(vertex.vertex.readings.size(), 1u);
+    EXPECT_DOUBLE_EQ(vertex.vertex.readings[0].rssi, -40.0 - static_cast<double>(id));
+    EXPECT_FALSE(vertex.thumbnail_jpeg.empty());
+    for (const auto& edge : vertex.edges)
+    {
+      EXPECT_EQ(edges.at({edge.target, edge.source}), edge.weight);
+      ++lcm_edges;
+    }
+  }
+  EXPECT_EQ(lcm_edges, map.edges.size());
+  EXPECT_EQ(receiver.counters().rejected_malformed, 0u);
+  std::filesystem::remove_all(std::filesystem::path(folder).parent_path());
+}
+
+TEST(AppearanceMapperNode, BadParameterStopsTheNode)
+{
+  // bad_mapper (similarity_threshold 0) must have exited instead of serving ~save.
+  EXPECT_FALSE(ros::service::waitForService("bad_mapper/save", ros::Duration(3.0)));
+}
+
+int main(int argc, char** argv)
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "appearance_mapper_rostest");
+  return RUN_ALL_TESTS();
+}
