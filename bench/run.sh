@@ -54,11 +54,17 @@ if [ -d "$data" ]; then
   /usr/bin/python3 "$root/bench/plot_fig3.py" "$out/fig3.csv" "$out/fig3.png" | tee -a "$summary"
 fi
 
-for component in sim grid_mapper appearance lcm merger; do
-  if [ -x "$root/bench/$component.sh" ]; then
-    say "## $component"
-    bash "$root/bench/$component.sh" "$out/$component" 2>&1 | tee -a "$summary"
-  fi
-done
+# The components' own benches, each with its defaults (quick: fewer images and vertices).
+component_bench() {  # name, arguments...
+  local name=$1; shift
+  [ -x "$root/bench/$name.sh" ] || return 0
+  say "## $name"
+  WMM="$wmm" bash "$root/bench/$name.sh" "$@" 2>&1 | tee -a "$summary" || say "$name bench: FAILED"
+}
+component_bench sim "$out/sim"
+component_bench grid_mapper
+if [ "$quick" = 1 ]; then component_bench appearance 100,250 50; else component_bench appearance; fi
+if [ "$quick" = 1 ]; then component_bench lcm 500; else component_bench lcm; fi
+component_bench merger "$out/merger"
 rm -f "$out/.time" "$out/.stdout" "$out/.stderr"
 echo "bench: results in $out"

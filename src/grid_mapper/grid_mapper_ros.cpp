@@ -1,0 +1,220 @@
+#include "wifi_map_merge/grid_mapper/grid_mapper_ros.h"
+
+#include <geometry_msgs/TransformStamped.h>
+#include <cstdlib>
+#include <filesystem>
+
+#include "wifi_map_merge/grid_mapper/conversions.h"
+
+namespace wifi_map_merge
+{
+namespace grid_mapper
+{
+namespace
+{
+std::string defaultOutputDirectory(const std::string& map_name)
+{
+  const char* ros_home = std::getenv("ROS_HOME");
+  const char* home = std::getenv("HOME");
+  const std::filesystem::path base =
+      ros_home ? ros_home : (std::filesystem::path(home ? home : "/tmp") / ".ros");
+  return (base / "wifi_map_merge" / ("grid_" + map_name)).string();
+}
+
+/// Same scans at the same positions and the same clusters: nothing new for the merger.
+bool sameContent(const WifiMap& a, const WifiMap& b)
+{
+  if (a.scans.size() != b.scans.size() || a.cluster_centroids != b.cluster_centroids) return false;
+  for (std::size_t i = 0; i < a.scans.size(); ++i)
+    if (a.scans[i].stamp != b.scans[i].stamp || a.scans[i].x != b.scans[i].x ||
+        a.scans[i].y != b.scans[i].y || a.scans[i].cluster != b.scans[i].cluster)
+      return false;
+  return true;
+}
+
+void requirePositive(double value, const std::string& name)
+{
+  if (!(value > 0.0)) throw std::invalid_argument("parameter ~" + name + " must be > 0");
+}
+}  // namespace
+
+RosParams readParams(const ros::NodeHandle& pnh)
+{
+  RosParams params;
+  PipelineParams& p = params.pipeline;
+  pnh.param("map_name", p.map_name, p.map_name);
+  pnh.param("map_frame", p.map_frame, p.map_frame);
+  pnh.param("odom_frame", p.odom_frame, p.odom_frame);
+  pnh.param("base_frame", p.base_frame, p.base_frame);
+  pnh.param("slam_config", p.slam_config, p.slam_config);
+  pnh.param("tf_timeout", p.tf_timeout, p.tf_timeout);
+  pnh.param("log_throttle_period", p.log_throttle_period, p.log_throttle_period);
+  pnh.param("max_interpolation_gap", p.wifi.max_interpolation_gap, p.wifi.max_interpolation_gap);
+  pnh.param("max_extrapolation", p.wifi.max_extrapolation, p.wifi.max_extrapolation);
+  pnh.param("cluster_max_diameter", p.wifi.clustering.max_diameter, p.wifi.clustering.max_diameter);
+  int min_size = static_cast<int>(p.wifi.clustering.min_size);
+  pnh.param("cluster_min_size", min_size, min_size);
+  if (min_size < 1) throw std::invalid_argument("parameter ~cluster_min_size must be >= 1");
+  p.wifi.clustering.min_size = static_cast<std::size_t>(min_size);
+  pnh.param("output_directory", params.output_directory, std::string());
+  pnh.param("journal", params.journal, params.journal);
+  pnh.param("save_on_shutdown", params.save_on_shutdown, params.save_on_shutdown);
+  pnh.param("map_publish_rate", params.map_publish_rate, params.map_publish_rate);
+  pnh.param("wifi_map_publish_rate", params.wifi_map_publish_rate, params.wifi_map_publish_rate);
+  pnh.param("tf_publish_rate", params.tf_publish_rate, params.tf_publish_rate);
+  pnh.param("transform_tolerance", params.transform_tolerance, params.transform_tolerance);
+
+  validate(p);
+  requirePositive(params.map_publish_rate, "map_publish_rate");
+  requirePositive(params.wifi_map_publish_rate, "wifi_map_publish_rate");
+  requirePositive(params.tf_publish_rate, "tf_publish_rate");
+  if (!(params.transform_tolerance >= 0.0))
+    throw std::invalid_argument("parameter ~transform_tolerance must be >= 0");
+  if (params.output_directory.empty()) params.output_directory = defaultOutputDirectory(p.map_name);
+  if (params.journal) p.journal_directory = params.output_directory;
+  return params;
+}
+
+GridMapperRos::GridMapperRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
+    : params_(readParams(private_nh)), tf_listener_(tf_buffer_)
+{
+  auto sink = [](Severity severity, const std::string& line)
+  {
+    if (severity == Severity::kError)
+      ROS_ERROR_STREAM(line);
+    else if (severity == Severity::kWarning)
+      ROS_WARN_STREAM(line);
+    else
+      ROS_INFO_STREAM(line);
+  };
+  pipeline_ = std::make_unique<GridMapperPipeline>(params_.pipeline, tf_buffer_, sink);
+  map_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
+  wifi_map_pub_ = nh.advertise<WifiMap>("wifi_map", 1, true);
+  scan_sub_ = nh.subscribe("scan", 50, &GridMapperRos::onLaserScan, this);
+  wifi_sub_ = nh.subscribe("wifi", 50, &GridMapperRos::onWifiScan, this);
+  save_srv_ = nh.advertiseService("save_map", &GridMapperRos::onSaveMap, this);
+  process_timer_ = nh.createTimer(ros::Duration(0.05), &GridMapperRos::onProcessTimer, this);
+  map_timer_ = nh.createTimer(ros::Duration(1.0 / params_.map_publish_rate),
+                              &GridMapperRos::onMapTimer, this);
+  wifi_map_timer_ = nh.createTimer(ros::Duration(1.0 / params_.wifi_map_publish_rate),
+                                   &GridMapperRos::onWifiMapTimer, this);
+  tf_timer_ =
+      nh.createTimer(ros::Duration(1.0 / params_.tf_publish_rate), &GridMapperRos::onTfTimer, this);
+  ROS_INFO_STREAM("grid_mapper: map '" << params_.pipeline.map_name << "', SLAM config "
+                                       << params_.pipeline.slam_config << ", saving to "
+                                       << params_.output_directory);
+}
+
+GridMapperRos::~GridMapperRos()
+{
+  if (!params_.save_on_shutdown) return;
+  try
+  {
+    save(params_.output_directory);
+  }
+  catch (const std::exception& error)
+  {
+    // The journal in output_directory still holds every WiFi scan and SLAM pose.
+    ROS_ERROR_STREAM("grid_mapper: saving on shutdown failed: " << error.what());
+  }
+}
+
+void GridMapperRos::save(const std::string& directory)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  pipeline_->save(directory);
+  const auto& counters = pipeline_->counters();
+  ROS_INFO_STREAM("grid_mapper: saved map.yaml, map.pgm, wifi.csv to "
+                  << directory << " (" << counters.laser_processed << " laser scans, "
+                  << counters.wifi_accepted << " WiFi scans accepted, " << counters.wifi_rejected
+                  << " refused)");
+}
+
+void GridMapperRos::processQueued()
+{
+  if (!pipeline_->processReady().empty()) publishMapToOdom();
+}
+
+void GridMapperRos::onLaserScan(const sensor_msgs::LaserScan::ConstPtr& scan)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  pipeline_->addLaserScan(*scan);
+  processQueued();
+}
+
+void GridMapperRos::onWifiScan(const WifiScan::ConstPtr& scan)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  pipeline_->addWifiScan(*scan);
+}
+
+void GridMapperRos::onProcessTimer(const ros::TimerEvent&)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  processQueued();
+}
+
+void GridMapperRos::onMapTimer(const ros::TimerEvent&)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  // Refreshed at ~map_publish_rate (stamped now) once the first scan is in, changed or not,
+  // so a late subscriber and a stale-map watchdog both see a live map.
+  if (pipeline_->counters().laser_processed == 0) return;
+  map_pub_.publish(pipeline_->occupancyGrid(ros::Time::now()));
+}
+
+void GridMapperRos::onWifiMapTimer(const ros::TimerEvent&)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  pipeline_->refreshKeyframes();
+  // Republished whenever a scan was added or a SLAM correction moved one, not otherwise.
+  WifiMap msg = pipeline_->wifiMapMsg(ros::Time::now(), false);
+  if (published_wifi_map_ && sameContent(msg, *published_wifi_map_)) return;
+  wifi_map_pub_.publish(msg);
+  published_wifi_map_ = std::move(msg);
+}
+
+void GridMapperRos::onTfTimer(const ros::TimerEvent&)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  publishMapToOdom();
+}
+
+void GridMapperRos::publishMapToOdom()
+{
+  const auto map_to_odom = pipeline_->mapToOdom();
+  if (!map_to_odom) return;
+  geometry_msgs::TransformStamped transform;
+  transform.header.frame_id = params_.pipeline.map_frame;
+  transform.child_frame_id = params_.pipeline.odom_frame;
+  // Future-dated like gmapping/slam_toolbox so that lookups at "now" find it.
+  transform.header.stamp = ros::Time::now() + ros::Duration(params_.transform_tolerance);
+  // tf2 drops (and warns about) a second transform at the same stamp: with simulated time the
+  // clock may not advance between two sends.
+  if (transform.header.stamp <= last_tf_stamp_) return;
+  last_tf_stamp_ = transform.header.stamp;
+  transform.transform = toTransformMsg(*map_to_odom);
+  tf_broadcaster_.sendTransform(transform);
+}
+
+bool GridMapperRos::onSaveMap(SaveMap::Request& request, SaveMap::Response& response)
+{
+  const std::string directory =
+      request.directory.empty() ? params_.output_directory : request.directory;
+  try
+  {
+    save(directory);
+    response.success = true;
+    response.message = "saved to " + directory;
+  }
+  catch (const std::exception& error)
+  {
+    response.success = false;
+    response.message = "saving to " + directory + " failed: " + error.what();
+    ROS_ERROR_STREAM("grid_mapper: " << response.message);
+  }
+  return true;
+}
+
+}  // namespace grid_mapper
+}  // namespace wifi_map_merge
