@@ -1,0 +1,148 @@
+// The engine run live: vertices merge incrementally on a merge thread, grid models train on a
+// training thread (only when a grid robot's WiFi map really changed), and every caller returns
+// at once. Each merge produces an immutable snapshot handed to a callback. ROS-free.
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "wifi_map_merge/core/merger.h"
+
+namespace wifi_map_merge::merger
+{
+using SteadyTime = std::chrono::steady_clock::time_point;
+
+struct LiveMergerOptions
+{
+  EngineOptions engine;
+  /// Seconds: least time between two incremental merges (vertices arriving meanwhile are
+  /// merged together); bounds the CPU a fast camera robot can take.
+  double min_merge_interval = 0.0;
+  /// Seconds without new input after which a full merge from scratch runs (so the published
+  /// map converges to the batch answer of `wmm merge`); <= 0: never automatically.
+  double idle_full_merge_delay = 1.0;
+  /// Seconds: least time between two trainings of one grid map (a growing WiFi map is
+  /// republished often; the newest waits and wins).
+  double min_train_interval = 0.0;
+  /// Throws std::invalid_argument naming the option.
+  void validate() const;
+};
+
+/// One appearance map as received: vertices in arrival order, edges source = the new vertex.
+struct ReceivedGraph
+{
+  std::vector<AppearanceVertex> vertices;
+  std::vector<AppearanceEdge> edges;
+};
+
+struct MergeSnapshot
+{
+  std::uint64_t revision = 0;
+  bool full = false;                   ///< a merge from scratch, as `wmm merge` would do
+  std::vector<std::string> grid_maps;  ///< with a trained model
+  std::vector<VertexPlacement> placements;
+  std::vector<OverlapSummary> summaries;
+  std::map<std::string, std::vector<AppearanceEdge>> edges;  ///< appearance map -> its edges
+  std::size_t vertices = 0;
+  /// Receipt time of the oldest vertex first published by this snapshot (latency); empty
+  /// when the snapshot publishes no new vertex.
+  std::vector<SteadyTime> receipts;
+  StageTimes stage_times;
+};
+
+struct LiveMergerStats
+{
+  std::uint64_t vertices = 0;
+  std::uint64_t merges = 0;
+  std::uint64_t full_merges = 0;
+  std::uint64_t trainings = 0;
+  std::uint64_t trainings_skipped = 0;  ///< WiFi maps equal to the one already trained
+  std::uint64_t errors = 0;
+};
+
+class LiveMerger
+{
+ public:
+  using SnapshotCallback = std::function<void(std::shared_ptr<const MergeSnapshot>)>;
+  using ErrorCallback = std::function<void(const std::string&)>;
+
+  /// Starts the two threads. Callbacks run on the merge thread.
+  LiveMerger(const LiveMergerOptions& options, SnapshotCallback on_snapshot,
+             ErrorCallback on_error);
+  ~LiveMerger();
+  LiveMerger(const LiveMerger&) = delete;
+  LiveMerger& operator=(const LiveMerger&) = delete;
+
+  /// Queues training for a grid map (the newest map of a name wins); returns at once. A map
+  /// equal to the one already trained is ignored.
+  void setGridMap(const GridWifiMap& map);
+  /// Queues vertices of an appearance map; returns at once.
+  void addVertices(const std::string& appearance_map, const std::vector<AppearanceVertex>& vertices,
+                   const std::vector<AppearanceEdge>& edges,
+                   SteadyTime receipt = std::chrono::steady_clock::now());
+  /// Queues a merge from scratch.
+  void requestFullMerge();
+  /// Waits until every queued input is trained and merged and a full merge ran after it.
+  /// False on timeout.
+  bool waitForFullMerge(double timeout_seconds);
+
+  std::shared_ptr<const MergeSnapshot> latest() const;
+  std::map<std::string, ReceivedGraph> graphs() const;
+  LiveMergerStats stats() const;
+
+ private:
+  struct Pending
+  {
+    std::string map;
+    std::vector<AppearanceVertex> vertices;
+    std::vector<AppearanceEdge> edges;
+    SteadyTime receipt;
+  };
+
+  void trainLoop();
+  void mergeLoop();
+  std::unique_ptr<Merger> buildFromScratch(
+      const std::map<std::string, std::shared_ptr<const GridModel>>& models);
+  void publish(Merger& merger, bool full, std::vector<SteadyTime> receipts);
+
+  LiveMergerOptions options_;
+  SnapshotCallback on_snapshot_;
+  ErrorCallback on_error_;
+
+  mutable std::mutex mutex_;
+  std::condition_variable train_wake_;
+  std::condition_variable merge_wake_;
+  std::condition_variable idle_;
+  bool stopping_ = false;
+  std::map<std::string, GridWifiMap> to_train_;
+  std::map<std::string, GridWifiMap> trained_maps_;
+  std::map<std::string, SteadyTime> last_trained_;  ///< the input of each model, for change checks
+  std::size_t training_ = 0;
+  std::map<std::string, std::shared_ptr<const GridModel>> new_models_;
+  std::vector<Pending> pending_;
+  bool full_requested_ = false;
+  bool merging_ = false;  ///< the merge thread works outside the lock
+  bool dirty_ = false;    ///< merged incrementally since the last full merge
+  SteadyTime last_input_;
+  std::map<std::string, ReceivedGraph> graphs_;  ///< everything received, for full merges
+  std::shared_ptr<const MergeSnapshot> latest_;
+  LiveMergerStats stats_;
+  std::uint64_t revision_ = 0;
+
+  // Owned by the merge thread only.
+  std::unique_ptr<Merger> merger_;
+  std::map<std::string, std::shared_ptr<const GridModel>> models_;
+
+  std::thread train_thread_;
+  std::thread merge_thread_;
+};
+
+}  // namespace wifi_map_merge::merger

@@ -1,0 +1,179 @@
+#!/usr/bin/env bash
+# `make demo` (docs/merger.md): the live merger end to end, headless, on the built-in office
+# team, then its overlap accuracy and placement error against ground truth (`wmm eval`).
+#   [WMM_DEMO=bags|dataset] [WMM_DEMO_RATE=4] scripts/demo.sh OUT_DIR   (devel/setup.bash sourced)
+# Dataset chain: `wmm gen` writes the team's dataset; a grid robot publishes its latched `map` and
+# `wifi_map` from that dataset; the camera robot sends its vertices over LCM with the camera
+# helper's sender (scripts/wmm_lcm_send_dataset); merger_node merges live; save_map writes
+# OUT_DIR/{merged.csv,merged.graphml,merged.png,grid_a/}. With the sensor front ends built
+# (grid_mapper, appearance_mapper), the bag chain of launch_xml/demo.launch runs instead.
+set -euo pipefail
+out=${1:?usage: scripts/demo.sh OUT_DIR}
+root=$(cd "$(dirname "$(readlink -f "$0")")/.." && pwd)
+mkdir -p "$out"
+out=$(cd "$out" && pwd)
+work=$out/work
+rm -rf "$work"
+mkdir -p "$work"
+export PATH=/usr/bin:/bin:$PATH  # ROS tools need Debian's python
+
+find_tool() { catkin_find --first-only --libexec wifi_map_merge "$1" 2>/dev/null || true; }
+wmm=$(find_tool wmm)
+merger=$(find_tool merger_node)
+for tool in wmm merger_node; do
+  [ -n "$(find_tool $tool)" ] || { echo "demo: $tool is not built (make build)" >&2; exit 1; }
+done
+
+pids=()
+cleanup() {
+  for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null || true; done
+  for pid in "${pids[@]}"; do wait "$pid" 2>/dev/null || true; done
+}
+trap cleanup EXIT
+
+# The whole sensor chain (wmm simulate bags -> grid mapper SLAM and appearance mapper ->
+# vertices over LCM -> merger, launch_xml/demo.launch) when those front ends are built;
+# otherwise the dataset chain below. WMM_DEMO=bags|dataset chooses.
+chain=${WMM_DEMO:-}
+if [ -z "$chain" ]; then
+  chain=bags
+  for tool in grid_mapper appearance_mapper; do [ -n "$(find_tool $tool)" ] || chain=dataset; done
+fi
+if [ "$chain" = bags ]; then
+  for tool in grid_mapper appearance_mapper; do
+    [ -n "$(find_tool $tool)" ] || { echo "demo: $tool is not built" >&2; exit 1; }
+  done
+  echo "== 1. the simulated team's bags (wmm simulate --world office --seed 1)"
+  "$wmm" simulate --world office --seed 1 --grid-scans 600 --vertices 150 --out "$work/sim" >/dev/null
+  port=$((20000 + RANDOM % 20000))
+  export ROS_MASTER_URI=http://localhost:$port
+  echo "== 2. bags -> grid mapper + appearance mapper -> LCM -> merger (rate ${WMM_DEMO_RATE:-4}x)"
+  roslaunch -p "$port" "$root/launch_xml/demo.launch" sim_dir:="$work/sim" headless:=true \
+    rate:="${WMM_DEMO_RATE:-4}" lcm_channel_prefix:="DEMO$$_" journal:="$work/merger.journal" \
+    save_directory:="$out" camera_output:="$work/eval/appearance_cam" >"$work/launch.log" 2>&1 &
+  pids+=($!)
+  for _ in $(seq 100); do rostopic list >/dev/null 2>&1 && break; sleep 0.2; done
+  # Until the bags played to the end (their length at the playback rate), then a little more.
+  length=$(rosbag info --yaml --key=duration "$work/sim/bags/grid_robot.bag")
+  length=$(awk -v a="$length" -v b="$(rosbag info --yaml --key=duration "$work/sim/bags/camera_robot.bag")" \
+    -v r="${WMM_DEMO_RATE:-4}" 'BEGIN { print int((a > b ? a : b) / r) + 10 }')
+  echo "   (about $length s)"
+  sleep "$length"
+  status=$(rostopic echo -n1 /merger/status 2>/dev/null | grep -A1 -E 'key: "latency (mean|max) ms"' | grep value | tr -d ' "' | cut -d: -f2 | paste -sd/ || true)
+  echo "merger: receipt -> publication latency mean/max ms: ${status:-n/a}"
+  echo "== 3. save_map to $out, the camera robot's graph, ground truth"
+  rosservice call /merger/save_map "directory: '$out'" | sed 's/^/merger: /'
+  rosservice call /camera_robot/appearance_mapper/save "directory: '$work/eval/appearance_cam'" | sed 's/^/camera: /'
+  cp -r "$work/sim/truth" "$work/eval/"
+  mkdir -p "$work/eval/grid_a" && cp "$work/sim/grid_a/wifi.csv" "$work/eval/grid_a/"
+  "$wmm" simulate --relabel "$work/eval" >/dev/null
+  echo "== 4. against ground truth (wmm eval)"
+  "$wmm" eval "$work/eval" "$out/merged.csv" | tee "$out/eval.txt"
+  echo "merged map: $out/merged.csv, $out/merged.graphml, $out/merged.png, $out/grid_a/map.yaml"
+  exit 0
+fi
+
+echo "== 1. the simulated team's data (wmm gen --world office --seed 1)"
+"$wmm" gen --world office --seed 1 --out "$work/office"
+
+echo "== 2. a ROS master of our own, the grid robot, the merger"
+port=$((20000 + RANDOM % 20000))
+export ROS_MASTER_URI=http://localhost:$port
+roscore -p "$port" >"$work/roscore.log" 2>&1 &
+pids+=($!)
+for _ in $(seq 100); do rostopic list >/dev/null 2>&1 && break; sleep 0.2; done
+
+# The grid robot's front end, replayed from its dataset folder: latched map + wifi_map, as
+# the grid mapper publishes them (docs/grid_mapper.md).
+/usr/bin/python3 - "$work/office/grid_a" >"$work/grid_robot.log" 2>&1 <<'EOF' &
+import csv, pathlib, sys
+import rospy
+from geometry_msgs.msg import Quaternion
+from nav_msgs.msg import OccupancyGrid
+from wifi_map_merge.msg import LocatedWifiScan, WifiAccessPoint, WifiMap
+
+folder = pathlib.Path(sys.argv[1])
+rospy.init_node("grid_robot_replay")
+meta = dict(line.split(":", 1) for line in (folder / "map.yaml").read_text().splitlines() if ":" in line)
+data = (folder / "map.pgm").read_bytes()
+fields = data.split(None, 4)  # P5 width height maxval pixels (no comment lines in our files)
+width, height, pixels = int(fields[1]), int(fields[2]), fields[4]
+grid = OccupancyGrid()
+grid.header.frame_id = "grid_robot/map"
+grid.info.resolution = float(meta["resolution"])
+grid.info.width, grid.info.height = width, height
+origin = [float(v) for v in meta["origin"].strip().strip("[]").split(",")]
+grid.info.origin.position.x, grid.info.origin.position.y = origin[0], origin[1]
+grid.info.origin.orientation = Quaternion(0, 0, 0, 1)
+grid.data = [100 if p < 50 else 0 if p > 250 else -1
+             for row in range(height - 1, -1, -1) for p in pixels[row * width:(row + 1) * width]]
+scans = {}
+with open(folder / "wifi.csv", newline="") as f:
+    for r in csv.DictReader(f):
+        scans.setdefault((r["stamp"], r["x"], r["y"]), []).append(
+            WifiAccessPoint(bssid=r["bssid"], rssi=float(r["rssi"])))
+wifi = WifiMap(map_name="a")
+wifi.header.frame_id = "grid_robot/map"
+wifi.scans = [LocatedWifiScan(stamp=rospy.Time.from_sec(float(s)), x=float(x), y=float(y), access_points=a)
+              for (s, x, y), a in scans.items()]
+rospy.Publisher("/grid_robot/map", OccupancyGrid, queue_size=1, latch=True).publish(grid)
+rospy.Publisher("/grid_robot/wifi_map", WifiMap, queue_size=1, latch=True).publish(wifi)
+print("grid robot: map %dx%d, %d WiFi scans" % (width, height, len(wifi.scans)), flush=True)
+rospy.spin()
+EOF
+pids+=($!)
+
+prefix="DEMO$$_"
+rosparam set /merger/grid_robots "['grid_robot=a']"
+rosparam set /merger/lcm_channel_prefix "$prefix"
+rosparam set /merger/journal "$work/merger.journal"
+rosparam set /merger/save_directory "$out"
+"$merger" __name:=merger >"$work/merger.log" 2>&1 &
+pids+=($!)
+
+echo "== 3. the camera robot's vertices over LCM (${prefix}WMM_VERTEX), merged live"
+/usr/bin/python3 "$root/scripts/wmm_lcm_send_dataset" "$work/office/appearance_cam" --robot cam \
+  --prefix "$prefix" --max-seconds 120 >"$work/camera_robot.log" 2>&1 &
+sender=$!
+pids+=($sender)
+vertices=$(($(cut -d, -f1 "$work/office/appearance_cam/vertices.csv" | sort -u | wc -l) - 1))
+/usr/bin/python3 - "$vertices" <<'EOF'
+import sys, time
+import rospy
+from diagnostic_msgs.msg import DiagnosticArray
+
+want = sys.argv[1]
+rospy.init_node("demo_wait", anonymous=True)
+deadline = time.monotonic() + 120
+while time.monotonic() < deadline and not rospy.is_shutdown():
+    try:
+        array = rospy.wait_for_message("/merger/overlap", DiagnosticArray, timeout=5)
+    except rospy.ROSException:
+        continue
+    for status in array.status:
+        values = {kv.key: kv.value for kv in status.values}
+        if status.hardware_id == "cam" and values.get("vertices") == want and values.get("decision") != "undecided":
+            print("merger: cam:", status.message)
+            sys.exit(0)
+sys.exit("demo: the merger did not get all %s vertices within 120 s (see work/merger.log)" % want)
+EOF
+status=$(rostopic echo -n1 /merger/status 2>/dev/null | grep -A1 -E 'key: "latency (mean|max) ms"' | grep value | tr -d ' "' | cut -d: -f2 | paste -sd/ || true)
+echo "merger: receipt -> publication latency mean/max ms: ${status:-n/a}"
+
+echo "== 4. save_map to $out"
+rosservice call /merger/save_map "directory: '$out'" | sed 's/^/merger: /'
+kill "$sender" 2>/dev/null || true
+
+echo "== 5. against ground truth (wmm eval)"
+"$wmm" eval "$work/office" "$out/merged.csv" | tee "$out/eval.txt"
+"$wmm" merge "$work/office" --out "$work/offline.csv" 2>/dev/null
+if cmp -s "$work/offline.csv" "$out/merged.csv"; then
+  echo "live merged.csv is identical to the offline \`wmm merge\` of the same data"
+else
+  echo "note: live merged.csv differs from the offline \`wmm merge\` ($work/offline.csv)"
+fi
+echo
+echo "merged map: $out/merged.csv, $out/merged.graphml, $out/merged.png, $out/grid_a/map.yaml"
+echo "not run here: SLAM on the laser robot's bag and the appearance graph from the camera"
+echo "images; the grid map and the appearance graph come from the simulated team's dataset"
+echo "(wmm gen). WMM_DEMO=bags scripts/demo.sh OUT runs that chain (launch_xml/demo.launch)."

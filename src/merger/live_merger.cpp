@@ -1,0 +1,397 @@
+#include "wifi_map_merge/merger/live_merger.h"
+
+#include <algorithm>
+#include <set>
+#include <stdexcept>
+
+namespace wifi_map_merge::merger
+{
+namespace
+{
+bool sameScans(const GridWifiMap& a, const GridWifiMap& b)
+{
+  if (a.scans.size() != b.scans.size()) return false;
+  for (std::size_t i = 0; i < a.scans.size(); ++i)
+  {
+    const GridScan& s = a.scans[i];
+    const GridScan& t = b.scans[i];
+    if (s.stamp != t.stamp || s.position != t.position || s.readings.size() != t.readings.size())
+      return false;
+    for (std::size_t j = 0; j < s.readings.size(); ++j)
+      if (s.readings[j].bssid != t.readings[j].bssid || s.readings[j].rssi != t.readings[j].rssi)
+        return false;
+  }
+  return true;
+}
+
+double secondsSince(SteadyTime start)
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+}  // namespace
+
+void LiveMergerOptions::validate() const
+{
+  if (!(min_train_interval >= 0.0))
+    throw std::invalid_argument("min_train_interval must be >= 0 seconds, got " +
+                                std::to_string(min_train_interval));
+  if (!(min_merge_interval >= 0.0))
+    throw std::invalid_argument("min_merge_interval must be >= 0 seconds, got " +
+                                std::to_string(min_merge_interval));
+  engine.validate();
+}
+
+LiveMerger::LiveMerger(const LiveMergerOptions& options, SnapshotCallback on_snapshot,
+                       ErrorCallback on_error)
+    : options_(options), on_snapshot_(std::move(on_snapshot)), on_error_(std::move(on_error))
+{
+  options_.validate();
+  last_input_ = std::chrono::steady_clock::now();
+  train_thread_ = std::thread([this] { trainLoop(); });
+  merge_thread_ = std::thread([this] { mergeLoop(); });
+}
+
+LiveMerger::~LiveMerger()
+{
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  train_wake_.notify_all();
+  merge_wake_.notify_all();
+  idle_.notify_all();
+  train_thread_.join();
+  merge_thread_.join();
+}
+
+void LiveMerger::setGridMap(const GridWifiMap& map)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto known = trained_maps_.find(map.name);
+  const auto queued = to_train_.find(map.name);
+  const GridWifiMap* newest = queued != to_train_.end()      ? &queued->second
+                              : known != trained_maps_.end() ? &known->second
+                                                             : nullptr;
+  if (newest && sameScans(*newest, map))
+  {
+    ++stats_.trainings_skipped;
+    return;
+  }
+  to_train_[map.name] = map;
+  last_input_ = std::chrono::steady_clock::now();
+  train_wake_.notify_one();
+}
+
+void LiveMerger::addVertices(const std::string& appearance_map,
+                             const std::vector<AppearanceVertex>& vertices,
+                             const std::vector<AppearanceEdge>& edges, SteadyTime receipt)
+{
+  std::vector<std::string> errors;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ReceivedGraph& graph = graphs_[appearance_map];
+    std::set<VertexId> known;
+    for (const AppearanceVertex& v : graph.vertices) known.insert(v.id);
+    Pending pending{appearance_map, {}, {}, receipt};
+    for (const AppearanceVertex& v : vertices)
+    {
+      if (known.count(v.id))
+      {
+        errors.push_back("appearance map '" + appearance_map + "': vertex " + std::to_string(v.id) +
+                         " received again; the first copy is kept");
+        continue;
+      }
+      known.insert(v.id);
+      pending.vertices.push_back(v);
+    }
+    // The engine refuses a whole call for one bad edge: drop only that edge, and say so.
+    for (const AppearanceEdge& e : edges)
+    {
+      if (!known.count(e.source) || !known.count(e.target) || !(e.weight > 0.0) ||
+          e.source == e.target)
+      {
+        errors.push_back("appearance map '" + appearance_map + "': edge " +
+                         std::to_string(e.source) + "-" + std::to_string(e.target) + " (weight " +
+                         std::to_string(e.weight) +
+                         ") joins an unknown vertex or has a weight <= 0; edge dropped");
+        continue;
+      }
+      pending.edges.push_back(e);
+    }
+    graph.vertices.insert(graph.vertices.end(), pending.vertices.begin(), pending.vertices.end());
+    graph.edges.insert(graph.edges.end(), pending.edges.begin(), pending.edges.end());
+    stats_.vertices += pending.vertices.size();
+    stats_.errors += errors.size();
+    pending_.push_back(std::move(pending));
+    last_input_ = std::chrono::steady_clock::now();
+  }
+  merge_wake_.notify_one();
+  for (const std::string& error : errors) on_error_(error);
+}
+
+void LiveMerger::requestFullMerge()
+{
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    full_requested_ = true;
+  }
+  merge_wake_.notify_one();
+}
+
+bool LiveMerger::waitForFullMerge(double timeout_seconds)
+{
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(timeout_seconds));
+  std::unique_lock<std::mutex> lock(mutex_);
+  const std::uint64_t before = stats_.full_merges;
+  full_requested_ = true;
+  merge_wake_.notify_one();
+  while (true)
+  {
+    const bool quiet = idle_.wait_until(
+        lock, deadline,
+        [&]
+        {
+          return stopping_ || (!merging_ && pending_.empty() && to_train_.empty() &&
+                               training_ == 0 && new_models_.empty() && !full_requested_);
+        });
+    if (!quiet || stopping_) return false;
+    if (stats_.full_merges > before && !dirty_) return true;
+    // Input arrived after the full merge (merged incrementally): merge from scratch again.
+    full_requested_ = true;
+    merge_wake_.notify_one();
+  }
+}
+
+std::shared_ptr<const MergeSnapshot> LiveMerger::latest() const
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  return latest_;
+}
+
+std::map<std::string, ReceivedGraph> LiveMerger::graphs() const
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  return graphs_;
+}
+
+LiveMergerStats LiveMerger::stats() const
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  return stats_;
+}
+
+void LiveMerger::trainLoop()
+{
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (true)
+  {
+    train_wake_.wait(lock, [&] { return stopping_ || !to_train_.empty(); });
+    if (stopping_) return;
+    // The map whose turn comes first: a map retrains at most every min_train_interval.
+    auto next = to_train_.end();
+    SteadyTime due = SteadyTime::max();
+    for (auto it = to_train_.begin(); it != to_train_.end(); ++it)
+    {
+      const auto last = last_trained_.find(it->first);
+      const SteadyTime at =
+          last == last_trained_.end()
+              ? SteadyTime::min()
+              : last->second + std::chrono::duration_cast<SteadyTime::duration>(
+                                   std::chrono::duration<double>(options_.min_train_interval));
+      if (at < due) due = at, next = it;
+    }
+    if (due > std::chrono::steady_clock::now())
+    {
+      train_wake_.wait_until(lock, due);
+      continue;
+    }
+    GridWifiMap map = std::move(next->second);
+    to_train_.erase(next);
+    last_trained_[map.name] = std::chrono::steady_clock::now();
+    ++training_;
+    lock.unlock();
+    std::shared_ptr<const GridModel> model;
+    std::string error;
+    try
+    {
+      model = GridModel::train(map, options_.engine);
+    }
+    catch (const std::exception& e)
+    {
+      error = "grid map '" + map.name + "' (" + std::to_string(map.scans.size()) +
+              " scans) cannot be trained: " + e.what() + "; its previous model, if any, is kept";
+    }
+    if (!error.empty()) on_error_(error);
+    lock.lock();
+    --training_;
+    if (model)
+    {
+      new_models_[map.name] = model;
+      trained_maps_[map.name] = std::move(map);
+      ++stats_.trainings;
+      last_input_ = std::chrono::steady_clock::now();
+    }
+    else
+    {
+      ++stats_.errors;
+    }
+    merge_wake_.notify_one();
+    idle_.notify_all();
+  }
+}
+
+std::unique_ptr<Merger> LiveMerger::buildFromScratch(
+    const std::map<std::string, std::shared_ptr<const GridModel>>& models)
+{
+  std::map<std::string, ReceivedGraph> graphs;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    graphs = graphs_;
+  }
+  auto merger = std::make_unique<Merger>(options_.engine);
+  for (const auto& [name, model] : models) merger->setGridModel(model);
+  // The order `wmm merge` reads a dataset in: vertices by id, edges as (smaller, larger) id.
+  for (auto& [name, graph] : graphs)
+  {
+    std::sort(graph.vertices.begin(), graph.vertices.end(),
+              [](const AppearanceVertex& a, const AppearanceVertex& b) { return a.id < b.id; });
+    for (AppearanceEdge& e : graph.edges)
+      if (e.source > e.target) std::swap(e.source, e.target);
+    std::sort(graph.edges.begin(), graph.edges.end(),
+              [](const AppearanceEdge& a, const AppearanceEdge& b)
+              { return std::tie(a.source, a.target) < std::tie(b.source, b.target); });
+    merger->addVertices(name, graph.vertices, graph.edges);
+  }
+  return merger;
+}
+
+void LiveMerger::mergeLoop()
+{
+  SteadyTime last_merge = std::chrono::steady_clock::now() - std::chrono::hours(1);
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (true)
+  {
+    const auto idle_due = [&]
+    {
+      return dirty_ && options_.idle_full_merge_delay > 0.0 && pending_.empty() &&
+             to_train_.empty() && training_ == 0 &&
+             secondsSince(last_input_) >= options_.idle_full_merge_delay;
+    };
+    const auto rate_ok = [&] { return secondsSince(last_merge) >= options_.min_merge_interval; };
+    const auto ready = [&]
+    {
+      return stopping_ || full_requested_ || !new_models_.empty() ||
+             (!pending_.empty() && rate_ok()) || idle_due();
+    };
+    while (!ready())
+    {
+      // Wake for the rate limit or the idle delay, whichever comes first.
+      double wait = 1.0;
+      if (!pending_.empty())
+        wait = std::min(wait, options_.min_merge_interval - secondsSince(last_merge));
+      if (dirty_ && options_.idle_full_merge_delay > 0.0)
+        wait = std::min(wait, options_.idle_full_merge_delay - secondsSince(last_input_));
+      merge_wake_.wait_for(lock, std::chrono::duration<double>(std::max(wait, 0.001)));
+    }
+    if (stopping_) return;
+    const bool full = full_requested_ || idle_due();
+    full_requested_ = false;
+    std::vector<Pending> pending = std::move(pending_);
+    pending_.clear();
+    std::map<std::string, std::shared_ptr<const GridModel>> new_models = std::move(new_models_);
+    new_models_.clear();
+    merging_ = true;
+    lock.unlock();
+
+    std::vector<SteadyTime> receipts;
+    for (const Pending& p : pending) receipts.push_back(p.receipt);
+    for (const auto& [name, model] : new_models)
+    {
+      models_[name] = model;
+      if (merger_ && !full) merger_->setGridModel(model);
+    }
+    bool merged_fully = false;
+    try
+    {
+      if (full || !merger_)
+      {
+        merger_ = buildFromScratch(models_);  // holds every pending vertex already
+        merged_fully = full;
+      }
+      else
+      {
+        for (const Pending& p : pending) merger_->addVertices(p.map, p.vertices, p.edges);
+      }
+      if (!models_.empty()) merger_->merge();
+      publish(*merger_, merged_fully, std::move(receipts));
+    }
+    catch (const std::exception& e)
+    {
+      // Everything received stays in graphs_; the next full merge starts over from it.
+      merger_.reset();
+      on_error_(std::string("merge failed: ") + e.what() +
+                "; retrying from scratch on the next input");
+      lock.lock();
+      ++stats_.errors;
+      lock.unlock();
+    }
+    last_merge = std::chrono::steady_clock::now();
+    lock.lock();
+    merging_ = false;
+    ++stats_.merges;
+    if (merged_fully)
+    {
+      ++stats_.full_merges;
+      dirty_ = false;
+    }
+    else if (merger_)
+    {
+      dirty_ = true;
+    }
+    idle_.notify_all();
+  }
+}
+
+void LiveMerger::publish(Merger& merger, bool full, std::vector<SteadyTime> receipts)
+{
+  auto snapshot = std::make_shared<MergeSnapshot>();
+  snapshot->full = full;
+  snapshot->receipts = std::move(receipts);
+  snapshot->stage_times = merger.stageTimes();
+  for (const auto& [name, model] : models_) snapshot->grid_maps.push_back(name);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    snapshot->revision = ++revision_;
+    for (const auto& [name, graph] : graphs_)
+    {
+      snapshot->edges[name] = graph.edges;
+      snapshot->vertices += graph.vertices.size();
+    }
+  }
+  if (!models_.empty())
+  {
+    snapshot->placements = merger.placements();
+    snapshot->summaries = merger.overlapSummaries();
+  }
+  else
+  {
+    // No grid map yet: every vertex is known but undecided (reported as such, not as outside).
+    for (const auto& [name, graph] : graphs())
+      for (const AppearanceVertex& v : graph.vertices)
+      {
+        VertexPlacement p;
+        p.appearance_map = name;
+        p.id = v.id;
+        snapshot->placements.push_back(p);
+      }
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    latest_ = snapshot;
+  }
+  on_snapshot_(snapshot);
+}
+
+}  // namespace wifi_map_merge::merger

@@ -1,0 +1,341 @@
+#include "wifi_map_merge/merger/map_output.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace wifi_map_merge::merger
+{
+namespace
+{
+void renameInto(const std::string& temporary, const std::string& path)
+{
+  std::error_code error;
+  std::filesystem::rename(temporary, path, error);
+  if (error) throw std::runtime_error("cannot write " + path + ": " + error.message());
+}
+
+void makeParent(const std::string& path)
+{
+  const auto parent = std::filesystem::path(path).parent_path();
+  std::error_code error;
+  if (!parent.empty()) std::filesystem::create_directories(parent, error);
+  if (error) throw std::runtime_error("cannot create " + parent.string() + ": " + error.message());
+}
+
+void writeText(const std::string& text, const std::string& path)
+{
+  makeParent(path);
+  const std::string temporary = path + ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::trunc);
+    out << text;
+    if (!out) throw std::runtime_error("cannot write " + temporary);
+  }
+  renameInto(temporary, path);
+}
+
+std::string xmlEscape(const std::string& text)
+{
+  std::string out;
+  for (char c : text)
+  {
+    switch (c)
+    {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+/// map_server's trinary image of a grid: row 0 is the top (largest y).
+cv::Mat trinary(const GridImage& grid)
+{
+  cv::Mat image(grid.height, grid.width, CV_8UC1);
+  for (int row = 0; row < grid.height; ++row)
+    for (int col = 0; col < grid.width; ++col)
+    {
+      const int value = grid.cells[static_cast<std::size_t>(row) * grid.width + col];
+      std::uint8_t pixel = 205;
+      if (value >= 65)
+        pixel = 0;
+      else if (value >= 0 && value <= 19)
+        pixel = 254;
+      image.at<std::uint8_t>(grid.height - 1 - row, col) = pixel;
+    }
+  return image;
+}
+
+std::string vertexKey(const std::string& map, VertexId id)
+{
+  return map + "/" + std::to_string(id);
+}
+
+cv::Scalar bgr(const Eigen::Vector3d& rgb)
+{
+  return cv::Scalar(255.0 * rgb.z(), 255.0 * rgb.y(), 255.0 * rgb.x());
+}
+}  // namespace
+
+std::string GridImage::check() const
+{
+  if (width <= 0 || height <= 0)
+    return "size " + std::to_string(width) + "x" + std::to_string(height) + " is empty";
+  if (!(resolution > 0.0) || !std::isfinite(resolution))
+    return "resolution " + std::to_string(resolution) + " is not > 0";
+  if (cells.size() != static_cast<std::size_t>(width) * height)
+    return std::to_string(cells.size()) + " cells for a " + std::to_string(width) + "x" +
+           std::to_string(height) + " grid";
+  if (!origin.allFinite() || !std::isfinite(origin_yaw)) return "origin is not finite";
+  for (std::size_t i = 0; i < cells.size(); ++i)
+    if (cells[i] < -1 || cells[i] > 100)
+      return "cell " + std::to_string(i) + " has value " + std::to_string(cells[i]) +
+             ", outside -1..100";
+  return "";
+}
+
+Eigen::Vector2d Pose2::apply(const Eigen::Vector2d& p) const
+{
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  return {x + c * p.x() - s * p.y(), y + s * p.x() + c * p.y()};
+}
+
+std::map<std::string, Pose2> layoutGrids(const std::vector<GridImage>& grids,
+                                         const std::map<std::string, Pose2>& known, double gap)
+{
+  std::vector<const GridImage*> sorted;
+  for (const GridImage& g : grids) sorted.push_back(&g);
+  std::sort(sorted.begin(), sorted.end(),
+            [](const GridImage* a, const GridImage* b) { return a->name < b->name; });
+  std::map<std::string, Pose2> layout;
+  double cursor = 0.0;
+  for (const GridImage* g : sorted)
+  {
+    const auto given = known.find(g->name);
+    if (given != known.end())
+    {
+      layout[g->name] = given->second;
+      continue;
+    }
+    Pose2 pose;
+    pose.x = layout.empty() ? 0.0 : cursor - g->origin.x();
+    layout[g->name] = pose;
+    cursor = pose.x + g->origin.x() + g->width * g->resolution + gap;
+  }
+  return layout;
+}
+
+void writeMapServerFiles(const GridImage& grid, const std::string& directory)
+{
+  const std::string why = grid.check();
+  if (!why.empty()) throw std::runtime_error("grid map '" + grid.name + "': " + why);
+  const std::string pgm = directory + "/map.pgm";
+  makeParent(pgm);
+  const std::string temporary = directory + "/map.tmp.pgm";  // OpenCV picks the codec by extension
+  if (!cv::imwrite(temporary, trinary(grid))) throw std::runtime_error("cannot write " + temporary);
+  renameInto(temporary, pgm);
+  std::ostringstream yaml;
+  yaml.precision(10);
+  yaml << "image: map.pgm\nresolution: " << grid.resolution << "\norigin: [" << grid.origin.x()
+       << ", " << grid.origin.y() << ", " << grid.origin_yaw
+       << "]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  writeText(yaml.str(), directory + "/map.yaml");
+}
+
+void writeGraphMl(const std::vector<VertexPlacement>& placements,
+                  const std::map<std::string, std::vector<AppearanceEdge>>& edges,
+                  const std::string& path)
+{
+  std::ostringstream out;
+  out.precision(10);
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+         "<graphml xmlns=\"http://graphml.graphdrawing.org/xmlns\">\n"
+         "  <key id=\"appearance_map\" for=\"node\" attr.name=\"appearance_map\" "
+         "attr.type=\"string\"/>\n"
+         "  <key id=\"vertex\" for=\"node\" attr.name=\"vertex\" attr.type=\"long\"/>\n"
+         "  <key id=\"grid_map\" for=\"node\" attr.name=\"grid_map\" attr.type=\"string\"/>\n"
+         "  <key id=\"x\" for=\"node\" attr.name=\"x\" attr.type=\"double\"/>\n"
+         "  <key id=\"y\" for=\"node\" attr.name=\"y\" attr.type=\"double\"/>\n"
+         "  <key id=\"confidence\" for=\"node\" attr.name=\"confidence\" attr.type=\"double\"/>\n"
+         "  <key id=\"sigma\" for=\"node\" attr.name=\"sigma\" attr.type=\"double\"/>\n"
+         "  <key id=\"weight\" for=\"edge\" attr.name=\"weight\" attr.type=\"double\"/>\n"
+         "  <graph id=\"merged\" edgedefault=\"undirected\">\n";
+  std::set<std::string> nodes;
+  for (const VertexPlacement& p : placements)
+  {
+    const std::string key = vertexKey(p.appearance_map, p.id);
+    nodes.insert(key);
+    out << "    <node id=\"" << xmlEscape(key) << "\"><data key=\"appearance_map\">"
+        << xmlEscape(p.appearance_map) << "</data><data key=\"vertex\">" << p.id
+        << "</data><data key=\"grid_map\">" << xmlEscape(p.grid_map) << "</data>";
+    if (p.placed())
+      out << "<data key=\"x\">" << p.position.x() << "</data><data key=\"y\">" << p.position.y()
+          << "</data>";
+    out << "<data key=\"confidence\">" << p.overlap_confidence << "</data><data key=\"sigma\">"
+        << p.position_sigma << "</data></node>\n";
+  }
+  for (const auto& [map, list] : edges)
+    for (const AppearanceEdge& e : list)
+    {
+      const std::string a = vertexKey(map, e.source), b = vertexKey(map, e.target);
+      if (!nodes.count(a) || !nodes.count(b)) continue;  // GraphML forbids dangling edges
+      out << "    <edge source=\"" << xmlEscape(a) << "\" target=\"" << xmlEscape(b)
+          << "\"><data key=\"weight\">" << e.weight << "</data></edge>\n";
+    }
+  out << "  </graph>\n</graphml>\n";
+  writeText(out.str(), path);
+}
+
+Eigen::Vector3d mapColour(int index)
+{
+  // Well-separated hues (Tableau 10), so two maps never look alike.
+  static const double palette[][3] = {{0.12, 0.47, 0.71}, {1.00, 0.50, 0.05}, {0.17, 0.63, 0.17},
+                                      {0.84, 0.15, 0.16}, {0.58, 0.40, 0.74}, {0.55, 0.34, 0.29},
+                                      {0.89, 0.47, 0.76}, {0.74, 0.74, 0.13}, {0.09, 0.75, 0.81}};
+  const auto& c = palette[static_cast<std::size_t>(std::abs(index)) % 9];
+  return {c[0], c[1], c[2]};
+}
+
+Eigen::Vector3d outsideColour()
+{
+  return {0.5, 0.5, 0.5};
+}
+
+void renderMergedPng(const std::vector<GridImage>& grids,
+                     const std::map<std::string, Pose2>& layout,
+                     const std::vector<VertexPlacement>& placements,
+                     const std::map<std::string, std::vector<AppearanceEdge>>& edges,
+                     const std::string& path, double pixels_per_metre)
+{
+  std::map<std::string, int> colour_index;
+  for (const GridImage& g : grids) colour_index.emplace(g.name, 0);
+  int next = 0;
+  for (auto& [name, index] : colour_index) index = next++;
+  const auto poseOf = [&](const std::string& name)
+  {
+    const auto it = layout.find(name);
+    return it == layout.end() ? Pose2() : it->second;
+  };
+
+  // The merged-frame bounding box of every grid and every placed vertex.
+  Eigen::Vector2d low = Eigen::Vector2d::Constant(std::numeric_limits<double>::max());
+  Eigen::Vector2d high = -low;
+  const auto extend = [&](const Eigen::Vector2d& p)
+  {
+    low = low.cwiseMin(p);
+    high = high.cwiseMax(p);
+  };
+  for (const GridImage& g : grids)
+  {
+    const Pose2 local{g.origin.x(), g.origin.y(), g.origin_yaw};
+    for (double cx : {0.0, g.width * g.resolution})
+      for (double cy : {0.0, g.height * g.resolution})
+        extend(poseOf(g.name).apply(local.apply({cx, cy})));
+  }
+  std::size_t outside = 0;
+  for (const VertexPlacement& p : placements)
+  {
+    if (p.placed())
+      extend(poseOf(p.grid_map).apply(p.position));
+    else
+      ++outside;
+  }
+  if (low.x() > high.x()) low = high = Eigen::Vector2d::Zero();
+  low -= Eigen::Vector2d::Constant(1.0);
+  high += Eigen::Vector2d::Constant(1.0);
+  const double spacing = 0.5;  // metres between two outside vertices in their row
+  const std::size_t per_row =
+      std::max<std::size_t>(1, static_cast<std::size_t>((high.x() - low.x()) / spacing));
+  const double rows_height = outside ? 1.0 + spacing * ((outside + per_row - 1) / per_row) : 0.0;
+  const int width = static_cast<int>(std::ceil((high.x() - low.x()) * pixels_per_metre));
+  const int height =
+      static_cast<int>(std::ceil((high.y() - low.y() + rows_height) * pixels_per_metre));
+  if (static_cast<double>(width) * height > 64e6)
+    throw std::runtime_error("image of " + path + " would be too large");
+  cv::Mat canvas(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  const auto pixel = [&](const Eigen::Vector2d& p)
+  {
+    return cv::Point(static_cast<int>(std::lround((p.x() - low.x()) * pixels_per_metre)),
+                     static_cast<int>(std::lround((high.y() - p.y()) * pixels_per_metre)));
+  };
+
+  for (const GridImage& g : grids)
+  {
+    if (!g.check().empty()) continue;
+    cv::Mat image;
+    cv::cvtColor(trinary(g), image, cv::COLOR_GRAY2BGR);
+    // Image pixel (c, r) -> map point -> merged point -> canvas pixel, as one affine map.
+    const Pose2 pose = poseOf(g.name);
+    const Pose2 local{g.origin.x(), g.origin.y(), g.origin_yaw};
+    const Eigen::Vector2d p0 = pose.apply(local.apply({0.0, g.height * g.resolution}));
+    const Eigen::Vector2d px =
+        pose.apply(local.apply({g.resolution, g.height * g.resolution})) - p0;
+    const Eigen::Vector2d py = pose.apply(local.apply({0.0, (g.height - 1) * g.resolution})) - p0;
+    const double k = pixels_per_metre;
+    cv::Mat affine = (cv::Mat_<double>(2, 3) << px.x() * k, py.x() * k, (p0.x() - low.x()) * k,
+                      -px.y() * k, -py.y() * k, (high.y() - p0.y()) * k);
+    cv::warpAffine(image, canvas, affine, canvas.size(), cv::INTER_NEAREST, cv::BORDER_TRANSPARENT);
+  }
+
+  std::map<std::string, Eigen::Vector2d> drawn;
+  for (const VertexPlacement& p : placements)
+    if (p.placed()) drawn[vertexKey(p.appearance_map, p.id)] = poseOf(p.grid_map).apply(p.position);
+  for (const auto& [map, list] : edges)
+    for (const AppearanceEdge& e : list)
+    {
+      const auto a = drawn.find(vertexKey(map, e.source)), b = drawn.find(vertexKey(map, e.target));
+      if (a != drawn.end() && b != drawn.end())
+        cv::line(canvas, pixel(a->second), pixel(b->second), cv::Scalar(160, 160, 160), 1,
+                 cv::LINE_AA);
+    }
+  std::size_t outside_index = 0;
+  for (const VertexPlacement& p : placements)
+  {
+    const int radius =
+        2 + static_cast<int>(std::lround(3.0 * std::clamp(p.overlap_confidence, 0.0, 1.0)));
+    if (p.placed())
+    {
+      const auto it = colour_index.find(p.grid_map);
+      const Eigen::Vector3d colour = mapColour(it == colour_index.end() ? 0 : it->second);
+      cv::circle(canvas, pixel(drawn[vertexKey(p.appearance_map, p.id)]), radius, bgr(colour),
+                 cv::FILLED, cv::LINE_AA);
+      continue;
+    }
+    const std::size_t row = outside_index / per_row, col = outside_index % per_row;
+    ++outside_index;
+    const Eigen::Vector2d at(low.x() + spacing * (col + 0.5), low.y() - 1.0 - spacing * row);
+    cv::circle(canvas, pixel(at), radius, bgr(outsideColour()), cv::FILLED, cv::LINE_AA);
+  }
+  if (outside)
+    cv::putText(canvas, "outside every grid map: " + std::to_string(outside),
+                pixel({low.x() + 0.1, low.y() - 0.3}), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                cv::Scalar(80, 80, 80));
+
+  makeParent(path);
+  const std::string temporary = path + ".tmp.png";
+  if (!cv::imwrite(temporary, canvas)) throw std::runtime_error("cannot write " + temporary);
+  renameInto(temporary, path);
+}
+
+}  // namespace wifi_map_merge::merger

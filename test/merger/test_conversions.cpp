@@ -1,0 +1,159 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "wifi_map_merge/merger/merger_ros.h"
+
+using namespace wifi_map_merge;
+using namespace wifi_map_merge::merger;
+
+namespace
+{
+WifiAccessPoint ap(const std::string& bssid, float rssi)
+{
+  WifiAccessPoint a;
+  a.bssid = bssid;
+  a.rssi = rssi;
+  return a;
+}
+
+LocatedWifiScan scan(double stamp, double x, double y, std::vector<WifiAccessPoint> aps)
+{
+  LocatedWifiScan s;
+  s.stamp = ros::Time(stamp);
+  s.x = x;
+  s.y = y;
+  s.access_points = std::move(aps);
+  return s;
+}
+}  // namespace
+
+TEST(ConversionsTest, WifiMapKeepsGoodReadingsAndNamesEveryBadOne)
+{
+  WifiMap message;
+  message.scans = {
+      scan(12.5, 3.2, -1.05, {ap("a4:2b:8c:01:02:03", -61.0f), ap("a4:2b:8c:01:02:04", 5.0f)}),
+      scan(13.0, std::numeric_limits<double>::quiet_NaN(), 0.0, {ap("a4:2b:8c:01:02:03", -60.0f)}),
+      scan(14.0, 1.0, 2.0, {ap("", -50.0f), ap("a4:2b:8c:01:02:05", std::nanf(""))})};
+  std::vector<std::string> problems;
+  const GridWifiMap map = toGridWifiMap(message, "a", problems);
+  EXPECT_EQ(map.name, "a");
+  ASSERT_EQ(map.scans.size(), 2u);  // the scan at NaN is gone
+  EXPECT_DOUBLE_EQ(map.scans[0].stamp, 12.5);
+  EXPECT_DOUBLE_EQ(map.scans[0].position.x(), 3.2);
+  ASSERT_EQ(map.scans[0].readings.size(), 1u);
+  EXPECT_EQ(map.scans[0].readings[0].bssid, "a4:2b:8c:01:02:03");
+  EXPECT_DOUBLE_EQ(map.scans[0].readings[0].rssi, -61.0);
+  EXPECT_TRUE(map.scans[1].readings.empty());
+  ASSERT_EQ(problems.size(), 4u);
+  EXPECT_NE(problems[0].find("wifi_map of 'a', scan 0, access point 1"), std::string::npos)
+      << problems[0];
+  EXPECT_NE(problems[0].find("rssi outside [-120, 0]"), std::string::npos) << problems[0];
+  EXPECT_NE(problems[1].find("scan 1: position is not finite"), std::string::npos) << problems[1];
+  EXPECT_NE(problems[2].find("scan 2, access point 0"), std::string::npos) << problems[2];
+  EXPECT_NE(problems[2].find("bssid"), std::string::npos) << problems[2];
+  EXPECT_NE(problems[3].find("scan 2, access point 1"), std::string::npos) << problems[3];
+}
+
+TEST(ConversionsTest, OccupancyGridBecomesAGridImageWithItsYaw)
+{
+  nav_msgs::OccupancyGrid message;
+  message.header.frame_id = "grid_robot/map";
+  message.info.width = 2;
+  message.info.height = 1;
+  message.info.resolution = 0.05f;
+  message.info.origin.position.x = -3.0;
+  message.info.origin.position.y = 4.0;
+  message.info.origin.orientation.z = std::sin(0.25);  // yaw 0.5
+  message.info.origin.orientation.w = std::cos(0.25);
+  message.data = {-1, 100};
+  const GridImage grid = toGridImage(message, "a");
+  EXPECT_EQ(grid.check(), "");
+  EXPECT_EQ(grid.frame, "grid_robot/map");
+  EXPECT_EQ(grid.width, 2);
+  EXPECT_NEAR(grid.resolution, 0.05, 1e-7);
+  EXPECT_DOUBLE_EQ(grid.origin.x(), -3.0);
+  EXPECT_NEAR(grid.origin_yaw, 0.5, 1e-12);
+  EXPECT_EQ(grid.cells, (std::vector<std::int8_t>{-1, 100}));
+  message.data.pop_back();
+  EXPECT_NE(toGridImage(message, "a").check(), "");
+}
+
+namespace
+{
+VertexPlacement placement(VertexId id, const std::string& grid, double x, double y)
+{
+  VertexPlacement p;
+  p.appearance_map = "cam";
+  p.id = id;
+  p.grid_map = grid;
+  p.position = {x, y};
+  p.overlap_confidence = 1.0;
+  return p;
+}
+
+const visualization_msgs::Marker* find(const visualization_msgs::MarkerArray& array,
+                                       const std::string& ns)
+{
+  for (const auto& m : array.markers)
+    if (m.ns == ns) return &m;
+  return nullptr;
+}
+}  // namespace
+
+TEST(MarkersTest, VerticesByMapOutsideInARowEdgesInOneLineListStaleOnesDeleted)
+{
+  MergeSnapshot snapshot;
+  snapshot.grid_maps = {"a"};
+  snapshot.placements = {placement(0, "a", 1.0, 2.0), placement(1, "a", 3.0, 2.0),
+                         placement(2, "", 0, 0)};
+  snapshot.edges["cam"] = {{1, 0, 10.0}, {2, 1, 4.0}};  // the second joins a vertex outside
+  GridImage grid;
+  grid.name = "a";
+  grid.origin = {-5.0, -4.0};
+  const std::map<std::string, Pose2> layout = {{"a", Pose2{10.0, 0.0, 0.0}}};
+  std::set<std::pair<std::string, int>> live;
+  const auto first = toMarkers(snapshot, {grid}, layout, "merged_map", 0.25, ros::Time(1.0), live);
+  ASSERT_EQ(first.markers.size(), 3u);
+  const auto* vertices = find(first, "vertices/a");
+  ASSERT_NE(vertices, nullptr);
+  EXPECT_EQ(vertices->type, visualization_msgs::Marker::SPHERE_LIST);
+  EXPECT_EQ(vertices->header.frame_id, "merged_map");
+  ASSERT_EQ(vertices->points.size(), 2u);
+  EXPECT_DOUBLE_EQ(vertices->points[0].x, 11.0);  // through the layout pose
+  EXPECT_EQ(vertices->colors.size(), 2u);
+  const auto* outside = find(first, "outside");
+  ASSERT_NE(outside, nullptr);
+  ASSERT_EQ(outside->points.size(), 1u);
+  EXPECT_DOUBLE_EQ(outside->points[0].x, 5.0);   // left edge of the grid in merged_map
+  EXPECT_DOUBLE_EQ(outside->points[0].y, -5.0);  // 1 m below it
+  const auto* edges = find(first, "edges");
+  ASSERT_NE(edges, nullptr);
+  EXPECT_EQ(edges->type, visualization_msgs::Marker::LINE_LIST);
+  ASSERT_EQ(edges->points.size(), 2u);  // only the edge between placed vertices
+  EXPECT_EQ(live.size(), 3u);
+
+  // Everything now outside: the grid map's vertices and the edges are deleted.
+  for (auto& p : snapshot.placements) p.grid_map.clear();
+  const auto second = toMarkers(snapshot, {grid}, layout, "merged_map", 0.25, ros::Time(2.0), live);
+  ASSERT_EQ(second.markers.size(), 3u);
+  EXPECT_EQ(find(second, "outside")->action, visualization_msgs::Marker::ADD);
+  EXPECT_EQ(find(second, "outside")->points.size(), 3u);
+  EXPECT_EQ(find(second, "vertices/a")->action, visualization_msgs::Marker::DELETE);
+  EXPECT_EQ(find(second, "edges")->action, visualization_msgs::Marker::DELETE);
+  EXPECT_EQ(live.size(), 1u);
+  // Nothing stale left: no more DELETE.
+  EXPECT_EQ(
+      toMarkers(snapshot, {grid}, layout, "merged_map", 0.25, ros::Time(3.0), live).markers.size(),
+      1u);
+}
+
+TEST(MarkersTest, UndecidedVerticesAreNotDrawnAsOutside)
+{
+  MergeSnapshot snapshot;  // no grid map trained yet
+  snapshot.placements = {placement(0, "", 0, 0)};
+  std::set<std::pair<std::string, int>> live;
+  EXPECT_TRUE(
+      toMarkers(snapshot, {}, {}, "merged_map", 0.25, ros::Time(1.0), live).markers.empty());
+}

@@ -1,0 +1,224 @@
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdlib>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+
+#include "wifi_map_merge/core/dataset_io.h"
+#include "wifi_map_merge/merger/live_merger.h"
+
+namespace fs = std::filesystem;
+using namespace wifi_map_merge;
+using namespace wifi_map_merge::merger;
+
+namespace
+{
+/// One `wmm gen` dataset for the whole suite (a few seconds to make).
+const Dataset& office()
+{
+  static const Dataset dataset = []
+  {
+    const fs::path dir =
+        fs::temp_directory_path() / ("wmm_live_merger_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    const std::string command = std::string(WMM_TOOL_PATH) + " gen --world office --seed 1 --out " +
+                                dir.string() + " > /dev/null";
+    if (std::system(command.c_str()) != 0) throw std::runtime_error("failed: " + command);
+    Dataset d = readDataset(dir.string());
+    fs::remove_all(dir);
+    return d;
+  }();
+  return dataset;
+}
+
+/// Collects what the live merger reports.
+struct Sink
+{
+  std::mutex mutex;
+  std::vector<std::shared_ptr<const MergeSnapshot>> snapshots;
+  std::vector<std::string> errors;
+  LiveMerger::SnapshotCallback snapshot()
+  {
+    return [this](std::shared_ptr<const MergeSnapshot> s)
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      snapshots.push_back(std::move(s));
+    };
+  }
+  LiveMerger::ErrorCallback error()
+  {
+    return [this](const std::string& e)
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      errors.push_back(e);
+    };
+  }
+  std::vector<std::string> errorList()
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    return errors;
+  }
+};
+
+/// Feeds an appearance map one vertex at a time, each edge with its larger end (as over LCM).
+void feedOneByOne(LiveMerger& live, const AppearanceMap& map)
+{
+  std::vector<AppearanceVertex> vertices = map.vertices;
+  std::sort(vertices.begin(), vertices.end(),
+            [](const auto& a, const auto& b) { return a.id < b.id; });
+  for (const AppearanceVertex& v : vertices)
+  {
+    std::vector<AppearanceEdge> edges;
+    for (const AppearanceEdge& e : map.edges)
+      if (std::max(e.source, e.target) == v.id)
+        edges.push_back({v.id, std::min(e.source, e.target), e.weight});
+    live.addVertices(map.name, {v}, edges);
+  }
+}
+
+std::vector<VertexPlacement> batchMerge(const Dataset& dataset)
+{
+  Merger merger;
+  for (const GridWifiMap& map : dataset.grid_maps) merger.setGridMap(map);
+  for (const AppearanceMap& map : dataset.appearance_maps) merger.addAppearanceMap(map);
+  merger.merge();
+  return merger.placements();
+}
+
+AppearanceVertex vertex(VertexId id)
+{
+  AppearanceVertex v;
+  v.id = id;
+  v.stamp = static_cast<double>(id);
+  v.readings = {{"a4:2b:8c:01:02:03", -60.0}};
+  return v;
+}
+}  // namespace
+
+TEST(LiveMergerTest, TheFullMergeOfVerticesFedOneByOneEqualsTheBatchMerge)
+{
+  Sink sink;
+  LiveMergerOptions options;
+  options.idle_full_merge_delay = 0.0;  // only the explicit full merge below
+  LiveMerger live(options, sink.snapshot(), sink.error());
+  for (const GridWifiMap& map : office().grid_maps) live.setGridMap(map);
+  feedOneByOne(live, office().appearance_maps.front());
+  ASSERT_TRUE(live.waitForFullMerge(120.0));
+  const auto snapshot = live.latest();
+  ASSERT_TRUE(snapshot && snapshot->full);
+  EXPECT_EQ(snapshot->vertices, 250u);
+  EXPECT_EQ(snapshot->grid_maps, std::vector<std::string>{"a"});
+  const std::vector<VertexPlacement> expected = batchMerge(office());
+  ASSERT_EQ(snapshot->placements.size(), expected.size());
+  std::size_t placed = 0;
+  for (std::size_t i = 0; i < expected.size(); ++i)
+  {
+    const VertexPlacement& got = snapshot->placements[i];
+    EXPECT_EQ(got.id, expected[i].id);
+    EXPECT_EQ(got.grid_map, expected[i].grid_map) << "vertex " << got.id;
+    EXPECT_NEAR((got.position - expected[i].position).norm(), 0.0, 1e-9) << "vertex " << got.id;
+    placed += got.placed() ? 1 : 0;
+  }
+  EXPECT_GT(placed, 0u);
+  EXPECT_TRUE(sink.errorList().empty());
+  EXPECT_EQ(live.stats().trainings, 1u);
+}
+
+TEST(LiveMergerTest, IncrementalSnapshotsPublishEveryVertexAndThenConvergeWhenIdle)
+{
+  Sink sink;
+  LiveMergerOptions options;
+  options.idle_full_merge_delay = 0.2;
+  LiveMerger live(options, sink.snapshot(), sink.error());
+  for (const GridWifiMap& map : office().grid_maps) live.setGridMap(map);
+  ASSERT_TRUE(live.waitForFullMerge(60.0));  // the model is trained
+  feedOneByOne(live, office().appearance_maps.front());
+  ASSERT_TRUE(live.waitForFullMerge(120.0));
+  std::lock_guard<std::mutex> lock(sink.mutex);
+  std::size_t receipts = 0, incremental = 0;
+  for (const auto& s : sink.snapshots)
+  {
+    receipts += s->receipts.size();
+    incremental += s->full ? 0 : 1;
+  }
+  EXPECT_EQ(receipts, 250u);  // every addVertices call reached a published snapshot
+  EXPECT_GT(incremental, 0u);
+  EXPECT_TRUE(sink.snapshots.back()->full);
+  EXPECT_EQ(sink.snapshots.back()->placements.size(), 250u);
+}
+
+TEST(LiveMergerTest, AnUnchangedWifiMapIsNotTrainedAgainAndAChangedOneIs)
+{
+  Sink sink;
+  LiveMerger live(LiveMergerOptions(), sink.snapshot(), sink.error());
+  GridWifiMap map = office().grid_maps.front();
+  live.setGridMap(map);
+  ASSERT_TRUE(live.waitForFullMerge(60.0));
+  live.setGridMap(map);
+  ASSERT_TRUE(live.waitForFullMerge(60.0));
+  EXPECT_EQ(live.stats().trainings, 1u);
+  EXPECT_EQ(live.stats().trainings_skipped, 1u);
+  map.scans.front().readings.front().rssi -= 1.0;
+  live.setGridMap(map);
+  ASSERT_TRUE(live.waitForFullMerge(60.0));
+  EXPECT_EQ(live.stats().trainings, 2u);
+}
+
+TEST(LiveMergerTest, BadEdgesAndRepeatedVerticesAreDroppedAndReportedTheRestKept)
+{
+  Sink sink;
+  LiveMerger live(LiveMergerOptions(), sink.snapshot(), sink.error());
+  live.addVertices("cam", {vertex(0)}, {});
+  live.addVertices("cam", {vertex(1)}, {{1, 99, 1.0}, {1, 0, -2.0}, {1, 0, 5.0}});
+  live.addVertices("cam", {vertex(0)}, {});
+  ASSERT_TRUE(live.waitForFullMerge(30.0));
+  const auto errors = sink.errorList();
+  ASSERT_EQ(errors.size(), 3u);
+  EXPECT_NE(errors[0].find("appearance map 'cam': edge 1-99"), std::string::npos) << errors[0];
+  EXPECT_NE(errors[1].find("edge 1-0 (weight -2"), std::string::npos) << errors[1];
+  EXPECT_NE(errors[2].find("vertex 0 received again"), std::string::npos) << errors[2];
+  const auto graphs = live.graphs();
+  ASSERT_EQ(graphs.at("cam").vertices.size(), 2u);
+  ASSERT_EQ(graphs.at("cam").edges.size(), 1u);
+  EXPECT_EQ(graphs.at("cam").edges[0].weight, 5.0);
+  EXPECT_EQ(live.stats().errors, 3u);
+}
+
+TEST(LiveMergerTest, WithoutAGridMapVerticesAreUndecidedAndAnUntrainableMapIsReported)
+{
+  Sink sink;
+  LiveMerger live(LiveMergerOptions(), sink.snapshot(), sink.error());
+  GridWifiMap empty;
+  empty.name = "empty";
+  live.setGridMap(empty);
+  live.addVertices("cam", {vertex(0), vertex(1)}, {{1, 0, 3.0}});
+  ASSERT_TRUE(live.waitForFullMerge(30.0));
+  const auto snapshot = live.latest();
+  ASSERT_TRUE(snapshot);
+  EXPECT_TRUE(snapshot->grid_maps.empty());
+  ASSERT_EQ(snapshot->placements.size(), 2u);
+  EXPECT_FALSE(snapshot->placements[0].placed());
+  const auto errors = sink.errorList();
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].find("grid map 'empty' (0 scans) cannot be trained"), std::string::npos)
+      << errors[0];
+}
+
+TEST(LiveMergerOptionsTest, ANegativeIntervalIsRefusedByName)
+{
+  LiveMergerOptions options;
+  options.min_merge_interval = -1.0;
+  try
+  {
+    options.validate();
+    FAIL() << "no error";
+  }
+  catch (const std::invalid_argument& error)
+  {
+    EXPECT_NE(std::string(error.what()).find("min_merge_interval"), std::string::npos);
+  }
+}

@@ -1,0 +1,421 @@
+#!/usr/bin/python3
+"""rostest of merger_node on recorded input (`wmm gen` datasets, made at test time): the test
+publishes the grid robot's latched map and wifi_map, sends the camera robot's vertices over LCM
+with scripts/wmm_lcm_send_dataset (loopback multicast, ttl=0, a channel prefix of its own),
+and starts, kills (SIGKILL) and restarts merger_node itself."""
+
+import csv
+import importlib.machinery
+import importlib.util
+import os
+import pathlib
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+import unittest
+
+import rospkg
+import rospy
+import rostest
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from geometry_msgs.msg import PoseWithCovarianceStamped, Quaternion
+from nav_msgs.msg import OccupancyGrid
+from std_srvs.srv import Trigger
+from tf2_msgs.msg import TFMessage
+from visualization_msgs.msg import Marker, MarkerArray
+from wifi_map_merge.msg import LocatedWifiScan, WifiAccessPoint, WifiMap
+from wifi_map_merge.srv import SaveMap
+
+PKG = "wifi_map_merge"
+URL = "udpm://239.255.76.67:7667?ttl=0"
+SOURCE = pathlib.Path(rospkg.RosPack().get_path(PKG))
+
+
+def executable(name):
+    found = subprocess.run(["catkin_find", "--first-only", "--libexec", PKG, name], capture_output=True,
+                           text=True).stdout.strip()
+    if not found:
+        raise RuntimeError("%s is not built" % name)
+    return found
+
+
+def wmm(*args):
+    subprocess.run([executable("wmm")] + [str(a) for a in args], check=True, stdout=subprocess.DEVNULL)
+
+
+def read_merged(path):
+    """merged.csv -> {id: (map, x, y)}"""
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    return {r["id"]: (r["map"], float(r["x"]) if r["map"] else None, float(r["y"]) if r["map"] else None)
+            for r in rows}
+
+
+def read_edges(folder):
+    with open(folder / "edges.csv", newline="") as f:
+        return [(int(r["source"]), int(r["target"])) for r in csv.DictReader(f)]
+
+
+def grid_message(folder):
+    """grid_<name>/map.yaml + map.pgm as an OccupancyGrid (map_server's trinary reading)."""
+    meta = {}
+    for line in (folder / "map.yaml").read_text().splitlines():
+        key, _, value = line.partition(":")
+        meta[key.strip()] = value.strip()
+    data = (folder / "map.pgm").read_bytes()
+    fields, pos = [], 0
+    while len(fields) < 4:  # P5, width, height, maxval, skipping comments
+        while data[pos:pos + 1].isspace():
+            pos += 1
+        if data[pos:pos + 1] == b"#":
+            pos = data.index(b"\n", pos) + 1
+            continue
+        end = pos
+        while not data[end:end + 1].isspace():
+            end += 1
+        fields.append(data[pos:end])
+        pos = end
+    pixels = data[pos + 1:]
+    width, height = int(fields[1]), int(fields[2])
+    grid = OccupancyGrid()
+    grid.header.frame_id = "grid_robot/map"
+    grid.info.resolution = float(meta["resolution"])
+    grid.info.width, grid.info.height = width, height
+    origin = [float(v) for v in meta["origin"].strip("[]").split(",")]
+    grid.info.origin.position.x, grid.info.origin.position.y = origin[0], origin[1]
+    grid.info.origin.orientation = Quaternion(0, 0, 0, 1)
+    cells = []
+    for row in range(height - 1, -1, -1):
+        for col in range(width):
+            p = pixels[row * width + col]
+            cells.append(100 if p < 50 else 0 if p > 250 else -1)
+    grid.data = cells
+    return grid
+
+
+def wifi_map_message(path, name):
+    scans = {}
+    with open(path, newline="") as f:
+        for r in csv.DictReader(f):
+            key = (r["stamp"], r["x"], r["y"])
+            scans.setdefault(key, []).append(WifiAccessPoint(bssid=r["bssid"], rssi=float(r["rssi"])))
+    message = WifiMap(map_name=name)
+    message.header.frame_id = "grid_robot/map"
+    for (stamp, x, y), aps in scans.items():
+        message.scans.append(LocatedWifiScan(stamp=rospy.Time.from_sec(float(stamp)), x=float(x), y=float(y),
+                                             access_points=aps))
+    return message
+
+
+class Latest:
+    """The newest message of a topic, and every message when asked."""
+
+    def __init__(self, topic, kind, keep=False):
+        self.message, self.all, self.keep = None, [], keep
+        self.sub = rospy.Subscriber(topic, kind, self.on, queue_size=5000)
+
+    def on(self, message):
+        self.message = message
+        if self.keep:
+            self.all.append(message)
+
+
+def wait_for(predicate, timeout, what):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if predicate():
+            return
+        time.sleep(0.05)
+    raise AssertionError("timed out after %.0f s waiting for %s" % (timeout, what))
+
+
+def status_of(array, appearance_map):
+    if array is None:
+        return None
+    for status in array.status:
+        if status.hardware_id == appearance_map:
+            return status
+    return None
+
+
+def value(status, key):
+    return next((kv.value for kv in status.values if kv.key == key), None)
+
+
+def decided(array, appearance_map, vertices):
+    """The overlap status of a map is decided (a grid map is trained) and, unless vertices is 0,
+    counts that many vertices."""
+    status = status_of(array, appearance_map)
+    return (status is not None and value(status, "decision") != "undecided" and
+            (vertices == 0 or value(status, "vertices") == str(vertices)))
+
+
+class Merger:
+    """merger_node as a child process with its own parameters, journal and log."""
+
+    def __init__(self, name, prefix, journal, log):
+        self.name, self.prefix, self.journal, self.log = name, prefix, journal, log
+        self.process = None
+
+    def start(self):
+        ns = "/" + self.name
+        rospy.set_param(ns + "/grid_robots", ["grid_robot=a"])
+        rospy.set_param(ns + "/lcm_url", URL)
+        rospy.set_param(ns + "/lcm_channel_prefix", self.prefix)
+        rospy.set_param(ns + "/journal", str(self.journal))
+        rospy.set_param(ns + "/result_period", 0.3)
+        self.log_file = open(self.log, "a")
+        # stdbuf: line-buffered stdout, so that the log can be read while the node runs.
+        self.process = subprocess.Popen(["stdbuf", "-oL", executable("merger_node"), "__name:=" + self.name],
+                                        stdout=self.log_file,
+                                        stderr=subprocess.STDOUT)
+        rospy.wait_for_service(ns + "/save_map", timeout=30)
+
+    def kill(self):
+        self.process.send_signal(signal.SIGKILL)
+        self.process.wait()
+        self.log_file.close()
+
+    def stop(self):
+        if self.process and self.process.poll() is None:
+            self.process.send_signal(signal.SIGINT)
+            try:
+                self.process.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+                self.process.wait()
+
+    def save(self, directory):
+        reply = rospy.ServiceProxy("/%s/save_map" % self.name, SaveMap)(str(directory))
+        assert reply.success, reply.message
+        return read_merged(pathlib.Path(directory) / "merged.csv")
+
+    def merge_now(self):
+        reply = rospy.ServiceProxy("/%s/merge_now" % self.name, Trigger)()
+        assert reply.success, reply.message
+
+
+def _load_send_script():
+    loader = importlib.machinery.SourceFileLoader("wmm_lcm_send_dataset",
+                                                  str(SOURCE / "scripts" / "wmm_lcm_send_dataset"))
+    module = importlib.util.module_from_spec(importlib.util.spec_from_loader(loader.name, loader))
+    loader.exec_module(module)
+    return module
+
+
+SEND = _load_send_script()  # its dataset reader; it also puts python/ (wmm_lcm) on sys.path
+import lcm  # noqa: E402
+import wmm_lcm  # noqa: E402
+
+
+class Camera:
+    """A camera robot in a thread: wmm_lcm.VertexSender publishes an appearance_<name>/ folder
+    on LCM, then keeps answering resend requests (a burst of datagrams may lose some on
+    loopback) and collecting results until stop()."""
+
+    def __init__(self, folder, prefix, robot="cam", session=None, interval=0.0):
+        vertices, self.edges = SEND.read_appearance(folder)
+        self.vertices = [(v,) + vertices[v] for v in sorted(vertices)]
+        self.lc = lcm.LCM(URL)
+        self.sender = wmm_lcm.VertexSender(self.lc, robot, session_id=session, channels=wmm_lcm.Channels(prefix),
+                                           heartbeat_period=0.2, log=lambda text: None)
+        self.interval = interval
+        if not interval:
+            for vertex in self.vertices:
+                self.publish(vertex)
+            self.vertices = []
+        self.running = True
+        self.thread = threading.Thread(target=self.loop)
+        self.thread.start()
+
+    def publish(self, vertex):
+        vertex_id, stamp, readings = vertex
+        self.sender.publish_vertex(vertex_id, stamp, readings, self.edges.get(vertex_id, []))
+
+    def loop(self):
+        next_vertex = time.monotonic()
+        while self.running:
+            if self.vertices and time.monotonic() >= next_vertex:
+                self.publish(self.vertices.pop(0))
+                next_vertex += self.interval
+            self.lc.handle_timeout(max(1, int(1000 * self.interval)) if self.vertices else 50)
+            self.sender.poll()
+
+    def result(self):
+        """{id: (map, x, y)} of the newest complete result, or None."""
+        latest = self.sender.latest_result
+        if latest is None:
+            return None
+        return {str(p[0]): (p[1], p[2] if p[1] else None, p[3] if p[1] else None) for p in latest["placements"]}
+
+    def stop(self):
+        self.running = False
+        self.thread.join()
+
+
+class MergerLiveTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("merger_live_test")
+        cls.tmp = pathlib.Path(tempfile.mkdtemp(prefix="wmm_merger_test_"))
+        cls.office = cls.tmp / "office"
+        wmm("gen", "--world", "office", "--seed", "1", "--out", cls.office)
+        wmm("merge", cls.office, "--out", cls.tmp / "offline.csv")
+        cls.offline = read_merged(cls.tmp / "offline.csv")
+        # A camera robot in another building: its access points are not the office's.
+        wmm("gen", "--world", "hall", "--seed", "2", "--out", cls.tmp / "hall")
+        cls.grid = grid_message(cls.office / "grid_a")
+        cls.map_pub = rospy.Publisher("/grid_robot/map", OccupancyGrid, queue_size=1, latch=True)
+        cls.wifi_pub = rospy.Publisher("/grid_robot/wifi_map", WifiMap, queue_size=1, latch=True)
+        cls.map_pub.publish(cls.grid)
+        cls.wifi_pub.publish(wifi_map_message(cls.office / "grid_a" / "wifi.csv", "a"))
+        cls.prefix = "T%d_" % os.getpid()
+        cls.mergers = []
+
+    @classmethod
+    def tearDownClass(cls):
+        for merger in cls.mergers:
+            merger.stop()
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def start_merger(self, name, prefix):
+        merger = Merger(name, prefix, self.tmp / (name + ".journal"), self.tmp / (name + ".log"))
+        self.mergers.append(merger)
+        merger.start()
+        return merger
+
+    def assertSameMerge(self, live, offline):
+        self.assertEqual(sorted(live), sorted(offline))
+        for vertex, (grid, x, y) in offline.items():
+            self.assertEqual(live[vertex][0], grid, "vertex %s" % vertex)
+            if grid:
+                self.assertAlmostEqual(live[vertex][1], x, places=4, msg="x of vertex %s" % vertex)
+                self.assertAlmostEqual(live[vertex][2], y, places=4, msg="y of vertex %s" % vertex)
+
+    def test_1_live_merge_topics_and_overlap(self):
+        name = "live_merger"
+        overlap = Latest("/%s/overlap" % name, DiagnosticArray)
+        markers = Latest("/%s/markers" % name, MarkerArray)
+        republished = Latest("/%s/a/map" % name, OccupancyGrid)
+        poses = Latest("/%s/vertex_poses" % name, PoseWithCovarianceStamped, keep=True)
+        tf_static = Latest("/tf_static", TFMessage, keep=True)
+        merger = self.start_merger(name, self.prefix)
+
+        camera = Camera(self.office / "appearance_cam", self.prefix)
+        try:
+            wait_for(lambda: decided(overlap.message, "cam", 250), 30, "250 vertices of cam, decided")
+            live = merger.save(self.tmp / "save_live")
+            self.assertSameMerge(live, self.offline)
+            # The result back over WMM_RESULT ends up the saved merge (results repeat until acked;
+            # merged.csv has millimetres).
+            def same_as_saved():
+                result = camera.result()
+                return result is not None and sorted(result) == sorted(live) and all(
+                    result[v][0] == p[0] and (not p[0] or (abs(result[v][1] - p[1]) <= 6e-4 and
+                                                           abs(result[v][2] - p[2]) <= 6e-4))
+                    for v, p in live.items())
+            wait_for(same_as_saved, 20, "the saved merge as the result on the camera robot")
+        finally:
+            camera.stop()
+
+    def test_2_camera_robot_that_never_overlaps(self):
+        name = "live_merger"  # the merger of test 1, still running
+        overlap = Latest("/%s/overlap" % name, DiagnosticArray)
+        merger = next(m for m in self.mergers if m.name == name) if self.mergers else self.start_merger(
+            name, self.prefix)
+        camera = Camera(self.tmp / "hall" / "appearance_cam", self.prefix, robot="stranger")
+        try:
+            wait_for(lambda: decided(overlap.message, "stranger", 250), 30, "250 vertices of stranger, decided")
+        finally:
+            camera.stop()
+        merger.merge_now()
+        wait_for(lambda: value(status_of(overlap.message, "stranger"), "decision") == "none", 10,
+                 "the decision on stranger")
+        status = status_of(overlap.message, "stranger")
+        self.assertEqual(status.level, DiagnosticStatus.WARN)
+        self.assertIn("does not overlap any grid map", status.message)
+        self.assertEqual(value(status, "in a"), "0")
+        self.assertIn("appearance map 'stranger' does NOT overlap any grid map", pathlib.Path(merger.log).read_text())
+        saved = merger.save(self.tmp / "save_stranger")
+        stranger = {v: p for v, p in saved.items() if v.startswith("stranger/")}
+        self.assertEqual(len(stranger), 250)
+        self.assertTrue(all(p[0] == "" for p in stranger.values()))
+        # cam is unchanged by the stranger.
+        self.assertSameMerge({v[len("cam/"):]: p for v, p in saved.items() if v.startswith("cam/")}, self.offline)
+
+    def test_3_sigkill_and_restart_lose_nothing(self):
+        name, prefix = "restart_merger", self.prefix + "R_"
+        status_topic = Latest("/%s/overlap" % name, DiagnosticArray)
+
+        def vertices():
+            status = status_of(status_topic.message, "cam")
+            return int(value(status, "vertices")) if decided(status_topic.message, "cam", 0) else 0
+
+        half = self.tmp / "half" / "appearance_cam"
+        half.mkdir(parents=True)
+        with open(self.office / "appearance_cam" / "vertices.csv") as f, open(half / "vertices.csv", "w") as out:
+            for i, line in enumerate(f):
+                if i == 0 or int(line.split(",")[0]) < 125:
+                    out.write(line)
+        with open(self.office / "appearance_cam" / "edges.csv") as f, open(half / "edges.csv", "w") as out:
+            for i, line in enumerate(f):
+                if i == 0 or max(int(v) for v in line.split(",")[:2]) < 125:
+                    out.write(line)
+
+        merger = self.start_merger(name, prefix)
+        camera = Camera(half, prefix, session=777)
+        try:
+            wait_for(lambda: vertices() == 125, 30, "the first 125 vertices")
+        finally:
+            camera.stop()
+        before = merger.save(self.tmp / "save_before_kill")
+        self.assertEqual(len(before), 125)
+        merger.kill()
+
+        status_topic.message = None
+        merger.start()  # same journal: nothing is sent while it restarts
+        merger.merge_now()
+        wait_for(lambda: vertices() == 125, 30, "the 125 journaled vertices after the restart")
+        self.assertEqual(merger.save(self.tmp / "save_after_restart"), before)
+        self.assertIn("replayed 125 vertices", pathlib.Path(merger.log).read_text())
+
+        # The same stream sends everything: the 125 already journaled are not counted twice.
+        camera = Camera(self.office / "appearance_cam", prefix, session=777)
+        try:
+            wait_for(lambda: vertices() == 250, 30, "all 250 vertices")
+        finally:
+            camera.stop()
+        self.assertSameMerge(merger.save(self.tmp / "save_full"), self.offline)
+        journal_lines = (self.tmp / (name + ".journal")).read_text().splitlines()
+        self.assertEqual(len(journal_lines), 250)
+
+
+    def test_4_sigkill_while_vertices_arrive_loses_nothing(self):
+        name, prefix = "crash_merger", self.prefix + "C_"
+        journal = self.tmp / (name + ".journal")
+        status_topic = Latest("/%s/overlap" % name, DiagnosticArray)
+        merger = self.start_merger(name, prefix)
+        # One vertex every 10 ms; the camera robot keeps running through the merger's restart.
+        camera = Camera(self.office / "appearance_cam", prefix, session=999, interval=0.01)
+        try:
+            wait_for(lambda: journal.exists() and len(journal.read_text().splitlines()) >= 60, 30,
+                     "60 journaled vertices")
+            merger.kill()
+            journaled = len(journal.read_text().splitlines())
+            self.assertLess(journaled, 250)  # killed mid-stream
+            status_topic.message = None
+            merger.start()
+            wait_for(lambda: decided(status_topic.message, "cam", 250), 60, "all 250 vertices after the restart")
+            self.assertSameMerge(merger.save(self.tmp / "save_crash"), self.offline)
+        finally:
+            camera.stop()
+        self.assertEqual(len(journal.read_text().splitlines()), 250)  # none twice
+        self.assertIn("replayed %d vertices" % journaled, pathlib.Path(merger.log).read_text())
+
+
+if __name__ == "__main__":
+    rostest.rosrun(PKG, "merger_live", MergerLiveTest)
