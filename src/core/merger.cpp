@@ -276,7 +276,16 @@ void Merger::smoothLabels(AppearanceState& state)
   auto unary = [&](std::size_t v, int label) {
     return label < 0 ? 0.0 : -std::clamp(state.evidence[v][static_cast<std::size_t>(label)].margin, -kMarginClip, kMarginClip);
   };
+  // Each vertex's edge weights sum to one: an image similar to ten others (repeated textures,
+  // long corridors) must not be outvoted ten times over, so disagreeing with all of its
+  // neighbours costs at most smoothing_strength, whatever its degree.
   std::vector<std::vector<PlacementEdge>> scaled = aggregationWeights(state.adjacency, 1.0);
+  for (auto& edges : scaled)
+  {
+    double total = 0.0;
+    for (const PlacementEdge& edge : edges) total += edge.weight;
+    for (PlacementEdge& edge : edges) edge.weight /= std::max(total, 1e-12);
+  }
   const double lambda = options_.overlap.graph_smoothing ? options_.overlap.smoothing_strength : 0.0;
   auto cost = [&](std::size_t v, int label, const std::vector<int>& labels) {
     double c = unary(v, label);
