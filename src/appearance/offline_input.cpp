@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "wifi_map_merge/core/csv_reader.h"
 #include "wifi_map_merge/core/dataset_io.h"
 
 namespace wifi_map_merge
@@ -18,72 +19,6 @@ namespace fs = std::filesystem;
 
 namespace
 {
-/// Rows of a small CSV file without quoting (the contract has none), header checked.
-class SimpleCsv
-{
- public:
-  SimpleCsv(const std::string& path, const std::vector<std::string>& columns)
-      : path_(path), in_(path), columns_(columns.size())
-  {
-    if (!in_) throw InputError(path_, 0, "cannot open file");
-    std::vector<std::string> header;
-    if (!next(header)) throw InputError(path_, 1, "empty file, expected a header");
-    for (std::size_t i = 0; i < columns.size(); ++i)
-      if (header[i] != columns[i])
-        fail("missing column '" + columns[i] + "' at position " + std::to_string(i + 1) +
-             " of the header");
-  }
-
-  bool next(std::vector<std::string>& fields)
-  {
-    std::string line;
-    while (std::getline(in_, line))
-    {
-      ++line_;
-      if (!line.empty() && line.back() == '\r') line.pop_back();
-      if (line.find_first_not_of(" \t") == std::string::npos) continue;
-      fields.clear();
-      std::string field;
-      std::istringstream split(line);
-      while (std::getline(split, field, ',')) fields.push_back(field);
-      if (line.back() == ',') fields.emplace_back();
-      if (fields.size() < columns_)
-        fail("expected " + std::to_string(columns_) + " columns, found " +
-             std::to_string(fields.size()));
-      return true;
-    }
-    return false;
-  }
-
-  double number(const std::string& text, const std::string& column) const
-  {
-    std::size_t used = 0;
-    double value = 0.0;
-    try
-    {
-      value = std::stod(text, &used);
-    }
-    catch (const std::exception&)
-    {
-      used = 0;
-    }
-    if (text.empty() || used != text.size() || !std::isfinite(value))
-      fail("column '" + column + "' is not a finite number: '" + text + "'");
-    return value;
-  }
-
-  [[noreturn]] void fail(const std::string& reason) const
-  {
-    throw InputError(path_, line_, reason);
-  }
-
- private:
-  std::string path_;
-  std::ifstream in_;
-  std::size_t columns_;
-  std::size_t line_ = 0;
-};
-
 bool isImageName(const fs::path& path)
 {
   std::string extension = path.extension().string();
@@ -94,7 +29,7 @@ bool isImageName(const fs::path& path)
 std::vector<StampedImageFile> readStampsCsv(const fs::path& directory)
 {
   const std::string path = (directory / "stamps.csv").string();
-  SimpleCsv csv(path, {"file", "stamp"});
+  CsvReader csv(path, {"file", "stamp"});
   std::vector<StampedImageFile> images;
   std::vector<std::string> f;
   while (csv.next(f))
@@ -151,7 +86,7 @@ std::vector<StampedImageFile> listStampedImages(const std::string& directory)
 
 std::vector<WifiScanSample> readWifiScanCsv(const std::string& path)
 {
-  SimpleCsv csv(path, {"stamp", "bssid", "rssi"});
+  CsvReader csv(path, {"stamp", "bssid", "rssi"});
   std::vector<WifiScanSample> scans;
   std::vector<std::string> f;
   while (csv.next(f))

@@ -1,5 +1,7 @@
 #include "wifi_map_merge/core/dataset_io.h"
 
+#include "wifi_map_merge/core/csv_reader.h"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -21,140 +23,6 @@ std::string describe(const std::string& file, std::size_t line, const std::strin
   out << ": " << reason;
   return out.str();
 }
-
-/// Splits one CSV line on commas (the contract has no quoted fields).
-std::vector<std::string> splitCsv(const std::string& line)
-{
-  std::vector<std::string> fields;
-  std::size_t begin = 0;
-  for (std::size_t comma; (comma = line.find(',', begin)) != std::string::npos; begin = comma + 1)
-    fields.emplace_back(line, begin, comma - begin);
-  fields.emplace_back(line, begin);
-  return fields;
-}
-
-// Character checks by hand: libstdc++'s std::regex costs microseconds a match, which made
-// reading a 70,000-line WiFi log take a quarter of a second.
-bool isHexPair(const std::string& text, std::size_t at)
-{
-  auto hex = [](char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'); };
-  return hex(text[at]) && hex(text[at + 1]);
-}
-
-bool isMacAddress(const std::string& text)
-{
-  if (text.size() != 17) return false;
-  for (std::size_t i = 0; i < 17; i += 3)
-    if (!isHexPair(text, i) || (i + 2 < 17 && text[i + 2] != ':')) return false;
-  return true;
-}
-
-bool isPlainName(const std::string& text, bool lower_case_only)
-{
-  if (text.empty()) return false;
-  for (const char c : text)
-  {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
-                    (!lower_case_only && ((c >= 'A' && c <= 'Z') || c == '.' || c == '-'));
-    if (!ok) return false;
-  }
-  return true;
-}
-
-std::string stripCr(std::string line)
-{
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  return line;
-}
-
-/// A CSV file read line by line, checking its header against the contract's columns.
-class CsvReader
-{
-public:
-  CsvReader(const std::string& path, const std::vector<std::string>& columns)
-    : path_(path), in_(path), columns_(columns)
-  {
-    if (!in_) throw InputError(path_, 0, "cannot open file");
-    std::string header;
-    if (!std::getline(in_, header)) throw InputError(path_, 1, "empty file, expected a header");
-    line_number_ = 1;
-    const auto names = splitCsv(stripCr(header));
-    for (std::size_t i = 0; i < columns_.size(); ++i)
-      if (i >= names.size() || names[i] != columns_[i])
-        throw InputError(path_, 1, "missing column '" + columns_[i] + "' at position " +
-                                       std::to_string(i + 1) + " of the header");
-  }
-
-  /// Next non-blank row, with at least the contract's columns; false at the end.
-  bool next(std::vector<std::string>& fields)
-  {
-    std::string line;
-    while (std::getline(in_, line))
-    {
-      ++line_number_;
-      line = stripCr(line);
-      if (line.find_first_not_of(" \t") == std::string::npos) continue;
-      fields = splitCsv(line);
-      if (fields.size() < columns_.size())
-        fail("expected " + std::to_string(columns_.size()) + " columns, found " +
-             std::to_string(fields.size()));
-      return true;
-    }
-    return false;
-  }
-
-  [[noreturn]] void fail(const std::string& reason) const
-  {
-    throw InputError(path_, line_number_, reason);
-  }
-
-  double number(const std::string& text, const std::string& column) const
-  {
-    std::size_t used = 0;
-    double value = 0.0;
-    try
-    {
-      value = std::stod(text, &used);
-    }
-    catch (const std::exception&)
-    {
-      used = 0;
-    }
-    if (text.empty() || used != text.size() || !std::isfinite(value))
-      fail("column '" + column + "' is not a finite number: '" + text + "'");
-    return value;
-  }
-
-  VertexId vertexId(const std::string& text, const std::string& column) const
-  {
-    if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos ||
-        text.size() > 19)
-      fail("column '" + column + "' is not a non-negative integer id: '" + text + "'");
-    return std::stoull(text);
-  }
-
-  double rssi(const std::string& text) const
-  {
-    const double value = number(text, "rssi");
-    if (value < kMinRssi || value > kMaxRssi)
-      fail("rssi " + text + " is outside [-120, 0] dBm");
-    return value;
-  }
-
-  void checkBssid(const std::string& text) const
-  {
-    // The contract's BSSID; dataset AP names (e.g. "AP001" for the fingerprint databases)
-    // are accepted too since those carry no MAC addresses.
-    if (!isMacAddress(text) && !isPlainName(text, false))
-      fail("bssid '" + text + "' is not six lower-case hex pairs joined by ':'");
-  }
-
-private:
-  std::string path_;
-  std::ifstream in_;
-  std::vector<std::string> columns_;
-  std::size_t line_number_ = 0;
-};
 
 std::string formatNumber(double value, int decimals)
 {
