@@ -2,6 +2,8 @@
 // simulation that wrote it, the camera files, determinism, and bad options.
 #include <gtest/gtest.h>
 
+#include "../test_support.h"
+
 #include <cv_bridge/cv_bridge.h>
 #include <nav_msgs/Odometry.h>
 #include <rosbag/bag.h>
@@ -34,31 +36,14 @@ using wifi_map_merge::sim_ros::writeTeamBags;
 
 namespace
 {
-class TempDir
-{
- public:
-  explicit TempDir(const std::string& tag)
-      : path_(fs::temp_directory_path() /
-              ("wmm_sim_bags_" + tag + "_" + std::to_string(::getpid())))
-  {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string str() const { return path_.string(); }
-  fs::path path() const { return path_; }
+using test::readBytes;
 
- private:
-  fs::path path_;
+/// Temporary directories of this file.
+class TempDir : public test::TempDir
+{
+public:
+  explicit TempDir(const std::string& tag) : test::TempDir("sim_bags_" + tag) {}
 };
-
-std::string readBytes(const fs::path& path)
-{
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
 
 TeamOptions smallTeam(const std::string& world = "office", std::uint64_t seed = 5)
 {

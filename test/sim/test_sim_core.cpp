@@ -2,6 +2,8 @@
 // real-data converter.
 #include <gtest/gtest.h>
 
+#include "../test_support.h"
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -25,30 +27,14 @@ using Eigen::Vector2d;
 namespace
 {
 /// A fresh directory under the system's temporary directory, removed at the end of the test.
-class TempDir
-{
- public:
-  explicit TempDir(const std::string& tag)
-      : path_(fs::temp_directory_path() / ("wmm_sim_" + tag + "_" + std::to_string(::getpid())))
-  {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string str() const { return path_.string(); }
-  fs::path path() const { return path_; }
+using test::readBytes;
 
- private:
-  fs::path path_;
+/// Temporary directories of this file.
+class TempDir : public test::TempDir
+{
+public:
+  explicit TempDir(const std::string& tag) : test::TempDir("sim_" + tag) {}
 };
-
-std::string readBytes(const fs::path& path)
-{
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
 
 /// Every file under `a` has the same bytes under `b`, and `b` has no other file.
 void expectSameTree(const fs::path& a, const fs::path& b)
