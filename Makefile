@@ -21,8 +21,11 @@ deps:
 	else echo "deps: all system packages present"; fi
 	@bash $(ROOT)/.ci/pip_deps.sh
 
+# devel's python folder exists before the first configure: catkin snapshots the environment of
+# the test runs then, and leaves out folders that do not exist yet (rostest nodes in Python
+# would not find the package's messages).
 $(WS)/src/wifi_map_merge:
-	mkdir -p $(WS)/src
+	mkdir -p $(WS)/src $(WS)/devel/lib/python3/dist-packages
 	ln -sfn $(ROOT) $(WS)/src/wifi_map_merge
 
 # TARGETS narrows the build, e.g. `make build TARGETS=wmm`.

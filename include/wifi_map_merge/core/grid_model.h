@@ -34,7 +34,7 @@ struct OverlapOptions
   double excess_quantile = 0.9;      ///< of the boundary scans' excess: the threshold
   bool estimate_card_offset = true;
   bool graph_smoothing = true;
-  double smoothing_strength = 1.5;  ///< cost of disagreeing with all of a vertex's neighbours
+  double smoothing_strength = 1.0;  ///< cost of disagreeing with all of a vertex's neighbours
 };
 
 struct EngineOptions
