@@ -35,10 +35,18 @@ set_target_properties(wmm_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The offline command behind scripts/wmm: the engine's commands here, each component's
 # commands (src/tools/cmd_*.cpp, listed below) only when that component is built.
-add_executable(wmm src/tools/wmm_main.cpp src/tools/engine_options.cpp src/tools/cmd_merge.cpp
-  src/tools/cmd_tune.cpp src/tools/cmd_bench.cpp)
+add_library(wmm_engine_commands OBJECT src/tools/wmm_main.cpp src/tools/engine_options.cpp
+  src/tools/cmd_merge.cpp src/tools/cmd_tune.cpp src/tools/cmd_bench.cpp)
+target_link_libraries(wmm_engine_commands PUBLIC wmm_core)
+target_compile_definitions(wmm_engine_commands PRIVATE WMM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+add_executable(wmm $<TARGET_OBJECTS:wmm_engine_commands>)
 target_link_libraries(wmm wmm_core)
 target_compile_definitions(wmm PRIVATE WMM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# The engine's commands alone (merge, eval, tune, tile, incremental), which scripts/wmm runs:
+# without the components' libraries (MRPT, ROS, rosbag, LCM) the process starts in
+# milliseconds instead of ~0.3 s.
+add_executable(wmm_engine $<TARGET_OBJECTS:wmm_engine_commands>)
+target_link_libraries(wmm_engine wmm_core)
 
 # ---------------------------------------------------------------------------
 # Components around the engine; each owns one fragment under cmake/.
@@ -76,7 +84,7 @@ if(CATKIN_ENABLE_TESTING)
   endif()
 endif()
 
-install(TARGETS wmm_core wmm
+install(TARGETS wmm_core wmm wmm_engine
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

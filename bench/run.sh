@@ -6,6 +6,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 out=${BENCH_OUT:-$root/out/bench}
 wmm=${WMM:-$root/.ws/devel/lib/wifi_map_merge/wmm}
+engine=${WMM_ENGINE:-$root/scripts/wmm}  # the whole `scripts/wmm merge` process is what is timed
 data=${WMM_DATA:-$root/../shared/data/torres-sospedra-collection}
 quick=${WMM_BENCH_QUICK:-0}
 mkdir -p "$out"
@@ -25,7 +26,7 @@ say "## paper-sized problem: $scans scans, $aps access points, $vertices vertice
 
 best=""
 for run in 1 2 3 4 5; do
-  read -r seconds kb < <(measure "$wmm" merge "$out/office" --out "$out/office/merged.csv" --times)
+  read -r seconds kb < <(measure "$engine" merge "$out/office" --out "$out/office/merged.csv" --times)
   say "merge run $run: ${seconds} s wall, peak ${kb} KB; $(grep times_s "$out/.stderr")"
   if [ -z "$best" ] || awk -v a="$seconds" -v b="$best" 'BEGIN{exit !(a<b)}'; then best=$seconds; fi
 done
