@@ -9,4 +9,4 @@ for world in office two_wing hall; do
   /usr/bin/time -f "simulate $world: %e s wall, peak %M KB" "$wmm" simulate --world $world --seed 1 --out "$out/$world" > /dev/null
   /usr/bin/time -f "gen $world: %e s wall, peak %M KB" "$wmm" gen --world $world --seed 1 --out "$out/gen_$world" > /dev/null
 done 2>&1
-du -sh "$out/office"/*.bag 2>/dev/null | sed 's/^/bag size: /'
+du -sh "$out/office/bags/"*.bag | sed "s/^/bag size: /"
