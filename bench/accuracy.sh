@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Accuracy of the engine over generated worlds and real-radio scenarios.
 # usage: bench/accuracy.sh [SEEDS] [-- extra wmm merge options]
-# Prints one line per (scenario, seed) and the mean per scenario.
+# Prints one line per (scenario, seed) and the mean per scenario. WMM_SCENARIOS narrows the
+# list (office hall two_wing real_DSI1 real_TUT5 real_LIB1); WMM_DATA: the fingerprint databases.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 wmm=${WMM:-$root/scripts/wmm}
@@ -14,6 +15,7 @@ data=${WMM_DATA:-$root/../shared/data/torres-sospedra-collection}
 
 scenarios="office hall two_wing"
 [ -d "$data" ] && scenarios="$scenarios real_DSI1 real_TUT5 real_LIB1"
+scenarios=${WMM_SCENARIOS:-$scenarios}
 for scenario in $scenarios; do
   for seed in $(seq 1 "$seeds"); do
     dir=$work/$scenario-$seed
