@@ -1,5 +1,6 @@
 #include "wifi_map_merge/core/csv_reader.h"
 
+#include <charconv>
 #include <cmath>
 #include <stdexcept>
 
@@ -93,17 +94,13 @@ void CsvReader::fail(const std::string& reason) const { throw InputError(path_, 
 
 double CsvReader::number(const std::string& text, const std::string& column) const
 {
-  std::size_t used = 0;
+  // std::from_chars: no locale and no exception, several times faster than std::stod.
   double value = 0.0;
-  try
-  {
-    value = std::stod(text, &used);
-  }
-  catch (const std::exception&)
-  {
-    used = 0;
-  }
-  if (text.empty() || used != text.size() || !std::isfinite(value))
+  const char* begin = text.data();
+  const char* end = text.data() + text.size();
+  if (begin != end && *begin == '+') ++begin;
+  const auto [stop, error] = std::from_chars(begin, end, value);
+  if (text.empty() || error != std::errc() || stop != end || !std::isfinite(value))
     fail("column '" + column + "' is not a finite number: '" + text + "'");
   return value;
 }

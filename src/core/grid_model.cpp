@@ -130,9 +130,11 @@ Neighbours GridModel::nearestInDbm(const FeatureVector& dbm_row, int count) cons
 
 double GridModel::distanceScore(const Neighbours& neighbours) const
 {
+  // The mean distance to the k nearest (neighbours may hold more, for the regression).
+  const std::size_t k = std::min<std::size_t>(neighbours.distances.size(), static_cast<std::size_t>(options_.overlap.neighbours));
   double sum = 0.0;
-  for (const float d : neighbours.distances) sum += d;
-  return neighbours.distances.empty() ? 0.0 : sum / static_cast<double>(neighbours.distances.size());
+  for (std::size_t i = 0; i < k; ++i) sum += neighbours.distances[i];
+  return k == 0 ? 0.0 : sum / static_cast<double>(k);
 }
 
 void GridModel::calibrate()
@@ -143,7 +145,7 @@ void GridModel::calibrate()
   const double radius2 = options_.overlap.boundary_radius * options_.overlap.boundary_radius;
   const int k = options_.overlap.neighbours;
   const std::size_t count = scans_.size();
-  const std::size_t stride = std::max<std::size_t>(1, count / 400);
+  const std::size_t stride = std::max<std::size_t>(1, count / 250);
   std::vector<std::size_t> samples;
   for (std::size_t i = 0; i < count; i += stride) samples.push_back(i);
   calibrateExcess(samples);
@@ -216,13 +218,13 @@ double GridModel::excessStrength(const std::vector<WifiReading>& readings, doubl
   return excess;
 }
 
-double GridModel::overlapMargin(const FeatureVector& row, float outside_energy,
-                                const std::vector<WifiReading>& readings, double offset_db) const
+double GridModel::overlapMargin(const Neighbours& nearest, const std::vector<WifiReading>& readings,
+                                double offset_db) const
 {
   const std::string& score = options_.overlap.score;
   const double distance =
       score == "excess" ? 0.0
-                        : (threshold_ - distanceScore(nearest(row, outside_energy, options_.overlap.neighbours))) / spread_;
+                        : (threshold_ - distanceScore(nearest)) / spread_;
   const double excess =
       score == "distance" ? 0.0 : (excess_threshold_ - excessStrength(readings, offset_db)) / excess_spread_;
   if (score == "distance") return distance;

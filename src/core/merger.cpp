@@ -254,10 +254,14 @@ void Merger::evaluate(AppearanceState& state)
       features.rssi_offset_db = state.offsets[m];
       MapEvidence& e = state.evidence[v][m];
       e.row = featureRow(state.vertices[v].readings, model.accessPoints(), features, &e.outside_energy);
-      e.margin = model.usesClassifier()
-                     ? model.classifierDecision(e.row)
-                     : model.overlapMargin(e.row, e.outside_energy, state.vertices[v].readings, state.offsets[m]);
-      e.placement.neighbours = model.nearest(e.row, e.outside_energy, options_.regression_neighbours);
+      // One k-NN search serves the overlap score and the regression.
+      Neighbours nearest = model.nearest(e.row, e.outside_energy,
+                                         std::max(options_.regression_neighbours, options_.overlap.neighbours));
+      e.margin = model.usesClassifier() ? model.classifierDecision(e.row)
+                                        : model.overlapMargin(nearest, state.vertices[v].readings, state.offsets[m]);
+      nearest.scans.resize(std::min<std::size_t>(nearest.scans.size(), static_cast<std::size_t>(options_.regression_neighbours)));
+      nearest.distances.resize(nearest.scans.size());
+      e.placement.neighbours = std::move(nearest);
       FeatureMatrix one(1, e.row.size());
       one.row(0) = e.row;
       const Eigen::MatrixXf votes = model.forest().voteDistribution(one);

@@ -86,8 +86,8 @@ public:
   Neighbours nearestInDbm(const FeatureVector& dbm_row, int count) const;
 
   /// Calibrated overlap margin: > 0 inside, in units of the calibration spread.
-  double overlapMargin(const FeatureVector& row, float outside_energy,
-                       const std::vector<WifiReading>& readings, double offset_db) const;
+  /// `nearest`: the query's nearest scans (at least options().overlap.neighbours of them).
+  double overlapMargin(const Neighbours& nearest, const std::vector<WifiReading>& readings, double offset_db) const;
   /// Sum over the readings of the dB by which each exceeds the loudest the map heard of
   /// that access point (kUnheardRssi for one it never heard), less the tolerance.
   double excessStrength(const std::vector<WifiReading>& readings, double offset_db) const;
