@@ -94,6 +94,19 @@ std::vector<std::vector<PlacementEdge>> aggregationWeights(
   return scaled;
 }
 
+std::vector<std::vector<PlacementEdge>> capNeighbourWeight(std::vector<std::vector<PlacementEdge>> adjacency,
+                                                           double cap)
+{
+  for (auto& edges : adjacency)
+  {
+    double total = 0.0;
+    for (const PlacementEdge& edge : edges) total += edge.weight;
+    if (total > cap && total > 0.0)
+      for (PlacementEdge& edge : edges) edge.weight *= cap / total;
+  }
+  return adjacency;
+}
+
 double maximumNeighbourDistance(const std::vector<Eigen::Vector2d>& positions,
                                 const std::vector<std::vector<PlacementEdge>>& adjacency)
 {

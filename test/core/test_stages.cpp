@@ -359,6 +359,17 @@ TEST_F(PlacementTest, AggregationWeightsAreScaledByTheMedianAndCapped)
   EXPECT_NEAR(scaled[0][1].weight, 1.0, 1e-9);
 }
 
+TEST(Placement, NeighbourWeightIsCappedPerVertex)
+{
+  std::vector<std::vector<PlacementEdge>> adjacency(2);
+  adjacency[0] = {{1, 1.0}, {2, 1.0}, {3, 2.0}};
+  adjacency[1] = {{0, 0.5}};
+  const auto capped = capNeighbourWeight(adjacency, 1.0);
+  EXPECT_NEAR(capped[0][0].weight, 0.25, 1e-12);
+  EXPECT_NEAR(capped[0][2].weight, 0.5, 1e-12);
+  EXPECT_NEAR(capped[1][0].weight, 0.5, 1e-12) << "below the cap: unchanged";
+}
+
 TEST(Evaluation, CountsOverlapAndErrorsAgainstTruth)
 {
   std::vector<TruthVertex> truth(3);

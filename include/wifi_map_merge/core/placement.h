@@ -48,6 +48,11 @@ Gmm aggregateGmm(int vertex, const std::vector<VertexEvidence>& evidence,
 std::vector<std::vector<PlacementEdge>> aggregationWeights(
     const std::vector<std::vector<std::pair<int, double>>>& raw, double neighbour_weight);
 
+/// Scales each vertex's edges down so that they weigh at most `cap` together: an image similar
+/// to many others (repeated textures) does not let its neighbours' mixtures drown its own.
+std::vector<std::vector<PlacementEdge>> capNeighbourWeight(std::vector<std::vector<PlacementEdge>> adjacency,
+                                                           double cap);
+
 /// r_max = mean + 3 std of the distances between placed neighbours.
 double maximumNeighbourDistance(const std::vector<Eigen::Vector2d>& positions,
                                 const std::vector<std::vector<PlacementEdge>>& adjacency);
