@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <set>
+#include <stdexcept>
 #include <tuple>
 
 namespace wifi_map_merge::lcm_link
@@ -52,6 +53,14 @@ bool isValidRobotId(const std::string& id, std::size_t max_length)
   for (const char c : id)
     if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_')) return false;
   return true;
+}
+
+void validateIdentity(const std::string& options, const std::string& robot_id, std::int64_t session_id,
+                      const Limits& limits)
+{
+  if (!isValidRobotId(robot_id, limits.max_text_length))
+    throw std::invalid_argument(options + ".robot_id '" + robot_id + "' is not [a-z0-9_]+");
+  if (session_id < 0) throw std::invalid_argument(options + ".session_id must not be negative");
 }
 
 bool looksLikeJpeg(const std::vector<std::uint8_t>& bytes)

@@ -90,11 +90,7 @@ VertexReceiver::Impl::Impl(Transport& transport, ReceiverOptions options)
       auth_(options_.key),
       replay_(options_.limits.max_streams)
 {
-  if (!isValidRobotId(options_.robot_id, options_.limits.max_text_length))
-    throw std::invalid_argument("ReceiverOptions.robot_id '" + options_.robot_id +
-                                "' is not [a-z0-9_]+");
-  if (options_.session_id < 0)
-    throw std::invalid_argument("ReceiverOptions.session_id must not be negative");
+  validateIdentity("ReceiverOptions", options_.robot_id, options_.session_id, options_.limits);
   if (!(options_.resend_initial_backoff > 0.0) ||
       options_.resend_max_backoff < options_.resend_initial_backoff)
     throw std::invalid_argument(
@@ -189,12 +185,7 @@ void VertexReceiver::Impl::handleVertex(const std::uint8_t* data, std::size_t si
 {
   wmm::vertex_t message;
   std::string why;
-  DecodeStatus status = decodeVerified(data, size, options_.limits, auth_, message, why);
-  if (status == DecodeStatus::kOk)
-  {
-    why = checkVertex(message, options_.limits);
-    if (!why.empty()) status = DecodeStatus::kMalformed;
-  }
+  const DecodeStatus status = decodeChecked(data, size, options_.limits, auth_, message, why, checkVertex);
   Events events;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -282,12 +273,7 @@ void VertexReceiver::Impl::handleHeartbeat(const std::uint8_t* data, std::size_t
 {
   wmm::heartbeat_t message;
   std::string why;
-  DecodeStatus status = decodeVerified(data, size, options_.limits, auth_, message, why);
-  if (status == DecodeStatus::kOk)
-  {
-    why = checkHeartbeat(message, options_.limits);
-    if (!why.empty()) status = DecodeStatus::kMalformed;
-  }
+  const DecodeStatus status = decodeChecked(data, size, options_.limits, auth_, message, why, checkHeartbeat);
   Events events;
   {
     std::lock_guard<std::mutex> lock(mutex_);

@@ -76,11 +76,7 @@ VertexSender::Impl::Impl(Transport& transport, SenderOptions options)
       auth_(options_.key),
       replay_(options_.limits.max_streams)
 {
-  if (!isValidRobotId(options_.robot_id, options_.limits.max_text_length))
-    throw std::invalid_argument("SenderOptions.robot_id '" + options_.robot_id +
-                                "' is not [a-z0-9_]+");
-  if (options_.session_id < 0)
-    throw std::invalid_argument("SenderOptions.session_id must not be negative");
+  validateIdentity("SenderOptions", options_.robot_id, options_.session_id, options_.limits);
   if (!(options_.heartbeat_period > 0.0))
     throw std::invalid_argument("SenderOptions.heartbeat_period must be > 0");
   if (options_.session_id == 0) options_.session_id = newSessionId();
@@ -257,12 +253,7 @@ void VertexSender::Impl::handleResend(const std::uint8_t* data, std::size_t size
 {
   wmm::resend_request_t message;
   std::string why;
-  DecodeStatus status = decodeVerified(data, size, options_.limits, auth_, message, why);
-  if (status == DecodeStatus::kOk)
-  {
-    why = checkResend(message, options_.limits);
-    if (!why.empty()) status = DecodeStatus::kMalformed;
-  }
+  const DecodeStatus status = decodeChecked(data, size, options_.limits, auth_, message, why, checkResend);
   std::lock_guard<std::mutex> lock(mutex_);
   if (!admit(message.header, status, why, "resend request")) return;
   if (message.target_robot_id != stream_.robot_id ||
@@ -291,12 +282,7 @@ void VertexSender::Impl::handleResult(const std::uint8_t* data, std::size_t size
 {
   wmm::result_t message;
   std::string why;
-  DecodeStatus status = decodeVerified(data, size, options_.limits, auth_, message, why);
-  if (status == DecodeStatus::kOk)
-  {
-    why = checkResult(message, options_.limits);
-    if (!why.empty()) status = DecodeStatus::kMalformed;
-  }
+  const DecodeStatus status = decodeChecked(data, size, options_.limits, auth_, message, why, checkResult);
   std::optional<MergeResult> completed;
   ResultCallback callback;
   {

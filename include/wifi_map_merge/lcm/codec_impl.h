@@ -86,4 +86,15 @@ DecodeStatus decodeVerified(const std::uint8_t* data, std::size_t size, const Li
   return DecodeStatus::kOk;
 }
 
+/// decodeVerified, then the message type's own content check (checkVertex, checkHeartbeat, ...).
+template <class Message, class Check>
+DecodeStatus decodeChecked(const std::uint8_t* data, std::size_t size, const Limits& limits,
+                           const Authenticator& auth, Message& message, std::string& why, Check check)
+{
+  const DecodeStatus status = decodeVerified(data, size, limits, auth, message, why);
+  if (status != DecodeStatus::kOk) return status;
+  why = check(message, limits);
+  return why.empty() ? DecodeStatus::kOk : DecodeStatus::kMalformed;
+}
+
 }  // namespace wifi_map_merge::lcm_link
