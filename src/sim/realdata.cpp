@@ -147,6 +147,8 @@ SimulatedDataset convertRealData(const RealDataOptions& o)
 {
   if (o.grid_fraction <= 0.0 || o.grid_fraction >= 1.0)
     throw std::invalid_argument("realdata: grid fraction must be in (0, 1)");
+  if (o.inside_radius <= 0.0) throw std::invalid_argument("realdata: inside radius must be > 0");
+  if (o.coverage_radius < 0.0) throw std::invalid_argument("realdata: coverage radius must be >= 0");
   const std::vector<FingerprintRecord> all_train = readFingerprintCsvGz(databasePath(o, "train"));
   const std::pair<int, int> floor = chooseFloor(all_train, o.floor);
   const std::vector<FingerprintRecord> train = onFloor(all_train, floor);
@@ -208,6 +210,19 @@ SimulatedDataset convertRealData(const RealDataOptions& o)
   }
   data.dataset.appearance_maps.push_back(std::move(camera));
   data.truth = labelVertices(data, "cam", ids, positions, o.inside_radius);
+  const std::vector<GridPoseTruth>& records = data.grid_truth[frame.map];
+  for (TruthVertex& t : data.truth)
+  {
+    const bool grid_side = keep_low ? t.world[axis] <= split : t.world[axis] >= split;
+    if (!t.grid_map.empty() || !grid_side) continue;
+    for (const GridPoseTruth& record : records)
+      if ((record.world - t.world).norm() <= o.coverage_radius)
+      {
+        t.grid_map = frame.map;
+        t.position = frame.toMap(t.world);
+        break;
+      }
+  }
   return data;
 }
 

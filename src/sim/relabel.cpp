@@ -126,6 +126,18 @@ std::vector<TruthVertex> relabelFromPoses(const std::string& directory, double i
             number(rows[k][4], grid_path, k, "world_y")}});
     data.frames.push_back(frame);
   }
+  const fs::path walls_path = truth / "walls.csv";
+  if (fs::exists(walls_path))
+  {
+    const auto rows = readRows(walls_path, {"x0", "y0", "x1", "y1"});
+    for (std::size_t k = 0; k < rows.size(); ++k)
+    {
+      Wall wall;
+      wall.a = {number(rows[k][0], walls_path, k, "x0"), number(rows[k][1], walls_path, k, "y0")};
+      wall.b = {number(rows[k][2], walls_path, k, "x1"), number(rows[k][3], walls_path, k, "y1")};
+      data.walls.push_back(wall);
+    }
+  }
   const fs::path poses_path = truth / "poses_camera_robot.csv";
   const std::vector<StampedPosition> poses = readPoses(poses_path);
   std::vector<TruthVertex> all;

@@ -149,6 +149,8 @@ std::vector<TruthVertex> labelVertices(const SimulatedDataset& data, const std::
                                        const std::vector<Eigen::Vector2d>& world_positions,
                                        double radius)
 {
+  World walls;
+  walls.walls = data.walls;
   std::vector<TruthVertex> truth;
   for (std::size_t i = 0; i < ids.size(); ++i)
   {
@@ -164,7 +166,7 @@ std::vector<TruthVertex> labelVertices(const SimulatedDataset& data, const std::
       for (const GridPoseTruth& pose : poses->second)
       {
         const double distance = (pose.world - t.world).norm();
-        if (distance <= nearest)
+        if (distance <= nearest && walls.lineOfSight(pose.world, t.world))
         {
           nearest = distance;
           t.grid_map = frame.map;
@@ -229,6 +231,7 @@ SimulatedTeam simulateTeam(const TeamOptions& o)
   }
   appearance.edges = appearanceEdges(world, camera, o, edge_rng);
   data.dataset.appearance_maps.push_back(std::move(appearance));
+  if (o.truth_sees_walls) data.walls = world.walls;
   data.truth = labelVertices(data, camera.name, ids, positions, o.inside_radius);
   team.robots.push_back(std::move(camera));
   return team;
@@ -257,6 +260,12 @@ void writeSimulatedDataset(const SimulatedDataset& data, const std::string& dire
     frames << f.map
            << formatRow(",%.4f,%.4f,%.6f\n", f.translation.x(), f.translation.y(), f.theta, 0);
   writeText(truth / "frames.csv", frames.str());
+  if (data.walls.empty()) return;
+  std::ostringstream walls;
+  walls << "x0,y0,x1,y1\n";
+  for (const Wall& w : data.walls)
+    walls << formatRow("%.4f,%.4f,%.4f,%.4f\n", w.a.x(), w.a.y(), w.b.x(), w.b.y());
+  writeText(truth / "walls.csv", walls.str());
 }
 
 std::vector<SurveyLocation> surveyLocations(const RadioModel& radio, const Card& card,

@@ -12,7 +12,7 @@ namespace sim = wifi_map_merge::sim;
 
 const char* const kUsage =
     "usage: wmm realdata NAME --out DIR [--data DIR] [--seed N] [--floor F]\n"
-    "                    [--grid-fraction F] [--inside-radius M] [--frames identity|random]\n"
+    "                    [--grid-fraction F] [--inside-radius M] [--coverage-radius M] [--frames identity|random]\n"
     "  NAME: DSI1, DSI2, LIB1, LIB2, TUT1..TUT7 (files NAME_train.csv.gz, NAME_test.csv.gz)\n";
 
 int runRealData(const wifi_map_merge::tools::CommandArgs& args)
@@ -37,6 +37,7 @@ int runRealData(const wifi_map_merge::tools::CommandArgs& args)
   real.floor = static_cast<int>(options.getInt("floor", -1));
   real.grid_fraction = options.getDouble("grid-fraction", real.grid_fraction);
   real.inside_radius = options.getDouble("inside-radius", real.inside_radius);
+  real.coverage_radius = options.getDouble("coverage-radius", real.coverage_radius);
   const std::string frames = options.get("frames", "identity");
   if (frames != "random" && frames != "identity")
     throw std::invalid_argument("option --frames must be random or identity, got '" + frames + "'");

@@ -295,20 +295,28 @@ TEST(SimTeam, TruthIsConsistentWithTheDefinitionOfInside)
     TeamOptions o = smallTeam(world);
     const SimulatedTeam team = simulateTeam(o);
     const SimulatedDataset& data = team.data;
-    std::size_t inside = 0;
+    std::size_t inside = 0, behind_walls = 0;
     for (const TruthVertex& t : data.truth)
     {
-      double nearest = 1e9;
+      // Inside: within the radius of a scan position in sight of the vertex.
+      double nearest = 1e9, nearest_any = 1e9;
       std::string nearest_map;
       for (const auto& [map, poses] : data.grid_truth)
         for (const GridPoseTruth& p : poses)
-          if ((p.world - t.world).norm() < nearest)
+        {
+          const double distance = (p.world - t.world).norm();
+          nearest_any = std::min(nearest_any, distance);
+          if (distance < nearest && team.world.lineOfSight(p.world, t.world))
           {
-            nearest = (p.world - t.world).norm();
+            nearest = distance;
             nearest_map = map;
           }
+        }
       if (t.grid_map.empty())
+      {
         EXPECT_GT(nearest, o.inside_radius) << world << " vertex " << t.id;
+        behind_walls += nearest_any <= o.inside_radius;
+      }
       else
       {
         ++inside;
@@ -324,6 +332,21 @@ TEST(SimTeam, TruthIsConsistentWithTheDefinitionOfInside)
     // The camera robot both overlaps the grid robots and goes where they never went.
     EXPECT_GT(inside, o.vertices / 5) << world;
     EXPECT_LT(inside, o.vertices * 9 / 10) << world;
+    // Rooms next to a grid robot's corridor that it never entered are outside its map.
+    if (world != "hall") EXPECT_GT(behind_walls, 0u) << world;
+  }
+}
+
+TEST(SimTeam, TruthThroughWallsCountsDistanceOnly)
+{
+  TeamOptions o = smallTeam("office");
+  o.truth_sees_walls = false;
+  const SimulatedTeam team = simulateTeam(o);
+  for (const TruthVertex& t : team.data.truth)
+  {
+    double nearest = 1e9;
+    for (const GridPoseTruth& p : team.data.grid_truth.at("a")) nearest = std::min(nearest, (p.world - t.world).norm());
+    EXPECT_EQ(!t.grid_map.empty(), nearest <= o.inside_radius) << "vertex " << t.id;
   }
 }
 
@@ -482,7 +505,7 @@ TEST(SimRealData, Dsi1BecomesATwoRobotDataset)
   EXPECT_LT(grid.scans.size(), 1369u);
   const AppearanceMap& camera = converted.dataset.appearance_maps.at(0);
   EXPECT_EQ(camera.vertices.size(), 348u);
-  std::size_t inside = 0;
+  std::size_t inside = 0, covered = 0;
   for (const TruthVertex& t : converted.truth)
   {
     double nearest = 1e9;
@@ -491,10 +514,13 @@ TEST(SimRealData, Dsi1BecomesATwoRobotDataset)
       EXPECT_GT(nearest, o.inside_radius);
     else
     {
-      EXPECT_LE(nearest, o.inside_radius);
+      // Within the radius of a record, or between the records of the grid robot's side.
+      EXPECT_LE(nearest, o.coverage_radius);
+      covered += nearest > o.inside_radius;
       ++inside;
     }
   }
+  EXPECT_GT(covered, 0u);
   EXPECT_GT(inside, 50u);
   EXPECT_LT(inside, 300u);
   for (const AppearanceEdge& e : camera.edges)
@@ -507,6 +533,24 @@ TEST(SimRealData, Dsi1BecomesATwoRobotDataset)
   TempDir dir("dsi1");
   writeSimulatedDataset(converted, dir.str());
   EXPECT_EQ(readDataset(dir.str()).appearance_maps.at(0).vertices.size(), 348u);
+}
+
+TEST(SimRealData, WithoutCoverageInsideIsWithinTheRadiusOfARecord)
+{
+  RealDataOptions o;
+  o.name = "DSI1";
+  o.data_directory = (fs::path(WMM_SOURCE_DIR) / "test" / "data" / "fingerprints").string();
+  o.coverage_radius = 0.0;
+  const SimulatedDataset converted = convertRealData(o);
+  for (const TruthVertex& t : converted.truth)
+  {
+    double nearest = 1e9;
+    for (const GridScan& s : converted.dataset.grid_maps.at(0).scans)
+      nearest = std::min(nearest, (s.position - t.world).norm());
+    EXPECT_EQ(!t.grid_map.empty(), nearest <= o.inside_radius) << "vertex " << t.id;
+  }
+  o.coverage_radius = -1.0;
+  EXPECT_THROW(convertRealData(o), std::invalid_argument);
 }
 
 TEST(SimRealData, MissingDatabaseIsNamed)

@@ -36,6 +36,9 @@ struct RealDataOptions
   int floor = -1;               ///< -1: the floor with the most training records
   double grid_fraction = 0.65;  ///< share of the floor's extent the grid robot covers
   double inside_radius = 2.0;
+  /// A test record on the grid robot's side of the split lies in its map when within this of a
+  /// grid record: the robot covered that side, its records are only samples of it.
+  double coverage_radius = 5.0;
   double edge_max_distance = 3.0;  ///< consecutive test records closer than this are joined
   bool random_frames = false;      ///< true: the grid map gets a random rigid frame
 };

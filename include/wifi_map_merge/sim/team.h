@@ -33,6 +33,7 @@ struct TeamOptions
   std::size_t aliasing_edges = 6;
   bool random_frames = true;    ///< false: every grid map's frame is the world frame
   double inside_radius = 2.0;   ///< a vertex within this of a grid robot's scan lies in its map
+  bool truth_sees_walls = true;  ///< false: the truth ignores walls (within inside_radius is inside)
   double speed = 0.5;           ///< m/s
   double scan_rate_hz = 1.5;    ///< grid robots' WiFi scans
   double vertex_spacing = 1.0;  ///< metres between camera vertices
@@ -87,6 +88,9 @@ struct SimulatedDataset
   std::vector<TruthVertex> truth;
   std::vector<MapFrame> frames;
   std::map<std::string, std::vector<GridPoseTruth>> grid_truth;
+  /// The world's walls (empty for real data): a vertex behind a wall from every scan position
+  /// near it lies in a room the grid robot never entered, so not in its map.
+  std::vector<Wall> walls;
 };
 
 struct SimulatedTeam
@@ -100,11 +104,13 @@ struct SimulatedTeam
 SimulatedTeam simulateTeam(const TeamOptions& options);
 
 /// Writes the dataset (writeDataset), truth/appearance_<name>.csv (writeTruth),
-/// truth/grid_<name>.csv (stamp,x,y,world_x,world_y) and truth/frames.csv (map,tx,ty,theta).
+/// truth/grid_<name>.csv (stamp,x,y,world_x,world_y), truth/frames.csv (map,tx,ty,theta) and,
+/// for a simulated world, truth/walls.csv (x0,y0,x1,y1).
 void writeSimulatedDataset(const SimulatedDataset& data, const std::string& directory);
 
-/// Vertices and grid scans of `data` lie in grid map M when within `radius` of a position
-/// where M's robot logged WiFi; fills data.truth from world positions of appearance vertices.
+/// A vertex lies in grid map M when within `radius` of a position where M's robot logged WiFi
+/// and in sight of it (no wall of data.walls between them); the truth of the vertices given by
+/// their world positions.
 std::vector<TruthVertex> labelVertices(const SimulatedDataset& data, const std::string& appearance,
                                        const std::vector<VertexId>& ids,
                                        const std::vector<Eigen::Vector2d>& world_positions,
