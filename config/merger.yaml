@@ -45,4 +45,5 @@ engine:
   seed: 0
   refine: true
   card_offset: true
+  distance_weight: true    # weigh signal distance by how well the best vertices match
   smoothing: true

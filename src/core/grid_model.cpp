@@ -26,6 +26,18 @@ double quantile(std::vector<double> values, double q)
   return values[low] + (position - static_cast<double>(low)) * (values[high] - values[low]);
 }
 
+/// Mean distance to the k nearest of the squared distances `d2`, leaving out scan `self`.
+double scoreOfNearest(std::vector<float> d2, std::size_t self, int k)
+{
+  d2.erase(d2.begin() + static_cast<long>(self));
+  const std::size_t count = std::min(d2.size(), static_cast<std::size_t>(k));
+  if (count == 0) return 0.0;
+  std::partial_sort(d2.begin(), d2.begin() + static_cast<long>(count), d2.end());
+  double sum = 0.0;
+  for (std::size_t j = 0; j < count; ++j) sum += std::sqrt(d2[j]);
+  return sum / static_cast<double>(count);
+}
+
 void require(bool condition, const std::string& message)
 {
   if (!condition) throw std::invalid_argument(message);
@@ -64,6 +76,7 @@ EngineOptions EngineOptions::paper()
   options.features.representation = Representation::kDbm;
   options.overlap.method = "svm";
   options.overlap.estimate_card_offset = false;
+  options.overlap.adapt_distance_weight = false;
   options.overlap.graph_smoothing = false;
   return options;
 }
@@ -150,10 +163,12 @@ void GridModel::calibrate()
   for (std::size_t i = 0; i < count; i += stride) samples.push_back(i);
   calibrateExcess(samples);
   std::vector<double> scores;
+  std::vector<double> inside_scores;
   std::vector<float> d2;
   for (const std::size_t i : samples)
   {
     feature_index_.squaredDistances(feature_index_.queryOfRow(static_cast<int>(i)), 0.0f, d2);
+    inside_scores.push_back(scoreOfNearest(d2, i, k));
     std::vector<float> far;
     for (std::size_t j = 0; j < count; ++j)
       if ((positions_[j] - positions_[i]).squaredNorm() >= radius2) far.push_back(d2[j]);
@@ -170,6 +185,7 @@ void GridModel::calibrate()
       scores.push_back(distanceScore(nearest(features_.row(static_cast<Eigen::Index>(i)), 0.0f, k + 1)) * 2.0);
   }
   threshold_ = quantile(scores, options_.overlap.boundary_quantile);
+  inside_floor_ = quantile(inside_scores, kFloorQuantile);
   std::vector<double> deviations;
   for (const double s : scores) deviations.push_back(std::abs(s - threshold_));
   spread_ = std::max(median(deviations), 1e-6);
@@ -218,8 +234,15 @@ double GridModel::excessStrength(const std::vector<WifiReading>& readings, doubl
   return excess;
 }
 
+double GridModel::distanceWeight(double vertex_floor) const
+{
+  const double range = threshold_ - inside_floor_;
+  if (range <= 0.0) return 1.0;
+  return std::clamp((threshold_ - vertex_floor) / range, 0.0, 1.0);
+}
+
 double GridModel::overlapMargin(const Neighbours& nearest, const std::vector<WifiReading>& readings,
-                                double offset_db) const
+                                double offset_db, double distance_weight) const
 {
   const std::string& score = options_.overlap.score;
   const double distance =
@@ -229,7 +252,7 @@ double GridModel::overlapMargin(const Neighbours& nearest, const std::vector<Wif
       score == "distance" ? 0.0 : (excess_threshold_ - excessStrength(readings, offset_db)) / excess_spread_;
   if (score == "distance") return distance;
   if (score == "excess") return excess;
-  return 0.5 * (distance + excess);
+  return (distance_weight * distance + excess) / (distance_weight + 1.0);
 }
 
 double GridModel::classifierDecision(const FeatureVector& row) const

@@ -54,6 +54,7 @@ struct Merger::AppearanceState
   std::vector<PlacementResult> placement;
   std::vector<char> placement_stale;
   std::vector<double> offsets;  ///< per grid map: dB added to this robot's readings
+  std::vector<double> distance_weights;  ///< per grid map: GridModel::distanceWeight
   std::size_t offsets_vertex_count = 0;
   bool offsets_stale = true;
 
@@ -234,6 +235,32 @@ void Merger::estimateCardOffsets(AppearanceState& state)
   }
 }
 
+void Merger::estimateDistanceWeights(AppearanceState& state) const
+{
+  // A robot whose readings are noisier than the grid robot's (another phone, another day) is
+  // far in signal space even where it overlaps; then only the excess score still tells.
+  state.distance_weights.assign(grid_models_.size(), 1.0);
+  if (!options_.overlap.adapt_distance_weight || state.vertices.empty()) return;
+  const std::size_t stride = std::max<std::size_t>(1, state.vertices.size() / 300);
+  for (std::size_t m = 0; m < grid_models_.size(); ++m)
+  {
+    const GridModel& model = *grid_models_[m];
+    if (model.usesClassifier()) continue;
+    FeatureOptions features = model.options().features;
+    features.rssi_offset_db = state.offsets[m];
+    std::vector<double> scores;
+    for (std::size_t v = 0; v < state.vertices.size(); v += stride)
+    {
+      float outside = 0.0f;
+      const FeatureVector row = featureRow(state.vertices[v].readings, model.accessPoints(), features, &outside);
+      scores.push_back(model.distanceScore(model.nearest(row, outside, options_.overlap.neighbours)));
+    }
+    std::sort(scores.begin(), scores.end());
+    const double floor = scores[static_cast<std::size_t>(GridModel::kFloorQuantile * static_cast<double>(scores.size() - 1))];
+    state.distance_weights[m] = model.distanceWeight(floor);
+  }
+}
+
 void Merger::evaluate(AppearanceState& state)
 {
   const std::size_t count = state.vertices.size();
@@ -241,6 +268,7 @@ void Merger::evaluate(AppearanceState& state)
   if (state.offsets_stale || grew || state.offsets.size() != grid_models_.size())
   {
     estimateCardOffsets(state);
+    estimateDistanceWeights(state);
     std::fill(state.evaluated.begin(), state.evaluated.end(), 0);
   }
   for (std::size_t v = 0; v < count; ++v)
@@ -258,7 +286,8 @@ void Merger::evaluate(AppearanceState& state)
       Neighbours nearest = model.nearest(e.row, e.outside_energy,
                                          std::max(options_.regression_neighbours, options_.overlap.neighbours));
       e.margin = model.usesClassifier() ? model.classifierDecision(e.row)
-                                        : model.overlapMargin(nearest, state.vertices[v].readings, state.offsets[m]);
+                                        : model.overlapMargin(nearest, state.vertices[v].readings, state.offsets[m],
+                                                              state.distance_weights[m]);
       nearest.scans.resize(std::min<std::size_t>(nearest.scans.size(), static_cast<std::size_t>(options_.regression_neighbours)));
       nearest.distances.resize(nearest.scans.size());
       e.placement.neighbours = std::move(nearest);
@@ -449,6 +478,8 @@ std::vector<OverlapSummary> Merger::overlapSummaries() const
     }
     for (std::size_t m = 0; m < state->offsets.size() && m < grid_models_.size(); ++m)
       s.card_offset_db[grid_models_[m]->name()] = state->offsets[m];
+    for (std::size_t m = 0; m < state->distance_weights.size() && m < grid_models_.size(); ++m)
+      s.distance_weight[grid_models_[m]->name()] = state->distance_weights[m];
     s.mean_confidence = s.vertices ? confidence / static_cast<double>(s.vertices) : 0.0;
     summaries.push_back(s);
   }

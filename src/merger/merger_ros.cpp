@@ -99,6 +99,7 @@ EngineOptions loadEngine(const ros::NodeHandle& pnh)
   pnh.param("engine/place", e.placement, e.placement);
   pnh.param("engine/refine", e.refine, e.refine);
   pnh.param("engine/card_offset", e.overlap.estimate_card_offset, e.overlap.estimate_card_offset);
+  pnh.param("engine/distance_weight", e.overlap.adapt_distance_weight, e.overlap.adapt_distance_weight);
   pnh.param("engine/smoothing", e.overlap.graph_smoothing, e.overlap.graph_smoothing);
   pnh.param("engine/smoothing_strength", e.overlap.smoothing_strength,
             e.overlap.smoothing_strength);

@@ -1,7 +1,9 @@
 // The Merger's verbs on synthetic radio: overlap, many maps, incremental additions, bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
+#include <random>
 
 #include "synthetic_radio.h"
 #include "wifi_map_merge/core/merger.h"
@@ -78,6 +80,31 @@ TEST(Merger, AnAppearanceMapThatNeverOverlapsIsLeftOutside)
   merger.merge();
   for (const auto& p : merger.placements()) EXPECT_FALSE(p.placed()) << "vertex " << p.id;
   EXPECT_EQ(merger.overlapSummaries()[0].vertices_outside, 40u);
+}
+
+// Another phone on another day: readings noisier than the grid robot's own make signal
+// distance unreliable, so it weighs less against the excess score.
+TEST(Merger, ANoisierRobotsDistanceMarginWeighsLess)
+{
+  test::SyntheticRadio radio(-5, 45, -5, 8, 5.0, 9);
+  Merger merger(fastOptions());
+  merger.setGridMap(radio.gridMap("a", 0, 20, 0, 3));
+  const auto path = segment({2, 1.5}, {18, 1.5}, 30);
+  AppearanceMap clean = radio.chain("clean", path);
+  AppearanceMap noisy = radio.chain("noisy", path);
+  std::mt19937 random(3);
+  std::normal_distribution<double> noise(0.0, 8.0);
+  for (AppearanceVertex& v : noisy.vertices)
+    for (WifiReading& r : v.readings) r.rssi = std::clamp(std::round(r.rssi + noise(random)), -99.0, 0.0);
+  merger.addAppearanceMap(clean);
+  merger.addAppearanceMap(noisy);
+  merger.merge();
+  std::map<std::string, double> weight;
+  for (const OverlapSummary& s : merger.overlapSummaries()) weight[s.appearance_map] = s.distance_weight.at("a");
+  EXPECT_GT(weight["clean"], 0.5);
+  EXPECT_LE(weight["clean"], 1.0);
+  EXPECT_LT(weight["noisy"], weight["clean"] - 0.2);
+  EXPECT_GE(weight["noisy"], 0.0);
 }
 
 TEST(Merger, AddingVerticesKeepsModelsAndMovesOnlyTheNeighbourhood)

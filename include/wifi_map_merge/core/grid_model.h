@@ -31,8 +31,11 @@ struct OverlapOptions
   /// stronger than the loudest the map saw) or "combined" (the mean of both margins).
   std::string score = "combined";
   double excess_tolerance_db = 0.0;  ///< dB of excess forgiven per access point
-  double excess_quantile = 0.9;      ///< of the boundary scans' excess: the threshold
+  double excess_quantile = 0.97;     ///< of the boundary scans' excess: the threshold
   bool estimate_card_offset = true;
+  /// Weigh the distance margin by how well the appearance robot's best-matching vertices match
+  /// (a robot whose readings are noisier than the grid robot's own makes distances unreliable).
+  bool adapt_distance_weight = true;
   bool graph_smoothing = true;
   double smoothing_strength = 1.0;  ///< cost of disagreeing with all of a vertex's neighbours
 };
@@ -86,8 +89,17 @@ public:
   Neighbours nearestInDbm(const FeatureVector& dbm_row, int count) const;
 
   /// Calibrated overlap margin: > 0 inside, in units of the calibration spread.
-  /// `nearest`: the query's nearest scans (at least options().overlap.neighbours of them).
-  double overlapMargin(const Neighbours& nearest, const std::vector<WifiReading>& readings, double offset_db) const;
+  /// `nearest`: the query's nearest scans (at least options().overlap.neighbours of them);
+  /// `distance_weight` in [0, 1]: the distance margin's weight against the excess margin's 1.
+  double overlapMargin(const Neighbours& nearest, const std::vector<WifiReading>& readings, double offset_db,
+                       double distance_weight = 1.0) const;
+  /// The mean signal distance to the first options().overlap.neighbours of `neighbours`.
+  double distanceScore(const Neighbours& neighbours) const;
+  /// The distance margin's weight for a robot whose best-matching vertices score
+  /// `vertex_floor` (their kFloorQuantile quantile): 1 when they match the map as well as its
+  /// own scans match each other, 0 when even they look like boundary scans.
+  double distanceWeight(double vertex_floor) const;
+  static constexpr double kFloorQuantile = 0.1;
   /// Sum over the readings of the dB by which each exceeds the loudest the map heard of
   /// that access point (kUnheardRssi for one it never heard), less the tolerance.
   double excessStrength(const std::vector<WifiReading>& readings, double offset_db) const;
@@ -102,7 +114,6 @@ private:
   GridModel() = default;
   void calibrate();
   void calibrateExcess(const std::vector<std::size_t>& samples);
-  double distanceScore(const Neighbours& neighbours) const;
 
   std::string name_;
   EngineOptions options_;
@@ -120,6 +131,7 @@ private:
   double gmm_sigma_ = 1.0;
   double threshold_ = 0.0;
   double spread_ = 1.0;
+  double inside_floor_ = 0.0;  ///< kFloorQuantile of the scans' scores against the other scans
   Eigen::VectorXf loudest_;  ///< per access point, dBm
   double excess_threshold_ = 0.0;
   double excess_spread_ = 1.0;

@@ -22,6 +22,7 @@ struct OverlapSummary
   std::map<std::string, std::size_t> vertices_in;  ///< grid map -> vertices judged inside it
   std::size_t vertices_outside = 0;
   std::map<std::string, double> card_offset_db;    ///< grid map -> estimated card offset
+  std::map<std::string, double> distance_weight;   ///< grid map -> GridModel::distanceWeight
   double mean_confidence = 0.0;
 };
 
@@ -70,6 +71,7 @@ private:
   struct AppearanceState;
   void evaluate(AppearanceState& state);
   void estimateCardOffsets(AppearanceState& state);
+  void estimateDistanceWeights(AppearanceState& state) const;
   void smoothLabels(AppearanceState& state);
   void placeInMap(AppearanceState& state, std::size_t map);
   void placeByFingerprinting(AppearanceState& state, const std::vector<int>& members, std::size_t map);
