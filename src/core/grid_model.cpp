@@ -26,18 +26,6 @@ double quantile(std::vector<double> values, double q)
   return values[low] + (position - static_cast<double>(low)) * (values[high] - values[low]);
 }
 
-/// Mean distance to the k nearest of the squared distances `d2`, leaving out scan `self`.
-double scoreOfNearest(std::vector<float> d2, std::size_t self, int k)
-{
-  d2.erase(d2.begin() + static_cast<long>(self));
-  const std::size_t count = std::min(d2.size(), static_cast<std::size_t>(k));
-  if (count == 0) return 0.0;
-  std::partial_sort(d2.begin(), d2.begin() + static_cast<long>(count), d2.end());
-  double sum = 0.0;
-  for (std::size_t j = 0; j < count; ++j) sum += std::sqrt(d2[j]);
-  return sum / static_cast<double>(count);
-}
-
 void require(bool condition, const std::string& message)
 {
   if (!condition) throw std::invalid_argument(message);
@@ -163,12 +151,10 @@ void GridModel::calibrate()
   for (std::size_t i = 0; i < count; i += stride) samples.push_back(i);
   calibrateExcess(samples);
   std::vector<double> scores;
-  std::vector<double> inside_scores;
   std::vector<float> d2;
   for (const std::size_t i : samples)
   {
     feature_index_.squaredDistances(feature_index_.queryOfRow(static_cast<int>(i)), 0.0f, d2);
-    inside_scores.push_back(scoreOfNearest(d2, i, k));
     std::vector<float> far;
     for (std::size_t j = 0; j < count; ++j)
       if ((positions_[j] - positions_[i]).squaredNorm() >= radius2) far.push_back(d2[j]);
@@ -185,7 +171,6 @@ void GridModel::calibrate()
       scores.push_back(distanceScore(nearest(features_.row(static_cast<Eigen::Index>(i)), 0.0f, k + 1)) * 2.0);
   }
   threshold_ = quantile(scores, options_.overlap.boundary_quantile);
-  inside_floor_ = quantile(inside_scores, kFloorQuantile);
   std::vector<double> deviations;
   for (const double s : scores) deviations.push_back(std::abs(s - threshold_));
   spread_ = std::max(median(deviations), 1e-6);
@@ -234,25 +219,28 @@ double GridModel::excessStrength(const std::vector<WifiReading>& readings, doubl
   return excess;
 }
 
-double GridModel::distanceWeight(double vertex_floor) const
+double GridModel::distanceWeight(double rate)
 {
-  const double range = threshold_ - inside_floor_;
-  if (range <= 0.0) return 1.0;
-  return std::clamp((threshold_ - vertex_floor) / range, 0.0, 1.0);
+  return std::clamp((kDisagreeingRate - rate) / (kDisagreeingRate - kAgreeingRate), 0.0, 1.0);
+}
+
+double GridModel::distanceMargin(const Neighbours& nearest) const
+{
+  return (threshold_ - distanceScore(nearest)) / spread_;
+}
+
+double GridModel::excessMargin(const std::vector<WifiReading>& readings, double offset_db) const
+{
+  return (excess_threshold_ - excessStrength(readings, offset_db)) / excess_spread_;
 }
 
 double GridModel::overlapMargin(const Neighbours& nearest, const std::vector<WifiReading>& readings,
                                 double offset_db, double distance_weight) const
 {
   const std::string& score = options_.overlap.score;
-  const double distance =
-      score == "excess" ? 0.0
-                        : (threshold_ - distanceScore(nearest)) / spread_;
-  const double excess =
-      score == "distance" ? 0.0 : (excess_threshold_ - excessStrength(readings, offset_db)) / excess_spread_;
-  if (score == "distance") return distance;
-  if (score == "excess") return excess;
-  return (distance_weight * distance + excess) / (distance_weight + 1.0);
+  if (score == "distance") return distanceMargin(nearest);
+  if (score == "excess") return excessMargin(readings, offset_db);
+  return (distance_weight * distanceMargin(nearest) + excessMargin(readings, offset_db)) / (distance_weight + 1.0);
 }
 
 double GridModel::classifierDecision(const FeatureVector& row) const

@@ -237,10 +237,13 @@ void Merger::estimateCardOffsets(AppearanceState& state)
 
 void Merger::estimateDistanceWeights(AppearanceState& state) const
 {
-  // A robot whose readings are noisier than the grid robot's (another phone, another day) is
-  // far in signal space even where it overlaps; then only the excess score still tells.
+  // Signal distance and excess strength are two views of one question. On a robot whose
+  // readings differ from the grid robot's (another phone, another day, access points gone)
+  // they disagree on many of the vertices either calls inside: distance is the one that
+  // breaks (it counts every difference; excess only readings louder than the map ever heard).
   state.distance_weights.assign(grid_models_.size(), 1.0);
-  if (!options_.overlap.adapt_distance_weight || state.vertices.empty()) return;
+  if (!options_.overlap.adapt_distance_weight || options_.overlap.score != "combined") return;
+  constexpr std::size_t kMinContested = 10;
   const std::size_t stride = std::max<std::size_t>(1, state.vertices.size() / 300);
   for (std::size_t m = 0; m < grid_models_.size(); ++m)
   {
@@ -248,16 +251,19 @@ void Merger::estimateDistanceWeights(AppearanceState& state) const
     if (model.usesClassifier()) continue;
     FeatureOptions features = model.options().features;
     features.rssi_offset_db = state.offsets[m];
-    std::vector<double> scores;
+    std::size_t contested = 0, disagreeing = 0;
     for (std::size_t v = 0; v < state.vertices.size(); v += stride)
     {
+      const auto& readings = state.vertices[v].readings;
       float outside = 0.0f;
-      const FeatureVector row = featureRow(state.vertices[v].readings, model.accessPoints(), features, &outside);
-      scores.push_back(model.distanceScore(model.nearest(row, outside, options_.overlap.neighbours)));
+      const FeatureVector row = featureRow(readings, model.accessPoints(), features, &outside);
+      const bool near = model.distanceMargin(model.nearest(row, outside, options_.overlap.neighbours)) > 0.0;
+      const bool quiet = model.excessMargin(readings, state.offsets[m]) > 0.0;
+      contested += near || quiet;
+      disagreeing += near != quiet;
     }
-    std::sort(scores.begin(), scores.end());
-    const double floor = scores[static_cast<std::size_t>(GridModel::kFloorQuantile * static_cast<double>(scores.size() - 1))];
-    state.distance_weights[m] = model.distanceWeight(floor);
+    if (contested >= kMinContested)
+      state.distance_weights[m] = GridModel::distanceWeight(static_cast<double>(disagreeing) / static_cast<double>(contested));
   }
 }
 

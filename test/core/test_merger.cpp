@@ -3,7 +3,7 @@
 
 #include <algorithm>
 #include <map>
-#include <random>
+#include <functional>
 
 #include "synthetic_radio.h"
 #include "wifi_map_merge/core/merger.h"
@@ -82,29 +82,47 @@ TEST(Merger, AnAppearanceMapThatNeverOverlapsIsLeftOutside)
   EXPECT_EQ(merger.overlapSummaries()[0].vertices_outside, 40u);
 }
 
-// Another phone on another day: readings noisier than the grid robot's own make signal
-// distance unreliable, so it weighs less against the excess score.
-TEST(Merger, ANoisierRobotsDistanceMarginWeighsLess)
+// Another day: a third of the access points are gone. Signal distance calls the robot's
+// vertices far, the excess score (never louder than the map) calls them inside; on a robot
+// where the two disagree that often, distance loses its weight and the vertices stay inside.
+TEST(Merger, DistanceLosesItsWeightOnARobotWhereItContradictsTheExcessScore)
 {
   test::SyntheticRadio radio(-5, 45, -5, 8, 5.0, 9);
   Merger merger(fastOptions());
   merger.setGridMap(radio.gridMap("a", 0, 20, 0, 3));
   const auto path = segment({2, 1.5}, {18, 1.5}, 30);
-  AppearanceMap clean = radio.chain("clean", path);
-  AppearanceMap noisy = radio.chain("noisy", path);
-  std::mt19937 random(3);
-  std::normal_distribution<double> noise(0.0, 8.0);
-  for (AppearanceVertex& v : noisy.vertices)
-    for (WifiReading& r : v.readings) r.rssi = std::clamp(std::round(r.rssi + noise(random)), -99.0, 0.0);
-  merger.addAppearanceMap(clean);
-  merger.addAppearanceMap(noisy);
+  AppearanceMap drifted = radio.chain("drifted", path);
+  for (AppearanceVertex& v : drifted.vertices)
+    v.readings.erase(std::remove_if(v.readings.begin(), v.readings.end(),
+                                    [](const WifiReading& r) { return std::hash<std::string>()(r.bssid) % 3 == 0; }),
+                     v.readings.end());
+  merger.addAppearanceMap(radio.chain("clean", path));
+  merger.addAppearanceMap(drifted);
   merger.merge();
-  std::map<std::string, double> weight;
-  for (const OverlapSummary& s : merger.overlapSummaries()) weight[s.appearance_map] = s.distance_weight.at("a");
-  EXPECT_GT(weight["clean"], 0.5);
-  EXPECT_LE(weight["clean"], 1.0);
-  EXPECT_LT(weight["noisy"], weight["clean"] - 0.2);
-  EXPECT_GE(weight["noisy"], 0.0);
+  std::map<std::string, OverlapSummary> summary;
+  for (const OverlapSummary& s : merger.overlapSummaries()) summary[s.appearance_map] = s;
+  EXPECT_EQ(summary["clean"].distance_weight.at("a"), 1.0);
+  EXPECT_EQ(summary["drifted"].distance_weight.at("a"), 0.0);
+  EXPECT_GE(summary["clean"].vertices_in["a"], 28u);
+  EXPECT_GE(summary["drifted"].vertices_in["a"], 25u);
+
+  EngineOptions fixed = fastOptions();
+  fixed.overlap.adapt_distance_weight = false;
+  Merger without(fixed);
+  without.setGridMap(radio.gridMap("a", 0, 20, 0, 3));
+  without.addAppearanceMap(drifted);
+  without.merge();
+  EXPECT_EQ(without.overlapSummaries()[0].distance_weight.at("a"), 1.0);
+  EXPECT_LT(without.overlapSummaries()[0].vertices_in["a"], 25u) << "the drifted robot was easy";
+}
+
+TEST(GridModel, DistanceWeightFallsLinearlyBetweenTheRates)
+{
+  EXPECT_EQ(GridModel::distanceWeight(0.0), 1.0);
+  EXPECT_EQ(GridModel::distanceWeight(GridModel::kAgreeingRate), 1.0);
+  EXPECT_NEAR(GridModel::distanceWeight(0.5 * (GridModel::kAgreeingRate + GridModel::kDisagreeingRate)), 0.5, 1e-12);
+  EXPECT_EQ(GridModel::distanceWeight(GridModel::kDisagreeingRate), 0.0);
+  EXPECT_EQ(GridModel::distanceWeight(1.0), 0.0);
 }
 
 TEST(Merger, AddingVerticesKeepsModelsAndMovesOnlyTheNeighbourhood)

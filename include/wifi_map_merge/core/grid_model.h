@@ -23,7 +23,7 @@ struct OverlapOptions
   std::string method = "calibrated";
   std::string parameters_file;  ///< the classifiers' parameters; empty: built-in defaults
   double boundary_radius = 2.0;  ///< metres from the grid robot's log that still count as inside
-  double boundary_quantile = 0.8;
+  double boundary_quantile = 0.7;
   int neighbours = 3;            ///< k of the distance score
   /// What the calibrated margin looks at: "distance" (signal distance to the k nearest
   /// scans), "excess" (dB by which a vertex hears access points louder than the grid robot
@@ -33,8 +33,9 @@ struct OverlapOptions
   double excess_tolerance_db = 0.0;  ///< dB of excess forgiven per access point
   double excess_quantile = 0.97;     ///< of the boundary scans' excess: the threshold
   bool estimate_card_offset = true;
-  /// Weigh the distance margin by how well the appearance robot's best-matching vertices match
-  /// (a robot whose readings are noisier than the grid robot's own makes distances unreliable).
+  /// Weigh the distance margin down for a robot on whose vertices it often contradicts the
+  /// excess score (another phone, another day, access points gone: far in signal space even
+  /// where it overlaps, while never louder than the map).
   bool adapt_distance_weight = true;
   bool graph_smoothing = true;
   double smoothing_strength = 1.0;  ///< cost of disagreeing with all of a vertex's neighbours
@@ -93,13 +94,14 @@ public:
   /// `distance_weight` in [0, 1]: the distance margin's weight against the excess margin's 1.
   double overlapMargin(const Neighbours& nearest, const std::vector<WifiReading>& readings, double offset_db,
                        double distance_weight = 1.0) const;
-  /// The mean signal distance to the first options().overlap.neighbours of `neighbours`.
-  double distanceScore(const Neighbours& neighbours) const;
-  /// The distance margin's weight for a robot whose best-matching vertices score
-  /// `vertex_floor` (their kFloorQuantile quantile): 1 when they match the map as well as its
-  /// own scans match each other, 0 when even they look like boundary scans.
-  double distanceWeight(double vertex_floor) const;
-  static constexpr double kFloorQuantile = 0.1;
+  /// The two parts of the calibrated margin: signal distance to the nearest scans, and excess.
+  double distanceMargin(const Neighbours& nearest) const;
+  double excessMargin(const std::vector<WifiReading>& readings, double offset_db) const;
+  /// The distance margin's weight for a robot on whose contested vertices (one part says
+  /// inside) the two parts disagree at `rate`: 1 up to kAgreeingRate, 0 from kDisagreeingRate.
+  static double distanceWeight(double rate);
+  static constexpr double kAgreeingRate = 0.2;
+  static constexpr double kDisagreeingRate = 0.35;
   /// Sum over the readings of the dB by which each exceeds the loudest the map heard of
   /// that access point (kUnheardRssi for one it never heard), less the tolerance.
   double excessStrength(const std::vector<WifiReading>& readings, double offset_db) const;
@@ -114,6 +116,8 @@ private:
   GridModel() = default;
   void calibrate();
   void calibrateExcess(const std::vector<std::size_t>& samples);
+  /// The mean signal distance to the first options().overlap.neighbours of `neighbours`.
+  double distanceScore(const Neighbours& neighbours) const;
 
   std::string name_;
   EngineOptions options_;
@@ -131,7 +135,6 @@ private:
   double gmm_sigma_ = 1.0;
   double threshold_ = 0.0;
   double spread_ = 1.0;
-  double inside_floor_ = 0.0;  ///< kFloorQuantile of the scans' scores against the other scans
   Eigen::VectorXf loudest_;  ///< per access point, dBm
   double excess_threshold_ = 0.0;
   double excess_spread_ = 1.0;

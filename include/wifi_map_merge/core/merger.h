@@ -22,7 +22,7 @@ struct OverlapSummary
   std::map<std::string, std::size_t> vertices_in;  ///< grid map -> vertices judged inside it
   std::size_t vertices_outside = 0;
   std::map<std::string, double> card_offset_db;    ///< grid map -> estimated card offset
-  std::map<std::string, double> distance_weight;   ///< grid map -> GridModel::distanceWeight
+  std::map<std::string, double> distance_weight;   ///< grid map -> the distance margin's weight
   double mean_confidence = 0.0;
 };
 
