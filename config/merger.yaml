@@ -45,5 +45,6 @@ engine:
   seed: 0
   refine: true
   card_offset: true
-  distance_weight: true    # weigh signal distance by how well the best vertices match
+  distance_weight: true  # weigh signal distance down where it contradicts the excess score
+  distance_power: 4.0    # regression: scans weighed by (signal distance)^-power, 0 = paper
   smoothing: true

@@ -410,6 +410,7 @@ void Merger::placeInMap(AppearanceState& state, std::size_t map)
   refinement.use_edges = options_.refine;
   refinement.epsilon = options_.refine_epsilon;
   refinement.max_iterations = options_.refine_max_iterations;
+  refinement.distance_power = options_.regression_distance_power;
   const auto adjacency = capNeighbourWeight(aggregationWeights(raw, options_.neighbour_weight), options_.neighbour_weight);
   const bool everything = active.size() == members.size();
   const auto results = placeVertices(evidence, adjacency, *grid_models_[map], refinement, previous,

@@ -8,15 +8,19 @@
 namespace wifi_map_merge
 {
 PlacementResult regressPosition(const Gmm& aggregated, const Neighbours& neighbours,
-                                const GridModel& model)
+                                const GridModel& model, double distance_power)
 {
   PlacementResult result;
   const auto& positions = model.positions();
   std::vector<double> weights;
   double total = 0.0;
-  for (const int scan : neighbours.scans)
+  for (std::size_t i = 0; i < neighbours.scans.size(); ++i)
   {
-    weights.push_back(aggregated.pdf(positions[static_cast<std::size_t>(scan)]));
+    const double density = aggregated.pdf(positions[static_cast<std::size_t>(neighbours.scans[i])]);
+    const double match = distance_power > 0.0 && i < neighbours.distances.size()
+                             ? std::pow(static_cast<double>(neighbours.distances[i]) + 1e-6, -distance_power)
+                             : 1.0;
+    weights.push_back(density * match);
     total += weights.back();
   }
   if (!(total > 1e-300))
@@ -162,7 +166,7 @@ std::vector<PlacementResult> placeVertices(const std::vector<VertexEvidence>& ev
   for (const int v : work)
     results[static_cast<std::size_t>(v)] = regressPosition(
         normalised(aggregateGmm(v, evidence, graph, nullptr, 0.0)),
-        evidence[static_cast<std::size_t>(v)].neighbours, model);
+        evidence[static_cast<std::size_t>(v)].neighbours, model, options.distance_power);
   if (!options.use_edges || !options.prune || work.empty()) return results;
 
   std::vector<Eigen::Vector2d> positions(count);
@@ -178,7 +182,7 @@ std::vector<PlacementResult> placeVertices(const std::vector<VertexEvidence>& ev
       const std::size_t i = static_cast<std::size_t>(v);
       const Gmm aggregated = normalised(aggregateGmm(v, evidence, graph, &positions, r_max));
       next[i] = regressPosition(pruneFarComponents(aggregated, positions[i], r_max),
-                                evidence[i].neighbours, model);
+                                evidence[i].neighbours, model, options.distance_power);
       moved += (next[i].position - positions[i]).norm();
     }
     results = std::move(next);

@@ -23,7 +23,7 @@ std::string defaultParametersFile()
 std::string engineOptionsUsage()
 {
   return "[--mode paper|improved] [--occ calibrated|svm|pca|kmeans|nnratio|gaussian] [--occ-params FILE] "
-         "[--seed N] [--trees N] [--sigma M] [--k N] [--place gmm|knn] [--no-refine] [--neighbour-weight W] [--no-card-offset] [--no-distance-weight] "
+         "[--seed N] [--trees N] [--sigma M] [--k N] [--distance-power P] [--place gmm|knn] [--no-refine] [--neighbour-weight W] [--no-card-offset] [--no-distance-weight] "
          "[--no-smoothing] [--smoothing X] [--boundary-radius M] [--score distance|excess|combined] [--excess-tolerance DB] [--excess-quantile Q] [--d-max M] [--s-min N] [--repr dbm|powed]";
 }
 
@@ -40,6 +40,7 @@ EngineOptions engineOptionsFrom(const OptionParser& o)
   e.forest.trees = static_cast<int>(o.getInt("trees", e.forest.trees));
   e.gmm_sigma = o.getDouble("sigma", e.gmm_sigma);
   e.regression_neighbours = static_cast<int>(o.getInt("k", e.regression_neighbours));
+  e.regression_distance_power = o.getDouble("distance-power", e.regression_distance_power);
   e.placement = o.get("place", e.placement);
   if (o.has("no-refine")) e.refine = false;
   e.neighbour_weight = o.getDouble("neighbour-weight", e.neighbour_weight);

@@ -303,6 +303,21 @@ TEST_F(PlacementTest, RegressionLandsNearTheTruePosition)
   }
 }
 
+TEST_F(PlacementTest, DistancePowerWeighsTheBetterMatchingScansMore)
+{
+  // A flat mixture (one wide component) gives two scans the same density: the weights are then
+  // (signal distance)^-power alone, 1 and 1/16 for distances 1 and 2 at power 4.
+  Gmm flat;
+  flat.sigma = 1e3;
+  flat.components.push_back({0, Eigen::Vector2d::Zero(), 1.0});
+  Neighbours two;
+  two.scans = {0, 1};
+  two.distances = {1.0f, 2.0f};
+  const Eigen::Vector2d a = model_->positions()[0], b = model_->positions()[1];
+  EXPECT_LT((regressPosition(flat, two, *model_).position - 0.5 * (a + b)).norm(), 1e-6);
+  EXPECT_LT((regressPosition(flat, two, *model_, 4.0).position - (a + b / 16.0) / (17.0 / 16.0)).norm(), 1e-6);
+}
+
 TEST_F(PlacementTest, PruningDropsTheComponentsOfAWronglyPlacedNeighbour)
 {
   test::SyntheticRadio radio(0, 20, 0, 4, 4.0, 43);

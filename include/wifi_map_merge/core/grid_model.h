@@ -49,6 +49,10 @@ struct EngineOptions
   OverlapOptions overlap;
   double gmm_sigma = 0.0;          ///< 0: from the spacing of neighbouring centroids
   int regression_neighbours = 8;   ///< k of Algorithm 2
+  /// Algorithm 2 weighs each of the k scans by the mixture's density there; this also weighs
+  /// it by (signal distance)^-power: the mixture says where the forest and the graph agree,
+  /// the distance how well that scan matches (0: the paper's weights).
+  double regression_distance_power = 4.0;
   /// "gmm" (the paper's forest, mixture and regression) or "knn": plain weighted k-NN
   /// fingerprinting with k = baseline_neighbours on dBm features, for comparison.
   std::string placement = "gmm";

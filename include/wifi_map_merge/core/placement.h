@@ -32,10 +32,10 @@ struct PlacementResult
 };
 
 /// Algorithm 2: weighted mean of the nearest scans' positions, each weighted by the
-/// aggregated mixture's density there. Falls back to inverse-distance weights where the
-/// mixture gives no density to any of them.
+/// aggregated mixture's density there, times (signal distance)^-distance_power. Falls back to
+/// inverse-distance weights where the mixture gives no density to any of them.
 PlacementResult regressPosition(const Gmm& aggregated, const Neighbours& neighbours,
-                                const GridModel& model);
+                                const GridModel& model, double distance_power = 0.0);
 
 /// The aggregated mixture of vertex i: its own plus each neighbour's, scaled by the edge
 /// weight; neighbours whose position lies at r_max or more from i's position, and components
@@ -63,6 +63,7 @@ struct RefinementOptions
   bool prune = true;       ///< Algorithm 3's iterations
   double epsilon = 0.01;
   int max_iterations = 20;
+  double distance_power = 0.0;  ///< of regressPosition
 };
 
 /// Places every vertex: aggregated regression, then Algorithm 3 until the mean move < epsilon.
