@@ -2,7 +2,8 @@
 # Accuracy of the engine over generated worlds and real-radio scenarios.
 # usage: bench/accuracy.sh [SEEDS] [-- extra wmm merge options]
 # Prints one line per (scenario, seed) and the mean per scenario. WMM_SCENARIOS narrows the
-# list (office hall two_wing real_DSI1 real_TUT5 real_LIB1); WMM_DATA: the fingerprint databases.
+# list (office hall two_wing real_DSI1 real_TUT5 real_LIB1; also hall_sparse and office_lossy,
+# where vertex readings are poor: 20 access points, 30 % missed); WMM_DATA: the databases.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 wmm=${WMM:-$root/scripts/wmm}
@@ -13,7 +14,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 data=${WMM_DATA:-$root/../shared/data/torres-sospedra-collection}
 
-scenarios="office hall two_wing"
+scenarios="office hall two_wing hall_sparse office_lossy"
 [ -d "$data" ] && scenarios="$scenarios real_DSI1 real_TUT5 real_LIB1"
 scenarios=${WMM_SCENARIOS:-$scenarios}
 for scenario in $scenarios; do
@@ -21,6 +22,8 @@ for scenario in $scenarios; do
     dir=$work/$scenario-$seed
     case $scenario in
       real_*) "$wmm" realdata "${scenario#real_}" --data "$data" --out "$dir" --seed "$seed" >/dev/null ;;
+      hall_sparse) "$wmm" gen --world hall --aps 20 --seed "$seed" --out "$dir" >/dev/null ;;
+      office_lossy) "$wmm" gen --world office --missed 0.3 --seed "$seed" --out "$dir" >/dev/null ;;
       *) "$wmm" gen --world "$scenario" --seed "$seed" --out "$dir" >/dev/null ;;
     esac
     "$wmm" merge "$dir" --out "$dir/merged.csv" --seed "$seed" "$@" 2>/dev/null
