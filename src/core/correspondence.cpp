@@ -1,6 +1,7 @@
 #include "wifi_map_merge/core/correspondence.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
@@ -80,17 +81,40 @@ struct RankedFeatures
   explicit RankedFeatures(const FeatureMatrix& x)
     : rank(static_cast<std::size_t>(x.size())), values(x.cols()), rows(static_cast<int>(x.rows()))
   {
-    for (int f = 0; f < static_cast<int>(x.cols()); ++f)
-    {
-      std::vector<float>& distinct = values[f];
-      distinct.clear();
-      for (Eigen::Index r = 0; r < x.rows(); ++r) distinct.push_back(x(r, f));
-      std::sort(distinct.begin(), distinct.end());
-      distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
-      for (Eigen::Index r = 0; r < x.rows(); ++r)
-        rank[static_cast<std::size_t>(f) * rows + static_cast<std::size_t>(r)] = static_cast<std::uint16_t>(
-            std::lower_bound(distinct.begin(), distinct.end(), x(r, f)) - distinct.begin());
-    }
+    // Columns in blocks, each block copied out of the row-major matrix in one pass: reading a
+    // column straight out of it touches one cache line per row (100k rows x 7.5k access points
+    // at 100x the paper's size: minutes); blocks are shared out between the cores.
+    constexpr int kBlock = 64;
+    const int columns = static_cast<int>(x.cols());
+    const int blocks = (columns + kBlock - 1) / kBlock;
+    std::atomic<int> next{0};
+    auto work = [&] {
+      std::vector<float> block;
+      for (int b = next++; b < blocks; b = next++)
+      {
+        const int first = b * kBlock, width = std::min(kBlock, columns - first);
+        block.resize(static_cast<std::size_t>(width) * rows);
+        for (int r = 0; r < rows; ++r)
+          for (int c = 0; c < width; ++c) block[static_cast<std::size_t>(c) * rows + r] = x(r, first + c);
+        for (int c = 0; c < width; ++c) rankColumn(block.data() + static_cast<std::size_t>(c) * rows, first + c);
+      }
+    };
+    const unsigned workers = std::max(1u, std::min(std::thread::hardware_concurrency(), 8u));
+    std::vector<std::thread> threads;
+    for (unsigned w = 1; w < workers; ++w) threads.emplace_back(work);
+    work();
+    for (std::thread& thread : threads) thread.join();
+  }
+
+  void rankColumn(const float* column, int f)
+  {
+    std::vector<float>& distinct = values[static_cast<std::size_t>(f)];
+    distinct.assign(column, column + rows);
+    std::sort(distinct.begin(), distinct.end());
+    distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+    std::uint16_t* out = rank.data() + static_cast<std::size_t>(f) * rows;
+    for (int r = 0; r < rows; ++r)
+      out[r] = static_cast<std::uint16_t>(std::lower_bound(distinct.begin(), distinct.end(), column[r]) - distinct.begin());
   }
   const std::uint16_t* column(int f) const { return rank.data() + static_cast<std::size_t>(f) * rows; }
   int at(int row, int f) const { return column(f)[row]; }
@@ -110,7 +134,7 @@ public:
   TreeGrower(const FeatureMatrix& x, const RankedFeatures& ranked, const std::vector<int>& y,
              int label_count, const ForestOptions& options, int active, unsigned seed)
     : x_(x), ranked_(ranked), y_(y), labels_(label_count), options_(options), active_(active), rng_(seed),
-      left_(label_count, 0), right_(label_count, 0)
+      parent_(label_count, 0), right_(label_count, 0)
   {
   }
 
@@ -171,8 +195,8 @@ private:
   {
     int best = y_[s[begin]];
     for (int i = begin; i < end; ++i)
-      if (++left_[y_[s[i]]] > left_[best]) best = y_[s[i]];
-    for (int i = begin; i < end; ++i) left_[y_[s[i]]] = 0;
+      if (++right_[y_[s[i]]] > right_[best]) best = y_[s[i]];
+    for (int i = begin; i < end; ++i) right_[y_[s[i]]] = 0;
     return best;
   }
 
@@ -185,23 +209,22 @@ private:
     return true;
   }
 
-  /// Fills order_ with the node's (rank, label) pairs in ascending rank: by counting when
-  /// the node has more samples than the feature has distinct values.
-  void sortByRank(const std::vector<int>& s, int begin, int end, int f)
+  /// Fills order_ with the (rank, label) pairs of the node's samples above rank 0, in ascending
+  /// rank, and returns their count: rank 0 (the lowest value, "unheard" for most access
+  /// points) is most samples of a node, and the split search needs only the others.
+  int sortHeardByRank(const std::vector<int>& s, int begin, int end, int f)
   {
     const int n = end - begin;
     const int distinct = static_cast<int>(ranked_.values[f].size());
-    order_.resize(n);
+    const std::uint16_t* column = ranked_.column(f);
+    order_.clear();
     if (n <= distinct)
     {
-      for (int i = 0; i < n; ++i) order_[i] = {ranked_.at(s[begin + i], f), y_[s[begin + i]]};
+      for (int i = begin; i < end; ++i)
+        if (column[s[i]] != 0) order_.emplace_back(column[s[i]], y_[s[i]]);
       std::sort(order_.begin(), order_.end());
-      return;
+      return static_cast<int>(order_.size());
     }
-    // Rank 0 (the unheard value, the lowest) is most samples' value of most access points:
-    // it is counted by subtraction and placed through a register, since incrementing one
-    // memory counter over and over serialises the loop.
-    const std::uint16_t* column = ranked_.column(f);
     bin_start_.assign(distinct + 1, 0);
     int heard = 0;
     for (int i = begin; i < end; ++i)
@@ -211,14 +234,14 @@ private:
       ++bin_start_[r + 1];
       ++heard;
     }
-    bin_start_[1] = n - heard;
-    for (int r = 1; r < distinct; ++r) bin_start_[r + 1] += bin_start_[r];
-    int next_unheard = 0;
+    for (int r = 2; r < distinct; ++r) bin_start_[r + 1] += bin_start_[r];
+    order_.resize(heard);
     for (int i = begin; i < end; ++i)
     {
       const int r = column[s[i]];
-      order_[r == 0 ? next_unheard++ : bin_start_[r]++] = {r, y_[s[i]]};
+      if (r != 0) order_[bin_start_[r]++] = {r, y_[s[i]]};
     }
+    return heard;
   }
 
   /// Best Gini split over `active_` random non-constant features; feature = -1 when none
@@ -230,13 +253,12 @@ private:
   {
     const int n = end - begin;
     double best_score = -1.0;
-    double parent_sq = 0.0;
-    for (int i = begin; i < end; ++i) ++right_[y_[s[i]]];
-    for (int i = begin; i < end; ++i)  // sum of squared class counts; resets as it goes
+    double parent_sq = 0.0;  // sum of squared class counts
+    for (int i = begin; i < end; ++i)
     {
-      int& count = right_[y_[s[i]]];
-      parent_sq += static_cast<double>(count) * count;
-      count = 0;
+      int& count = parent_[y_[s[i]]];
+      parent_sq += 2.0 * count + 1.0;
+      ++count;
     }
     const double parent_score = parent_sq / n;
     const int known_constant = constant;
@@ -270,28 +292,39 @@ private:
       }
       --unvisited_end;
       std::swap(candidates_[static_cast<std::size_t>(unvisited_end)], candidates_[static_cast<std::size_t>(j)]);
-      sortByRank(s, begin, end, f);
-      for (const auto& [value, label] : order_) ++right_[label];
-      double left_sq = 0.0, right_sq = parent_sq;
-      for (int i = 0; i + 1 < n; ++i)
+      // From the highest rank down, samples move to the right side; the left side is the
+      // parent's counts less the right's, so the rank-0 block is never walked.
+      const int heard = sortHeardByRank(s, begin, end, f);
+      double left_sq = parent_sq, right_sq = 0.0;
+      double feature_best = -1.0;
+      int feature_rank = 0, feature_upper = 0;
+      for (int j = heard - 1; j >= 0; --j)
       {
-        const int c = order_[i].second;
-        left_sq += 2.0 * left_[c] + 1.0;
-        right_sq -= 2.0 * right_[c] - 1.0;
-        ++left_[c];
-        --right_[c];
-        if (order_[i].first == order_[i + 1].first) continue;
-        const double score = left_sq / (i + 1) + right_sq / (n - i - 1);
-        if (score > best_score + 1e-12)
+        const int c = order_[j].second;
+        right_sq += 2.0 * right_[c] + 1.0;
+        left_sq -= 2.0 * (parent_[c] - right_[c]) - 1.0;
+        ++right_[c];
+        const int lower = j > 0 ? order_[j - 1].first : 0;
+        if (lower == order_[j].first || (j == 0 && heard == n)) continue;
+        const int moved = heard - j;
+        const double score = left_sq / (n - moved) + right_sq / moved;
+        if (score >= feature_best - 1e-12)  // ties: the lowest threshold, as an upward scan
         {
-          best_score = score;
-          best_feature = f;
-          best_threshold = 0.5f * (ranked_.values[f][order_[i].first] + ranked_.values[f][order_[i + 1].first]);
-          best_rank = order_[i].first;
+          feature_best = score;
+          feature_rank = lower;
+          feature_upper = order_[j].first;
         }
       }
-      for (const auto& [value, label] : order_) left_[label] = right_[label] = 0;
+      for (int j = 0; j < heard; ++j) right_[order_[j].second] = 0;
+      if (feature_best > best_score + 1e-12)
+      {
+        best_score = feature_best;
+        best_feature = f;
+        best_threshold = 0.5f * (ranked_.values[f][feature_rank] + ranked_.values[f][feature_upper]);
+        best_rank = feature_rank;
+      }
     }
+    for (int i = begin; i < end; ++i) parent_[y_[s[i]]] = 0;
     if (best_score <= parent_score + 1e-12) best_feature = -1;
   }
 
@@ -302,7 +335,7 @@ private:
   const ForestOptions& options_;
   int active_;  ///< features tried per split; 0: sqrt of the node's non-constant ones
   std::mt19937 rng_;
-  std::vector<int> left_, right_, candidates_;
+  std::vector<int> parent_, right_, candidates_;  ///< per label: the node's and the right side's counts
   std::vector<std::pair<int, int>> order_;  ///< (rank, label) of a node's samples
   std::vector<int> bin_start_;
   Tree tree_;

@@ -1,6 +1,7 @@
 #include "wifi_map_merge/core/grid_model.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -75,6 +76,14 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map, const 
 {
   options.validate();
   if (map.scans.empty()) throw std::invalid_argument("grid map '" + map.name + "' has no scans");
+  using Clock = std::chrono::steady_clock;
+  auto lap = Clock::now();
+  auto seconds = [&lap] {
+    const auto now = Clock::now();
+    const double elapsed = std::chrono::duration<double>(now - lap).count();
+    lap = now;
+    return elapsed;
+  };
   std::shared_ptr<GridModel> model(new GridModel());
   model->name_ = map.name;
   model->options_ = options;
@@ -89,6 +98,7 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map, const 
   model->rssi_index_ = SignalIndex(model->rssi_, static_cast<float>(kUnheardRssi));
   model->loudest_ = model->rssi_.colwise().maxCoeff().transpose();
   for (const GridScan& scan : map.scans) model->positions_.push_back(scan.position);
+  model->training_times_.features = seconds();
 
   model->clusters_ = binarySplitClustering(model->positions_, options.clustering);
   model->cluster_of_scan_.assign(map.scans.size(), 0);
@@ -99,8 +109,10 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map, const 
       model->cluster_of_scan_[member] = static_cast<int>(c);
   }
   model->gmm_sigma_ = options.gmm_sigma > 0.0 ? options.gmm_sigma : defaultGmmSigma(model->centroids_);
+  model->training_times_.clustering = seconds();
   model->forest_.train(model->features_, model->cluster_of_scan_,
                        static_cast<int>(model->clusters_.size()), options.forest);
+  model->training_times_.forest = seconds();
 
   if (options.overlap.method == "calibrated")
     model->calibrate();
@@ -118,6 +130,7 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map, const 
     }
     model->classifier_->train(model->features_);
   }
+  model->training_times_.calibration = seconds();
   return model;
 }
 

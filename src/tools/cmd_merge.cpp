@@ -59,6 +59,8 @@ int runMerge(const CommandArgs& args)
     const StageTimes& t = merger.stageTimes();
     const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::cerr << "times_s: read " << std::chrono::duration<double>(read - start).count() << " train " << t.train
+              << " (features " << t.training.features << " clustering " << t.training.clustering << " forest "
+              << t.training.forest << " calibration " << t.training.calibration << ")"
               << " evaluate " << t.evaluate << " overlap " << t.overlap << " place " << t.place << " total "
               << total << "\n";
   }

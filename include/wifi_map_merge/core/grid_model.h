@@ -68,6 +68,15 @@ struct EngineOptions
   static EngineOptions paper();
 };
 
+/// Seconds spent in each part of GridModel::train.
+struct TrainingTimes
+{
+  double features = 0.0;     ///< feature matrices and signal indexes
+  double clustering = 0.0;
+  double forest = 0.0;
+  double calibration = 0.0;  ///< the overlap model
+};
+
 class GridModel
 {
 public:
@@ -113,6 +122,7 @@ public:
   double classifierDecision(const FeatureVector& row) const;
   bool usesClassifier() const { return classifier_ != nullptr; }
 
+  const TrainingTimes& trainingTimes() const { return training_times_; }
   double calibrationThreshold() const { return threshold_; }
   double calibrationSpread() const { return spread_; }
 
@@ -143,6 +153,7 @@ private:
   double excess_threshold_ = 0.0;
   double excess_spread_ = 1.0;
   std::unique_ptr<OneClassClassifier> classifier_;
+  TrainingTimes training_times_;
 };
 
 }  // namespace wifi_map_merge

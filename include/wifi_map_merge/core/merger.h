@@ -30,6 +30,7 @@ struct OverlapSummary
 struct StageTimes
 {
   double train = 0.0;
+  TrainingTimes training;  ///< train's parts, summed over the grid maps
   double evaluate = 0.0;  ///< per-vertex features, overlap margins, votes, neighbours
   double overlap = 0.0;
   double place = 0.0;
