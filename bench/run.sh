@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `make bench`: speed, memory and accuracy of the engine and the components, written to
 # out/bench/ (summary.txt and the figures). Timings belong here, never in tests.
-# WMM_BENCH_QUICK=1 skips the slow parts (10x size, Fig. 3 with 50 repetitions).
+# WMM_BENCH_QUICK=1 skips the slow parts (10x size, Fig. 3 with 50 repetitions);
+# WMM_BENCH_SIZES="10 100" adds 100x the paper's size (about 5 minutes and 12 GB here).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 out=${BENCH_OUT:-$root/out/bench}
@@ -34,9 +35,9 @@ say "merge best of 5: ${best} s wall (target <= 0.5 s)"
 "$wmm" incremental "$out/office" --add 50 | sed 's/^/incremental: /' | tee -a "$summary"
 
 if [ "$quick" != 1 ]; then
-  for times in 10; do
+  for times in ${WMM_BENCH_SIZES:-10}; do
     "$wmm" tile "$out/office" --times $times --out "$out/office_x$times"
-    read -r seconds kb < <(measure "$wmm" merge "$out/office_x$times" --out "$out/office_x$times/merged.csv" --times)
+    read -r seconds kb < <(measure "$engine" merge "$out/office_x$times" --out "$out/office_x$times/merged.csv" --times)
     say "## ${times}x: ${seconds} s wall, peak ${kb} KB; $(grep times_s "$out/.stderr")"
     "$wmm" incremental "$out/office_x$times" --add 20 | sed "s/^/${times}x incremental: /" | tee -a "$summary"
   done
