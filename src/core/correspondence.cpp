@@ -218,7 +218,7 @@ private:
     const int distinct = static_cast<int>(ranked_.values[f].size());
     const std::uint16_t* column = ranked_.column(f);
     order_.clear();
-    if (n <= distinct)
+    if (8 * n <= distinct)  // a small node: sorting beats counting over every distinct value
     {
       for (int i = begin; i < end; ++i)
         if (column[s[i]] != 0) order_.emplace_back(column[s[i]], y_[s[i]]);
