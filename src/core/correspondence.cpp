@@ -1,13 +1,13 @@
 #include "wifi_map_merge/core/correspondence.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
 #include <random>
-#include <thread>
 #include <stdexcept>
+
+#include "wifi_map_merge/core/parallel.h"
 
 namespace wifi_map_merge
 {
@@ -87,23 +87,14 @@ struct RankedFeatures
     constexpr int kBlock = 64;
     const int columns = static_cast<int>(x.cols());
     const int blocks = (columns + kBlock - 1) / kBlock;
-    std::atomic<int> next{0};
-    auto work = [&] {
-      std::vector<float> block;
-      for (int b = next++; b < blocks; b = next++)
-      {
-        const int first = b * kBlock, width = std::min(kBlock, columns - first);
-        block.resize(static_cast<std::size_t>(width) * rows);
-        for (int r = 0; r < rows; ++r)
-          for (int c = 0; c < width; ++c) block[static_cast<std::size_t>(c) * rows + r] = x(r, first + c);
-        for (int c = 0; c < width; ++c) rankColumn(block.data() + static_cast<std::size_t>(c) * rows, first + c);
-      }
-    };
-    const unsigned workers = std::max(1u, std::min(std::thread::hardware_concurrency(), 8u));
-    std::vector<std::thread> threads;
-    for (unsigned w = 1; w < workers; ++w) threads.emplace_back(work);
-    work();
-    for (std::thread& thread : threads) thread.join();
+    parallelFor(static_cast<std::size_t>(blocks), [&](std::size_t b) {
+      thread_local std::vector<float> block;
+      const int first = static_cast<int>(b) * kBlock, width = std::min(kBlock, columns - first);
+      block.resize(static_cast<std::size_t>(width) * rows);
+      for (int r = 0; r < rows; ++r)
+        for (int c = 0; c < width; ++c) block[static_cast<std::size_t>(c) * rows + r] = x(r, first + c);
+      for (int c = 0; c < width; ++c) rankColumn(block.data() + static_cast<std::size_t>(c) * rows, first + c);
+    });
   }
 
   void rankColumn(const float* column, int f)
@@ -361,18 +352,11 @@ void WifiForest::train(const FeatureMatrix& features, const std::vector<int>& la
   const RankedFeatures ranked(features);
   auto model = std::make_unique<Model>();
   model->trees.resize(static_cast<std::size_t>(options.trees));
-  const unsigned workers = std::max(1u, std::min(std::thread::hardware_concurrency(), 8u));
-  std::vector<std::thread> threads;
-  for (unsigned w = 0; w < workers; ++w)
-    threads.emplace_back([&, w] {
-      for (std::size_t t = w; t < model->trees.size(); t += workers)
-      {
-        TreeGrower grower(features, ranked, labels, label_count, options, active,
-                          static_cast<unsigned>(options.seed) * 7919u + static_cast<unsigned>(t));
-        model->trees[t] = grower.grow();
-      }
-    });
-  for (std::thread& thread : threads) thread.join();
+  parallelFor(model->trees.size(), [&](std::size_t t) {
+    TreeGrower grower(features, ranked, labels, label_count, options, active,
+                      static_cast<unsigned>(options.seed) * 7919u + static_cast<unsigned>(t));
+    model->trees[t] = grower.grow();
+  });
   model_ = std::move(model);
   label_count_ = label_count;
 }

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "wifi_map_merge/core/parallel.h"
+
 namespace wifi_map_merge
 {
 namespace
@@ -165,20 +167,22 @@ void GridModel::calibrate()
   std::vector<std::size_t> samples;
   for (std::size_t i = 0; i < count; i += stride) samples.push_back(i);
   calibrateExcess(samples);
-  std::vector<double> scores;
-  std::vector<float> d2;
-  for (const std::size_t i : samples)
-  {
+  std::vector<double> sample_scores(samples.size(), -1.0);  // -1: too few scans that far
+  parallelFor(samples.size(), [&](std::size_t s) {
+    const std::size_t i = samples[s];
+    std::vector<float> d2, far;
     feature_index_.squaredDistances(feature_index_.queryOfRow(static_cast<int>(i)), 0.0f, d2);
-    std::vector<float> far;
     for (std::size_t j = 0; j < count; ++j)
       if ((positions_[j] - positions_[i]).squaredNorm() >= radius2) far.push_back(d2[j]);
-    if (static_cast<int>(far.size()) < k) continue;
+    if (static_cast<int>(far.size()) < k) return;
     std::partial_sort(far.begin(), far.begin() + k, far.end());
     double sum = 0.0;
     for (int j = 0; j < k; ++j) sum += std::sqrt(far[j]);
-    scores.push_back(sum / k);
-  }
+    sample_scores[s] = sum / k;
+  });
+  std::vector<double> scores;
+  for (const double score : sample_scores)
+    if (score >= 0.0) scores.push_back(score);
   if (scores.empty())
   {
     // A map smaller than the boundary disc: fall back to the plain nearest-scan distances.
@@ -197,14 +201,14 @@ void GridModel::calibrateExcess(const std::vector<std::size_t>& samples)
   // than boundary_radius from it is what a vertex just outside the map's log looks like.
   const double radius2 = options_.overlap.boundary_radius * options_.overlap.boundary_radius;
   const double tolerance = options_.overlap.excess_tolerance_db;
-  std::vector<double> excesses;
-  std::vector<char> far(positions_.size());
-  for (const std::size_t i : samples)
-  {
+  std::vector<double> sample_excesses(samples.size(), -1.0);  // -1: no scan that far
+  parallelFor(samples.size(), [&](std::size_t s) {
+    const std::size_t i = samples[s];
+    std::vector<char> far(positions_.size());
     bool any_far = false;
     for (std::size_t j = 0; j < positions_.size(); ++j)
       any_far |= far[j] = (positions_[j] - positions_[i]).squaredNorm() >= radius2;
-    if (!any_far) continue;
+    if (!any_far) return;
     double excess = 0.0;
     for (const auto& [column, value] : rssi_index_.row(static_cast<int>(i)))
     {
@@ -213,8 +217,11 @@ void GridModel::calibrateExcess(const std::vector<std::size_t>& samples)
         if (far[static_cast<std::size_t>(j)]) loudest_far = std::max(loudest_far, other);
       excess += std::max(0.0, static_cast<double>(value - loudest_far) - tolerance);
     }
-    excesses.push_back(excess);
-  }
+    sample_excesses[s] = excess;
+  });
+  std::vector<double> excesses;
+  for (const double excess : sample_excesses)
+    if (excess >= 0.0) excesses.push_back(excess);
   if (excesses.empty()) excesses.push_back(1.0);  // a map smaller than the boundary disc
   excess_threshold_ = quantile(excesses, options_.overlap.excess_quantile);
   std::vector<double> deviations;

@@ -1,6 +1,7 @@
 #include "wifi_map_merge/core/merger.h"
 
 #include "wifi_map_merge/core/dataset_io.h"
+#include "wifi_map_merge/core/parallel.h"
 
 #include <algorithm>
 #include <chrono>
@@ -209,10 +210,11 @@ void Merger::estimateCardOffsets(AppearanceState& state)
     for (int iteration = 0; iteration < 3; ++iteration)
     {
       features.rssi_offset_db = offset;
-      std::vector<std::pair<double, double>> residual_by_distance;  // (nearest distance, residual)
-      for (std::size_t v = 0; v < state.vertices.size(); v += stride)
-      {
-        const auto& readings = state.vertices[v].readings;
+      // (nearest distance, residual) per sampled vertex; NaN: too few shared access points
+      const std::size_t sampled = (state.vertices.size() + stride - 1) / stride;
+      std::vector<std::pair<double, double>> slots(sampled, {std::nan(""), 0.0});
+      parallelFor(sampled, [&](std::size_t s) {
+        const auto& readings = state.vertices[s * stride].readings;
         float outside = 0.0f;
         const FeatureVector row = featureRow(readings, model.accessPoints(), features, &outside);
         const Neighbours nearest = model.nearest(row, outside, 3);
@@ -228,8 +230,11 @@ void Merger::estimateCardOffsets(AppearanceState& state)
           }
         }
         if (differences.size() >= 3 && !nearest.distances.empty())
-          residual_by_distance.emplace_back(nearest.distances[0], medianOf(differences));
-      }
+          slots[s] = {nearest.distances[0], medianOf(differences)};
+      });
+      std::vector<std::pair<double, double>> residual_by_distance;
+      for (const auto& slot : slots)
+        if (!std::isnan(slot.first)) residual_by_distance.push_back(slot);
       if (residual_by_distance.size() < 3) break;
       std::sort(residual_by_distance.begin(), residual_by_distance.end());
       std::vector<double> residuals;
@@ -257,16 +262,20 @@ void Merger::estimateDistanceWeights(AppearanceState& state) const
     if (model.usesClassifier()) continue;
     FeatureOptions features = model.options().features;
     features.rssi_offset_db = state.offsets[m];
-    std::size_t contested = 0, disagreeing = 0;
-    for (std::size_t v = 0; v < state.vertices.size(); v += stride)
-    {
-      const auto& readings = state.vertices[v].readings;
+    const std::size_t sampled = (state.vertices.size() + stride - 1) / stride;
+    std::vector<char> near(sampled), quiet(sampled);  // distance, excess: inside
+    parallelFor(sampled, [&](std::size_t s) {
+      const auto& readings = state.vertices[s * stride].readings;
       float outside = 0.0f;
       const FeatureVector row = featureRow(readings, model.accessPoints(), features, &outside);
-      const bool near = model.distanceMargin(model.nearest(row, outside, options_.overlap.neighbours)) > 0.0;
-      const bool quiet = model.excessMargin(readings, state.offsets[m]) > 0.0;
-      contested += near || quiet;
-      disagreeing += near != quiet;
+      near[s] = model.distanceMargin(model.nearest(row, outside, options_.overlap.neighbours)) > 0.0;
+      quiet[s] = model.excessMargin(readings, state.offsets[m]) > 0.0;
+    });
+    std::size_t contested = 0, disagreeing = 0;
+    for (std::size_t s = 0; s < sampled; ++s)
+    {
+      contested += near[s] || quiet[s];
+      disagreeing += near[s] != quiet[s];
     }
     if (contested >= kMinContested)
       state.distance_weights[m] = GridModel::distanceWeight(static_cast<double>(disagreeing) / static_cast<double>(contested));
@@ -283,33 +292,40 @@ void Merger::evaluate(AppearanceState& state)
     estimateDistanceWeights(state);
     std::fill(state.evaluated.begin(), state.evaluated.end(), 0);
   }
+  std::vector<std::size_t> pending;
   for (std::size_t v = 0; v < count; ++v)
+    if (!state.evaluated[v]) pending.push_back(v);
+  parallelFor(pending.size(), [&](std::size_t i) { evaluateVertex(state, pending[i]); });
+  for (const std::size_t v : pending)
   {
-    if (state.evaluated[v]) continue;
-    state.evidence[v].assign(grid_models_.size(), MapEvidence());
-    for (std::size_t m = 0; m < grid_models_.size(); ++m)
-    {
-      const GridModel& model = *grid_models_[m];
-      FeatureOptions features = model.options().features;
-      features.rssi_offset_db = state.offsets[m];
-      MapEvidence& e = state.evidence[v][m];
-      e.row = featureRow(state.vertices[v].readings, model.accessPoints(), features, &e.outside_energy);
-      // One k-NN search serves the overlap score and the regression.
-      Neighbours nearest = model.nearest(e.row, e.outside_energy,
-                                         std::max(options_.regression_neighbours, options_.overlap.neighbours));
-      e.margin = model.usesClassifier() ? model.classifierDecision(e.row)
-                                        : model.overlapMargin(nearest, state.vertices[v].readings, state.offsets[m],
-                                                              state.distance_weights[m]);
-      nearest.scans.resize(std::min<std::size_t>(nearest.scans.size(), static_cast<std::size_t>(options_.regression_neighbours)));
-      nearest.distances.resize(nearest.scans.size());
-      e.placement.neighbours = std::move(nearest);
-      FeatureMatrix one(1, e.row.size());
-      one.row(0) = e.row;
-      const Eigen::MatrixXf votes = model.forest().voteDistribution(one);
-      e.placement.gmm = buildGmm(votes.row(0).transpose(), model.centroids(), model.gmmSigma());
-    }
     state.evaluated[v] = 1;
     state.markStale(static_cast<int>(v));
+  }
+}
+
+void Merger::evaluateVertex(AppearanceState& state, std::size_t v) const
+{
+  state.evidence[v].assign(grid_models_.size(), MapEvidence());
+  for (std::size_t m = 0; m < grid_models_.size(); ++m)
+  {
+    const GridModel& model = *grid_models_[m];
+    FeatureOptions features = model.options().features;
+    features.rssi_offset_db = state.offsets[m];
+    MapEvidence& e = state.evidence[v][m];
+    e.row = featureRow(state.vertices[v].readings, model.accessPoints(), features, &e.outside_energy);
+    // One k-NN search serves the overlap score and the regression.
+    Neighbours nearest = model.nearest(e.row, e.outside_energy,
+                                       std::max(options_.regression_neighbours, options_.overlap.neighbours));
+    e.margin = model.usesClassifier() ? model.classifierDecision(e.row)
+                                      : model.overlapMargin(nearest, state.vertices[v].readings, state.offsets[m],
+                                                            state.distance_weights[m]);
+    nearest.scans.resize(std::min<std::size_t>(nearest.scans.size(), static_cast<std::size_t>(options_.regression_neighbours)));
+    nearest.distances.resize(nearest.scans.size());
+    e.placement.neighbours = std::move(nearest);
+    FeatureMatrix one(1, e.row.size());
+    one.row(0) = e.row;
+    const Eigen::MatrixXf votes = model.forest().voteDistribution(one);
+    e.placement.gmm = buildGmm(votes.row(0).transpose(), model.centroids(), model.gmmSigma());
   }
 }
 

@@ -73,6 +73,8 @@ private:
   void evaluate(AppearanceState& state);
   void estimateCardOffsets(AppearanceState& state);
   void estimateDistanceWeights(AppearanceState& state) const;
+  /// One vertex's evidence in every grid map; safe to run for several vertices at once.
+  void evaluateVertex(AppearanceState& state, std::size_t v) const;
   void smoothLabels(AppearanceState& state);
   void placeInMap(AppearanceState& state, std::size_t map);
   void placeByFingerprinting(AppearanceState& state, const std::vector<int>& members, std::size_t map);
