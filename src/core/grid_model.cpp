@@ -98,7 +98,11 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map, const 
   dbm.representation = Representation::kDbm;
   model->rssi_ = featureMatrix(map.scans, model->access_points_, dbm);
   model->rssi_index_ = SignalIndex(model->rssi_, static_cast<float>(kUnheardRssi));
-  model->loudest_ = model->rssi_.colwise().maxCoeff().transpose();
+  // Row by row: a column-wise reduction of the row-major matrix would read it one cache line
+  // per element.
+  model->loudest_ = Eigen::VectorXf::Constant(model->rssi_.cols(), static_cast<float>(kUnheardRssi));
+  for (Eigen::Index r = 0; r < model->rssi_.rows(); ++r)
+    model->loudest_ = model->loudest_.cwiseMax(model->rssi_.row(r).transpose());
   for (const GridScan& scan : map.scans) model->positions_.push_back(scan.position);
   model->training_times_.features = seconds();
 
