@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <set>
 #include <stdexcept>
@@ -58,6 +59,7 @@ struct Merger::AppearanceState
   std::vector<double> distance_weights;  ///< per grid map: GridModel::distanceWeight
   std::size_t offsets_vertex_count = 0;
   bool offsets_stale = true;
+  std::vector<int> unsettled;  ///< added or re-read vertices and ends of new edges since the last decision
 
   void markStale(int v)
   {
@@ -168,11 +170,14 @@ void Merger::addVertices(const std::string& appearance_map, const std::vector<Ap
       state.placement_stale.push_back(1);
     }
     state.markStale(index);
+    state.unsettled.push_back(index);
   }
   for (const AppearanceEdge& e : edges)
   {
     const int a = state.index_of.at(e.source);
     const int b = state.index_of.at(e.target);
+    state.unsettled.push_back(a);
+    state.unsettled.push_back(b);
     auto& edges_of_a = state.adjacency[static_cast<std::size_t>(a)];
     const auto existing = std::find_if(edges_of_a.begin(), edges_of_a.end(), [&](const auto& p) { return p.first == b; });
     if (existing != edges_of_a.end())
@@ -282,7 +287,7 @@ void Merger::estimateDistanceWeights(AppearanceState& state) const
   }
 }
 
-void Merger::evaluate(AppearanceState& state)
+bool Merger::evaluate(AppearanceState& state)
 {
   const std::size_t count = state.vertices.size();
   const bool grew = count >= state.offsets_vertex_count + std::max<std::size_t>(8, state.offsets_vertex_count / 2);
@@ -301,6 +306,7 @@ void Merger::evaluate(AppearanceState& state)
     state.evaluated[v] = 1;
     state.markStale(static_cast<int>(v));
   }
+  return pending.size() == count;
 }
 
 void Merger::evaluateVertex(AppearanceState& state, std::size_t v) const
@@ -329,53 +335,73 @@ void Merger::evaluateVertex(AppearanceState& state, std::size_t v) const
   }
 }
 
-void Merger::smoothLabels(AppearanceState& state)
+namespace
+{
+/// Each vertex's smoothing weights sum to one: an image similar to ten others (repeated
+/// textures, long corridors) must not be outvoted ten times over, so disagreeing with all of
+/// its neighbours costs at most smoothing_strength, whatever its degree.
+std::vector<PlacementEdge> smoothingEdges(const std::vector<std::pair<int, double>>& raw, double median)
+{
+  std::vector<PlacementEdge> edges;
+  edges.reserve(raw.size());
+  double total = 0.0;
+  for (const auto& [neighbour, weight] : raw)
+  {
+    edges.push_back(PlacementEdge{neighbour, std::min(1.0, weight / median)});
+    total += edges.back().weight;
+  }
+  for (PlacementEdge& edge : edges) edge.weight /= std::max(total, 1e-12);
+  return edges;
+}
+
+double medianWeight(const std::vector<std::vector<std::pair<int, double>>>& adjacency)
+{
+  std::vector<double> all;
+  for (const auto& edges : adjacency)
+    for (const auto& [neighbour, weight] : edges) all.push_back(weight);
+  if (all.empty()) return 1.0;
+  std::nth_element(all.begin(), all.begin() + static_cast<long>(all.size() / 2), all.end());
+  return std::max(all[all.size() / 2], 1e-9);
+}
+}  // namespace
+
+void Merger::smoothLabels(AppearanceState& state, bool everything)
 {
   const std::size_t count = state.vertices.size();
-  const std::size_t maps = grid_models_.size();
+  const int maps = static_cast<int>(grid_models_.size());
   // Unary cost of each label: the negated, clipped margin; the null label costs 0.
   auto unary = [&](std::size_t v, int label) {
     return label < 0 ? 0.0 : -std::clamp(state.evidence[v][static_cast<std::size_t>(label)].margin, -kMarginClip, kMarginClip);
   };
-  // Each vertex's edge weights sum to one: an image similar to ten others (repeated textures,
-  // long corridors) must not be outvoted ten times over, so disagreeing with all of its
-  // neighbours costs at most smoothing_strength, whatever its degree.
-  std::vector<std::vector<PlacementEdge>> scaled = aggregationWeights(state.adjacency, 1.0);
-  for (auto& edges : scaled)
-  {
-    double total = 0.0;
-    for (const PlacementEdge& edge : edges) total += edge.weight;
-    for (PlacementEdge& edge : edges) edge.weight /= std::max(total, 1e-12);
-  }
+  auto bestUnary = [&](std::size_t v) {
+    int best = -1;
+    for (int m = 0; m < maps; ++m)
+      if (unary(v, m) < unary(v, best)) best = m;
+    return best;
+  };
+  const double median = medianWeight(state.adjacency);
+  std::vector<std::vector<PlacementEdge>> weights(count);  // filled when first needed
+  std::vector<char> weighed(count, 0);
+  auto edgesOf = [&](std::size_t v) -> const std::vector<PlacementEdge>& {
+    if (!weighed[v]) weights[v] = smoothingEdges(state.adjacency[v], median);
+    weighed[v] = 1;
+    return weights[v];
+  };
   const double lambda = options_.overlap.graph_smoothing ? options_.overlap.smoothing_strength : 0.0;
   auto cost = [&](std::size_t v, int label, const std::vector<int>& labels) {
     double c = unary(v, label);
-    for (const PlacementEdge& edge : scaled[v]) c += lambda * edge.weight * (labels[static_cast<std::size_t>(edge.neighbour)] != label);
+    for (const PlacementEdge& edge : edgesOf(v)) c += lambda * edge.weight * (labels[static_cast<std::size_t>(edge.neighbour)] != label);
     return c;
   };
-  std::vector<int> labels(count, -1);
-  for (std::size_t v = 0; v < count; ++v)
-    for (int m = 0; m < static_cast<int>(maps); ++m)
-      if (unary(v, m) < unary(v, labels[v])) labels[v] = m;
-  // Iterated conditional modes: neighbouring images tend to lie on the same side of a map's
-  // boundary; a weighted Potts term pulls each vertex towards its neighbours' label.
-  for (int sweep = 0; sweep < 20 && lambda > 0.0; ++sweep)
-  {
-    bool changed = false;
-    for (std::size_t v = 0; v < count; ++v)
-    {
-      int best = labels[v];
-      for (int l = -1; l < static_cast<int>(maps); ++l)
-        if (cost(v, l, labels) < cost(v, best, labels) - 1e-12) best = l;
-      changed |= best != labels[v];
-      labels[v] = best;
-    }
-    if (!changed) break;
-  }
-  for (std::size_t v = 0; v < count; ++v)
-  {
+  auto bestLabel = [&](std::size_t v, const std::vector<int>& labels) {
+    int best = labels[v];
+    for (int l = -1; l < maps; ++l)
+      if (cost(v, l, labels) < cost(v, best, labels) - 1e-12) best = l;
+    return best;
+  };
+  auto settle = [&](std::size_t v, const std::vector<int>& labels) {
     double alternative = std::numeric_limits<double>::infinity();
-    for (int l = -1; l < static_cast<int>(maps); ++l)
+    for (int l = -1; l < maps; ++l)
       if (l != labels[v]) alternative = std::min(alternative, cost(v, l, labels));
     const double gap = std::isfinite(alternative) ? alternative - cost(v, labels[v], labels) : kMarginClip;
     state.confidence[v] = 1.0 / (1.0 + std::exp(-1.5 * gap));
@@ -384,17 +410,78 @@ void Merger::smoothLabels(AppearanceState& state)
       state.label[v] = labels[v];
       state.markStale(static_cast<int>(v));
     }
+  };
+
+  // Iterated conditional modes: neighbouring images tend to lie on the same side of a map's
+  // boundary; a weighted Potts term pulls each vertex towards its neighbours' label.
+  if (everything)
+  {
+    std::vector<int> labels(count);
+    for (std::size_t v = 0; v < count; ++v) labels[v] = bestUnary(v);
+    for (int sweep = 0; sweep < 20 && lambda > 0.0; ++sweep)
+    {
+      bool changed = false;
+      for (std::size_t v = 0; v < count; ++v)
+      {
+        const int best = bestLabel(v, labels);
+        changed |= best != labels[v];
+        labels[v] = best;
+      }
+      if (!changed) break;
+    }
+    for (std::size_t v = 0; v < count; ++v) settle(v, labels);
   }
+  else
+  {
+    // Vertices added or re-read since the last decision, and the ends of new edges, start from
+    // their own evidence; the rest keep their labels. Changes spread through a work list, so
+    // adding a vertex costs its neighbourhood, not the map (a full merge sweeps everything).
+    std::vector<int> labels = state.label;
+    std::vector<char> queued(count, 0), touched(count, 0);
+    std::deque<std::size_t> work;
+    auto enqueue = [&](std::size_t v) {
+      if (!queued[v]) work.push_back(v);
+      queued[v] = 1;
+    };
+    for (const int d : state.unsettled)
+    {
+      const std::size_t v = static_cast<std::size_t>(d);
+      labels[v] = bestUnary(v);
+      enqueue(v);
+      for (const auto& [n, w] : state.adjacency[v]) enqueue(static_cast<std::size_t>(n));
+    }
+    std::size_t budget = 20 * work.size();
+    while (!work.empty() && lambda > 0.0 && budget-- > 0)
+    {
+      const std::size_t v = work.front();
+      work.pop_front();
+      queued[v] = 0;
+      touched[v] = 1;
+      const int best = bestLabel(v, labels);
+      if (best == labels[v]) continue;
+      labels[v] = best;
+      for (const auto& [n, w] : state.adjacency[v]) enqueue(static_cast<std::size_t>(n));
+    }
+    for (const int d : state.unsettled) touched[static_cast<std::size_t>(d)] = 1;
+    for (std::size_t v = 0; v < count; ++v)
+      if (touched[v])
+      {
+        settle(v, labels);
+        for (const auto& [n, w] : state.adjacency[v]) settle(static_cast<std::size_t>(n), labels);
+      }
+  }
+  state.unsettled.clear();
 }
 
 void Merger::decideOverlap()
 {
   auto start = Clock::now();
-  for (auto& [name, state] : appearance_) evaluate(*state);
+  std::map<std::string, bool> everything;
+  for (auto& [name, state] : appearance_) everything[name] = evaluate(*state);
   times_.evaluate += secondsSince(start);
   start = Clock::now();
   for (auto& [name, state] : appearance_)
-    if (!grid_models_.empty()) smoothLabels(*state);
+    if (!grid_models_.empty()) smoothLabels(*state, everything[name]);
   times_.overlap += secondsSince(start);
 }
 
@@ -409,14 +496,30 @@ void Merger::placeInMap(AppearanceState& state, std::size_t map)
       members.push_back(static_cast<int>(v));
     }
   if (members.empty()) return;
-  std::vector<VertexEvidence> evidence;
+  // The members' evidence is moved out of the state and back when done (copying every
+  // member's mixture made adding one vertex to a large map cost milliseconds); the guard
+  // moves it back on every way out.
+  struct Borrowed
+  {
+    AppearanceState& state;
+    const std::vector<int>& members;
+    std::size_t map;
+    std::vector<VertexEvidence> evidence;
+    ~Borrowed()
+    {
+      for (std::size_t i = 0; i < evidence.size(); ++i)
+        state.evidence[static_cast<std::size_t>(members[i])][map].placement = std::move(evidence[i]);
+    }
+  } borrowed{state, members, map, {}};
   std::vector<std::vector<std::pair<int, double>>> raw(members.size());
   std::vector<PlacementResult> previous;
   std::vector<int> active;
+  borrowed.evidence.reserve(members.size());
+  previous.reserve(members.size());
   for (std::size_t i = 0; i < members.size(); ++i)
   {
     const std::size_t v = static_cast<std::size_t>(members[i]);
-    evidence.push_back(state.evidence[v][map].placement);
+    borrowed.evidence.push_back(std::move(state.evidence[v][map].placement));
     previous.push_back(state.placement[v]);
     if (state.placement_stale[v]) active.push_back(static_cast<int>(i));
     for (const auto& [n, w] : state.adjacency[v])
@@ -435,8 +538,8 @@ void Merger::placeInMap(AppearanceState& state, std::size_t map)
   refinement.distance_power = options_.regression_distance_power;
   const auto adjacency = capNeighbourWeight(aggregationWeights(raw, options_.neighbour_weight), options_.neighbour_weight);
   const bool everything = active.size() == members.size();
-  const auto results = placeVertices(evidence, adjacency, *grid_models_[map], refinement, previous,
-                                     everything ? nullptr : &active);
+  const auto results = placeVertices(borrowed.evidence, adjacency, *grid_models_[map], refinement,
+                                     std::move(previous), everything ? nullptr : &active);
   for (std::size_t i = 0; i < members.size(); ++i) state.placement[static_cast<std::size_t>(members[i])] = results[i];
 }
 

@@ -83,6 +83,9 @@ std::vector<std::vector<PlacementEdge>> aggregationWeights(
     const std::vector<std::vector<std::pair<int, double>>>& raw, double neighbour_weight)
 {
   std::vector<double> all;
+  std::size_t total = 0;
+  for (const auto& edges : raw) total += edges.size();
+  all.reserve(total);
   for (const auto& edges : raw)
     for (const auto& [neighbour, weight] : edges) all.push_back(weight);
   double median = 1.0;
@@ -93,8 +96,11 @@ std::vector<std::vector<PlacementEdge>> aggregationWeights(
   }
   std::vector<std::vector<PlacementEdge>> scaled(raw.size());
   for (std::size_t v = 0; v < raw.size(); ++v)
+  {
+    scaled[v].reserve(raw[v].size());
     for (const auto& [neighbour, weight] : raw[v])
       scaled[v].push_back(PlacementEdge{neighbour, neighbour_weight * std::min(1.0, weight / median)});
+  }
   return scaled;
 }
 

@@ -151,6 +151,44 @@ TEST(Merger, AddingVerticesKeepsModelsAndMovesOnlyTheNeighbourhood)
     EXPECT_EQ(after.at(id).position, before.at(id).position) << "far vertex " << id << " moved";
 }
 
+// Vertices added one at a time are smoothed from their neighbourhood outwards, not over the
+// whole map: the decisions must still be those of the batch merge almost everywhere.
+TEST(Merger, VerticesAddedOneByOneAreDecidedAsInTheBatchMerge)
+{
+  test::SyntheticRadio radio(-5, 45, -5, 8, 5.0, 11);
+  const GridWifiMap grid = radio.gridMap("a", 0, 20, 0, 3);
+  const AppearanceMap map = radio.chain("cam", segment({4, 1.5}, {36, 1.5}, 80));
+  Merger batch(fastOptions());
+  batch.setGridMap(grid);
+  batch.addAppearanceMap(map);
+  batch.merge();
+
+  Merger live(fastOptions());
+  live.setGridMap(grid);
+  AppearanceMap first = map;
+  first.vertices.resize(20);
+  first.edges.resize(19);
+  live.addAppearanceMap(first);
+  live.merge();
+  for (std::size_t i = 20; i < map.vertices.size(); ++i)
+  {
+    live.addVertices("cam", {map.vertices[i]}, {map.edges[i - 1]});
+    live.merge();
+  }
+  const auto expected = byId(batch.placements());
+  const auto got = byId(live.placements());
+  ASSERT_EQ(got.size(), expected.size());
+  std::size_t same = 0, inside = 0;
+  for (const auto& [id, p] : expected)
+  {
+    same += got.at(id).grid_map == p.grid_map;
+    inside += p.placed();
+  }
+  EXPECT_GE(same, expected.size() - 2);
+  EXPECT_GT(inside, 20u);
+  EXPECT_LT(inside, 70u);
+}
+
 TEST(Merger, ABadEdgeAddsNothingOfItsCall)
 {
   test::SyntheticRadio radio(0, 20, 0, 4, 5.0, 10);

@@ -70,12 +70,14 @@ public:
 
 private:
   struct AppearanceState;
-  void evaluate(AppearanceState& state);
+  /// Evaluates the vertices not evaluated yet; true when that was all of them.
+  bool evaluate(AppearanceState& state);
   void estimateCardOffsets(AppearanceState& state);
   void estimateDistanceWeights(AppearanceState& state) const;
   /// One vertex's evidence in every grid map; safe to run for several vertices at once.
   void evaluateVertex(AppearanceState& state, std::size_t v) const;
-  void smoothLabels(AppearanceState& state);
+  /// The labels by ICM: over everything, or from the unsettled vertices outwards.
+  void smoothLabels(AppearanceState& state, bool everything);
   void placeInMap(AppearanceState& state, std::size_t map);
   void placeByFingerprinting(AppearanceState& state, const std::vector<int>& members, std::size_t map);
 
