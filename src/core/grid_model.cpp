@@ -43,7 +43,7 @@ void EngineOptions::validate() const
   require(forest.max_depth >= 1, "option max_depth must be >= 1");
   require(gmm_sigma >= 0.0, "option gmm_sigma must be >= 0 (0: automatic)");
   require(regression_neighbours >= 1, "option regression_neighbours (k) must be >= 1");
-  require(regression_distance_power >= 0.0, "option regression_distance_power must be >= 0");
+  require(regression_distance_power >= 0.0, "option regression_distance_power (--distance-power) must be >= 0");
   require(placement == "gmm" || placement == "knn", "option placement must be gmm or knn");
   require(baseline_neighbours >= 1, "option baseline_neighbours must be >= 1");
   require(refine_epsilon > 0.0, "option refine_epsilon must be > 0");

@@ -121,6 +121,9 @@ TEST_F(WmmCli, RefusesABadOptionNamingIt)
   const CommandRun k = run("merge " + dir_.string() + " --out " + merged() + " --k zero");
   EXPECT_NE(k.status, 0);
   EXPECT_NE(k.output.find("k"), std::string::npos) << k.output;
+  const CommandRun power = run("merge " + dir_.string() + " --out " + merged() + " --distance-power -1");
+  EXPECT_NE(power.status, 0);
+  EXPECT_NE(power.output.find("--distance-power"), std::string::npos) << power.output;
   EXPECT_FALSE(fs::exists(merged()));
 }
 

@@ -423,5 +423,10 @@ TEST(EngineOptions, ValidationNamesTheOptionToFix)
   o = EngineOptions();
   o.overlap.score = "nope";
   EXPECT_THROW(o.validate(), std::invalid_argument);
+  o = EngineOptions();
+  o.regression_distance_power = -0.5;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
   EXPECT_NO_THROW(EngineOptions::paper().validate());
+  EXPECT_EQ(EngineOptions::paper().regression_distance_power, 0.0);
+  EXPECT_FALSE(EngineOptions::paper().overlap.adapt_distance_weight);
 }
