@@ -47,4 +47,5 @@ engine:
   card_offset: true
   distance_weight: true  # weigh signal distance down where it contradicts the excess score
   distance_power: 4.0    # regression: scans weighed by (signal distance)^-power, 0 = paper
+  dbm_neighbours: true   # a robot that does not match the grid robot: also the dBm k nearest
   smoothing: true

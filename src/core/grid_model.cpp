@@ -70,6 +70,7 @@ EngineOptions EngineOptions::paper()
   options.overlap.estimate_card_offset = false;
   options.overlap.adapt_distance_weight = false;
   options.regression_distance_power = 0.0;
+  options.dbm_neighbours_on_mismatch = false;
   options.overlap.graph_smoothing = false;
   return options;
 }

@@ -327,6 +327,14 @@ void Merger::evaluateVertex(AppearanceState& state, std::size_t v) const
                                                             state.distance_weights[m]);
     nearest.scans.resize(std::min<std::size_t>(nearest.scans.size(), static_cast<std::size_t>(options_.regression_neighbours)));
     nearest.distances.resize(nearest.scans.size());
+    if (options_.dbm_neighbours_on_mismatch && state.distance_weights[m] < 0.5)
+    {
+      FeatureOptions dbm;
+      dbm.representation = Representation::kDbm;
+      dbm.rssi_offset_db = state.offsets[m];
+      const FeatureVector dbm_row = featureRow(state.vertices[v].readings, model.accessPoints(), dbm);
+      nearest = unionOfNeighbours(nearest, model.nearestInDbm(dbm_row, options_.regression_neighbours));
+    }
     e.placement.neighbours = std::move(nearest);
     FeatureMatrix one(1, e.row.size());
     one.row(0) = e.row;

@@ -44,6 +44,33 @@ PlacementResult regressPosition(const Gmm& aggregated, const Neighbours& neighbo
   return result;
 }
 
+Neighbours unionOfNeighbours(const Neighbours& a, const Neighbours& b)
+{
+  Neighbours both;
+  auto add = [&both](const Neighbours& list) {
+    if (list.distances.empty()) return;
+    const float nearest = list.distances.front() + 1e-6f;
+    for (std::size_t i = 0; i < list.scans.size() && i < list.distances.size(); ++i)
+    {
+      const float relative = (list.distances[i] + 1e-6f) / nearest;
+      const auto found = std::find(both.scans.begin(), both.scans.end(), list.scans[i]);
+      if (found == both.scans.end())
+      {
+        both.scans.push_back(list.scans[i]);
+        both.distances.push_back(relative);
+      }
+      else
+      {
+        float& distance = both.distances[static_cast<std::size_t>(found - both.scans.begin())];
+        distance = std::min(distance, relative);
+      }
+    }
+  };
+  add(a);
+  add(b);
+  return both;
+}
+
 Gmm aggregateGmm(int vertex, const std::vector<VertexEvidence>& evidence,
                  const std::vector<std::vector<PlacementEdge>>& adjacency,
                  const std::vector<Eigen::Vector2d>* positions, double r_max)

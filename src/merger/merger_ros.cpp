@@ -97,6 +97,7 @@ EngineOptions loadEngine(const ros::NodeHandle& pnh)
   pnh.param("engine/sigma", e.gmm_sigma, e.gmm_sigma);
   pnh.param("engine/k", e.regression_neighbours, e.regression_neighbours);
   pnh.param("engine/distance_power", e.regression_distance_power, e.regression_distance_power);
+  pnh.param("engine/dbm_neighbours", e.dbm_neighbours_on_mismatch, e.dbm_neighbours_on_mismatch);
   pnh.param("engine/place", e.placement, e.placement);
   pnh.param("engine/refine", e.refine, e.refine);
   pnh.param("engine/card_offset", e.overlap.estimate_card_offset, e.overlap.estimate_card_offset);

@@ -105,6 +105,17 @@ TEST(Merger, DistanceLosesItsWeightOnARobotWhereItContradictsTheExcessScore)
   EXPECT_EQ(summary["drifted"].distance_weight.at("a"), 0.0);
   EXPECT_GE(summary["clean"].vertices_in["a"], 28u);
   EXPECT_GE(summary["drifted"].vertices_in["a"], 25u);
+  // Placed from the union of both feature spaces' nearest scans: still near the truth.
+  double error = 0.0;
+  std::size_t placed = 0;
+  for (const VertexPlacement& p : merger.placements())
+    if (p.appearance_map == "drifted" && p.placed())
+    {
+      error += (p.position - path[p.id]).norm();
+      ++placed;
+    }
+  ASSERT_GT(placed, 0u);
+  EXPECT_LT(error / static_cast<double>(placed), 2.0);
 
   EngineOptions fixed = fastOptions();
   fixed.overlap.adapt_distance_weight = false;

@@ -318,6 +318,17 @@ TEST_F(PlacementTest, DistancePowerWeighsTheBetterMatchingScansMore)
   EXPECT_LT((regressPosition(flat, two, *model_, 4.0).position - (a + b / 16.0) / (17.0 / 16.0)).norm(), 1e-6);
 }
 
+TEST(Placement, UnionOfNeighboursKeepsEachScanOnceAtItsSmallerRelativeDistance)
+{
+  Neighbours powed{{3, 5, 7}, {0.5f, 1.0f, 2.0f}};  // relative: 1, 2, 4
+  Neighbours dbm{{7, 9}, {10.0f, 30.0f}};           // relative: 1, 3
+  const Neighbours both = unionOfNeighbours(powed, dbm);
+  ASSERT_EQ(both.scans, (std::vector<int>{3, 5, 7, 9}));
+  const std::vector<float> expected{1.0f, 2.0f, 1.0f, 3.0f};
+  for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_NEAR(both.distances[i], expected[i], 1e-4) << "scan " << both.scans[i];
+  EXPECT_TRUE(unionOfNeighbours(Neighbours(), Neighbours()).scans.empty());
+}
+
 TEST_F(PlacementTest, PruningDropsTheComponentsOfAWronglyPlacedNeighbour)
 {
   test::SyntheticRadio radio(0, 20, 0, 4, 4.0, 43);
@@ -429,4 +440,5 @@ TEST(EngineOptions, ValidationNamesTheOptionToFix)
   EXPECT_NO_THROW(EngineOptions::paper().validate());
   EXPECT_EQ(EngineOptions::paper().regression_distance_power, 0.0);
   EXPECT_FALSE(EngineOptions::paper().overlap.adapt_distance_weight);
+  EXPECT_FALSE(EngineOptions::paper().dbm_neighbours_on_mismatch);
 }

@@ -53,6 +53,10 @@ struct EngineOptions
   /// it by (signal distance)^-power: the mixture says where the forest and the graph agree,
   /// the distance how well that scan matches (0: the paper's weights).
   double regression_distance_power = 4.0;
+  /// For a robot whose readings do not match the grid robot's (distance weight below 0.5),
+  /// the regression's scans are also the k nearest in plain dBm: the two feature spaces fail
+  /// differently across devices, and the mixture's density arbitrates between them.
+  bool dbm_neighbours_on_mismatch = true;
   /// "gmm" (the paper's forest, mixture and regression) or "knn": plain weighted k-NN
   /// fingerprinting with k = baseline_neighbours on dBm features, for comparison.
   std::string placement = "gmm";

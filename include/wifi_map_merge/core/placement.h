@@ -37,6 +37,10 @@ struct PlacementResult
 PlacementResult regressPosition(const Gmm& aggregated, const Neighbours& neighbours,
                                 const GridModel& model, double distance_power = 0.0);
 
+/// The scans of both lists once each, every distance relative to the nearest of its own list
+/// (signal distances in two feature spaces are not comparable; ratios are).
+Neighbours unionOfNeighbours(const Neighbours& a, const Neighbours& b);
+
 /// The aggregated mixture of vertex i: its own plus each neighbour's, scaled by the edge
 /// weight; neighbours whose position lies at r_max or more from i's position, and components
 /// at r_max or more from it, are left out (Algorithm 3's pruning) when `positions` is given.
