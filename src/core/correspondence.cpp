@@ -108,7 +108,6 @@ struct RankedFeatures
       out[r] = static_cast<std::uint16_t>(std::lower_bound(distinct.begin(), distinct.end(), column[r]) - distinct.begin());
   }
   const std::uint16_t* column(int f) const { return rank.data() + static_cast<std::size_t>(f) * rows; }
-  int at(int row, int f) const { return column(f)[row]; }
 };
 
 struct WifiForest::Model

@@ -28,7 +28,8 @@ struct OverlapOptions
   /// What the calibrated margin looks at: "distance" (signal distance to the k nearest
   /// scans), "excess" (dB by which a vertex hears access points louder than the grid robot
   /// ever did: robust to holes in the log, since being near a map never makes a reading
-  /// stronger than the loudest the map saw) or "combined" (the mean of both margins).
+  /// stronger than the loudest the map saw) or "combined" (their weighted mean: the distance
+  /// margin weighs 1, or less under adapt_distance_weight, against the excess margin's 1).
   std::string score = "combined";
   double excess_tolerance_db = 0.0;  ///< dB of excess forgiven per access point
   double excess_quantile = 0.97;     ///< of the boundary scans' excess: the threshold
