@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "wifi_map_merge/core/parallel.h"
@@ -97,13 +98,21 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map, const 
   model->feature_index_ = SignalIndex(model->features_, unheardFeatureValue(model->options_.features));
   FeatureOptions dbm;
   dbm.representation = Representation::kDbm;
-  model->rssi_ = featureMatrix(map.scans, model->access_points_, dbm);
-  model->rssi_index_ = SignalIndex(model->rssi_, static_cast<float>(kUnheardRssi));
-  // Row by row: a column-wise reduction of the row-major matrix would read it one cache line
-  // per element.
-  model->loudest_ = Eigen::VectorXf::Constant(model->rssi_.cols(), static_cast<float>(kUnheardRssi));
-  for (Eigen::Index r = 0; r < model->rssi_.rows(); ++r)
-    model->loudest_ = model->loudest_.cwiseMax(model->rssi_.row(r).transpose());
+  // Sparse only: a dense dBm matrix would be a second copy of the features (3 GB at 100x).
+  const int columns = static_cast<int>(model->access_points_.size());
+  model->rssi_index_ = SignalIndex(columns, static_cast<float>(kUnheardRssi));
+  for (const GridScan& scan : map.scans)
+    model->rssi_index_.addRow(featureRow(scan.readings, model->access_points_, dbm));
+  model->loudest_.resize(columns);
+  for (int c = 0; c < columns; ++c)
+  {
+    const auto& heard = model->rssi_index_.postings(c);
+    // A scan missing from the postings read exactly kUnheardRssi.
+    float loudest = heard.size() < map.scans.size() ? static_cast<float>(kUnheardRssi)
+                                                    : -std::numeric_limits<float>::infinity();
+    for (const auto& [scan, shifted] : heard) loudest = std::max(loudest, shifted + static_cast<float>(kUnheardRssi));
+    model->loudest_[c] = loudest;
+  }
   for (const GridScan& scan : map.scans) model->positions_.push_back(scan.position);
   model->training_times_.features = seconds();
 
@@ -144,6 +153,15 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map, const 
 Neighbours GridModel::nearest(const FeatureVector& row, float outside_energy, int count) const
 {
   return feature_index_.nearest(feature_index_.query(row), outside_energy, count);
+}
+
+float GridModel::rssiAt(int scan, int column) const
+{
+  const auto& entries = rssi_index_.row(scan);  // in column order
+  const auto found = std::lower_bound(entries.begin(), entries.end(), column,
+                                      [](const std::pair<int, float>& e, int c) { return e.first < c; });
+  if (found == entries.end() || found->first != column) return static_cast<float>(kUnheardRssi);
+  return found->second + static_cast<float>(kUnheardRssi);
 }
 
 Neighbours GridModel::nearestInDbm(const FeatureVector& dbm_row, int count) const

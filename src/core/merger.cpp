@@ -230,7 +230,7 @@ void Merger::estimateCardOffsets(AppearanceState& state)
           if (column < 0) continue;
           for (const int scan : nearest.scans)
           {
-            const float heard = model.rssi()(scan, column);
+            const float heard = model.rssiAt(scan, column);
             if (heard > static_cast<float>(kUnheardRssi)) differences.push_back(reading.rssi + offset - heard);
           }
         }

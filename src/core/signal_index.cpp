@@ -7,20 +7,31 @@
 namespace wifi_map_merge
 {
 SignalIndex::SignalIndex(const FeatureMatrix& rows, float unheard)
-  : unheard_(unheard),
-    postings_(static_cast<std::size_t>(rows.cols())),
-    rows_(static_cast<std::size_t>(rows.rows())),
-    squared_norms_(static_cast<std::size_t>(rows.rows()), 0.0f)
+  : SignalIndex(static_cast<int>(rows.cols()), unheard)
 {
-  for (Eigen::Index r = 0; r < rows.rows(); ++r)
-    for (Eigen::Index c = 0; c < rows.cols(); ++c)
-    {
-      const float value = rows(r, c) - unheard;
-      if (value == 0.0f) continue;
-      postings_[static_cast<std::size_t>(c)].emplace_back(static_cast<int>(r), value);
-      rows_[static_cast<std::size_t>(r)].emplace_back(static_cast<int>(c), value);
-      squared_norms_[static_cast<std::size_t>(r)] += value * value;
-    }
+  rows_.reserve(static_cast<std::size_t>(rows.rows()));
+  squared_norms_.reserve(static_cast<std::size_t>(rows.rows()));
+  for (Eigen::Index r = 0; r < rows.rows(); ++r) addRow(rows.row(r));
+}
+
+SignalIndex::SignalIndex(int columns, float unheard)
+  : unheard_(unheard), postings_(static_cast<std::size_t>(columns))
+{
+}
+
+void SignalIndex::addRow(const FeatureVector& row)
+{
+  const int r = static_cast<int>(rows_.size());
+  auto& entries = rows_.emplace_back();
+  float& squared_norm = squared_norms_.emplace_back(0.0f);
+  for (Eigen::Index c = 0; c < row.size(); ++c)
+  {
+    const float value = row[c] - unheard_;
+    if (value == 0.0f) continue;
+    postings_[static_cast<std::size_t>(c)].emplace_back(r, value);
+    entries.emplace_back(static_cast<int>(c), value);
+    squared_norm += value * value;
+  }
 }
 
 SparseQuery SignalIndex::query(const FeatureVector& row) const

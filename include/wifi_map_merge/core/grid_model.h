@@ -97,8 +97,8 @@ public:
   const WifiForest& forest() const { return forest_; }
   double gmmSigma() const { return gmm_sigma_; }
   const std::vector<GridScan>& scans() const { return scans_; }
-  /// The scans' readings in dBm, kUnheardRssi where not heard (for the card-offset estimate).
-  const FeatureMatrix& rssi() const { return rssi_; }
+  /// Scan `scan`'s reading of access point `column` in dBm, kUnheardRssi when not heard.
+  float rssiAt(int scan, int column) const;
   const EngineOptions& options() const { return options_; }
 
   /// Scans nearest to a feature row; `outside_energy` counts access points this map never heard.
@@ -143,7 +143,6 @@ private:
   std::vector<GridScan> scans_;
   AccessPointIndex access_points_;
   FeatureMatrix features_;
-  FeatureMatrix rssi_;
   SignalIndex feature_index_;
   SignalIndex rssi_index_;
   std::vector<Eigen::Vector2d> positions_;

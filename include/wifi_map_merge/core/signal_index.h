@@ -33,6 +33,9 @@ public:
   SignalIndex() = default;
   /// Indexes the rows; `unheard` is the value of an access point a row did not hear.
   SignalIndex(const FeatureMatrix& rows, float unheard);
+  /// An empty index of rows with `columns` columns, filled by addRow (no dense matrix kept).
+  SignalIndex(int columns, float unheard);
+  void addRow(const FeatureVector& row);
 
   SparseQuery query(const FeatureVector& row) const;
   /// The query of indexed row `row`.
