@@ -226,27 +226,8 @@ void VertexSender::Impl::poll()
 bool VertexSender::Impl::admit(const wmm::header_t& header, DecodeStatus status,
                                const std::string& why, const char* what)
 {
-  if (status == DecodeStatus::kBadTag)
-  {
-    ++counters_.rejected_auth;
-    log(LogLevel::kWarn, std::string("refused ") + what + ": " + why);
-    return false;
-  }
-  if (status == DecodeStatus::kMalformed)
-  {
-    ++counters_.rejected_malformed;
-    log(LogLevel::kWarn, std::string("refused ") + what + ": " + why);
-    return false;
-  }
-  if (!replay_.accept(header.robot_id, header.session_id, header.sequence))
-  {
-    ++counters_.replayed;
-    log(LogLevel::kDebug, std::string("dropped ") + what + " " + header.robot_id + "/" +
-                              std::to_string(header.session_id) + " #" +
-                              std::to_string(header.sequence) + ": sequence seen before");
-    return false;
-  }
-  return true;
+  return admitMessage(header, status, why, what, replay_, counters_,
+                      [this](LogLevel level, const std::string& text) { log(level, text); });
 }
 
 void VertexSender::Impl::handleResend(const std::uint8_t* data, std::size_t size)

@@ -15,6 +15,7 @@
 #include "wifi_map_merge/core/wifi_types.h"
 #include "wifi_map_merge/lcm/auth.h"
 #include "wifi_map_merge/lcm/options.h"
+#include "wifi_map_merge/lcm/replay_window.h"
 
 namespace wifi_map_merge::lcm_link
 {
@@ -49,6 +50,13 @@ std::string checkResult(const wmm::result_t& message, const Limits& limits);
 std::string checkRanges(const std::vector<std::int64_t>& first,
                         const std::vector<std::int64_t>& last, const Limits& limits);
 bool looksLikeJpeg(const std::vector<std::uint8_t>& bytes);
+
+/// After decodeChecked, what every received message passes: a refusal (bad tag, malformed)
+/// or a replayed sequence is counted and logged, and false says to drop the message.
+/// `Counters` has rejected_auth, rejected_malformed and replayed; log(LogLevel, text).
+template <class Counters, class Log>
+bool admitMessage(const wmm::header_t& header, DecodeStatus status, const std::string& why,
+                  const char* what, ReplayGuard& replay, Counters& counters, const Log& log);
 
 AppearanceVertex toAppearanceVertex(const wmm::vertex_t& message);
 /// Edges of the message as engine edges, source = the message's vertex.

@@ -97,4 +97,25 @@ DecodeStatus decodeChecked(const std::uint8_t* data, std::size_t size, const Lim
   return why.empty() ? DecodeStatus::kOk : DecodeStatus::kMalformed;
 }
 
+template <class Counters, class Log>
+bool admitMessage(const wmm::header_t& header, DecodeStatus status, const std::string& why,
+                  const char* what, ReplayGuard& replay, Counters& counters, const Log& log)
+{
+  if (status != DecodeStatus::kOk)
+  {
+    ++(status == DecodeStatus::kBadTag ? counters.rejected_auth : counters.rejected_malformed);
+    log(LogLevel::kWarn, std::string("refused ") + what + ": " + why);
+    return false;
+  }
+  if (!replay.accept(header.robot_id, header.session_id, header.sequence))
+  {
+    ++counters.replayed;
+    log(LogLevel::kDebug, std::string("dropped ") + what + " of " + header.robot_id + "/" +
+                              std::to_string(header.session_id) + " #" +
+                              std::to_string(header.sequence) + ": sequence seen before");
+    return false;
+  }
+  return true;
+}
+
 }  // namespace wifi_map_merge::lcm_link
