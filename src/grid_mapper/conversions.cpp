@@ -78,6 +78,22 @@ std::vector<AccessPointReading> toReadings(const WifiScan& scan)
   return readings;
 }
 
+std::vector<WifiAccessPoint> toAccessPointMsgs(const std::vector<AccessPointReading>& readings)
+{
+  std::vector<WifiAccessPoint> msgs;
+  msgs.reserve(readings.size());
+  for (const AccessPointReading& reading : readings)
+  {
+    WifiAccessPoint msg;
+    msg.bssid = reading.bssid;
+    msg.ssid = reading.ssid;
+    msg.frequency = reading.frequency;
+    msg.rssi = static_cast<float>(reading.rssi);
+    msgs.push_back(std::move(msg));
+  }
+  return msgs;
+}
+
 nav_msgs::OccupancyGrid toOccupancyGridMsg(const mrpt::maps::COccupancyGridMap2D& grid,
                                            const std::string& frame_id, const ros::Time& stamp)
 {
@@ -105,15 +121,7 @@ WifiMap toWifiMapMsg(const WifiLog::Snapshot& snapshot, const WifiLog& log,
     located.x = placed.position.x();
     located.y = placed.position.y();
     located.cluster = static_cast<std::uint32_t>(snapshot.cluster_of[i]);
-    for (const auto& ap : record.access_points)
-    {
-      WifiAccessPoint ap_msg;
-      ap_msg.bssid = ap.bssid;
-      ap_msg.ssid = ap.ssid;
-      ap_msg.frequency = ap.frequency;
-      ap_msg.rssi = static_cast<float>(ap.rssi);
-      located.access_points.push_back(ap_msg);
-    }
+    located.access_points = toAccessPointMsgs(record.access_points);
     msg.scans.push_back(std::move(located));
   }
   for (const auto& cluster : snapshot.clusters)

@@ -23,6 +23,7 @@
 #include <stdexcept>
 
 #include "wifi_map_merge/core/dataset_io.h"
+#include "wifi_map_merge/grid_mapper/conversions.h"
 #include "wifi_map_merge/grid_mapper/pipeline.h"
 #include "wifi_map_merge/tools/command.h"
 
@@ -228,15 +229,7 @@ int runRawlog(const std::string& rawlog_path, const OptionParser& options)
       WifiScan msg;
       msg.header.stamp.fromSec(scan.stamp);
       msg.header.frame_id = params.base_frame;
-      for (const auto& ap : scan.access_points)
-      {
-        WifiAccessPoint ap_msg;
-        ap_msg.bssid = ap.bssid;
-        ap_msg.ssid = ap.ssid;
-        ap_msg.frequency = ap.frequency;
-        ap_msg.rssi = static_cast<float>(ap.rssi);
-        msg.access_points.push_back(ap_msg);
-      }
+      msg.access_points = gm::toAccessPointMsgs(scan.access_points);
       pipeline.addWifiScan(msg);
     }
   }

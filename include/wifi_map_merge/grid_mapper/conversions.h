@@ -36,6 +36,8 @@ std::shared_ptr<mrpt::obs::CObservation2DRangeScan> toMrptScan(
     const sensor_msgs::LaserScan& scan, const geometry_msgs::Transform& sensor_pose);
 
 std::vector<AccessPointReading> toReadings(const WifiScan& scan);
+/// The inverse of toReadings.
+std::vector<WifiAccessPoint> toAccessPointMsgs(const std::vector<AccessPointReading>& readings);
 
 /// The occupancy grid through mrpt::ros1bridge::toROS.
 nav_msgs::OccupancyGrid toOccupancyGridMsg(const mrpt::maps::COccupancyGridMap2D& grid,
