@@ -350,26 +350,11 @@ namespace
 /// its neighbours costs at most smoothing_strength, whatever its degree.
 std::vector<PlacementEdge> smoothingEdges(const std::vector<std::pair<int, double>>& raw, double median)
 {
-  std::vector<PlacementEdge> edges;
-  edges.reserve(raw.size());
+  std::vector<PlacementEdge> edges = scaledEdges(raw, median, 1.0);
   double total = 0.0;
-  for (const auto& [neighbour, weight] : raw)
-  {
-    edges.push_back(PlacementEdge{neighbour, std::min(1.0, weight / median)});
-    total += edges.back().weight;
-  }
+  for (const PlacementEdge& edge : edges) total += edge.weight;
   for (PlacementEdge& edge : edges) edge.weight /= std::max(total, 1e-12);
   return edges;
-}
-
-double medianWeight(const std::vector<std::vector<std::pair<int, double>>>& adjacency)
-{
-  std::vector<double> all;
-  for (const auto& edges : adjacency)
-    for (const auto& [neighbour, weight] : edges) all.push_back(weight);
-  if (all.empty()) return 1.0;
-  std::nth_element(all.begin(), all.begin() + static_cast<long>(all.size() / 2), all.end());
-  return std::max(all[all.size() / 2], 1e-9);
 }
 }  // namespace
 
@@ -387,7 +372,7 @@ void Merger::smoothLabels(AppearanceState& state, bool everything)
       if (unary(v, m) < unary(v, best)) best = m;
     return best;
   };
-  const double median = medianWeight(state.adjacency);
+  const double median = medianEdgeWeight(state.adjacency);
   std::vector<std::vector<PlacementEdge>> weights(count);  // filled when first needed
   std::vector<char> weighed(count, 0);
   auto edgesOf = [&](std::size_t v) -> const std::vector<PlacementEdge>& {

@@ -106,8 +106,7 @@ Gmm aggregateGmm(int vertex, const std::vector<VertexEvidence>& evidence,
   return aggregated;
 }
 
-std::vector<std::vector<PlacementEdge>> aggregationWeights(
-    const std::vector<std::vector<std::pair<int, double>>>& raw, double neighbour_weight)
+double medianEdgeWeight(const std::vector<std::vector<std::pair<int, double>>>& raw)
 {
   std::vector<double> all;
   std::size_t total = 0;
@@ -115,19 +114,28 @@ std::vector<std::vector<PlacementEdge>> aggregationWeights(
   all.reserve(total);
   for (const auto& edges : raw)
     for (const auto& [neighbour, weight] : edges) all.push_back(weight);
-  double median = 1.0;
-  if (!all.empty())
-  {
-    std::nth_element(all.begin(), all.begin() + static_cast<long>(all.size() / 2), all.end());
-    median = std::max(all[all.size() / 2], 1e-9);
-  }
-  std::vector<std::vector<PlacementEdge>> scaled(raw.size());
-  for (std::size_t v = 0; v < raw.size(); ++v)
-  {
-    scaled[v].reserve(raw[v].size());
-    for (const auto& [neighbour, weight] : raw[v])
-      scaled[v].push_back(PlacementEdge{neighbour, neighbour_weight * std::min(1.0, weight / median)});
-  }
+  if (all.empty()) return 1.0;
+  std::nth_element(all.begin(), all.begin() + static_cast<long>(all.size() / 2), all.end());
+  return std::max(all[all.size() / 2], 1e-9);
+}
+
+std::vector<PlacementEdge> scaledEdges(const std::vector<std::pair<int, double>>& raw, double median,
+                                       double neighbour_weight)
+{
+  std::vector<PlacementEdge> scaled;
+  scaled.reserve(raw.size());
+  for (const auto& [neighbour, weight] : raw)
+    scaled.push_back(PlacementEdge{neighbour, neighbour_weight * std::min(1.0, weight / median)});
+  return scaled;
+}
+
+std::vector<std::vector<PlacementEdge>> aggregationWeights(
+    const std::vector<std::vector<std::pair<int, double>>>& raw, double neighbour_weight)
+{
+  const double median = medianEdgeWeight(raw);
+  std::vector<std::vector<PlacementEdge>> scaled;
+  scaled.reserve(raw.size());
+  for (const auto& edges : raw) scaled.push_back(scaledEdges(edges, median, neighbour_weight));
   return scaled;
 }
 

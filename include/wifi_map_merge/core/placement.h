@@ -48,7 +48,12 @@ Gmm aggregateGmm(int vertex, const std::vector<VertexEvidence>& evidence,
                  const std::vector<std::vector<PlacementEdge>>& adjacency,
                  const std::vector<Eigen::Vector2d>* positions, double r_max);
 
-/// Scales raw similarity weights to [0, neighbour_weight]: w / median(w), capped at 1.
+/// The median of all raw similarity weights (1 with no edge).
+double medianEdgeWeight(const std::vector<std::vector<std::pair<int, double>>>& raw);
+/// One vertex's raw weights scaled to [0, neighbour_weight]: w / median, capped at 1.
+std::vector<PlacementEdge> scaledEdges(const std::vector<std::pair<int, double>>& raw, double median,
+                                       double neighbour_weight);
+/// scaledEdges of every vertex, with the median of all the weights.
 std::vector<std::vector<PlacementEdge>> aggregationWeights(
     const std::vector<std::vector<std::pair<int, double>>>& raw, double neighbour_weight);
 
