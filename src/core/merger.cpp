@@ -83,11 +83,7 @@ void Merger::setGridMap(const GridWifiMap& map)
   const auto model = GridModel::train(map, options_);
   setGridModel(model);
   times_.train += secondsSince(start);
-  const TrainingTimes& parts = model->trainingTimes();
-  times_.training.features += parts.features;
-  times_.training.clustering += parts.clustering;
-  times_.training.forest += parts.forest;
-  times_.training.calibration += parts.calibration;
+  times_.training += model->trainingTimes();
 }
 
 void Merger::setGridModel(std::shared_ptr<const GridModel> model)

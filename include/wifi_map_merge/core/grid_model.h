@@ -80,6 +80,14 @@ struct TrainingTimes
   double clustering = 0.0;
   double forest = 0.0;
   double calibration = 0.0;  ///< the overlap model
+  TrainingTimes& operator+=(const TrainingTimes& other)
+  {
+    features += other.features;
+    clustering += other.clustering;
+    forest += other.forest;
+    calibration += other.calibration;
+    return *this;
+  }
 };
 
 class GridModel
