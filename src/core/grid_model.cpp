@@ -59,6 +59,7 @@ void EngineOptions::validate() const
   require(overlap.excess_quantile > 0.0 && overlap.excess_quantile < 1.0,
           "option excess_quantile must be in (0, 1)");
   require(overlap.excess_tolerance_db >= 0.0, "option excess_tolerance_db must be >= 0");
+  require(overlap.excess_cap_db >= 0.0, "option excess_cap_db (--excess-cap) must be >= 0 (0: no cap)");
   require(overlap.smoothing_strength >= 0.0, "option smoothing_strength must be >= 0");
   if (overlap.method != "calibrated") makeOneClassClassifier(overlap.method);  // throws if unknown
 }
@@ -223,7 +224,6 @@ void GridModel::calibrateExcess(const std::vector<std::size_t>& samples)
   // As for the distance: a scan of the map against the loudest readings of the scans farther
   // than boundary_radius from it is what a vertex just outside the map's log looks like.
   const double radius2 = options_.overlap.boundary_radius * options_.overlap.boundary_radius;
-  const double tolerance = options_.overlap.excess_tolerance_db;
   std::vector<double> sample_excesses(samples.size(), -1.0);  // -1: no scan that far
   parallelFor(samples.size(), [&](std::size_t s) {
     const std::size_t i = samples[s];
@@ -238,7 +238,7 @@ void GridModel::calibrateExcess(const std::vector<std::size_t>& samples)
       float loudest_far = 0.0f;  // shifted: 0 is unheard
       for (const auto& [j, other] : rssi_index_.postings(column))
         if (far[static_cast<std::size_t>(j)]) loudest_far = std::max(loudest_far, other);
-      excess += std::max(0.0, static_cast<double>(value - loudest_far) - tolerance);
+      excess += excessTerm(static_cast<double>(value - loudest_far));
     }
     sample_excesses[s] = excess;
   });
@@ -259,9 +259,16 @@ double GridModel::excessStrength(const std::vector<WifiReading>& readings, doubl
   {
     const int column = access_points_.find(reading.bssid);
     const double loudest = column >= 0 ? loudest_[column] : kUnheardRssi;
-    excess += std::max(0.0, reading.rssi + offset_db - loudest - options_.overlap.excess_tolerance_db);
+    excess += excessTerm(reading.rssi + offset_db - loudest);
   }
   return excess;
+}
+
+double GridModel::excessTerm(double louder_by) const
+{
+  const double term = std::max(0.0, louder_by - options_.overlap.excess_tolerance_db);
+  const double cap = options_.overlap.excess_cap_db;
+  return cap > 0.0 ? std::min(term, cap) : term;
 }
 
 double GridModel::distanceWeight(double rate)

@@ -106,6 +106,7 @@ EngineOptions loadEngine(const ros::NodeHandle& pnh)
   pnh.param("engine/smoothing_strength", e.overlap.smoothing_strength,
             e.overlap.smoothing_strength);
   pnh.param("engine/boundary_radius", e.overlap.boundary_radius, e.overlap.boundary_radius);
+  pnh.param("engine/excess_cap", e.overlap.excess_cap_db, e.overlap.excess_cap_db);
   try
   {
     e.validate();

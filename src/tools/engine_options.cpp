@@ -24,7 +24,7 @@ std::string engineOptionsUsage()
 {
   return "[--mode paper|improved] [--occ calibrated|svm|pca|kmeans|nnratio|gaussian] [--occ-params FILE] "
          "[--seed N] [--trees N] [--sigma M] [--k N] [--distance-power P] [--place gmm|knn] [--no-refine] [--neighbour-weight W] [--no-card-offset] [--no-distance-weight] [--no-dbm-neighbours] "
-         "[--no-smoothing] [--smoothing X] [--boundary-radius M] [--score distance|excess|combined] [--excess-tolerance DB] [--excess-quantile Q] [--d-max M] [--s-min N] [--repr dbm|powed]";
+         "[--no-smoothing] [--smoothing X] [--boundary-radius M] [--score distance|excess|combined] [--excess-tolerance DB] [--excess-cap DB] [--excess-quantile Q] [--d-max M] [--s-min N] [--repr dbm|powed]";
 }
 
 EngineOptions engineOptionsFrom(const OptionParser& o)
@@ -54,6 +54,7 @@ EngineOptions engineOptionsFrom(const OptionParser& o)
   e.overlap.score = o.get("score", e.overlap.score);
   e.overlap.excess_quantile = o.getDouble("excess-quantile", e.overlap.excess_quantile);
   e.overlap.excess_tolerance_db = o.getDouble("excess-tolerance", e.overlap.excess_tolerance_db);
+  e.overlap.excess_cap_db = o.getDouble("excess-cap", e.overlap.excess_cap_db);
   e.clustering.max_diameter = o.getDouble("d-max", e.clustering.max_diameter);
   e.clustering.min_size = static_cast<std::size_t>(o.getInt("s-min", static_cast<long>(e.clustering.min_size)));
   if (o.has("repr")) e.features.representation = parseRepresentation(o.get("repr", ""));

@@ -263,6 +263,33 @@ TEST(Forest, VotesForTheLabelOfTheNearestTrainingRows)
   }
 }
 
+// --- overlap score -----------------------------------------------------------------------------
+
+TEST(Overlap, ExcessSumsEachReadingAboveTheLoudestHeardLessTheToleranceAndAtMostTheCap)
+{
+  GridWifiMap map;
+  map.name = "a";
+  for (int i = 0; i < 12; ++i)
+  {
+    GridScan scan;
+    scan.position = Eigen::Vector2d(i, 0.0);
+    scan.readings = {{"aa", i == 3 ? -60.0 : -75.0}, {"bb", -70.0}};
+    map.scans.push_back(scan);
+  }
+  const std::vector<WifiReading> query = {{"aa", -50.0}, {"bb", -68.0}, {"cc", -80.0}};  // cc never heard
+  EngineOptions options;
+  options.forest.trees = 5;
+  options.overlap.excess_cap_db = 0.0;  // no cap: 10 + 2 + 20
+  EXPECT_NEAR(GridModel::train(map, options)->excessStrength(query, 0.0), 32.0, 1e-9);
+  EXPECT_NEAR(GridModel::train(map, options)->excessStrength(query, -3.0), 7.0 + 17.0, 1e-9);
+  options.overlap.excess_cap_db = 4.0;
+  EXPECT_NEAR(GridModel::train(map, options)->excessStrength(query, 0.0), 4.0 + 2.0 + 4.0, 1e-9);
+  options.overlap.excess_tolerance_db = 1.0;
+  EXPECT_NEAR(GridModel::train(map, options)->excessStrength(query, 0.0), 4.0 + 1.0 + 4.0, 1e-9);
+  options.overlap.excess_tolerance_db = 2.5;
+  EXPECT_NEAR(GridModel::train(map, options)->excessStrength(query, 0.0), 4.0 + 0.0 + 4.0, 1e-9);
+}
+
 // --- placement ---------------------------------------------------------------------------------
 
 class PlacementTest : public ::testing::Test
@@ -437,6 +464,17 @@ TEST(EngineOptions, ValidationNamesTheOptionToFix)
   o = EngineOptions();
   o.regression_distance_power = -0.5;
   EXPECT_THROW(o.validate(), std::invalid_argument);
+  o = EngineOptions();
+  o.overlap.excess_cap_db = -1.0;
+  try
+  {
+    o.validate();
+    FAIL();
+  }
+  catch (const std::invalid_argument& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("excess_cap_db"), std::string::npos);
+  }
   EXPECT_NO_THROW(EngineOptions::paper().validate());
   EXPECT_EQ(EngineOptions::paper().regression_distance_power, 0.0);
   EXPECT_FALSE(EngineOptions::paper().overlap.adapt_distance_weight);

@@ -32,6 +32,10 @@ struct OverlapOptions
   /// margin weighs 1, or less under adapt_distance_weight, against the excess margin's 1).
   std::string score = "combined";
   double excess_tolerance_db = 0.0;  ///< dB of excess forgiven per access point
+  /// dB of excess counted at most per access point (0: no cap). One access point far louder
+  /// than the map ever heard it (a doorway's line of sight, a moved or replaced access point,
+  /// a phone's odd antenna) says little; leaving the map makes many of them louder at once.
+  double excess_cap_db = 4.0;
   double excess_quantile = 0.97;     ///< of the boundary scans' excess: the threshold
   bool estimate_card_offset = true;
   /// Weigh the distance margin down for a robot on whose vertices it often contradicts the
@@ -129,7 +133,8 @@ public:
   static constexpr double kAgreeingRate = 0.2;
   static constexpr double kDisagreeingRate = 0.35;
   /// Sum over the readings of the dB by which each exceeds the loudest the map heard of
-  /// that access point (kUnheardRssi for one it never heard), less the tolerance.
+  /// that access point (kUnheardRssi for one it never heard), less the tolerance, each term
+  /// at most the cap.
   double excessStrength(const std::vector<WifiReading>& readings, double offset_db) const;
   /// The paper's one-class decision (> 0 inside); only for a classifier method.
   double classifierDecision(const FeatureVector& row) const;
@@ -143,6 +148,8 @@ private:
   GridModel() = default;
   void calibrate();
   void calibrateExcess(const std::vector<std::size_t>& samples);
+  /// One reading's part of the excess: `louder_by` dB above the loudest, less the tolerance, capped.
+  double excessTerm(double louder_by) const;
   /// The mean signal distance to the first options().overlap.neighbours of `neighbours`.
   double distanceScore(const Neighbours& neighbours) const;
 
