@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "wifi_map_merge/core/parallel.h"
+#include "wifi_map_merge/core/signal_index.h"
 
 namespace wifi_map_merge
 {
@@ -71,43 +72,40 @@ int leafLabel(const Tree& tree, const float* row)
 
 /// Each feature's values replaced by their rank among the column's distinct values: WiFi
 /// readings take few distinct values, so nodes sort their samples by counting. Stored
-/// column by column: a node reads one feature for all its samples.
+/// column by column: a node reads one feature for all its samples. Ranked straight from the
+/// index's postings: the rows that did not hear an access point share one rank, and no dense
+/// copy of the features is made (3 GB at 100x the paper's size).
 struct RankedFeatures
 {
   std::vector<std::uint16_t> rank;          ///< column-major
   std::vector<std::vector<float>> values;   ///< per column: distinct values, ascending
   int rows = 0;
 
-  explicit RankedFeatures(const FeatureMatrix& x)
-    : rank(static_cast<std::size_t>(x.size())), values(x.cols()), rows(static_cast<int>(x.rows()))
+  explicit RankedFeatures(const SignalIndex& index)
+    : rank(static_cast<std::size_t>(index.rows()) * static_cast<std::size_t>(index.columns())),
+      values(static_cast<std::size_t>(index.columns())), rows(index.rows())
   {
-    // Columns in blocks, each block copied out of the row-major matrix in one pass: reading a
-    // column straight out of it touches one cache line per row (100k rows x 7.5k access points
-    // at 100x the paper's size: minutes); blocks are shared out between the cores.
-    constexpr int kBlock = 64;
-    const int columns = static_cast<int>(x.cols());
-    const int blocks = (columns + kBlock - 1) / kBlock;
-    parallelFor(static_cast<std::size_t>(blocks), [&](std::size_t b) {
-      thread_local std::vector<float> block;
-      const int first = static_cast<int>(b) * kBlock, width = std::min(kBlock, columns - first);
-      block.resize(static_cast<std::size_t>(width) * rows);
-      for (int r = 0; r < rows; ++r)
-        for (int c = 0; c < width; ++c) block[static_cast<std::size_t>(c) * rows + r] = x(r, first + c);
-      for (int c = 0; c < width; ++c) rankColumn(block.data() + static_cast<std::size_t>(c) * rows, first + c);
-    });
+    parallelFor(values.size(), [&](std::size_t f) { rankColumn(index, static_cast<int>(f)); });
   }
 
-  void rankColumn(const float* column, int f)
+  void rankColumn(const SignalIndex& index, int f)
   {
+    const auto& heard = index.postings(f);  // shifted values: 0 is unheard
     std::vector<float>& distinct = values[static_cast<std::size_t>(f)];
-    distinct.assign(column, column + rows);
+    for (const auto& [row, shifted] : heard) distinct.push_back(shifted);
+    if (static_cast<int>(heard.size()) < rows) distinct.push_back(0.0f);
     std::sort(distinct.begin(), distinct.end());
     distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
-    std::uint16_t* out = rank.data() + static_cast<std::size_t>(f) * rows;
-    for (int r = 0; r < rows; ++r)
-      out[r] = static_cast<std::uint16_t>(std::lower_bound(distinct.begin(), distinct.end(), column[r]) - distinct.begin());
+    auto rankOf = [&distinct](float value) {
+      return static_cast<std::uint16_t>(std::lower_bound(distinct.begin(), distinct.end(), value) - distinct.begin());
+    };
+    std::uint16_t* out = rank.data() + static_cast<std::size_t>(f) * static_cast<std::size_t>(rows);
+    std::fill(out, out + rows, rankOf(0.0f));
+    for (const auto& [row, shifted] : heard) out[row] = rankOf(shifted);
+    for (float& value : distinct) value += index.unheard();
   }
-  const std::uint16_t* column(int f) const { return rank.data() + static_cast<std::size_t>(f) * rows; }
+  const std::uint16_t* column(int f) const { return rank.data() + static_cast<std::size_t>(f) * static_cast<std::size_t>(rows); }
+  int columns() const { return static_cast<int>(values.size()); }
 };
 
 struct WifiForest::Model
@@ -121,9 +119,9 @@ namespace
 class TreeGrower
 {
 public:
-  TreeGrower(const FeatureMatrix& x, const RankedFeatures& ranked, const std::vector<int>& y,
-             int label_count, const ForestOptions& options, int active, unsigned seed)
-    : x_(x), ranked_(ranked), y_(y), labels_(label_count), options_(options), active_(active), rng_(seed),
+  TreeGrower(const RankedFeatures& ranked, const std::vector<int>& y, int label_count,
+             const ForestOptions& options, int active, unsigned seed)
+    : ranked_(ranked), y_(y), labels_(label_count), options_(options), active_(active), rng_(seed),
       parent_(label_count, 0), right_(label_count, 0)
   {
   }
@@ -136,7 +134,7 @@ public:
     for (int& s : samples) s = pick(rng_);
     tree_.clear();
     tree_.emplace_back();
-    candidates_.resize(static_cast<std::size_t>(x_.cols()));
+    candidates_.resize(static_cast<std::size_t>(ranked_.columns()));
     std::iota(candidates_.begin(), candidates_.end(), 0);
     struct Task
     {
@@ -318,7 +316,6 @@ private:
     if (best_score <= parent_score + 1e-12) best_feature = -1;
   }
 
-  const FeatureMatrix& x_;
   const RankedFeatures& ranked_;
   const std::vector<int>& y_;
   int labels_;
@@ -342,7 +339,13 @@ bool WifiForest::trained() const { return model_ && !model_->trees.empty(); }
 void WifiForest::train(const FeatureMatrix& features, const std::vector<int>& labels,
                        int label_count, const ForestOptions& options)
 {
-  if (features.rows() != static_cast<Eigen::Index>(labels.size()) || labels.empty())
+  train(SignalIndex(features, 0.0f), labels, label_count, options);
+}
+
+void WifiForest::train(const SignalIndex& features, const std::vector<int>& labels,
+                       int label_count, const ForestOptions& options)
+{
+  if (features.rows() != static_cast<int>(labels.size()) || labels.empty())
     throw std::invalid_argument("forest: one label per feature row is needed");
   if (options.trees < 1) throw std::invalid_argument("forest: trees must be >= 1");
   for (const int label : labels)
@@ -352,7 +355,7 @@ void WifiForest::train(const FeatureMatrix& features, const std::vector<int>& la
   auto model = std::make_unique<Model>();
   model->trees.resize(static_cast<std::size_t>(options.trees));
   parallelFor(model->trees.size(), [&](std::size_t t) {
-    TreeGrower grower(features, ranked, labels, label_count, options, active,
+    TreeGrower grower(ranked, labels, label_count, options, active,
                       static_cast<unsigned>(options.seed) * 7919u + static_cast<unsigned>(t));
     model->trees[t] = grower.grow();
   });

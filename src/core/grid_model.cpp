@@ -95,15 +95,18 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map, const 
   model->options_.features.rssi_offset_db = 0.0;  // the grid robot's card is the reference
   model->scans_ = map.scans;
   model->access_points_ = indexAccessPoints(map.scans);
-  model->features_ = featureMatrix(map.scans, model->access_points_, model->options_.features);
-  model->feature_index_ = SignalIndex(model->features_, unheardFeatureValue(model->options_.features));
   FeatureOptions dbm;
   dbm.representation = Representation::kDbm;
-  // Sparse only: a dense dBm matrix would be a second copy of the features (3 GB at 100x).
+  // Sparse only: a dense matrix is 3 GB at 100x the paper's size (100k scans, 7.5k access
+  // points, a few dozen heard by each scan).
   const int columns = static_cast<int>(model->access_points_.size());
+  model->feature_index_ = SignalIndex(columns, unheardFeatureValue(model->options_.features));
   model->rssi_index_ = SignalIndex(columns, static_cast<float>(kUnheardRssi));
   for (const GridScan& scan : map.scans)
+  {
+    model->feature_index_.addRow(featureRow(scan.readings, model->access_points_, model->options_.features));
     model->rssi_index_.addRow(featureRow(scan.readings, model->access_points_, dbm));
+  }
   model->loudest_.resize(columns);
   for (int c = 0; c < columns; ++c)
   {
@@ -127,7 +130,7 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map, const 
   }
   model->gmm_sigma_ = options.gmm_sigma > 0.0 ? options.gmm_sigma : defaultGmmSigma(model->centroids_);
   model->training_times_.clustering = seconds();
-  model->forest_.train(model->features_, model->cluster_of_scan_,
+  model->forest_.train(model->feature_index_, model->cluster_of_scan_,
                        static_cast<int>(model->clusters_.size()), options.forest);
   model->training_times_.forest = seconds();
 
@@ -145,7 +148,7 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map, const 
                                     options.overlap.method + "'");
       model->classifier_->setParameters(found->second);
     }
-    model->classifier_->train(model->features_);
+    model->classifier_->train(featureMatrix(map.scans, model->access_points_, model->options_.features));
   }
   model->training_times_.calibration = seconds();
   return model;
@@ -211,7 +214,7 @@ void GridModel::calibrate()
   {
     // A map smaller than the boundary disc: fall back to the plain nearest-scan distances.
     for (std::size_t i = 0; i < count; i += stride)
-      scores.push_back(distanceScore(nearest(features_.row(static_cast<Eigen::Index>(i)), 0.0f, k + 1)) * 2.0);
+      scores.push_back(distanceScore(feature_index_.nearest(feature_index_.queryOfRow(static_cast<int>(i)), 0.0f, k + 1)) * 2.0);
   }
   threshold_ = quantile(scores, options_.overlap.boundary_quantile);
   std::vector<double> deviations;

@@ -12,6 +12,7 @@
 #include "wifi_map_merge/core/clustering.h"
 #include "wifi_map_merge/core/correspondence.h"
 #include "wifi_map_merge/core/evaluation.h"
+#include "wifi_map_merge/core/signal_index.h"
 #include "wifi_map_merge/core/grid_model.h"
 #include "wifi_map_merge/core/one_class.h"
 #include "wifi_map_merge/core/placement.h"
@@ -261,6 +262,32 @@ TEST(Forest, VotesForTheLabelOfTheNearestTrainingRows)
     EXPECT_EQ(best, q);
     EXPECT_GT(votes(q, q), 0.8f);
   }
+}
+
+TEST(Forest, SparseRowsGrowTheSameTreesAsTheDenseMatrix)
+{
+  // WiFi-like rows: most access points unheard (-100), the rest at a few dB values. The
+  // index's shift (its unheard value) must not change a single split or threshold.
+  FeatureMatrix dense = FeatureMatrix::Constant(120, 12, -100.0f);
+  std::vector<int> labels;
+  std::mt19937 random(7);
+  std::uniform_int_distribution<int> level(-90, -40);
+  for (int r = 0; r < 120; ++r)
+  {
+    labels.push_back(r % 6);
+    for (int c = 2 * (r % 6); c < 2 * (r % 6) + 3 && c < 12; ++c) dense(r, c) = static_cast<float>(level(random));
+  }
+  ForestOptions options;
+  options.trees = 30;
+  options.seed = 3;
+  WifiForest from_dense, from_sparse;
+  from_dense.train(dense, labels, 6, options);
+  from_sparse.train(SignalIndex(dense, -100.0f), labels, 6, options);
+  FeatureMatrix queries = dense.topRows(40);
+  queries.array() += 0.5f;  // between training values: thresholds are compared, not just ranks
+  const Eigen::MatrixXf a = from_dense.voteDistribution(queries), b = from_sparse.voteDistribution(queries);
+  EXPECT_EQ(a, b);
+  EXPECT_GT(a.rowwise().maxCoeff().mean(), 0.5f);  // the trees did learn something
 }
 
 // --- overlap score -----------------------------------------------------------------------------

@@ -10,6 +10,8 @@
 
 namespace wifi_map_merge
 {
+class SignalIndex;
+
 struct ForestOptions
 {
   int trees = 250;        ///< the paper's 250
@@ -50,6 +52,9 @@ public:
   WifiForest& operator=(WifiForest&&) noexcept;
 
   void train(const FeatureMatrix& features, const std::vector<int>& labels, int label_count,
+             const ForestOptions& options);
+  /// The same forest from the sparse rows of an index: no dense copy of the features.
+  void train(const SignalIndex& features, const std::vector<int>& labels, int label_count,
              const ForestOptions& options);
   bool trained() const;
   int labelCount() const { return label_count_; }

@@ -102,7 +102,6 @@ public:
 
   const std::string& name() const { return name_; }
   const AccessPointIndex& accessPoints() const { return access_points_; }
-  const FeatureMatrix& features() const { return features_; }
   const std::vector<Eigen::Vector2d>& positions() const { return positions_; }
   const std::vector<PositionCluster>& clusters() const { return clusters_; }
   const std::vector<Eigen::Vector2d>& centroids() const { return centroids_; }
@@ -157,7 +156,6 @@ private:
   EngineOptions options_;
   std::vector<GridScan> scans_;
   AccessPointIndex access_points_;
-  FeatureMatrix features_;
   SignalIndex feature_index_;
   SignalIndex rssi_index_;
   std::vector<Eigen::Vector2d> positions_;

@@ -47,6 +47,9 @@ public:
   Neighbours nearest(const SparseQuery& query, float extra_energy, int count) const;
 
   int rows() const { return static_cast<int>(squared_norms_.size()); }
+  int columns() const { return static_cast<int>(postings_.size()); }
+  /// The value of an access point a row did not hear; stored values are shifted by it.
+  float unheard() const { return unheard_; }
   /// Rows that heard column `column`, with their shifted values.
   const std::vector<std::pair<int, float>>& postings(int column) const { return postings_[column]; }
   const std::vector<std::pair<int, float>>& row(int r) const { return rows_[r]; }
