@@ -47,6 +47,8 @@ void EngineOptions::validate() const
   require(regression_distance_power >= 0.0, "option regression_distance_power (--distance-power) must be >= 0");
   require(placement == "gmm" || placement == "knn", "option placement must be gmm or knn");
   require(baseline_neighbours >= 1, "option baseline_neighbours must be >= 1");
+  require(refine_method == "fusion" || refine_method == "mixture",
+          "option refine_method (--refine-method) must be fusion or mixture");
   require(refine_epsilon > 0.0, "option refine_epsilon must be > 0");
   require(refine_max_iterations >= 1, "option refine_max_iterations must be >= 1");
   require(neighbour_weight >= 0.0, "option neighbour_weight must be >= 0");
@@ -72,6 +74,7 @@ EngineOptions EngineOptions::paper()
   options.overlap.estimate_card_offset = false;
   options.overlap.adapt_distance_weight = false;
   options.regression_distance_power = 0.0;
+  options.refine_method = "mixture";
   options.dbm_neighbours_on_mismatch = false;
   options.overlap.graph_smoothing = false;
   return options;

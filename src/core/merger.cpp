@@ -336,6 +336,9 @@ void Merger::evaluateVertex(AppearanceState& state, std::size_t v) const
     one.row(0) = e.row;
     const Eigen::MatrixXf votes = model.forest().voteDistribution(one);
     e.placement.gmm = buildGmm(votes.row(0).transpose(), model.centroids(), model.gmmSigma());
+    e.placement.own.reset();
+    if (options_.refine_method == "fusion")  // cached: adding a vertex then costs its neighbourhood
+      e.placement.own = ownEstimate(e.placement, model, options_.regression_distance_power);
   }
 }
 
@@ -522,6 +525,7 @@ void Merger::placeInMap(AppearanceState& state, std::size_t map)
   }
   RefinementOptions refinement;
   refinement.use_edges = options_.refine;
+  refinement.method = options_.refine_method == "fusion" ? RefinementMethod::kFusion : RefinementMethod::kMixture;
   refinement.epsilon = options_.refine_epsilon;
   refinement.max_iterations = options_.refine_max_iterations;
   refinement.distance_power = options_.regression_distance_power;

@@ -44,6 +44,57 @@ PlacementResult regressPosition(const Gmm& aggregated, const Neighbours& neighbo
   return result;
 }
 
+PlacementResult ownEstimate(const VertexEvidence& evidence, const GridModel& model, double distance_power)
+{
+  return evidence.own ? *evidence.own : regressPosition(evidence.gmm, evidence.neighbours, model, distance_power);
+}
+
+double estimateVariance(const PlacementResult& own)
+{
+  const double sigma = std::max(own.sigma, kMinEstimateSigma);
+  return sigma * sigma;
+}
+
+double neighbourOffsetVariance(const std::vector<PlacementResult>& own,
+                               const std::vector<std::vector<PlacementEdge>>& adjacency)
+{
+  double squared_offsets = 0.0, variances = 0.0;
+  std::size_t edges = 0;
+  for (std::size_t v = 0; v < adjacency.size(); ++v)
+    for (const PlacementEdge& edge : adjacency[v])
+    {
+      const std::size_t n = static_cast<std::size_t>(edge.neighbour);
+      if (n <= v) continue;
+      squared_offsets += (own[v].position - own[n].position).squaredNorm();
+      variances += estimateVariance(own[v]) + estimateVariance(own[n]);
+      ++edges;
+    }
+  if (edges == 0) return kMinNeighbourOffsetVariance;
+  return std::max(kMinNeighbourOffsetVariance, (squared_offsets - variances) / static_cast<double>(edges));
+}
+
+PlacementResult fuseWithNeighbours(int vertex, const std::vector<PlacementResult>& own,
+                                   const std::vector<std::vector<PlacementEdge>>& adjacency,
+                                   double offset_variance)
+{
+  // The neighbours' own estimates, not their fused ones: each is then an independent
+  // measurement (iterating to a Gauss-Markov field lets one aliased edge drag whole chains).
+  const std::size_t self = static_cast<std::size_t>(vertex);
+  double precision = 1.0 / estimateVariance(own[self]);
+  Eigen::Vector2d weighted = precision * own[self].position;
+  for (const PlacementEdge& edge : adjacency[self])
+  {
+    const PlacementResult& neighbour = own[static_cast<std::size_t>(edge.neighbour)];
+    const double w = edge.weight / (offset_variance + estimateVariance(neighbour));
+    weighted += w * neighbour.position;
+    precision += w;
+  }
+  PlacementResult fused;
+  fused.position = weighted / precision;
+  fused.sigma = std::sqrt(1.0 / precision);
+  return fused;
+}
+
 Neighbours unionOfNeighbours(const Neighbours& a, const Neighbours& b)
 {
   Neighbours both;
@@ -203,6 +254,14 @@ std::vector<PlacementResult> placeVertices(const std::vector<VertexEvidence>& ev
   const std::vector<int>& work = active ? *active : all;
   std::vector<PlacementResult> results = previous.size() == count ? std::move(previous)
                                                                   : std::vector<PlacementResult>(count);
+  if (options.use_edges && options.method == RefinementMethod::kFusion)
+  {
+    std::vector<PlacementResult> own(count);
+    for (std::size_t v = 0; v < count; ++v) own[v] = ownEstimate(evidence[v], model, options.distance_power);
+    const double offset_variance = neighbourOffsetVariance(own, graph);
+    for (const int v : work) results[static_cast<std::size_t>(v)] = fuseWithNeighbours(v, own, graph, offset_variance);
+    return results;
+  }
   // Initial estimate: the aggregated mixture without pruning (the paper's bootstrap).
   for (const int v : work)
     results[static_cast<std::size_t>(v)] = regressPosition(

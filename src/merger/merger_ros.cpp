@@ -100,6 +100,7 @@ EngineOptions loadEngine(const ros::NodeHandle& pnh)
   pnh.param("engine/dbm_neighbours", e.dbm_neighbours_on_mismatch, e.dbm_neighbours_on_mismatch);
   pnh.param("engine/place", e.placement, e.placement);
   pnh.param("engine/refine", e.refine, e.refine);
+  pnh.param("engine/refine_method", e.refine_method, e.refine_method);
   pnh.param("engine/card_offset", e.overlap.estimate_card_offset, e.overlap.estimate_card_offset);
   pnh.param("engine/distance_weight", e.overlap.adapt_distance_weight, e.overlap.adapt_distance_weight);
   pnh.param("engine/smoothing", e.overlap.graph_smoothing, e.overlap.graph_smoothing);

@@ -419,6 +419,75 @@ TEST_F(PlacementTest, PruningDropsTheComponentsOfAWronglyPlacedNeighbour)
   EXPECT_GT(placed[30].position.x(), 14.0) << "vertex 30 itself stays where its WiFi says";
 }
 
+TEST(Placement, FusionWeighsEachEstimateByItsPrecision)
+{
+  // Vertex 0 at (0, 0) with sigma 0.5 (precision 4); its neighbour at (2, 0) with sigma 1,
+  // seen through an offset variance of 0.75: precision 1 / (0.75 + 1). Fused x = 2 * (4/7) /
+  // (4 + 4/7) = 0.25, sigma = (4 + 4/7)^-1/2.
+  std::vector<PlacementResult> own(2);
+  own[0].sigma = 0.5;
+  own[1].position = Eigen::Vector2d(2, 0);
+  own[1].sigma = 1.0;
+  std::vector<std::vector<PlacementEdge>> adjacency(2);
+  adjacency[0] = {{1, 1.0}};
+  adjacency[1] = {{0, 1.0}};
+  const PlacementResult fused = fuseWithNeighbours(0, own, adjacency, 0.75);
+  EXPECT_NEAR(fused.position.x(), 0.25, 1e-12);
+  EXPECT_NEAR(fused.position.y(), 0.0, 1e-12);
+  EXPECT_NEAR(fused.sigma, 1.0 / std::sqrt(4.0 + 4.0 / 7.0), 1e-12);
+  // An edge of half the weight counts half: x = 2 * (2/7) / (4 + 2/7).
+  adjacency[0] = {{1, 0.5}};
+  EXPECT_NEAR(fuseWithNeighbours(0, own, adjacency, 0.75).position.x(), (4.0 / 7.0) / (4.0 + 2.0 / 7.0), 1e-12);
+  // No edge: the own estimate, whatever the offset variance.
+  adjacency[0].clear();
+  EXPECT_NEAR(fuseWithNeighbours(0, own, adjacency, 0.75).position.norm(), 0.0, 1e-12);
+}
+
+TEST(Placement, NeighbourOffsetVarianceIsTheEdgesSpreadLessTheEstimatesOwn)
+{
+  std::vector<PlacementResult> own(3);
+  own[0].sigma = 0.5;
+  own[1].position = Eigen::Vector2d(2, 0);
+  own[1].sigma = 1.0;
+  own[2].position = Eigen::Vector2d(2, 1);
+  own[2].sigma = 0.1;  // below the floor: counts as kMinEstimateSigma
+  EXPECT_NEAR(estimateVariance(own[2]), kMinEstimateSigma * kMinEstimateSigma, 1e-12);
+  std::vector<std::vector<PlacementEdge>> adjacency(3);
+  adjacency[0] = {{1, 1.0}};
+  adjacency[1] = {{0, 1.0}};
+  EXPECT_NEAR(neighbourOffsetVariance(own, adjacency), 4.0 - 0.25 - 1.0, 1e-12);  // each edge once
+  adjacency[1].push_back({2, 1.0});
+  adjacency[2] = {{1, 1.0}};
+  // edges 0-1 (4 - 1.25) and 1-2 (1 - 1.0625): mean 1.34375
+  EXPECT_NEAR(neighbourOffsetVariance(own, adjacency), (2.75 + (1.0 - 1.0625)) / 2.0, 1e-12);
+  adjacency = std::vector<std::vector<PlacementEdge>>(3);
+  adjacency[1] = {{2, 1.0}};
+  adjacency[2] = {{1, 1.0}};
+  EXPECT_EQ(neighbourOffsetVariance(own, adjacency), kMinNeighbourOffsetVariance);  // spread below the estimates'
+}
+
+TEST_F(PlacementTest, FusedPlacementUsesTheCachedOwnEstimates)
+{
+  test::SyntheticRadio radio(0, 20, 0, 4, 4.0, 42);
+  std::vector<VertexEvidence> evidence = {evidenceAt(radio, {5, 2}), evidenceAt(radio, {6, 2})};
+  std::vector<std::vector<PlacementEdge>> adjacency(2);
+  adjacency[0] = {{1, 1.0}};
+  adjacency[1] = {{0, 1.0}};
+  RefinementOptions options;
+  options.method = RefinementMethod::kFusion;
+  std::vector<PlacementResult> own = {ownEstimate(evidence[0], *model_, 0.0), ownEstimate(evidence[1], *model_, 0.0)};
+  const double offset = neighbourOffsetVariance(own, adjacency);
+  auto placed = placeVertices(evidence, adjacency, *model_, options);
+  EXPECT_LT((placed[0].position - fuseWithNeighbours(0, own, adjacency, offset).position).norm(), 1e-12);
+  EXPECT_LT((placed[0].position - Eigen::Vector2d(5, 2)).norm(), 2.0);
+  // A cached estimate is what is fused, not a fresh regression.
+  own[1].position = Eigen::Vector2d(15, 2);
+  evidence[1].own = own[1];
+  placed = placeVertices(evidence, adjacency, *model_, options);
+  EXPECT_LT((placed[0].position - fuseWithNeighbours(0, own, adjacency, neighbourOffsetVariance(own, adjacency)).position).norm(),
+            1e-12);
+}
+
 TEST(Placement, RmaxIsMeanPlusThreeSigmaOfNeighbourDistances)
 {
   const std::vector<Eigen::Vector2d> positions = {{0, 0}, {1, 0}, {3, 0}};
@@ -491,6 +560,10 @@ TEST(EngineOptions, ValidationNamesTheOptionToFix)
   o = EngineOptions();
   o.regression_distance_power = -0.5;
   EXPECT_THROW(o.validate(), std::invalid_argument);
+  o = EngineOptions();
+  o.refine_method = "nope";
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  EXPECT_EQ(EngineOptions::paper().refine_method, "mixture");
   o = EngineOptions();
   o.overlap.excess_cap_db = -1.0;
   try

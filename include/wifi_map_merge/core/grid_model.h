@@ -66,7 +66,10 @@ struct EngineOptions
   /// fingerprinting with k = baseline_neighbours on dBm features, for comparison.
   std::string placement = "gmm";
   int baseline_neighbours = 3;
-  bool refine = true;              ///< Algorithm 3
+  bool refine = true;              ///< use the graph's edges in placement
+  /// "fusion" (each vertex's own estimate fused with its neighbours' by precision) or
+  /// "mixture" (the paper: the aggregated mixture of Algorithm 2, pruned by Algorithm 3).
+  std::string refine_method = "fusion";
   double refine_epsilon = 0.01;    ///< metres: stop when the mean move is below it
   int refine_max_iterations = 20;
   double neighbour_weight = 1.0;   ///< scale of an edge's weight in the aggregated mixture

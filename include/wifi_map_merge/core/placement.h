@@ -1,9 +1,11 @@
 // Placement of appearance vertices in a grid map (Sec. IV-B/C): the mixture of a vertex
 // aggregated with its neighbours', k-NN regression weighted by it (Algorithm 2), and the
-// iterative pruning of far components (Algorithm 3).
+// iterative pruning of far components (Algorithm 3); or, in the improved mode, each vertex's
+// own estimate fused with its neighbours' by their precisions.
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
 #include "wifi_map_merge/core/correspondence.h"
@@ -12,10 +14,19 @@
 namespace wifi_map_merge
 {
 /// What placement needs of one vertex in one grid map.
+struct PlacementResult
+{
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  double sigma = 0.0;  ///< weighted spread of the regression's samples (fused: the fused std), metres
+};
+
+/// What placement needs of one vertex in one grid map.
 struct VertexEvidence
 {
   Gmm gmm;                ///< Algorithm 1 from the forest's votes
   Neighbours neighbours;  ///< nearest grid scans in signal space (for Algorithm 2)
+  /// The vertex's estimate from its own mixture alone (ownEstimate), when already computed.
+  std::optional<PlacementResult> own;
 };
 
 /// An edge of the appearance graph between two vertices placed in the same grid map.
@@ -25,17 +36,14 @@ struct PlacementEdge
   double weight = 1.0;  ///< already scaled (see aggregationWeights)
 };
 
-struct PlacementResult
-{
-  Eigen::Vector2d position = Eigen::Vector2d::Zero();
-  double sigma = 0.0;  ///< weighted spread of the regression's samples, metres
-};
-
 /// Algorithm 2: weighted mean of the nearest scans' positions, each weighted by the
 /// aggregated mixture's density there, times (signal distance)^-distance_power. Falls back to
 /// inverse-distance weights where the mixture gives no density to any of them.
 PlacementResult regressPosition(const Gmm& aggregated, const Neighbours& neighbours,
                                 const GridModel& model, double distance_power = 0.0);
+
+/// Algorithm 2 on the vertex's own mixture: no neighbour (the cached `own` when there is one).
+PlacementResult ownEstimate(const VertexEvidence& evidence, const GridModel& model, double distance_power);
 
 /// The scans of both lists once each, every distance relative to the nearest of its own list
 /// (signal distances in two feature spaces are not comparable; ratios are).
@@ -66,10 +74,35 @@ std::vector<std::vector<PlacementEdge>> capNeighbourWeight(std::vector<std::vect
 double maximumNeighbourDistance(const std::vector<Eigen::Vector2d>& positions,
                                 const std::vector<std::vector<PlacementEdge>>& adjacency);
 
+/// The variance of the physical offset between two neighbouring vertices, from their own
+/// estimates: E|p_i - p_j|^2 over the edges less the estimates' own variances (each
+/// estimateVariance), at least kMinNeighbourOffsetVariance.
+double neighbourOffsetVariance(const std::vector<PlacementResult>& own,
+                               const std::vector<std::vector<PlacementEdge>>& adjacency);
+/// sigma^2 of an own estimate, sigma at least kMinEstimateSigma: a vertex whose scans all sit
+/// at one spot is not exact.
+double estimateVariance(const PlacementResult& own);
+constexpr double kMinEstimateSigma = 0.25;            ///< metres
+constexpr double kMinNeighbourOffsetVariance = 0.05;  ///< m^2
+
+/// Vertex i's own estimate fused with each neighbour's own estimate, as independent
+/// measurements of its position: precision 1 / estimateVariance for its own, edge weight /
+/// (offset_variance + the neighbour's variance) for a neighbour's. sigma: the fused std.
+PlacementResult fuseWithNeighbours(int vertex, const std::vector<PlacementResult>& own,
+                                   const std::vector<std::vector<PlacementEdge>>& adjacency,
+                                   double offset_variance);
+
+enum class RefinementMethod
+{
+  kMixture,  ///< the paper: Algorithm 2 on the aggregated mixture, then Algorithm 3
+  kFusion,   ///< own estimates fused with the neighbours' by precision (fuseWithNeighbours)
+};
+
 struct RefinementOptions
 {
   bool use_edges = true;   ///< false: each vertex alone (no aggregation, no pruning)
-  bool prune = true;       ///< Algorithm 3's iterations
+  RefinementMethod method = RefinementMethod::kMixture;
+  bool prune = true;       ///< Algorithm 3's iterations (kMixture)
   double epsilon = 0.01;
   int max_iterations = 20;
   double distance_power = 0.0;  ///< of regressPosition
