@@ -43,8 +43,8 @@ if [ "$quick" != 1 ]; then
   done
 fi
 
-say "## accuracy (3 seeds per scenario): improved | paper mode | plain k-NN (k = 3) | no refinement"
-for variant in "" "--mode paper" "--place knn" "--no-refine"; do
+say "## accuracy (3 seeds per scenario): improved | paper mode | plain k-NN (k = 3) | the paper's mixture refinement | no refinement"
+for variant in "" "--mode paper" "--place knn" "--refine-method mixture" "--no-refine"; do
   say "### ${variant:-improved}"
   WMM="$wmm" bash "$root/bench/accuracy.sh" 3 -- $variant | grep MEAN | tee -a "$summary"
 done
