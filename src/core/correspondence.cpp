@@ -82,8 +82,9 @@ struct RankedFeatures
   int rows = 0;
 
   explicit RankedFeatures(const SignalIndex& index)
-    : rank(static_cast<std::size_t>(index.rows()) * static_cast<std::size_t>(index.columns())),
-      values(static_cast<std::size_t>(index.columns())), rows(index.rows())
+      : rank(static_cast<std::size_t>(index.rows()) * static_cast<std::size_t>(index.columns())),
+        values(static_cast<std::size_t>(index.columns())),
+        rows(index.rows())
   {
     parallelFor(values.size(), [&](std::size_t f) { rankColumn(index, static_cast<int>(f)); });
   }
@@ -96,15 +97,20 @@ struct RankedFeatures
     if (static_cast<int>(heard.size()) < rows) distinct.push_back(0.0f);
     std::sort(distinct.begin(), distinct.end());
     distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
-    auto rankOf = [&distinct](float value) {
-      return static_cast<std::uint16_t>(std::lower_bound(distinct.begin(), distinct.end(), value) - distinct.begin());
+    auto rankOf = [&distinct](float value)
+    {
+      return static_cast<std::uint16_t>(std::lower_bound(distinct.begin(), distinct.end(), value) -
+                                        distinct.begin());
     };
     std::uint16_t* out = rank.data() + static_cast<std::size_t>(f) * static_cast<std::size_t>(rows);
     std::fill(out, out + rows, rankOf(0.0f));
     for (const auto& [row, shifted] : heard) out[row] = rankOf(shifted);
     for (float& value : distinct) value += index.unheard();
   }
-  const std::uint16_t* column(int f) const { return rank.data() + static_cast<std::size_t>(f) * static_cast<std::size_t>(rows); }
+  const std::uint16_t* column(int f) const
+  {
+    return rank.data() + static_cast<std::size_t>(f) * static_cast<std::size_t>(rows);
+  }
   int columns() const { return static_cast<int>(values.size()); }
 };
 
@@ -119,12 +125,18 @@ namespace
 class TreeGrower
 {
 public:
-  TreeGrower(const RankedFeatures& ranked, const std::vector<int>& y, int label_count,
-             const ForestOptions& options, int active, unsigned seed)
-    : ranked_(ranked), y_(y), labels_(label_count), options_(options), active_(active), rng_(seed),
-      parent_(label_count, 0), right_(label_count, 0)
-  {
-  }
+ TreeGrower(const RankedFeatures& ranked, const std::vector<int>& y, int label_count,
+            const ForestOptions& options, int active, unsigned seed)
+     : ranked_(ranked),
+       y_(y),
+       labels_(label_count),
+       options_(options),
+       active_(active),
+       rng_(seed),
+       parent_(label_count, 0),
+       right_(label_count, 0)
+ {
+ }
 
   Tree grow()
   {
@@ -342,8 +354,8 @@ void WifiForest::train(const FeatureMatrix& features, const std::vector<int>& la
   train(SignalIndex(features, 0.0f), labels, label_count, options);
 }
 
-void WifiForest::train(const SignalIndex& features, const std::vector<int>& labels,
-                       int label_count, const ForestOptions& options)
+void WifiForest::train(const SignalIndex& features, const std::vector<int>& labels, int label_count,
+                       const ForestOptions& options)
 {
   if (features.rows() != static_cast<int>(labels.size()) || labels.empty())
     throw std::invalid_argument("forest: one label per feature row is needed");
@@ -354,11 +366,14 @@ void WifiForest::train(const SignalIndex& features, const std::vector<int>& labe
   const RankedFeatures ranked(features);
   auto model = std::make_unique<Model>();
   model->trees.resize(static_cast<std::size_t>(options.trees));
-  parallelFor(model->trees.size(), [&](std::size_t t) {
-    TreeGrower grower(ranked, labels, label_count, options, active,
-                      static_cast<unsigned>(options.seed) * 7919u + static_cast<unsigned>(t));
-    model->trees[t] = grower.grow();
-  });
+  parallelFor(model->trees.size(),
+              [&](std::size_t t)
+              {
+                TreeGrower grower(
+                    ranked, labels, label_count, options, active,
+                    static_cast<unsigned>(options.seed) * 7919u + static_cast<unsigned>(t));
+                model->trees[t] = grower.grow();
+              });
   model_ = std::move(model);
   label_count_ = label_count;
 }

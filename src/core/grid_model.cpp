@@ -61,7 +61,8 @@ void EngineOptions::validate() const
   require(overlap.excess_quantile > 0.0 && overlap.excess_quantile < 1.0,
           "option excess_quantile must be in (0, 1)");
   require(overlap.excess_tolerance_db >= 0.0, "option excess_tolerance_db must be >= 0");
-  require(overlap.excess_cap_db >= 0.0, "option excess_cap_db (--excess-cap) must be >= 0 (0: no cap)");
+  require(overlap.excess_cap_db >= 0.0,
+          "option excess_cap_db (--excess-cap) must be >= 0 (0: no cap)");
   require(overlap.smoothing_strength >= 0.0, "option smoothing_strength must be >= 0");
   if (overlap.method != "calibrated") makeOneClassClassifier(overlap.method);  // throws if unknown
 }
@@ -107,7 +108,8 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map, const 
   model->rssi_index_ = SignalIndex(columns, static_cast<float>(kUnheardRssi));
   for (const GridScan& scan : map.scans)
   {
-    model->feature_index_.addRow(featureRow(scan.readings, model->access_points_, model->options_.features));
+    model->feature_index_.addRow(
+        featureRow(scan.readings, model->access_points_, model->options_.features));
     model->rssi_index_.addRow(featureRow(scan.readings, model->access_points_, dbm));
   }
   model->loudest_.resize(columns);
@@ -151,7 +153,8 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map, const 
                                     options.overlap.method + "'");
       model->classifier_->setParameters(found->second);
     }
-    model->classifier_->train(featureMatrix(map.scans, model->access_points_, model->options_.features));
+    model->classifier_->train(
+        featureMatrix(map.scans, model->access_points_, model->options_.features));
   }
   model->training_times_.calibration = seconds();
   return model;
@@ -217,7 +220,9 @@ void GridModel::calibrate()
   {
     // A map smaller than the boundary disc: fall back to the plain nearest-scan distances.
     for (std::size_t i = 0; i < count; i += stride)
-      scores.push_back(distanceScore(feature_index_.nearest(feature_index_.queryOfRow(static_cast<int>(i)), 0.0f, k + 1)) * 2.0);
+      scores.push_back(distanceScore(feature_index_.nearest(
+                           feature_index_.queryOfRow(static_cast<int>(i)), 0.0f, k + 1)) *
+                       2.0);
   }
   threshold_ = quantile(scores, options_.overlap.boundary_quantile);
   std::vector<double> deviations;

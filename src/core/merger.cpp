@@ -525,7 +525,8 @@ void Merger::placeInMap(AppearanceState& state, std::size_t map)
   }
   RefinementOptions refinement;
   refinement.use_edges = options_.refine;
-  refinement.method = options_.refine_method == "fusion" ? RefinementMethod::kFusion : RefinementMethod::kMixture;
+  refinement.method =
+      options_.refine_method == "fusion" ? RefinementMethod::kFusion : RefinementMethod::kMixture;
   refinement.epsilon = options_.refine_epsilon;
   refinement.max_iterations = options_.refine_max_iterations;
   refinement.distance_power = options_.regression_distance_power;

@@ -44,9 +44,11 @@ PlacementResult regressPosition(const Gmm& aggregated, const Neighbours& neighbo
   return result;
 }
 
-PlacementResult ownEstimate(const VertexEvidence& evidence, const GridModel& model, double distance_power)
+PlacementResult ownEstimate(const VertexEvidence& evidence, const GridModel& model,
+                            double distance_power)
 {
-  return evidence.own ? *evidence.own : regressPosition(evidence.gmm, evidence.neighbours, model, distance_power);
+  return evidence.own ? *evidence.own
+                      : regressPosition(evidence.gmm, evidence.neighbours, model, distance_power);
 }
 
 double estimateVariance(const PlacementResult& own)
@@ -70,7 +72,8 @@ double neighbourOffsetVariance(const std::vector<PlacementResult>& own,
       ++edges;
     }
   if (edges == 0) return kMinNeighbourOffsetVariance;
-  return std::max(kMinNeighbourOffsetVariance, (squared_offsets - variances) / static_cast<double>(edges));
+  return std::max(kMinNeighbourOffsetVariance,
+                  (squared_offsets - variances) / static_cast<double>(edges));
 }
 
 PlacementResult fuseWithNeighbours(int vertex, const std::vector<PlacementResult>& own,
@@ -257,9 +260,11 @@ std::vector<PlacementResult> placeVertices(const std::vector<VertexEvidence>& ev
   if (options.use_edges && options.method == RefinementMethod::kFusion)
   {
     std::vector<PlacementResult> own(count);
-    for (std::size_t v = 0; v < count; ++v) own[v] = ownEstimate(evidence[v], model, options.distance_power);
+    for (std::size_t v = 0; v < count; ++v)
+      own[v] = ownEstimate(evidence[v], model, options.distance_power);
     const double offset_variance = neighbourOffsetVariance(own, graph);
-    for (const int v : work) results[static_cast<std::size_t>(v)] = fuseWithNeighbours(v, own, graph, offset_variance);
+    for (const int v : work)
+      results[static_cast<std::size_t>(v)] = fuseWithNeighbours(v, own, graph, offset_variance);
     return results;
   }
   // Initial estimate: the aggregated mixture without pruning (the paper's bootstrap).

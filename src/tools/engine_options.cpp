@@ -22,9 +22,13 @@ std::string defaultParametersFile()
 
 std::string engineOptionsUsage()
 {
-  return "[--mode paper|improved] [--occ calibrated|svm|pca|kmeans|nnratio|gaussian] [--occ-params FILE] "
-         "[--seed N] [--trees N] [--sigma M] [--k N] [--distance-power P] [--place gmm|knn] [--no-refine] [--refine-method fusion|mixture] [--neighbour-weight W] [--no-card-offset] [--no-distance-weight] [--no-dbm-neighbours] "
-         "[--no-smoothing] [--smoothing X] [--boundary-radius M] [--score distance|excess|combined] [--excess-tolerance DB] [--excess-cap DB] [--excess-quantile Q] [--d-max M] [--s-min N] [--repr dbm|powed]";
+  return "[--mode paper|improved] [--occ calibrated|svm|pca|kmeans|nnratio|gaussian] "
+         "[--occ-params FILE] [--seed N] [--trees N] [--sigma M] [--k N] [--distance-power P] "
+         "[--place gmm|knn] [--no-refine] [--refine-method fusion|mixture] [--neighbour-weight W] "
+         "[--no-card-offset] [--no-distance-weight] [--no-dbm-neighbours] [--no-smoothing] "
+         "[--smoothing X] [--boundary-radius M] [--score distance|excess|combined] "
+         "[--excess-tolerance DB] [--excess-cap DB] [--excess-quantile Q] [--d-max M] [--s-min N] "
+         "[--repr dbm|powed]";
 }
 
 EngineOptions engineOptionsFrom(const OptionParser& o)

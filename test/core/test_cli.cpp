@@ -124,7 +124,8 @@ TEST_F(WmmCli, RefusesABadOptionNamingIt)
   const CommandRun power = run("merge " + dir_.string() + " --out " + merged() + " --distance-power -1");
   EXPECT_NE(power.status, 0);
   EXPECT_NE(power.output.find("--distance-power"), std::string::npos) << power.output;
-  const CommandRun method = run("merge " + dir_.string() + " --out " + merged() + " --refine-method median");
+  const CommandRun method =
+      run("merge " + dir_.string() + " --out " + merged() + " --refine-method median");
   EXPECT_NE(method.status, 0);
   EXPECT_NE(method.output.find("--refine-method"), std::string::npos) << method.output;
   const CommandRun cap = run("merge " + dir_.string() + " --out " + merged() + " --excess-cap -2");

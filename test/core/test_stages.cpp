@@ -12,10 +12,10 @@
 #include "wifi_map_merge/core/clustering.h"
 #include "wifi_map_merge/core/correspondence.h"
 #include "wifi_map_merge/core/evaluation.h"
-#include "wifi_map_merge/core/signal_index.h"
 #include "wifi_map_merge/core/grid_model.h"
 #include "wifi_map_merge/core/one_class.h"
 #include "wifi_map_merge/core/placement.h"
+#include "wifi_map_merge/core/signal_index.h"
 
 using namespace wifi_map_merge;
 
@@ -275,7 +275,8 @@ TEST(Forest, SparseRowsGrowTheSameTreesAsTheDenseMatrix)
   for (int r = 0; r < 120; ++r)
   {
     labels.push_back(r % 6);
-    for (int c = 2 * (r % 6); c < 2 * (r % 6) + 3 && c < 12; ++c) dense(r, c) = static_cast<float>(level(random));
+    for (int c = 2 * (r % 6); c < 2 * (r % 6) + 3 && c < 12; ++c)
+      dense(r, c) = static_cast<float>(level(random));
   }
   ForestOptions options;
   options.trees = 30;
@@ -285,7 +286,8 @@ TEST(Forest, SparseRowsGrowTheSameTreesAsTheDenseMatrix)
   from_sparse.train(SignalIndex(dense, -100.0f), labels, 6, options);
   FeatureMatrix queries = dense.topRows(40);
   queries.array() += 0.5f;  // between training values: thresholds are compared, not just ranks
-  const Eigen::MatrixXf a = from_dense.voteDistribution(queries), b = from_sparse.voteDistribution(queries);
+  const Eigen::MatrixXf a = from_dense.voteDistribution(queries),
+                        b = from_sparse.voteDistribution(queries);
   EXPECT_EQ(a, b);
   EXPECT_GT(a.rowwise().maxCoeff().mean(), 0.5f);  // the trees did learn something
 }
@@ -303,7 +305,8 @@ TEST(Overlap, ExcessSumsEachReadingAboveTheLoudestHeardLessTheToleranceAndAtMost
     scan.readings = {{"aa", i == 3 ? -60.0 : -75.0}, {"bb", -70.0}};
     map.scans.push_back(scan);
   }
-  const std::vector<WifiReading> query = {{"aa", -50.0}, {"bb", -68.0}, {"cc", -80.0}};  // cc never heard
+  const std::vector<WifiReading> query = {
+      {"aa", -50.0}, {"bb", -68.0}, {"cc", -80.0}};  // cc never heard
   EngineOptions options;
   options.forest.trees = 5;
   options.overlap.excess_cap_db = 0.0;  // no cap: 10 + 2 + 20
@@ -437,7 +440,8 @@ TEST(Placement, FusionWeighsEachEstimateByItsPrecision)
   EXPECT_NEAR(fused.sigma, 1.0 / std::sqrt(4.0 + 4.0 / 7.0), 1e-12);
   // An edge of half the weight counts half: x = 2 * (2/7) / (4 + 2/7).
   adjacency[0] = {{1, 0.5}};
-  EXPECT_NEAR(fuseWithNeighbours(0, own, adjacency, 0.75).position.x(), (4.0 / 7.0) / (4.0 + 2.0 / 7.0), 1e-12);
+  EXPECT_NEAR(fuseWithNeighbours(0, own, adjacency, 0.75).position.x(),
+              (4.0 / 7.0) / (4.0 + 2.0 / 7.0), 1e-12);
   // No edge: the own estimate, whatever the offset variance.
   adjacency[0].clear();
   EXPECT_NEAR(fuseWithNeighbours(0, own, adjacency, 0.75).position.norm(), 0.0, 1e-12);
@@ -463,7 +467,8 @@ TEST(Placement, NeighbourOffsetVarianceIsTheEdgesSpreadLessTheEstimatesOwn)
   adjacency = std::vector<std::vector<PlacementEdge>>(3);
   adjacency[1] = {{2, 1.0}};
   adjacency[2] = {{1, 1.0}};
-  EXPECT_EQ(neighbourOffsetVariance(own, adjacency), kMinNeighbourOffsetVariance);  // spread below the estimates'
+  EXPECT_EQ(neighbourOffsetVariance(own, adjacency),
+            kMinNeighbourOffsetVariance);  // spread below the estimates'
 }
 
 TEST_F(PlacementTest, FusedPlacementUsesTheCachedOwnEstimates)
@@ -475,17 +480,22 @@ TEST_F(PlacementTest, FusedPlacementUsesTheCachedOwnEstimates)
   adjacency[1] = {{0, 1.0}};
   RefinementOptions options;
   options.method = RefinementMethod::kFusion;
-  std::vector<PlacementResult> own = {ownEstimate(evidence[0], *model_, 0.0), ownEstimate(evidence[1], *model_, 0.0)};
+  std::vector<PlacementResult> own = {ownEstimate(evidence[0], *model_, 0.0),
+                                      ownEstimate(evidence[1], *model_, 0.0)};
   const double offset = neighbourOffsetVariance(own, adjacency);
   auto placed = placeVertices(evidence, adjacency, *model_, options);
-  EXPECT_LT((placed[0].position - fuseWithNeighbours(0, own, adjacency, offset).position).norm(), 1e-12);
+  EXPECT_LT((placed[0].position - fuseWithNeighbours(0, own, adjacency, offset).position).norm(),
+            1e-12);
   EXPECT_LT((placed[0].position - Eigen::Vector2d(5, 2)).norm(), 2.0);
   // A cached estimate is what is fused, not a fresh regression.
   own[1].position = Eigen::Vector2d(15, 2);
   evidence[1].own = own[1];
   placed = placeVertices(evidence, adjacency, *model_, options);
-  EXPECT_LT((placed[0].position - fuseWithNeighbours(0, own, adjacency, neighbourOffsetVariance(own, adjacency)).position).norm(),
-            1e-12);
+  EXPECT_LT(
+      (placed[0].position -
+       fuseWithNeighbours(0, own, adjacency, neighbourOffsetVariance(own, adjacency)).position)
+          .norm(),
+      1e-12);
 }
 
 TEST(Placement, RmaxIsMeanPlusThreeSigmaOfNeighbourDistances)

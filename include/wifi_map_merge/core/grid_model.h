@@ -66,7 +66,7 @@ struct EngineOptions
   /// fingerprinting with k = baseline_neighbours on dBm features, for comparison.
   std::string placement = "gmm";
   int baseline_neighbours = 3;
-  bool refine = true;              ///< use the graph's edges in placement
+  bool refine = true;  ///< use the graph's edges in placement
   /// "fusion" (each vertex's own estimate fused with its neighbours' by precision) or
   /// "mixture" (the paper: the aggregated mixture of Algorithm 2, pruned by Algorithm 3).
   std::string refine_method = "fusion";
@@ -150,7 +150,8 @@ private:
   GridModel() = default;
   void calibrate();
   void calibrateExcess(const std::vector<std::size_t>& samples);
-  /// One reading's part of the excess: `louder_by` dB above the loudest, less the tolerance, capped.
+  /// One reading's part of the excess: `louder_by` dB above the loudest, less the tolerance,
+  /// capped.
   double excessTerm(double louder_by) const;
   /// The mean signal distance to the first options().overlap.neighbours of `neighbours`.
   double distanceScore(const Neighbours& neighbours) const;

@@ -17,7 +17,8 @@ namespace wifi_map_merge
 struct PlacementResult
 {
   Eigen::Vector2d position = Eigen::Vector2d::Zero();
-  double sigma = 0.0;  ///< weighted spread of the regression's samples (fused: the fused std), metres
+  double sigma =
+      0.0;  ///< weighted spread of the regression's samples (fused: the fused std), metres
 };
 
 /// What placement needs of one vertex in one grid map.
@@ -43,7 +44,8 @@ PlacementResult regressPosition(const Gmm& aggregated, const Neighbours& neighbo
                                 const GridModel& model, double distance_power = 0.0);
 
 /// Algorithm 2 on the vertex's own mixture: no neighbour (the cached `own` when there is one).
-PlacementResult ownEstimate(const VertexEvidence& evidence, const GridModel& model, double distance_power);
+PlacementResult ownEstimate(const VertexEvidence& evidence, const GridModel& model,
+                            double distance_power);
 
 /// The scans of both lists once each, every distance relative to the nearest of its own list
 /// (signal distances in two feature spaces are not comparable; ratios are).
@@ -102,7 +104,7 @@ struct RefinementOptions
 {
   bool use_edges = true;   ///< false: each vertex alone (no aggregation, no pruning)
   RefinementMethod method = RefinementMethod::kMixture;
-  bool prune = true;       ///< Algorithm 3's iterations (kMixture)
+  bool prune = true;  ///< Algorithm 3's iterations (kMixture)
   double epsilon = 0.01;
   int max_iterations = 20;
   double distance_power = 0.0;  ///< of regressPosition
