@@ -82,9 +82,8 @@ struct RankedFeatures
   int rows = 0;
 
   explicit RankedFeatures(const SignalIndex& index)
-      : rank(static_cast<std::size_t>(index.rows()) * static_cast<std::size_t>(index.columns())),
-        values(static_cast<std::size_t>(index.columns())),
-        rows(index.rows())
+    : rank(static_cast<std::size_t>(index.rows()) * static_cast<std::size_t>(index.columns())),
+      values(static_cast<std::size_t>(index.columns())), rows(index.rows())
   {
     parallelFor(values.size(), [&](std::size_t f) { rankColumn(index, static_cast<int>(f)); });
   }
@@ -97,10 +96,9 @@ struct RankedFeatures
     if (static_cast<int>(heard.size()) < rows) distinct.push_back(0.0f);
     std::sort(distinct.begin(), distinct.end());
     distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
-    auto rankOf = [&distinct](float value)
-    {
-      return static_cast<std::uint16_t>(std::lower_bound(distinct.begin(), distinct.end(), value) -
-                                        distinct.begin());
+    auto rankOf = [&distinct](float value) {
+      const auto found = std::lower_bound(distinct.begin(), distinct.end(), value);
+      return static_cast<std::uint16_t>(found - distinct.begin());
     };
     std::uint16_t* out = rank.data() + static_cast<std::size_t>(f) * static_cast<std::size_t>(rows);
     std::fill(out, out + rows, rankOf(0.0f));
@@ -125,18 +123,12 @@ namespace
 class TreeGrower
 {
 public:
- TreeGrower(const RankedFeatures& ranked, const std::vector<int>& y, int label_count,
-            const ForestOptions& options, int active, unsigned seed)
-     : ranked_(ranked),
-       y_(y),
-       labels_(label_count),
-       options_(options),
-       active_(active),
-       rng_(seed),
-       parent_(label_count, 0),
-       right_(label_count, 0)
- {
- }
+  TreeGrower(const RankedFeatures& ranked, const std::vector<int>& y, int label_count,
+             const ForestOptions& options, int active, unsigned seed)
+    : ranked_(ranked), y_(y), labels_(label_count), options_(options), active_(active), rng_(seed),
+      parent_(label_count, 0), right_(label_count, 0)
+  {
+  }
 
   Tree grow()
   {
@@ -366,14 +358,11 @@ void WifiForest::train(const SignalIndex& features, const std::vector<int>& labe
   const RankedFeatures ranked(features);
   auto model = std::make_unique<Model>();
   model->trees.resize(static_cast<std::size_t>(options.trees));
-  parallelFor(model->trees.size(),
-              [&](std::size_t t)
-              {
-                TreeGrower grower(
-                    ranked, labels, label_count, options, active,
-                    static_cast<unsigned>(options.seed) * 7919u + static_cast<unsigned>(t));
-                model->trees[t] = grower.grow();
-              });
+  parallelFor(model->trees.size(), [&](std::size_t t) {
+    TreeGrower grower(ranked, labels, label_count, options, active,
+                      static_cast<unsigned>(options.seed) * 7919u + static_cast<unsigned>(t));
+    model->trees[t] = grower.grow();
+  });
   model_ = std::move(model);
   label_count_ = label_count;
 }

@@ -220,9 +220,10 @@ void GridModel::calibrate()
   {
     // A map smaller than the boundary disc: fall back to the plain nearest-scan distances.
     for (std::size_t i = 0; i < count; i += stride)
-      scores.push_back(distanceScore(feature_index_.nearest(
-                           feature_index_.queryOfRow(static_cast<int>(i)), 0.0f, k + 1)) *
-                       2.0);
+    {
+      const SparseQuery query = feature_index_.queryOfRow(static_cast<int>(i));
+      scores.push_back(2.0 * distanceScore(feature_index_.nearest(query, 0.0f, k + 1)));
+    }
   }
   threshold_ = quantile(scores, options_.overlap.boundary_quantile);
   std::vector<double> deviations;

@@ -467,8 +467,8 @@ TEST(Placement, NeighbourOffsetVarianceIsTheEdgesSpreadLessTheEstimatesOwn)
   adjacency = std::vector<std::vector<PlacementEdge>>(3);
   adjacency[1] = {{2, 1.0}};
   adjacency[2] = {{1, 1.0}};
-  EXPECT_EQ(neighbourOffsetVariance(own, adjacency),
-            kMinNeighbourOffsetVariance);  // spread below the estimates'
+  // The edge's spread (1) is below the estimates' own (1.0625): the floor.
+  EXPECT_EQ(neighbourOffsetVariance(own, adjacency), kMinNeighbourOffsetVariance);
 }
 
 TEST_F(PlacementTest, FusedPlacementUsesTheCachedOwnEstimates)
@@ -491,11 +491,8 @@ TEST_F(PlacementTest, FusedPlacementUsesTheCachedOwnEstimates)
   own[1].position = Eigen::Vector2d(15, 2);
   evidence[1].own = own[1];
   placed = placeVertices(evidence, adjacency, *model_, options);
-  EXPECT_LT(
-      (placed[0].position -
-       fuseWithNeighbours(0, own, adjacency, neighbourOffsetVariance(own, adjacency)).position)
-          .norm(),
-      1e-12);
+  const PlacementResult expected = fuseWithNeighbours(0, own, adjacency, neighbourOffsetVariance(own, adjacency));
+  EXPECT_LT((placed[0].position - expected.position).norm(), 1e-12);
 }
 
 TEST(Placement, RmaxIsMeanPlusThreeSigmaOfNeighbourDistances)

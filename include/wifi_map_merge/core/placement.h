@@ -13,12 +13,12 @@
 
 namespace wifi_map_merge
 {
-/// What placement needs of one vertex in one grid map.
+/// Where a vertex lies in a grid map's frame.
 struct PlacementResult
 {
   Eigen::Vector2d position = Eigen::Vector2d::Zero();
-  double sigma =
-      0.0;  ///< weighted spread of the regression's samples (fused: the fused std), metres
+  /// Metres: the weighted spread of the regression's scans (fused: the fused estimate's std).
+  double sigma = 0.0;
 };
 
 /// What placement needs of one vertex in one grid map.
@@ -110,8 +110,10 @@ struct RefinementOptions
   double distance_power = 0.0;  ///< of regressPosition
 };
 
-/// Places every vertex: aggregated regression, then Algorithm 3 until the mean move < epsilon.
-/// `active` (optional) restricts the work to those vertices, the others keeping `positions`.
+/// Places every vertex. kMixture: aggregated regression, then Algorithm 3 until the mean move
+/// < epsilon; kFusion: each own estimate (ownEstimate) fused with its neighbours'
+/// (fuseWithNeighbours). `active` (optional) restricts the work to those vertices, the others
+/// keeping `previous`.
 std::vector<PlacementResult> placeVertices(const std::vector<VertexEvidence>& evidence,
                                            const std::vector<std::vector<PlacementEdge>>& adjacency,
                                            const GridModel& model, const RefinementOptions& options,
