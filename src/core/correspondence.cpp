@@ -92,6 +92,7 @@ struct RankedFeatures
   {
     const auto& heard = index.postings(f);  // shifted values: 0 is unheard
     std::vector<float>& distinct = values[static_cast<std::size_t>(f)];
+    distinct.reserve(heard.size() + 1);
     for (const auto& [row, shifted] : heard) distinct.push_back(shifted);
     if (static_cast<int>(heard.size()) < rows) distinct.push_back(0.0f);
     std::sort(distinct.begin(), distinct.end());

@@ -547,17 +547,21 @@ TEST(Evaluation, CountsOverlapAndErrorsAgainstTruth)
 
 TEST(EngineOptions, ValidationNamesTheOptionToFix)
 {
+  // The message of the refusal ("" when validate() accepts).
+  auto refusal = [](const EngineOptions& options) {
+    try
+    {
+      options.validate();
+    }
+    catch (const std::invalid_argument& e)
+    {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
   EngineOptions o;
   o.clustering.max_diameter = -1;
-  try
-  {
-    o.validate();
-    FAIL();
-  }
-  catch (const std::invalid_argument& e)
-  {
-    EXPECT_NE(std::string(e.what()).find("max_diameter"), std::string::npos);
-  }
+  EXPECT_NE(refusal(o).find("max_diameter"), std::string::npos);
   o = EngineOptions();
   o.overlap.method = "nope";
   EXPECT_THROW(o.validate(), std::invalid_argument);
@@ -573,15 +577,7 @@ TEST(EngineOptions, ValidationNamesTheOptionToFix)
   EXPECT_EQ(EngineOptions::paper().refine_method, "mixture");
   o = EngineOptions();
   o.overlap.excess_cap_db = -1.0;
-  try
-  {
-    o.validate();
-    FAIL();
-  }
-  catch (const std::invalid_argument& e)
-  {
-    EXPECT_NE(std::string(e.what()).find("excess_cap_db"), std::string::npos);
-  }
+  EXPECT_NE(refusal(o).find("excess_cap_db"), std::string::npos);
   EXPECT_NO_THROW(EngineOptions::paper().validate());
   EXPECT_EQ(EngineOptions::paper().regression_distance_power, 0.0);
   EXPECT_FALSE(EngineOptions::paper().overlap.adapt_distance_weight);
