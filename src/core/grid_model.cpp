@@ -73,6 +73,7 @@ EngineOptions EngineOptions::paper()
   options.features.representation = Representation::kDbm;
   options.overlap.method = "svm";
   options.overlap.estimate_card_offset = false;
+  options.overlap.ignore_new_access_points = false;
   options.overlap.adapt_distance_weight = false;
   options.regression_distance_power = 0.0;
   options.refine_method = "mixture";

@@ -11,6 +11,7 @@
 #include <set>
 #include <stdexcept>
 #include <unordered_map>
+#include <unordered_set>
 
 namespace wifi_map_merge
 {
@@ -57,6 +58,8 @@ struct Merger::AppearanceState
   std::vector<char> placement_stale;
   std::vector<double> offsets;  ///< per grid map: dB added to this robot's readings
   std::vector<double> distance_weights;  ///< per grid map: GridModel::distanceWeight
+  /// per grid map: access points it never heard that this robot hears over most of it
+  std::vector<std::unordered_set<std::string>> new_access_points;
   std::size_t offsets_vertex_count = 0;
   bool offsets_stale = true;
   std::vector<int> unsettled;  ///< added or re-read vertices and ends of new edges since the last decision
@@ -247,6 +250,54 @@ void Merger::estimateCardOffsets(AppearanceState& state)
   }
 }
 
+void Merger::estimateNewAccessPoints(AppearanceState& state) const
+{
+  // A grid map is a survey of its day: access points installed since (or filtered out by the
+  // grid robot's scanner) are heard by the camera robot wherever the two overlap, and would
+  // count as excess on every vertex. An access point of an area the map does not cover is
+  // heard only near that area, by few of the vertices the map's own access points call inside.
+  constexpr std::size_t kMinQuiet = 20;
+  constexpr double kNewShare = 0.3;
+  state.new_access_points.assign(grid_models_.size(), {});
+  if (!options_.overlap.ignore_new_access_points) return;
+  const std::size_t stride = std::max<std::size_t>(1, state.vertices.size() / 300);
+  for (std::size_t m = 0; m < grid_models_.size(); ++m)
+  {
+    const GridModel& model = *grid_models_[m];
+    if (model.usesClassifier()) continue;
+    std::size_t quiet = 0;
+    std::unordered_map<std::string, std::size_t> heard_when_quiet;
+    for (std::size_t v = 0; v < state.vertices.size(); v += stride)
+    {
+      std::vector<WifiReading> known, unknown;
+      for (const WifiReading& reading : state.vertices[v].readings)
+        (model.accessPoints().find(reading.bssid) >= 0 ? known : unknown).push_back(reading);
+      // Far from the map a vertex hears few of its access points, all faint: "quiet" also
+      // needs most of what it hears to be known to the map.
+      if (known.size() <= unknown.size() || model.excessMargin(known, state.offsets[m]) <= 0.0)
+        continue;
+      ++quiet;
+      for (const WifiReading& reading : unknown) ++heard_when_quiet[reading.bssid];
+    }
+    if (quiet < kMinQuiet) continue;
+    for (const auto& [bssid, count] : heard_when_quiet)
+      if (static_cast<double>(count) >= kNewShare * static_cast<double>(quiet))
+        state.new_access_points[m].insert(bssid);
+  }
+}
+
+const std::vector<WifiReading>& Merger::readingsFor(const AppearanceState& state, std::size_t v,
+                                                    std::size_t m,
+                                                    std::vector<WifiReading>& buffer) const
+{
+  const std::vector<WifiReading>& readings = state.vertices[v].readings;
+  if (m >= state.new_access_points.size() || state.new_access_points[m].empty()) return readings;
+  buffer.clear();
+  for (const WifiReading& reading : readings)
+    if (!state.new_access_points[m].count(reading.bssid)) buffer.push_back(reading);
+  return buffer;
+}
+
 void Merger::estimateDistanceWeights(AppearanceState& state) const
 {
   // Signal distance and excess strength are two views of one question. On a robot whose
@@ -266,7 +317,8 @@ void Merger::estimateDistanceWeights(AppearanceState& state) const
     const std::size_t sampled = (state.vertices.size() + stride - 1) / stride;
     std::vector<char> near(sampled), quiet(sampled);  // distance, excess: inside
     parallelFor(sampled, [&](std::size_t s) {
-      const auto& readings = state.vertices[s * stride].readings;
+      std::vector<WifiReading> buffer;
+      const auto& readings = readingsFor(state, s * stride, m, buffer);
       float outside = 0.0f;
       const FeatureVector row = featureRow(readings, model.accessPoints(), features, &outside);
       near[s] = model.distanceMargin(model.nearest(row, outside, options_.overlap.neighbours)) > 0.0;
@@ -290,6 +342,7 @@ bool Merger::evaluate(AppearanceState& state)
   if (state.offsets_stale || grew || state.offsets.size() != grid_models_.size())
   {
     estimateCardOffsets(state);
+    estimateNewAccessPoints(state);
     estimateDistanceWeights(state);
     std::fill(state.evaluated.begin(), state.evaluated.end(), 0);
   }
@@ -314,12 +367,14 @@ void Merger::evaluateVertex(AppearanceState& state, std::size_t v) const
     FeatureOptions features = model.options().features;
     features.rssi_offset_db = state.offsets[m];
     MapEvidence& e = state.evidence[v][m];
-    e.row = featureRow(state.vertices[v].readings, model.accessPoints(), features, &e.outside_energy);
+    std::vector<WifiReading> buffer;
+    const std::vector<WifiReading>& readings = readingsFor(state, v, m, buffer);
+    e.row = featureRow(readings, model.accessPoints(), features, &e.outside_energy);
     // One k-NN search serves the overlap score and the regression.
     Neighbours nearest = model.nearest(e.row, e.outside_energy,
                                        std::max(options_.regression_neighbours, options_.overlap.neighbours));
     e.margin = model.usesClassifier() ? model.classifierDecision(e.row)
-                                      : model.overlapMargin(nearest, state.vertices[v].readings, state.offsets[m],
+                                      : model.overlapMargin(nearest, readings, state.offsets[m],
                                                             state.distance_weights[m]);
     nearest.scans.resize(std::min<std::size_t>(nearest.scans.size(), static_cast<std::size_t>(options_.regression_neighbours)));
     nearest.distances.resize(nearest.scans.size());
@@ -328,7 +383,7 @@ void Merger::evaluateVertex(AppearanceState& state, std::size_t v) const
       FeatureOptions dbm;
       dbm.representation = Representation::kDbm;
       dbm.rssi_offset_db = state.offsets[m];
-      const FeatureVector dbm_row = featureRow(state.vertices[v].readings, model.accessPoints(), dbm);
+      const FeatureVector dbm_row = featureRow(readings, model.accessPoints(), dbm);
       nearest = unionOfNeighbours(nearest, model.nearestInDbm(dbm_row, options_.regression_neighbours));
     }
     e.placement.neighbours = std::move(nearest);
@@ -606,6 +661,8 @@ std::vector<OverlapSummary> Merger::overlapSummaries() const
       s.card_offset_db[grid_models_[m]->name()] = state->offsets[m];
     for (std::size_t m = 0; m < state->distance_weights.size() && m < grid_models_.size(); ++m)
       s.distance_weight[grid_models_[m]->name()] = state->distance_weights[m];
+    for (std::size_t m = 0; m < state->new_access_points.size() && m < grid_models_.size(); ++m)
+      s.new_access_points[grid_models_[m]->name()] = state->new_access_points[m].size();
     s.mean_confidence = s.vertices ? confidence / static_cast<double>(s.vertices) : 0.0;
     summaries.push_back(s);
   }

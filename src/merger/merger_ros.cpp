@@ -102,6 +102,8 @@ EngineOptions loadEngine(const ros::NodeHandle& pnh)
   pnh.param("engine/refine", e.refine, e.refine);
   pnh.param("engine/refine_method", e.refine_method, e.refine_method);
   pnh.param("engine/card_offset", e.overlap.estimate_card_offset, e.overlap.estimate_card_offset);
+  pnh.param("engine/ignore_new_aps", e.overlap.ignore_new_access_points,
+            e.overlap.ignore_new_access_points);
   pnh.param("engine/distance_weight", e.overlap.adapt_distance_weight, e.overlap.adapt_distance_weight);
   pnh.param("engine/smoothing", e.overlap.graph_smoothing, e.overlap.graph_smoothing);
   pnh.param("engine/smoothing_strength", e.overlap.smoothing_strength,
@@ -698,6 +700,10 @@ void MergerRos::publishOverlap(const MergeSnapshot& snapshot)
       const auto offset = summary->card_offset_db.find(grid);
       if (offset != summary->card_offset_db.end())
         status.values.push_back(keyValue("card offset dB " + grid, std::to_string(offset->second)));
+      const auto added = summary->new_access_points.find(grid);
+      if (added != summary->new_access_points.end())
+        status.values.push_back(
+            keyValue("new access points ignored " + grid, std::to_string(added->second)));
     }
     status.values.push_back(keyValue("outside", std::to_string(summary->vertices_outside)));
     status.values.push_back(keyValue("mean confidence", std::to_string(summary->mean_confidence)));

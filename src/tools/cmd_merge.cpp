@@ -49,6 +49,9 @@ int runMerge(const CommandArgs& args)
       std::cerr << ", " << count << " in '" << grid << "'";
       const auto offset = s.card_offset_db.find(grid);
       if (offset != s.card_offset_db.end()) std::cerr << " (card offset " << offset->second << " dB)";
+      const auto added = s.new_access_points.find(grid);
+      if (added != s.new_access_points.end() && added->second > 0)
+        std::cerr << " (" << added->second << " access points new to it ignored)";
     }
     std::cerr << ", " << s.vertices_outside << " outside every grid map\n";
     for (const auto& [grid, count] : s.vertices_in)

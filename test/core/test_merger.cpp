@@ -2,8 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <map>
 #include <functional>
+#include <map>
+#include <set>
+#include <tuple>
 
 #include "synthetic_radio.h"
 #include "wifi_map_merge/core/merger.h"
@@ -125,6 +127,55 @@ TEST(Merger, DistanceLosesItsWeightOnARobotWhereItContradictsTheExcessScore)
   without.merge();
   EXPECT_EQ(without.overlapSummaries()[0].distance_weight.at("a"), 1.0);
   EXPECT_LT(without.overlapSummaries()[0].vertices_in["a"], 25u) << "the drifted robot was easy";
+}
+
+// Access points installed after the grid robot's survey: the camera robot hears four of them
+// everywhere, loud. They are ignored (most vertices the map's own access points call inside
+// hear them); those far beyond the map's end, which it never heard either but only the
+// vertices near them hear, still count against those vertices.
+TEST(Merger, AccessPointsNewSinceTheSurveyAreIgnoredAndThoseOfUnmappedAreasAreNot)
+{
+  test::SyntheticRadio radio(-5, 100, -5, 8, 5.0, 11);
+  const GridWifiMap grid = radio.gridMap("a", 0, 20, 0, 3);
+  auto points = segment({2, 1.5}, {18, 1.5}, 30);  // inside
+  const auto far = segment({75, 1.5}, {95, 1.5}, 20);
+  points.insert(points.end(), far.begin(), far.end());
+  AppearanceMap camera = radio.chain("cam", points);
+  std::set<std::string> surveyed, unmapped;
+  for (const GridScan& scan : grid.scans)
+    for (const WifiReading& r : scan.readings) surveyed.insert(r.bssid);
+  for (const AppearanceVertex& v : camera.vertices)
+    for (const WifiReading& r : v.readings)
+      if (!surveyed.count(r.bssid)) unmapped.insert(r.bssid);
+  ASSERT_FALSE(unmapped.empty()) << "the far vertices must hear access points the map never heard";
+  for (AppearanceVertex& v : camera.vertices)
+    for (int i = 0; i < 4; ++i)
+      v.readings.push_back({"0a:00:00:00:00:0" + std::to_string(i), -55.0});
+  // And one of an unmapped area just past the map's end, faintly heard by its last vertices.
+  for (VertexId id = 25; id < 30; ++id)
+    camera.vertices[id].readings.push_back({"0b:00:00:00:00:00", -85.0});
+
+  auto run = [&](bool ignore_new) {
+    EngineOptions options = fastOptions();
+    options.overlap.ignore_new_access_points = ignore_new;
+    Merger merger(options);
+    merger.setGridMap(grid);
+    merger.addAppearanceMap(camera);
+    merger.merge();
+    int inside_right = 0, outside_right = 0;
+    for (const VertexPlacement& p : merger.placements())
+      (p.id < 30 ? inside_right : outside_right) += p.placed() == (p.id < 30);
+    return std::make_tuple(merger.overlapSummaries()[0].new_access_points.at("a"), inside_right,
+                           outside_right);
+  };
+  const auto [ignored, inside_right, outside_right] = run(true);
+  EXPECT_EQ(ignored, 4u);
+  EXPECT_GE(inside_right, 27) << "of 30";
+  EXPECT_GE(outside_right, 19) << "of 20";
+  const auto [kept, inside_kept, outside_kept] = run(false);
+  EXPECT_EQ(kept, 0u);
+  EXPECT_LT(inside_kept, 15) << "the new access points were no obstacle";
+  EXPECT_GE(outside_kept, 19);
 }
 
 TEST(GridModel, DistanceWeightFallsLinearlyBetweenTheRates)

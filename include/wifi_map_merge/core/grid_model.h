@@ -38,6 +38,10 @@ struct OverlapOptions
   double excess_cap_db = 4.0;
   double excess_quantile = 0.97;     ///< of the boundary scans' excess: the threshold
   bool estimate_card_offset = true;
+  /// Ignore an access point the grid robot never heard that most of the vertices its known
+  /// access points call inside do hear: installed after the survey, not a sign of being
+  /// elsewhere (an access point of an unmapped area is heard only near that area).
+  bool ignore_new_access_points = true;
   /// Weigh the distance margin down for a robot on whose vertices it often contradicts the
   /// excess score (another phone, another day, access points gone: far in signal space even
   /// where it overlaps, while never louder than the map).

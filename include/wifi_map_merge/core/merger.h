@@ -23,6 +23,8 @@ struct OverlapSummary
   std::size_t vertices_outside = 0;
   std::map<std::string, double> card_offset_db;    ///< grid map -> estimated card offset
   std::map<std::string, double> distance_weight;   ///< grid map -> the distance margin's weight
+  std::map<std::string, std::size_t>
+      new_access_points;  ///< grid map -> access points ignored as new
   double mean_confidence = 0.0;
 };
 
@@ -73,7 +75,12 @@ private:
   /// Evaluates the vertices not evaluated yet; true when that was all of them.
   bool evaluate(AppearanceState& state);
   void estimateCardOffsets(AppearanceState& state);
+  void estimateNewAccessPoints(AppearanceState& state) const;
   void estimateDistanceWeights(AppearanceState& state) const;
+  /// A vertex's readings as grid map m judges them: without the access points new to it.
+  const std::vector<WifiReading>& readingsFor(const AppearanceState& state, std::size_t v,
+                                              std::size_t m,
+                                              std::vector<WifiReading>& buffer) const;
   /// One vertex's evidence in every grid map; safe to run for several vertices at once.
   void evaluateVertex(AppearanceState& state, std::size_t v) const;
   /// The labels by ICM: over everything, or from the unsettled vertices outwards.
