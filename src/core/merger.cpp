@@ -58,7 +58,7 @@ struct Merger::AppearanceState
   std::vector<char> placement_stale;
   std::vector<double> offsets;  ///< per grid map: dB added to this robot's readings
   std::vector<double> distance_weights;  ///< per grid map: GridModel::distanceWeight
-  /// per grid map: access points it never heard that this robot hears over most of it
+  /// per grid map: access points it never heard that this robot hears where the two overlap
   std::vector<std::unordered_set<std::string>> new_access_points;
   std::size_t offsets_vertex_count = 0;
   bool offsets_stale = true;

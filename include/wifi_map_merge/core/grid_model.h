@@ -38,8 +38,8 @@ struct OverlapOptions
   double excess_cap_db = 4.0;
   double excess_quantile = 0.97;     ///< of the boundary scans' excess: the threshold
   bool estimate_card_offset = true;
-  /// Ignore an access point the grid robot never heard that most of the vertices its known
-  /// access points call inside do hear: installed after the survey, not a sign of being
+  /// Ignore an access point the grid robot never heard that at least 30 % of the vertices its
+  /// known access points call inside do hear: installed after the survey, not a sign of being
   /// elsewhere (an access point of an unmapped area is heard only near that area).
   bool ignore_new_access_points = true;
   /// Weigh the distance margin down for a robot on whose vertices it often contradicts the
