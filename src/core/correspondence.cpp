@@ -70,43 +70,56 @@ int leafLabel(const Tree& tree, const float* row)
 }
 }  // namespace
 
+/// Each column's distinct values, ascending, from the index's postings (shifted: 0 is
+/// unheard); the rows that did not hear an access point share the value 0.
+std::vector<std::vector<float>> distinctValues(const SignalIndex& index)
+{
+  std::vector<std::vector<float>> values(static_cast<std::size_t>(index.columns()));
+  parallelFor(values.size(), [&](std::size_t f) {
+    const auto& heard = index.postings(static_cast<int>(f));
+    std::vector<float>& distinct = values[f];
+    distinct.reserve(heard.size() + 1);
+    for (const auto& [row, shifted] : heard) distinct.push_back(shifted);
+    if (static_cast<int>(heard.size()) < index.rows()) distinct.push_back(0.0f);
+    std::sort(distinct.begin(), distinct.end());
+    distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  });
+  return values;
+}
+
 /// Each feature's values replaced by their rank among the column's distinct values: WiFi
 /// readings take few distinct values, so nodes sort their samples by counting. Stored
 /// column by column: a node reads one feature for all its samples. Ranked straight from the
-/// index's postings: the rows that did not hear an access point share one rank, and no dense
-/// copy of the features is made (3 GB at 100x the paper's size).
+/// index's postings, so no dense copy of the features is made (3 GB at 100x the paper's
+/// size); `Rank` is the narrowest type that holds every column's ranks (one byte for dBm
+/// readings, at most 121 distinct values: 0.75 GB of ranks at 100x instead of 1.5 GB).
+template <typename Rank>
 struct RankedFeatures
 {
-  std::vector<std::uint16_t> rank;          ///< column-major
-  std::vector<std::vector<float>> values;   ///< per column: distinct values, ascending
+  std::vector<Rank> rank;                  ///< column-major
+  std::vector<std::vector<float>> values;  ///< per column: distinct values, ascending
   int rows = 0;
 
-  explicit RankedFeatures(const SignalIndex& index)
+  RankedFeatures(const SignalIndex& index, std::vector<std::vector<float>> distinct)
     : rank(static_cast<std::size_t>(index.rows()) * static_cast<std::size_t>(index.columns())),
-      values(static_cast<std::size_t>(index.columns())), rows(index.rows())
+      values(std::move(distinct)), rows(index.rows())
   {
     parallelFor(values.size(), [&](std::size_t f) { rankColumn(index, static_cast<int>(f)); });
   }
 
   void rankColumn(const SignalIndex& index, int f)
   {
-    const auto& heard = index.postings(f);  // shifted values: 0 is unheard
     std::vector<float>& distinct = values[static_cast<std::size_t>(f)];
-    distinct.reserve(heard.size() + 1);
-    for (const auto& [row, shifted] : heard) distinct.push_back(shifted);
-    if (static_cast<int>(heard.size()) < rows) distinct.push_back(0.0f);
-    std::sort(distinct.begin(), distinct.end());
-    distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
     auto rankOf = [&distinct](float value) {
       const auto found = std::lower_bound(distinct.begin(), distinct.end(), value);
-      return static_cast<std::uint16_t>(found - distinct.begin());
+      return static_cast<Rank>(found - distinct.begin());
     };
-    std::uint16_t* out = rank.data() + static_cast<std::size_t>(f) * static_cast<std::size_t>(rows);
+    Rank* out = rank.data() + static_cast<std::size_t>(f) * static_cast<std::size_t>(rows);
     std::fill(out, out + rows, rankOf(0.0f));
-    for (const auto& [row, shifted] : heard) out[row] = rankOf(shifted);
+    for (const auto& [row, shifted] : index.postings(f)) out[row] = rankOf(shifted);
     for (float& value : distinct) value += index.unheard();
   }
-  const std::uint16_t* column(int f) const
+  const Rank* column(int f) const
   {
     return rank.data() + static_cast<std::size_t>(f) * static_cast<std::size_t>(rows);
   }
@@ -121,10 +134,11 @@ struct WifiForest::Model
 namespace
 {
 /// Grows one tree; all scratch space is per call so trees grow in parallel.
+template <typename Rank>
 class TreeGrower
 {
 public:
-  TreeGrower(const RankedFeatures& ranked, const std::vector<int>& y, int label_count,
+  TreeGrower(const RankedFeatures<Rank>& ranked, const std::vector<int>& y, int label_count,
              const ForestOptions& options, int active, unsigned seed)
     : ranked_(ranked), y_(y), labels_(label_count), options_(options), active_(active), rng_(seed),
       parent_(label_count, 0), right_(label_count, 0)
@@ -195,8 +209,8 @@ private:
 
   bool isConstant(const std::vector<int>& s, int begin, int end, int f) const
   {
-    const std::uint16_t* column = ranked_.column(f);
-    const std::uint16_t first = column[s[begin]];
+    const Rank* column = ranked_.column(f);
+    const Rank first = column[s[begin]];
     for (int i = begin + 1; i < end; ++i)
       if (column[s[i]] != first) return false;
     return true;
@@ -209,7 +223,7 @@ private:
   {
     const int n = end - begin;
     const int distinct = static_cast<int>(ranked_.values[f].size());
-    const std::uint16_t* column = ranked_.column(f);
+    const Rank* column = ranked_.column(f);
     order_.clear();
     if (8 * n <= distinct)  // a small node: sorting beats counting over every distinct value
     {
@@ -321,7 +335,7 @@ private:
     if (best_score <= parent_score + 1e-12) best_feature = -1;
   }
 
-  const RankedFeatures& ranked_;
+  const RankedFeatures<Rank>& ranked_;
   const std::vector<int>& y_;
   int labels_;
   const ForestOptions& options_;
@@ -332,6 +346,21 @@ private:
   std::vector<int> bin_start_;
   Tree tree_;
 };
+}  // namespace
+
+namespace
+{
+template <typename Rank>
+void growTrees(const RankedFeatures<Rank>& ranked, const std::vector<int>& labels, int label_count,
+               const ForestOptions& options, std::vector<Tree>& trees)
+{
+  const int active = std::max(0, options.active_variables);
+  parallelFor(trees.size(), [&](std::size_t t) {
+    const unsigned seed = static_cast<unsigned>(options.seed) * 7919u + static_cast<unsigned>(t);
+    TreeGrower<Rank> grower(ranked, labels, label_count, options, active, seed);
+    trees[t] = grower.grow();
+  });
+}
 }  // namespace
 
 WifiForest::WifiForest() = default;
@@ -355,15 +384,22 @@ void WifiForest::train(const SignalIndex& features, const std::vector<int>& labe
   if (options.trees < 1) throw std::invalid_argument("forest: trees must be >= 1");
   for (const int label : labels)
     if (label < 0 || label >= label_count) throw std::invalid_argument("forest: label out of range");
-  const int active = std::max(0, options.active_variables);
-  const RankedFeatures ranked(features);
+  std::vector<std::vector<float>> distinct = distinctValues(features);
+  std::size_t most = 0;
+  for (const auto& column : distinct) most = std::max(most, column.size());
   auto model = std::make_unique<Model>();
   model->trees.resize(static_cast<std::size_t>(options.trees));
-  parallelFor(model->trees.size(), [&](std::size_t t) {
-    TreeGrower grower(ranked, labels, label_count, options, active,
-                      static_cast<unsigned>(options.seed) * 7919u + static_cast<unsigned>(t));
-    model->trees[t] = grower.grow();
-  });
+  auto grow = [&](auto narrowest) {
+    using Rank = decltype(narrowest);
+    growTrees(RankedFeatures<Rank>(features, std::move(distinct)), labels, label_count, options,
+              model->trees);
+  };
+  if (most <= 1u << 8)
+    grow(std::uint8_t{});
+  else if (most <= 1u << 16)
+    grow(std::uint16_t{});
+  else
+    grow(std::uint32_t{});
   model_ = std::move(model);
   label_count_ = label_count;
 }

@@ -292,6 +292,29 @@ TEST(Forest, SparseRowsGrowTheSameTreesAsTheDenseMatrix)
   EXPECT_GT(a.rowwise().maxCoeff().mean(), 0.5f);  // the trees did learn something
 }
 
+// Ranks are stored in the narrowest type that holds them: one byte for WiFi readings, more for
+// a column with more distinct values than 16 bits count, which must not wrap around.
+TEST(Forest, RanksAColumnWithMoreDistinctValuesThanSixteenBitsHold)
+{
+  const int rows = 70000;
+  FeatureMatrix features(rows, 1);
+  std::vector<int> labels;
+  for (int r = 0; r < rows; ++r)
+  {
+    features(r, 0) = static_cast<float>(r);
+    labels.push_back(r >= 50000 ? 1 : 0);
+  }
+  ForestOptions options;
+  options.trees = 5;
+  WifiForest forest;
+  forest.train(features, labels, 2, options);
+  FeatureMatrix queries(7, 1);
+  queries << 1000, 30000, 49900, 50100, 60000, 66000, 69000;
+  const Eigen::MatrixXf votes = forest.voteDistribution(queries);
+  for (int q = 0; q < 7; ++q)
+    EXPECT_EQ(votes(q, 1), q < 3 ? 0.0f : 1.0f) << "query " << queries(q, 0);
+}
+
 // --- overlap score -----------------------------------------------------------------------------
 
 TEST(Overlap, ExcessSumsEachReadingAboveTheLoudestHeardLessTheToleranceAndAtMostTheCap)
