@@ -2,7 +2,7 @@
 # `make bench`: speed, memory and accuracy of the engine and the components, written to
 # out/bench/ (summary.txt and the figures). Timings belong here, never in tests.
 # WMM_BENCH_QUICK=1 skips the slow parts (10x size, Fig. 3 with 50 repetitions);
-# WMM_BENCH_SIZES="10 100" adds 100x the paper's size (about 5 minutes and 12 GB here).
+# WMM_BENCH_SIZES="10 100" adds 100x the paper's size (about 5 minutes and 3 GB here).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 out=${BENCH_OUT:-$root/out/bench}
