@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <tuple>
+#include <utility>
 
 #include "wifi_map_merge/core/parallel.h"
 
@@ -28,6 +30,17 @@ double quantile(std::vector<double> values, double q)
   const std::size_t low = static_cast<std::size_t>(std::floor(position));
   const std::size_t high = std::min(low + 1, values.size() - 1);
   return values[low] + (position - static_cast<double>(low)) * (values[high] - values[low]);
+}
+
+/// A calibrated threshold (the q-quantile of what the map's boundary looks like) and spread
+/// (the values' median absolute deviation from it, at least `floor`).
+std::pair<double, double> thresholdAndSpread(const std::vector<double>& values, double q,
+                                             double floor)
+{
+  const double threshold = quantile(values, q);
+  std::vector<double> deviations;
+  for (const double v : values) deviations.push_back(std::abs(v - threshold));
+  return {threshold, std::max(median(deviations), floor)};
 }
 
 void require(bool condition, const std::string& message)
@@ -63,6 +76,11 @@ void EngineOptions::validate() const
   require(overlap.excess_tolerance_db >= 0.0, "option excess_tolerance_db must be >= 0");
   require(overlap.excess_cap_db >= 0.0,
           "option excess_cap_db (--excess-cap) must be >= 0 (0: no cap)");
+  require(overlap.deficit_strong_dbm >= -100.0 && overlap.deficit_strong_dbm <= 0.0,
+          "option deficit_strong_dbm must be in [-100, 0]");
+  require(overlap.deficit_tolerance_db >= 0.0, "option deficit_tolerance_db must be >= 0");
+  require(overlap.deficit_quantile > 0.0 && overlap.deficit_quantile < 1.0,
+          "option deficit_quantile must be in (0, 1)");
   require(overlap.smoothing_strength >= 0.0, "option smoothing_strength must be >= 0");
   if (overlap.method != "calibrated") makeOneClassClassifier(overlap.method);  // throws if unknown
 }
@@ -74,6 +92,7 @@ EngineOptions EngineOptions::paper()
   options.overlap.method = "svm";
   options.overlap.estimate_card_offset = false;
   options.overlap.ignore_new_access_points = false;
+  options.overlap.deficit = false;
   options.overlap.adapt_distance_weight = false;
   options.regression_distance_power = 0.0;
   options.refine_method = "mixture";
@@ -201,35 +220,53 @@ void GridModel::calibrate()
   std::vector<std::size_t> samples;
   for (std::size_t i = 0; i < count; i += stride) samples.push_back(i);
   calibrateExcess(samples);
-  std::vector<double> sample_scores(samples.size(), -1.0);  // -1: too few scans that far
+  // -1: too few scans that far
+  std::vector<double> sample_scores(samples.size(), -1.0), sample_deficits(samples.size(), -1.0);
   parallelFor(samples.size(), [&](std::size_t s) {
     const std::size_t i = samples[s];
-    std::vector<float> d2, far;
+    std::vector<float> d2;
     feature_index_.squaredDistances(feature_index_.queryOfRow(static_cast<int>(i)), 0.0f, d2);
+    std::vector<std::pair<float, int>> far;
     for (std::size_t j = 0; j < count; ++j)
-      if ((positions_[j] - positions_[i]).squaredNorm() >= radius2) far.push_back(d2[j]);
+      if ((positions_[j] - positions_[i]).squaredNorm() >= radius2)
+        far.emplace_back(d2[j], static_cast<int>(j));
     if (static_cast<int>(far.size()) < k) return;
     std::partial_sort(far.begin(), far.begin() + k, far.end());
     double sum = 0.0;
-    for (int j = 0; j < k; ++j) sum += std::sqrt(far[j]);
+    std::vector<int> nearest_far;
+    for (int j = 0; j < k; ++j)
+    {
+      sum += std::sqrt(far[static_cast<std::size_t>(j)].first);
+      nearest_far.push_back(far[static_cast<std::size_t>(j)].second);
+    }
     sample_scores[s] = sum / k;
+    sample_deficits[s] = deficitOf(rssi_index_.row(static_cast<int>(i)), nearest_far);
   });
-  std::vector<double> scores;
-  for (const double score : sample_scores)
-    if (score >= 0.0) scores.push_back(score);
+  std::vector<double> scores, deficits;
+  for (std::size_t s = 0; s < samples.size(); ++s)
+    if (sample_scores[s] >= 0.0)
+    {
+      scores.push_back(sample_scores[s]);
+      deficits.push_back(sample_deficits[s]);
+    }
   if (scores.empty())
   {
-    // A map smaller than the boundary disc: fall back to the plain nearest-scan distances.
+    // A map smaller than the boundary disc: fall back to the plain nearest scans but itself.
     for (std::size_t i = 0; i < count; i += stride)
     {
       const SparseQuery query = feature_index_.queryOfRow(static_cast<int>(i));
-      scores.push_back(2.0 * distanceScore(feature_index_.nearest(query, 0.0f, k + 1)));
+      const Neighbours nearest = feature_index_.nearest(query, 0.0f, k + 1);
+      scores.push_back(2.0 * distanceScore(nearest));
+      std::vector<int> others;
+      for (const int scan : nearest.scans)
+        if (scan != static_cast<int>(i)) others.push_back(scan);
+      deficits.push_back(deficitOf(rssi_index_.row(static_cast<int>(i)), others));
     }
   }
-  threshold_ = quantile(scores, options_.overlap.boundary_quantile);
-  std::vector<double> deviations;
-  for (const double s : scores) deviations.push_back(std::abs(s - threshold_));
-  spread_ = std::max(median(deviations), 1e-6);
+  std::tie(threshold_, spread_) =
+      thresholdAndSpread(scores, options_.overlap.boundary_quantile, 1e-6);
+  std::tie(deficit_threshold_, deficit_spread_) =
+      thresholdAndSpread(deficits, options_.overlap.deficit_quantile, 1.0);
 }
 
 void GridModel::calibrateExcess(const std::vector<std::size_t>& samples)
@@ -259,10 +296,52 @@ void GridModel::calibrateExcess(const std::vector<std::size_t>& samples)
   for (const double excess : sample_excesses)
     if (excess >= 0.0) excesses.push_back(excess);
   if (excesses.empty()) excesses.push_back(1.0);  // a map smaller than the boundary disc
-  excess_threshold_ = quantile(excesses, options_.overlap.excess_quantile);
-  std::vector<double> deviations;
-  for (const double e : excesses) deviations.push_back(std::abs(e - excess_threshold_));
-  excess_spread_ = std::max(median(deviations), 1.0);
+  std::tie(excess_threshold_, excess_spread_) =
+      thresholdAndSpread(excesses, options_.overlap.excess_quantile, 1.0);
+}
+
+double GridModel::deficitOf(const std::vector<std::pair<int, float>>& heard,
+                            const std::vector<int>& scans) const
+{
+  const float strong =
+      static_cast<float>(options_.overlap.deficit_strong_dbm - kUnheardRssi);  // shifted
+  const double tolerance = options_.overlap.deficit_tolerance_db;
+  const double cap = options_.overlap.excess_cap_db;
+  double total = 0.0;
+  for (const int scan : scans)
+    for (const auto& [column, value] : rssi_index_.row(scan))
+    {
+      if (value < strong) continue;
+      const auto found =
+          std::lower_bound(heard.begin(), heard.end(), std::make_pair(column, -1.0f));
+      const float mine = found != heard.end() && found->first == column ? found->second : 0.0f;
+      const double term = std::max(0.0, static_cast<double>(value - mine) - tolerance);
+      total += cap > 0.0 ? std::min(term, cap) : term;
+    }
+  return scans.empty() ? 0.0 : total / static_cast<double>(scans.size());
+}
+
+double GridModel::deficitStrength(const Neighbours& nearest,
+                                  const std::vector<WifiReading>& readings, double offset_db) const
+{
+  std::vector<std::pair<int, float>> heard;
+  for (const WifiReading& reading : readings)
+  {
+    const int column = access_points_.find(reading.bssid);
+    if (column >= 0)
+      heard.emplace_back(column, static_cast<float>(reading.rssi + offset_db - kUnheardRssi));
+  }
+  std::sort(heard.begin(), heard.end());
+  const std::size_t k = std::min<std::size_t>(
+      nearest.scans.size(), static_cast<std::size_t>(options_.overlap.neighbours));
+  return deficitOf(
+      heard, std::vector<int>(nearest.scans.begin(), nearest.scans.begin() + static_cast<long>(k)));
+}
+
+double GridModel::deficitMargin(const Neighbours& nearest, const std::vector<WifiReading>& readings,
+                                double offset_db) const
+{
+  return (deficit_threshold_ - deficitStrength(nearest, readings, offset_db)) / deficit_spread_;
 }
 
 double GridModel::excessStrength(const std::vector<WifiReading>& readings, double offset_db) const
@@ -305,7 +384,11 @@ double GridModel::overlapMargin(const Neighbours& nearest, const std::vector<Wif
   const std::string& score = options_.overlap.score;
   if (score == "distance") return distanceMargin(nearest);
   if (score == "excess") return excessMargin(readings, offset_db);
-  return (distance_weight * distanceMargin(nearest) + excessMargin(readings, offset_db)) / (distance_weight + 1.0);
+  const double excess = excessMargin(readings, offset_db);
+  if (!options_.overlap.deficit)
+    return (distance_weight * distanceMargin(nearest) + excess) / (distance_weight + 1.0);
+  const double distance = distanceMargin(nearest) + deficitMargin(nearest, readings, offset_db);
+  return (distance_weight * distance + excess) / (2.0 * distance_weight + 1.0);
 }
 
 double GridModel::classifierDecision(const FeatureVector& row) const

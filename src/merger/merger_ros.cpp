@@ -105,6 +105,7 @@ EngineOptions loadEngine(const ros::NodeHandle& pnh)
   pnh.param("engine/ignore_new_aps", e.overlap.ignore_new_access_points,
             e.overlap.ignore_new_access_points);
   pnh.param("engine/distance_weight", e.overlap.adapt_distance_weight, e.overlap.adapt_distance_weight);
+  pnh.param("engine/deficit", e.overlap.deficit, e.overlap.deficit);
   pnh.param("engine/smoothing", e.overlap.graph_smoothing, e.overlap.graph_smoothing);
   pnh.param("engine/smoothing_strength", e.overlap.smoothing_strength,
             e.overlap.smoothing_strength);

@@ -343,6 +343,49 @@ TEST(Overlap, ExcessSumsEachReadingAboveTheLoudestHeardLessTheToleranceAndAtMost
   EXPECT_NEAR(GridModel::train(map, options)->excessStrength(query, 0.0), 4.0 + 0.0 + 4.0, 1e-9);
 }
 
+// The nearest scans heard aa and cc strongly (-60, -70 dBm) and bb weakly (-85: not counted,
+// a weaker card may miss it). A vertex that does not hear cc falls 30 dB short of it.
+TEST(Overlap, DeficitCountsStrongAccessPointsOfTheNearestScansHeardWeakerLessTheTolerance)
+{
+  GridWifiMap map;
+  map.name = "a";
+  for (int i = 0; i < 12; ++i)
+  {
+    GridScan scan;
+    scan.position = Eigen::Vector2d(i, 0.0);
+    scan.readings = {{"aa", -60.0}, {"bb", -85.0}, {"cc", -70.0}};
+    map.scans.push_back(scan);
+  }
+  EngineOptions options;
+  options.forest.trees = 5;
+  options.overlap.excess_cap_db = 0.0;  // no cap
+  Neighbours nearest;
+  nearest.scans = {0, 1, 2, 3};  // the first options.overlap.neighbours (3) count
+  nearest.distances = {0.0f, 0.0f, 0.0f, 0.0f};
+  const auto model = GridModel::train(map, options);
+  EXPECT_NEAR(model->deficitStrength(nearest, {{"aa", -60.0}}, 0.0), 30.0 - 5.0, 1e-6);
+  EXPECT_NEAR(model->deficitStrength(nearest, {{"aa", -60.0}, {"cc", -80.0}}, 0.0), 10.0 - 5.0,
+              1e-6);
+  EXPECT_NEAR(model->deficitStrength(nearest, {{"aa", -60.0}, {"cc", -80.0}}, 3.0), 7.0 - 5.0,
+              1e-6);
+  EXPECT_NEAR(model->deficitStrength(nearest, {{"aa", -64.0}, {"cc", -73.0}}, 0.0), 0.0, 1e-6);
+  options.overlap.excess_cap_db = 4.0;
+  EXPECT_NEAR(GridModel::train(map, options)->deficitStrength(nearest, {{"aa", -70.0}}, 0.0),
+              4.0 + 4.0, 1e-6);
+
+  // The combined margin: the deficit carries the distance's weight.
+  const std::vector<WifiReading> vertex = {{"aa", -66.0}, {"cc", -70.0}};
+  const double d = model->distanceMargin(nearest), e = model->excessMargin(vertex, 0.0),
+               f = model->deficitMargin(nearest, vertex, 0.0);
+  EXPECT_NEAR(model->overlapMargin(nearest, vertex, 0.0, 0.5), (0.5 * (d + f) + e) / 2.0, 1e-9);
+  EXPECT_NEAR(model->overlapMargin(nearest, vertex, 0.0, 0.0), e, 1e-9);
+  options.overlap.deficit = false;
+  const auto without = GridModel::train(map, options);
+  EXPECT_NEAR(without->overlapMargin(nearest, vertex, 0.0, 0.5),
+              (0.5 * without->distanceMargin(nearest) + without->excessMargin(vertex, 0.0)) / 1.5,
+              1e-9);
+}
+
 // --- placement ---------------------------------------------------------------------------------
 
 class PlacementTest : public ::testing::Test
@@ -601,6 +644,16 @@ TEST(EngineOptions, ValidationNamesTheOptionToFix)
   o = EngineOptions();
   o.overlap.excess_cap_db = -1.0;
   EXPECT_NE(refusal(o).find("excess_cap_db"), std::string::npos);
+  o = EngineOptions();
+  o.overlap.deficit_strong_dbm = 5.0;
+  EXPECT_NE(refusal(o).find("deficit_strong_dbm"), std::string::npos);
+  o = EngineOptions();
+  o.overlap.deficit_tolerance_db = -1.0;
+  EXPECT_NE(refusal(o).find("deficit_tolerance_db"), std::string::npos);
+  o = EngineOptions();
+  o.overlap.deficit_quantile = 1.0;
+  EXPECT_NE(refusal(o).find("deficit_quantile"), std::string::npos);
+  EXPECT_FALSE(EngineOptions::paper().overlap.deficit);
   EXPECT_NO_THROW(EngineOptions::paper().validate());
   EXPECT_EQ(EngineOptions::paper().regression_distance_power, 0.0);
   EXPECT_FALSE(EngineOptions::paper().overlap.adapt_distance_weight);

@@ -37,6 +37,15 @@ struct OverlapOptions
   /// a phone's odd antenna) says little; leaving the map makes many of them louder at once.
   double excess_cap_db = 4.0;
   double excess_quantile = 0.97;     ///< of the boundary scans' excess: the threshold
+  /// Also score the *deficit* ("combined" only, with the distance's weight): access points the
+  /// nearest grid scans heard at deficit_strong_dbm or louder that the vertex hears more than
+  /// deficit_tolerance_db weaker or not at all, at most excess_cap_db counted per access point.
+  /// Any card hears a strong access point, so this is the part of the signal distance that
+  /// says "elsewhere"; at a doorway or a corridor's end a vertex hears everything the map did.
+  bool deficit = true;
+  double deficit_strong_dbm = -80.0;
+  double deficit_tolerance_db = 5.0;
+  double deficit_quantile = 0.9;  ///< of the boundary scans' deficit: the threshold
   bool estimate_card_offset = true;
   /// Ignore an access point the grid robot never heard that at least 30 % of the vertices its
   /// known access points call inside do hear: installed after the survey, not a sign of being
@@ -127,12 +136,20 @@ public:
 
   /// Calibrated overlap margin: > 0 inside, in units of the calibration spread.
   /// `nearest`: the query's nearest scans (at least options().overlap.neighbours of them);
-  /// `distance_weight` in [0, 1]: the distance margin's weight against the excess margin's 1.
+  /// `distance_weight` in [0, 1]: the distance (and deficit) margin's weight against the
+  /// excess margin's 1.
   double overlapMargin(const Neighbours& nearest, const std::vector<WifiReading>& readings, double offset_db,
                        double distance_weight = 1.0) const;
-  /// The two parts of the calibrated margin: signal distance to the nearest scans, and excess.
+  /// The parts of the calibrated margin: signal distance to the nearest scans, excess, deficit.
   double distanceMargin(const Neighbours& nearest) const;
   double excessMargin(const std::vector<WifiReading>& readings, double offset_db) const;
+  double deficitMargin(const Neighbours& nearest, const std::vector<WifiReading>& readings,
+                       double offset_db) const;
+  /// Mean over the first options().overlap.neighbours of `nearest` of the dB by which the
+  /// readings fall short of each access point the scan heard strongly, less the tolerance,
+  /// each term at most the excess cap.
+  double deficitStrength(const Neighbours& nearest, const std::vector<WifiReading>& readings,
+                         double offset_db) const;
   /// The distance margin's weight for a robot on whose contested vertices (one part says
   /// inside) the two parts disagree at `rate`: 1 up to kAgreeingRate, 0 from kDisagreeingRate.
   static double distanceWeight(double rate);
@@ -154,6 +171,9 @@ private:
   GridModel() = default;
   void calibrate();
   void calibrateExcess(const std::vector<std::size_t>& samples);
+  /// deficitStrength for readings given as (column, dBm shifted by 100), sorted by column.
+  double deficitOf(const std::vector<std::pair<int, float>>& heard,
+                   const std::vector<int>& scans) const;
   /// One reading's part of the excess: `louder_by` dB above the loudest, less the tolerance,
   /// capped.
   double excessTerm(double louder_by) const;
@@ -177,6 +197,8 @@ private:
   Eigen::VectorXf loudest_;  ///< per access point, dBm
   double excess_threshold_ = 0.0;
   double excess_spread_ = 1.0;
+  double deficit_threshold_ = 0.0;
+  double deficit_spread_ = 1.0;
   std::unique_ptr<OneClassClassifier> classifier_;
   TrainingTimes training_times_;
 };

@@ -52,6 +52,7 @@ public:
   float unheard() const { return unheard_; }
   /// Rows that heard column `column`, with their shifted values.
   const std::vector<std::pair<int, float>>& postings(int column) const { return postings_[column]; }
+  /// Row `r`'s heard columns with their shifted values, in ascending column order.
   const std::vector<std::pair<int, float>>& row(int r) const { return rows_[r]; }
 
 private:
