@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <random>
 #include <set>
 
@@ -317,7 +318,10 @@ TEST(Forest, RanksAColumnWithMoreDistinctValuesThanSixteenBitsHold)
 
 // --- overlap score -----------------------------------------------------------------------------
 
-TEST(Overlap, ExcessSumsEachReadingAboveTheLoudestHeardLessTheToleranceAndAtMostTheCap)
+namespace
+{
+/// Grid map "a": twelve scans 1 m apart on a line, scan i hearing readings(i).
+GridWifiMap lineMap(const std::function<std::vector<WifiReading>(int)>& readings)
 {
   GridWifiMap map;
   map.name = "a";
@@ -325,9 +329,18 @@ TEST(Overlap, ExcessSumsEachReadingAboveTheLoudestHeardLessTheToleranceAndAtMost
   {
     GridScan scan;
     scan.position = Eigen::Vector2d(i, 0.0);
-    scan.readings = {{"aa", i == 3 ? -60.0 : -75.0}, {"bb", -70.0}};
+    scan.readings = readings(i);
     map.scans.push_back(scan);
   }
+  return map;
+}
+}  // namespace
+
+TEST(Overlap, ExcessSumsEachReadingAboveTheLoudestHeardLessTheToleranceAndAtMostTheCap)
+{
+  const GridWifiMap map = lineMap([](int i) {
+    return std::vector<WifiReading>{{"aa", i == 3 ? -60.0 : -75.0}, {"bb", -70.0}};
+  });
   const std::vector<WifiReading> query = {
       {"aa", -50.0}, {"bb", -68.0}, {"cc", -80.0}};  // cc never heard
   EngineOptions options;
@@ -347,15 +360,9 @@ TEST(Overlap, ExcessSumsEachReadingAboveTheLoudestHeardLessTheToleranceAndAtMost
 // a weaker card may miss it). A vertex that does not hear cc falls 30 dB short of it.
 TEST(Overlap, DeficitCountsStrongAccessPointsOfTheNearestScansHeardWeakerLessTheTolerance)
 {
-  GridWifiMap map;
-  map.name = "a";
-  for (int i = 0; i < 12; ++i)
-  {
-    GridScan scan;
-    scan.position = Eigen::Vector2d(i, 0.0);
-    scan.readings = {{"aa", -60.0}, {"bb", -85.0}, {"cc", -70.0}};
-    map.scans.push_back(scan);
-  }
+  const GridWifiMap map = lineMap([](int) {
+    return std::vector<WifiReading>{{"aa", -60.0}, {"bb", -85.0}, {"cc", -70.0}};
+  });
   EngineOptions options;
   options.forest.trees = 5;
   options.overlap.excess_cap_db = 0.0;  // no cap
