@@ -312,8 +312,8 @@ double GridModel::deficitOf(const std::vector<std::pair<int, float>>& heard,
     for (const auto& [column, value] : rssi_index_.row(scan))
     {
       if (value < strong) continue;
-      const auto found =
-          std::lower_bound(heard.begin(), heard.end(), std::make_pair(column, -1.0f));
+      const auto found = std::lower_bound(
+          heard.begin(), heard.end(), std::make_pair(column, std::numeric_limits<float>::lowest()));
       const float mine = found != heard.end() && found->first == column ? found->second : 0.0f;
       const double term = std::max(0.0, static_cast<double>(value - mine) - tolerance);
       total += cap > 0.0 ? std::min(term, cap) : term;

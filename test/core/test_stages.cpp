@@ -376,6 +376,9 @@ TEST(Overlap, DeficitCountsStrongAccessPointsOfTheNearestScansHeardWeakerLessThe
   EXPECT_NEAR(model->deficitStrength(nearest, {{"aa", -60.0}, {"cc", -80.0}}, 3.0), 7.0 - 5.0,
               1e-6);
   EXPECT_NEAR(model->deficitStrength(nearest, {{"aa", -64.0}, {"cc", -73.0}}, 0.0), 0.0, 1e-6);
+  // Below the model's -100 dBm for "unheard" (the contract allows -120): still a reading.
+  EXPECT_NEAR(model->deficitStrength(nearest, {{"aa", -60.0}, {"cc", -105.0}}, 0.0), 35.0 - 5.0,
+              1e-6);
   options.overlap.excess_cap_db = 4.0;
   EXPECT_NEAR(GridModel::train(map, options)->deficitStrength(nearest, {{"aa", -70.0}}, 0.0),
               4.0 + 4.0, 1e-6);
