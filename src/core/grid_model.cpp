@@ -384,11 +384,12 @@ double GridModel::overlapMargin(const Neighbours& nearest, const std::vector<Wif
   const std::string& score = options_.overlap.score;
   if (score == "distance") return distanceMargin(nearest);
   if (score == "excess") return excessMargin(readings, offset_db);
-  const double excess = excessMargin(readings, offset_db);
-  if (!options_.overlap.deficit)
-    return (distance_weight * distanceMargin(nearest) + excess) / (distance_weight + 1.0);
-  const double distance = distanceMargin(nearest) + deficitMargin(nearest, readings, offset_db);
-  return (distance_weight * distance + excess) / (2.0 * distance_weight + 1.0);
+  // A deficit says "elsewhere"; hearing all the nearest scans heard says little more than the
+  // distance does (a weak map scan is matched by weak readings), so the deficit only lowers.
+  double distance = distanceMargin(nearest);
+  if (options_.overlap.deficit)
+    distance += std::min(0.0, deficitMargin(nearest, readings, offset_db));
+  return (distance_weight * distance + excessMargin(readings, offset_db)) / (distance_weight + 1.0);
 }
 
 double GridModel::classifierDecision(const FeatureVector& row) const

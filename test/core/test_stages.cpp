@@ -383,16 +383,29 @@ TEST(Overlap, DeficitCountsStrongAccessPointsOfTheNearestScansHeardWeakerLessThe
   EXPECT_NEAR(GridModel::train(map, options)->deficitStrength(nearest, {{"aa", -70.0}}, 0.0),
               4.0 + 4.0, 1e-6);
 
-  // The combined margin: the deficit carries the distance's weight.
-  const std::vector<WifiReading> vertex = {{"aa", -66.0}, {"cc", -70.0}};
-  const double d = model->distanceMargin(nearest), e = model->excessMargin(vertex, 0.0),
-               f = model->deficitMargin(nearest, vertex, 0.0);
-  EXPECT_NEAR(model->overlapMargin(nearest, vertex, 0.0, 0.5), (0.5 * (d + f) + e) / 2.0, 1e-9);
-  EXPECT_NEAR(model->overlapMargin(nearest, vertex, 0.0, 0.0), e, 1e-9);
+  // The combined margin: the deficit only lowers the distance part, with the distance's weight.
+  // On a map whose boundary samples fall a little short (cc 3 dB weaker per metre), hearing
+  // everything gives a positive deficit margin, which must not raise the combined margin.
+  const GridWifiMap sloped = lineMap([](int i) {
+    return std::vector<WifiReading>{{"aa", -60.0}, {"cc", -50.0 - 3.0 * i}};
+  });
+  const auto graded = GridModel::train(sloped, options);
+  const std::vector<WifiReading> full = {{"aa", -60.0}, {"cc", -50.0}}, missing = {{"aa", -60.0}};
+  for (const bool misses_cc : {false, true})
+  {
+    const std::vector<WifiReading>& vertex = misses_cc ? missing : full;
+    const double d = graded->distanceMargin(nearest), e = graded->excessMargin(vertex, 0.0),
+                 f = graded->deficitMargin(nearest, vertex, 0.0);
+    ASSERT_EQ(f < 0.0, misses_cc) << "deficit margin " << f;
+    EXPECT_NE(f, 0.0);
+    EXPECT_NEAR(graded->overlapMargin(nearest, vertex, 0.0, 0.5),
+                (0.5 * (d + std::min(f, 0.0)) + e) / 1.5, 1e-9);
+    EXPECT_NEAR(graded->overlapMargin(nearest, vertex, 0.0, 0.0), e, 1e-9);
+  }
   options.overlap.deficit = false;
-  const auto without = GridModel::train(map, options);
-  EXPECT_NEAR(without->overlapMargin(nearest, vertex, 0.0, 0.5),
-              (0.5 * without->distanceMargin(nearest) + without->excessMargin(vertex, 0.0)) / 1.5,
+  const auto without = GridModel::train(sloped, options);
+  EXPECT_NEAR(without->overlapMargin(nearest, missing, 0.0, 0.5),
+              (0.5 * without->distanceMargin(nearest) + without->excessMargin(missing, 0.0)) / 1.5,
               1e-9);
 }
 

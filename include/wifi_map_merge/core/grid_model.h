@@ -41,7 +41,8 @@ struct OverlapOptions
   /// nearest grid scans heard at deficit_strong_dbm or louder that the vertex hears more than
   /// deficit_tolerance_db weaker or not at all, at most excess_cap_db counted per access point.
   /// Any card hears a strong access point, so this is the part of the signal distance that
-  /// says "elsewhere"; at a doorway or a corridor's end a vertex hears everything the map did.
+  /// says "elsewhere": it only lowers the distance margin (hearing all that a weak map scan
+  /// heard proves little).
   bool deficit = true;
   double deficit_strong_dbm = -80.0;
   double deficit_tolerance_db = 5.0;
@@ -136,8 +137,8 @@ public:
 
   /// Calibrated overlap margin: > 0 inside, in units of the calibration spread.
   /// `nearest`: the query's nearest scans (at least options().overlap.neighbours of them);
-  /// `distance_weight` in [0, 1]: the distance (and deficit) margin's weight against the
-  /// excess margin's 1.
+  /// `distance_weight` in [0, 1]: the distance margin's weight against the excess margin's 1;
+  /// a negative deficit margin is added to the distance margin.
   double overlapMargin(const Neighbours& nearest, const std::vector<WifiReading>& readings, double offset_db,
                        double distance_weight = 1.0) const;
   /// The parts of the calibrated margin: signal distance to the nearest scans, excess, deficit.
