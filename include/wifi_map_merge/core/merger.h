@@ -23,8 +23,8 @@ struct OverlapSummary
   std::size_t vertices_outside = 0;
   std::map<std::string, double> card_offset_db;    ///< grid map -> estimated card offset
   std::map<std::string, double> distance_weight;   ///< grid map -> the distance margin's weight
-  std::map<std::string, std::size_t>
-      new_access_points;  ///< grid map -> access points ignored as new
+  /// grid map -> access points ignored as new since its survey
+  std::map<std::string, std::size_t> new_access_points;
   double mean_confidence = 0.0;
 };
 
