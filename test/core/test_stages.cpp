@@ -664,18 +664,21 @@ TEST(EngineOptions, ValidationNamesTheOptionToFix)
   o.refine_method = "nope";
   EXPECT_THROW(o.validate(), std::invalid_argument);
   EXPECT_EQ(EngineOptions::paper().refine_method, "mixture");
-  o = EngineOptions();
-  o.overlap.excess_cap_db = -1.0;
-  EXPECT_NE(refusal(o).find("excess_cap_db"), std::string::npos);
-  o = EngineOptions();
-  o.overlap.deficit_strong_dbm = 5.0;
-  EXPECT_NE(refusal(o).find("deficit_strong_dbm"), std::string::npos);
-  o = EngineOptions();
-  o.overlap.deficit_tolerance_db = -1.0;
-  EXPECT_NE(refusal(o).find("deficit_tolerance_db"), std::string::npos);
-  o = EngineOptions();
-  o.overlap.deficit_quantile = 1.0;
-  EXPECT_NE(refusal(o).find("deficit_quantile"), std::string::npos);
+  // Each bad value of an overlap option is refused with the option's name.
+  auto refusalOfOverlap = [&](double OverlapOptions::*option, double bad) {
+    EngineOptions with_bad;
+    with_bad.overlap.*option = bad;
+    return refusal(with_bad);
+  };
+  EXPECT_NE(refusalOfOverlap(&OverlapOptions::excess_cap_db, -1.0).find("excess_cap_db"),
+            std::string::npos);
+  EXPECT_NE(refusalOfOverlap(&OverlapOptions::deficit_strong_dbm, 5.0).find("deficit_strong_dbm"),
+            std::string::npos);
+  EXPECT_NE(
+      refusalOfOverlap(&OverlapOptions::deficit_tolerance_db, -1.0).find("deficit_tolerance_db"),
+      std::string::npos);
+  EXPECT_NE(refusalOfOverlap(&OverlapOptions::deficit_quantile, 1.0).find("deficit_quantile"),
+            std::string::npos);
   EXPECT_FALSE(EngineOptions::paper().overlap.deficit);
   EXPECT_NO_THROW(EngineOptions::paper().validate());
   EXPECT_EQ(EngineOptions::paper().regression_distance_power, 0.0);
