@@ -48,6 +48,7 @@ engine:
   ignore_new_aps: true   # ignore access points the grid robot never heard but this robot hears where they overlap
   distance_weight: true  # weigh signal distance down where it contradicts the excess score
   deficit: true          # also score strong access points of the nearest scans heard weaker
+  dispersion: true       # veto a vertex whose nearest scans in signal space lie scattered over the map
   distance_power: 4.0    # regression: scans weighed by (signal distance)^-power, 0 = paper
   dbm_neighbours: true   # a robot that does not match the grid robot: also the dBm k nearest
   smoothing: true

@@ -81,6 +81,10 @@ void EngineOptions::validate() const
   require(overlap.deficit_tolerance_db >= 0.0, "option deficit_tolerance_db must be >= 0");
   require(overlap.deficit_quantile > 0.0 && overlap.deficit_quantile < 1.0,
           "option deficit_quantile must be in (0, 1)");
+  require(overlap.dispersion_neighbours >= 2,
+          "option dispersion_neighbours must be >= 2 (one scan has no scatter)");
+  require(overlap.dispersion_quantile > 0.0 && overlap.dispersion_quantile < 1.0,
+          "option dispersion_quantile must be in (0, 1)");
   require(overlap.smoothing_strength >= 0.0, "option smoothing_strength must be >= 0");
   if (overlap.method != "calibrated") makeOneClassClassifier(overlap.method);  // throws if unknown
 }
@@ -93,6 +97,7 @@ EngineOptions EngineOptions::paper()
   options.overlap.estimate_card_offset = false;
   options.overlap.ignore_new_access_points = false;
   options.overlap.deficit = false;
+  options.overlap.dispersion = false;
   options.overlap.adapt_distance_weight = false;
   options.regression_distance_power = 0.0;
   options.refine_method = "mixture";
@@ -215,13 +220,15 @@ void GridModel::calibrate()
   // scores, the spread their median absolute deviation.
   const double radius2 = options_.overlap.boundary_radius * options_.overlap.boundary_radius;
   const int k = options_.overlap.neighbours;
+  const std::size_t scattered = static_cast<std::size_t>(options_.overlap.dispersion_neighbours);
   const std::size_t count = scans_.size();
   const std::size_t stride = std::max<std::size_t>(1, count / 250);
   std::vector<std::size_t> samples;
   for (std::size_t i = 0; i < count; i += stride) samples.push_back(i);
   calibrateExcess(samples);
   // -1: too few scans that far
-  std::vector<double> sample_scores(samples.size(), -1.0), sample_deficits(samples.size(), -1.0);
+  std::vector<double> sample_scores(samples.size(), -1.0), sample_deficits(samples.size(), -1.0),
+      sample_dispersions(samples.size(), -1.0);
   parallelFor(samples.size(), [&](std::size_t s) {
     const std::size_t i = samples[s];
     std::vector<float> d2;
@@ -231,7 +238,9 @@ void GridModel::calibrate()
       if ((positions_[j] - positions_[i]).squaredNorm() >= radius2)
         far.emplace_back(d2[j], static_cast<int>(j));
     if (static_cast<int>(far.size()) < k) return;
-    std::partial_sort(far.begin(), far.begin() + k, far.end());
+    const std::size_t sorted =
+        std::min(far.size(), std::max(static_cast<std::size_t>(k), scattered));
+    std::partial_sort(far.begin(), far.begin() + static_cast<long>(sorted), far.end());
     double sum = 0.0;
     std::vector<int> nearest_far;
     for (int j = 0; j < k; ++j)
@@ -241,14 +250,27 @@ void GridModel::calibrate()
     }
     sample_scores[s] = sum / k;
     sample_deficits[s] = deficitOf(rssi_index_.row(static_cast<int>(i)), nearest_far);
+    std::vector<int> scatter;
+    for (std::size_t j = 0; j < std::min(sorted, scattered); ++j) scatter.push_back(far[j].second);
+    sample_dispersions[s] = dispersionOf(scatter);
   });
-  std::vector<double> scores, deficits;
+  std::vector<double> scores, deficits, dispersions;
   for (std::size_t s = 0; s < samples.size(); ++s)
     if (sample_scores[s] >= 0.0)
     {
       scores.push_back(sample_scores[s]);
       deficits.push_back(sample_deficits[s]);
+      dispersions.push_back(sample_dispersions[s]);
     }
+  if (dispersions.empty())
+    dispersion_threshold_ = std::numeric_limits<double>::infinity();  // no boundary to learn
+  else
+  {
+    // Scans within the boundary radius of each other are one place, however they scatter.
+    std::tie(dispersion_threshold_, dispersion_spread_) =
+        thresholdAndSpread(dispersions, options_.overlap.dispersion_quantile, 1.0);
+    dispersion_threshold_ = std::max(dispersion_threshold_, options_.overlap.boundary_radius);
+  }
   if (scores.empty())
   {
     // A map smaller than the boundary disc: fall back to the plain nearest scans but itself.
@@ -298,6 +320,32 @@ void GridModel::calibrateExcess(const std::vector<std::size_t>& samples)
   if (excesses.empty()) excesses.push_back(1.0);  // a map smaller than the boundary disc
   std::tie(excess_threshold_, excess_spread_) =
       thresholdAndSpread(excesses, options_.overlap.excess_quantile, 1.0);
+}
+
+double GridModel::dispersionOf(const std::vector<int>& scans) const
+{
+  if (scans.empty()) return 0.0;
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+  for (const int scan : scans) centroid += positions_[static_cast<std::size_t>(scan)];
+  centroid /= static_cast<double>(scans.size());
+  double total = 0.0;
+  for (const int scan : scans)
+    total += (positions_[static_cast<std::size_t>(scan)] - centroid).norm();
+  return total / static_cast<double>(scans.size());
+}
+
+double GridModel::dispersion(const Neighbours& nearest) const
+{
+  const std::size_t k = std::min<std::size_t>(
+      nearest.scans.size(), static_cast<std::size_t>(options_.overlap.dispersion_neighbours));
+  return dispersionOf(
+      std::vector<int>(nearest.scans.begin(), nearest.scans.begin() + static_cast<long>(k)));
+}
+
+double GridModel::dispersionMargin(const Neighbours& nearest) const
+{
+  if (std::isinf(dispersion_threshold_)) return dispersion_threshold_;
+  return (dispersion_threshold_ - dispersion(nearest)) / dispersion_spread_;
 }
 
 double GridModel::deficitOf(const std::vector<std::pair<int, float>>& heard,
@@ -389,7 +437,12 @@ double GridModel::overlapMargin(const Neighbours& nearest, const std::vector<Wif
   double distance = distanceMargin(nearest);
   if (options_.overlap.deficit)
     distance += std::min(0.0, deficitMargin(nearest, readings, offset_db));
-  return (distance_weight * distance + excessMargin(readings, offset_db)) / (distance_weight + 1.0);
+  const double combined =
+      (distance_weight * distance + excessMargin(readings, offset_db)) / (distance_weight + 1.0);
+  // Scattered nearest scans say "no one place of this map"; compact ones say no more than the
+  // signal distance already does, so the dispersion too only lowers.
+  return options_.overlap.dispersion ? combined + std::min(0.0, dispersionMargin(nearest))
+                                     : combined;
 }
 
 double GridModel::classifierDecision(const FeatureVector& row) const

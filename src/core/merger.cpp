@@ -371,8 +371,10 @@ void Merger::evaluateVertex(AppearanceState& state, std::size_t v) const
     const std::vector<WifiReading>& readings = readingsFor(state, v, m, buffer);
     e.row = featureRow(readings, model.accessPoints(), features, &e.outside_energy);
     // One k-NN search serves the overlap score and the regression.
-    Neighbours nearest = model.nearest(e.row, e.outside_energy,
-                                       std::max(options_.regression_neighbours, options_.overlap.neighbours));
+    Neighbours nearest =
+        model.nearest(e.row, e.outside_energy,
+                      std::max({options_.regression_neighbours, options_.overlap.neighbours,
+                                options_.overlap.dispersion_neighbours}));
     e.margin = model.usesClassifier() ? model.classifierDecision(e.row)
                                       : model.overlapMargin(nearest, readings, state.offsets[m],
                                                             state.distance_weights[m]);

@@ -389,6 +389,7 @@ TEST(Overlap, DeficitCountsStrongAccessPointsOfTheNearestScansHeardWeakerLessThe
   const GridWifiMap sloped = lineMap([](int i) {
     return std::vector<WifiReading>{{"aa", -60.0}, {"cc", -50.0 - 3.0 * i}};
   });
+  options.overlap.dispersion = false;  // the deficit alone
   const auto graded = GridModel::train(sloped, options);
   const std::vector<WifiReading> full = {{"aa", -60.0}, {"cc", -50.0}}, missing = {{"aa", -60.0}};
   for (const bool misses_cc : {false, true})
@@ -407,6 +408,68 @@ TEST(Overlap, DeficitCountsStrongAccessPointsOfTheNearestScansHeardWeakerLessThe
   EXPECT_NEAR(without->overlapMargin(nearest, missing, 0.0, 0.5),
               (0.5 * without->distanceMargin(nearest) + without->excessMargin(missing, 0.0)) / 1.5,
               1e-9);
+}
+
+// Scans 1 m apart along a line, aa 2 dB weaker per metre: the nearest scans of a boundary
+// sample (those 2 m or more away) are its next ones on the line, never far apart, so the
+// calibrated threshold is the boundary radius.
+TEST(Overlap, DispersionVetoesAVertexWhoseNearestScansLieScatteredAndNeverRaisesTheMargin)
+{
+  const GridWifiMap gradient = lineMap(
+      [](int i) { return std::vector<WifiReading>{{"aa", -40.0 - 2.0 * i}, {"bb", -70.0}}; });
+  EngineOptions options;
+  options.forest.trees = 5;
+  options.overlap.dispersion_neighbours = 2;
+  const auto model = GridModel::train(gradient, options);
+  Neighbours compact, scattered;
+  compact.scans = {3, 4, 11};  // only the first dispersion_neighbours (2) count
+  scattered.scans = {0, 11, 5};
+  compact.distances = scattered.distances = {0.0f, 0.0f, 0.0f};
+  EXPECT_NEAR(model->dispersion(compact), 0.5, 1e-9);
+  EXPECT_NEAR(model->dispersion(scattered), 5.5, 1e-9);
+  EXPECT_GT(model->dispersionMargin(compact), 0.0);
+  EXPECT_LT(model->dispersionMargin(scattered), 0.0);
+  // Three scans at each place (as in DSI1): a boundary sample's nearest are one place, with no
+  // scatter at all; still, scans up to the boundary radius from their centroid are one place.
+  GridWifiMap repeated;
+  repeated.name = "repeated";
+  for (const GridScan& scan : gradient.scans) repeated.scans.insert(repeated.scans.end(), 3, scan);
+  const auto threefold = GridModel::train(repeated, options);
+  Neighbours at_radius, beyond;
+  at_radius.scans = {0, 12};  // scans of x = 0 and x = 4: 2 m from their centroid
+  beyond.scans = {0, 15};     // x = 0 and x = 5
+  at_radius.distances = beyond.distances = {0.0f, 0.0f};
+  EXPECT_NEAR(threefold->dispersionMargin(at_radius), 0.0, 1e-9);
+  EXPECT_LT(threefold->dispersionMargin(beyond), 0.0);
+
+  // The combined margin less the negative dispersion margin, and untouched by a positive one.
+  options.overlap.dispersion = false;
+  const auto without = GridModel::train(gradient, options);
+  const std::vector<WifiReading> vertex = {{"aa", -48.0}, {"bb", -70.0}};
+  for (const Neighbours* nearest : {&compact, &scattered})
+  {
+    const double base = without->overlapMargin(*nearest, vertex, 0.0, 0.5);
+    EXPECT_NEAR(model->overlapMargin(*nearest, vertex, 0.0, 0.5),
+                base + std::min(0.0, model->dispersionMargin(*nearest)), 1e-9);
+  }
+  EXPECT_NEAR(model->overlapMargin(compact, vertex, 0.0, 0.5),
+              without->overlapMargin(compact, vertex, 0.0, 0.5), 1e-12);
+  EXPECT_LT(model->overlapMargin(scattered, vertex, 0.0, 0.5),
+            without->overlapMargin(scattered, vertex, 0.0, 0.5) - 1.0);
+
+  // A map smaller than the boundary disc has no boundary to learn the scatter from: no veto.
+  GridWifiMap small;
+  small.name = "small";
+  for (int i = 0; i < 4; ++i)
+    small.scans.push_back(
+        {static_cast<double>(i), Eigen::Vector2d(0.3 * i, 0.0), {{"aa", -50.0 - i}}});
+  EngineOptions small_options;
+  small_options.forest.trees = 5;
+  const auto tiny = GridModel::train(small, small_options);
+  Neighbours all;
+  all.scans = {0, 3};
+  all.distances = {0.0f, 0.0f};
+  EXPECT_TRUE(std::isinf(tiny->dispersionMargin(all)));
 }
 
 // --- placement ---------------------------------------------------------------------------------
@@ -679,7 +742,13 @@ TEST(EngineOptions, ValidationNamesTheOptionToFix)
       std::string::npos);
   EXPECT_NE(refusalOfOverlap(&OverlapOptions::deficit_quantile, 1.0).find("deficit_quantile"),
             std::string::npos);
+  EXPECT_NE(refusalOfOverlap(&OverlapOptions::dispersion_quantile, 0.0).find("dispersion_quantile"),
+            std::string::npos);
+  EngineOptions one_scan;
+  one_scan.overlap.dispersion_neighbours = 1;
+  EXPECT_NE(refusal(one_scan).find("dispersion_neighbours"), std::string::npos);
   EXPECT_FALSE(EngineOptions::paper().overlap.deficit);
+  EXPECT_FALSE(EngineOptions::paper().overlap.dispersion);
   EXPECT_NO_THROW(EngineOptions::paper().validate());
   EXPECT_EQ(EngineOptions::paper().regression_distance_power, 0.0);
   EXPECT_FALSE(EngineOptions::paper().overlap.adapt_distance_weight);

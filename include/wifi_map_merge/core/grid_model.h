@@ -47,6 +47,14 @@ struct OverlapOptions
   double deficit_strong_dbm = -80.0;
   double deficit_tolerance_db = 5.0;
   double deficit_quantile = 0.9;  ///< of the boundary scans' deficit: the threshold
+  /// Also veto ("combined" only) a vertex whose dispersion_neighbours nearest scans in signal
+  /// space lie scattered across the map: it matches no one place of it, as a vertex from
+  /// elsewhere does when the map's signals are alike far apart (sparse or crowdsourced maps).
+  /// Only lowers the combined margin, by how far the scatter exceeds that of the map's own
+  /// boundary samples (their dispersion_quantile, at least boundary_radius).
+  bool dispersion = true;
+  int dispersion_neighbours = 8;
+  double dispersion_quantile = 0.95;
   bool estimate_card_offset = true;
   /// Ignore an access point the grid robot never heard that at least 30 % of the vertices its
   /// known access points call inside do hear: installed after the survey, not a sign of being
@@ -136,9 +144,11 @@ public:
   Neighbours nearestInDbm(const FeatureVector& dbm_row, int count) const;
 
   /// Calibrated overlap margin: > 0 inside, in units of the calibration spread.
-  /// `nearest`: the query's nearest scans (at least options().overlap.neighbours of them);
+  /// `nearest`: the query's nearest scans (at least options().overlap.neighbours and
+  /// dispersion_neighbours of them);
   /// `distance_weight` in [0, 1]: the distance margin's weight against the excess margin's 1;
-  /// a negative deficit margin is added to the distance margin.
+  /// a negative deficit margin is added to the distance margin, a negative dispersion margin
+  /// to the result.
   double overlapMargin(const Neighbours& nearest, const std::vector<WifiReading>& readings, double offset_db,
                        double distance_weight = 1.0) const;
   /// The parts of the calibrated margin: signal distance to the nearest scans, excess, deficit.
@@ -151,6 +161,11 @@ public:
   /// each term at most the excess cap.
   double deficitStrength(const Neighbours& nearest, const std::vector<WifiReading>& readings,
                          double offset_db) const;
+  /// Metres: the mean distance of the first options().overlap.dispersion_neighbours scans of
+  /// `nearest` from their centroid.
+  double dispersion(const Neighbours& nearest) const;
+  /// (threshold - dispersion) / spread; +infinity for a map too small to calibrate it.
+  double dispersionMargin(const Neighbours& nearest) const;
   /// The distance margin's weight for a robot on whose contested vertices (one part says
   /// inside) the two parts disagree at `rate`: 1 up to kAgreeingRate, 0 from kDisagreeingRate.
   static double distanceWeight(double rate);
@@ -178,6 +193,8 @@ private:
   /// One reading's part of the excess: `louder_by` dB above the loudest, less the tolerance,
   /// capped.
   double excessTerm(double louder_by) const;
+  /// The mean distance of the scans' positions from their centroid, in metres.
+  double dispersionOf(const std::vector<int>& scans) const;
   /// The mean signal distance to the first options().overlap.neighbours of `neighbours`.
   double distanceScore(const Neighbours& neighbours) const;
 
@@ -200,6 +217,8 @@ private:
   double excess_spread_ = 1.0;
   double deficit_threshold_ = 0.0;
   double deficit_spread_ = 1.0;
+  double dispersion_threshold_ = 0.0;
+  double dispersion_spread_ = 1.0;
   std::unique_ptr<OneClassClassifier> classifier_;
   TrainingTimes training_times_;
 };

@@ -12,8 +12,8 @@ namespace tools
 {
 /// --mode paper|improved, --occ calibrated|svm|pca|kmeans|nnratio|gaussian, --occ-params FILE,
 /// --seed N, --trees N, --sigma M, --k N, --place gmm|knn, --no-refine, --no-card-offset,
-/// --keep-new-aps, --no-deficit, --no-smoothing, --smoothing X, --boundary-radius M, --d-max M,
-/// --s-min N, --repr dbm|powed.
+/// --keep-new-aps, --no-deficit, --no-dispersion, --no-smoothing, --smoothing X,
+/// --boundary-radius M, --d-max M, --s-min N, --repr dbm|powed.
 /// Throws std::invalid_argument naming the option to fix.
 EngineOptions engineOptionsFrom(const OptionParser& options);
 std::string engineOptionsUsage();
