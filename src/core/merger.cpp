@@ -304,31 +304,63 @@ void Merger::estimateDistanceWeights(AppearanceState& state) const
   // readings differ from the grid robot's (another phone, another day, access points gone)
   // they disagree on many of the vertices either calls inside: distance is the one that
   // breaks (it counts every difference; excess only readings louder than the map ever heard).
+  // Excess is blind where a robot hears the map's access points only weaker (behind walls, in
+  // rooms without access points of their own): such a vertex, called inside by excess alone,
+  // whose graph neighbours both parts call outside is that blind spot, not a broken distance.
   state.distance_weights.assign(grid_models_.size(), 1.0);
   if (!options_.overlap.adapt_distance_weight || options_.overlap.score != "combined") return;
   constexpr std::size_t kMinContested = 10;
-  const std::size_t stride = std::max<std::size_t>(1, state.vertices.size() / 300);
+  const std::size_t count = state.vertices.size();
+  const std::size_t stride = std::max<std::size_t>(1, count / 300);
   for (std::size_t m = 0; m < grid_models_.size(); ++m)
   {
     const GridModel& model = *grid_models_[m];
     if (model.usesClassifier()) continue;
     FeatureOptions features = model.options().features;
     features.rssi_offset_db = state.offsets[m];
-    const std::size_t sampled = (state.vertices.size() + stride - 1) / stride;
-    std::vector<char> near(sampled), quiet(sampled);  // distance, excess: inside
-    parallelFor(sampled, [&](std::size_t s) {
-      std::vector<WifiReading> buffer;
-      const auto& readings = readingsFor(state, s * stride, m, buffer);
-      float outside = 0.0f;
-      const FeatureVector row = featureRow(readings, model.accessPoints(), features, &outside);
-      near[s] = model.distanceMargin(model.nearest(row, outside, options_.overlap.neighbours)) > 0.0;
-      quiet[s] = model.excessMargin(readings, state.offsets[m]) > 0.0;
-    });
+    // Per vertex: bit 0 the distance calls it inside, bit 1 the excess does; -1 not yet read.
+    std::vector<signed char> parts(count, -1);
+    auto readParts = [&](const std::vector<std::size_t>& vertices) {
+      parallelFor(vertices.size(), [&](std::size_t i) {
+        const std::size_t v = vertices[i];
+        std::vector<WifiReading> buffer;
+        const auto& readings = readingsFor(state, v, m, buffer);
+        float outside = 0.0f;
+        const FeatureVector row = featureRow(readings, model.accessPoints(), features, &outside);
+        const bool near =
+            model.distanceMargin(model.nearest(row, outside, options_.overlap.neighbours)) > 0.0;
+        const bool quiet = model.excessMargin(readings, state.offsets[m]) > 0.0;
+        parts[v] = static_cast<signed char>((near ? 1 : 0) | (quiet ? 2 : 0));
+      });
+    };
+    constexpr signed char kQuietOnly = 2, kBoth = 3, kNeither = 0;
+    std::vector<std::size_t> sampled, unread_neighbours;
+    for (std::size_t v = 0; v < count; v += stride) sampled.push_back(v);
+    readParts(sampled);
+    for (const std::size_t v : sampled)
+      if (parts[v] == kQuietOnly)
+        for (const auto& [n, w] : state.adjacency[v])
+          if (parts[static_cast<std::size_t>(n)] < 0)
+          {
+            parts[static_cast<std::size_t>(n)] = kNeither;  // placeholder: read just below
+            unread_neighbours.push_back(static_cast<std::size_t>(n));
+          }
+    readParts(unread_neighbours);
     std::size_t contested = 0, disagreeing = 0;
-    for (std::size_t s = 0; s < sampled; ++s)
+    for (const std::size_t v : sampled)
     {
-      contested += near[s] || quiet[s];
-      disagreeing += near[s] != quiet[s];
+      if (parts[v] == kQuietOnly)
+      {
+        std::size_t inside = 0, outside = 0;
+        for (const auto& [n, w] : state.adjacency[v])
+        {
+          inside += parts[static_cast<std::size_t>(n)] == kBoth;
+          outside += parts[static_cast<std::size_t>(n)] == kNeither;
+        }
+        if (outside > inside) continue;  // the excess's blind spot
+      }
+      contested += parts[v] != kNeither;
+      disagreeing += parts[v] == kQuietOnly || parts[v] == 1;
     }
     if (contested >= kMinContested)
       state.distance_weights[m] = GridModel::distanceWeight(static_cast<double>(disagreeing) / static_cast<double>(contested));

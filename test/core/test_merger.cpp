@@ -129,6 +129,68 @@ TEST(Merger, DistanceLosesItsWeightOnARobotWhereItContradictsTheExcessScore)
   EXPECT_LT(without.overlapSummaries()[0].vertices_in["a"], 25u) << "the drifted robot was easy";
 }
 
+// Excess is blind where a robot hears only the map's access points, all weaker than the map
+// did (behind walls, in rooms without access points of their own): there it says inside while
+// the distance says outside. Where the graph joins such vertices to vertices both parts call
+// outside, that is the excess's blind spot and no reason to distrust the distance.
+TEST(Merger, DistanceKeepsItsWeightWhereTheGraphPutsTheExcessBlindSpotOutside)
+{
+  test::SyntheticRadio radio(-5, 45, -5, 8, 5.0, 12);
+  const GridWifiMap grid = radio.gridMap("a", 0, 20, 0, 3);
+  std::set<std::string> known;
+  for (const GridScan& scan : grid.scans)
+    for (const WifiReading& r : scan.readings) known.insert(r.bssid);
+  const auto inside = segment({2, 1.5}, {18, 1.5}, 30);
+  const auto outside = segment({30, 1.5}, {42, 1.5}, 40);
+  // `blind(i)`: outside vertex i hears what x = 10 in the map hears, 20 dB weaker.
+  auto cameraMap = [&](const std::function<bool(std::size_t)>& blind, bool skip_edges) {
+    std::vector<Eigen::Vector2d> points = inside;
+    points.insert(points.end(), outside.begin(), outside.end());
+    AppearanceMap map = radio.chain("cam", points);
+    for (std::size_t i = 0; i < outside.size(); ++i)
+    {
+      if (!blind(i)) continue;
+      std::vector<WifiReading> weaker;
+      for (WifiReading r : radio.scan({10.0, 1.5}))
+        if (known.count(r.bssid) && (r.rssi -= 20.0) > -95.0) weaker.push_back(r);
+      map.vertices[inside.size() + i].readings = weaker;
+    }
+    if (skip_edges)
+      for (std::size_t i = inside.size(); i + 2 < points.size(); ++i)
+        map.edges.push_back({i, i + 2, 100.0});
+    return map;
+  };
+  auto run = [&](const AppearanceMap& camera, std::size_t* blind_outside,
+                 const std::function<bool(std::size_t)>& blind) {
+    Merger merger(fastOptions());
+    merger.setGridMap(grid);
+    merger.addAppearanceMap(camera);
+    merger.merge();
+    std::size_t inside_right = 0;
+    *blind_outside = 0;
+    for (const VertexPlacement& p : merger.placements())
+    {
+      if (p.id < inside.size())
+        inside_right += p.grid_map == "a";
+      else if (blind(p.id - inside.size()))
+        *blind_outside += p.grid_map.empty();
+    }
+    EXPECT_GE(inside_right, 27u) << "of 30 inside";
+    return merger.overlapSummaries()[0].distance_weight.at("a");
+  };
+
+  // Every other outside vertex is blind; the graph joins each to its two clear neighbours.
+  const auto alternate = [](std::size_t i) { return i % 2 == 1; };
+  std::size_t blind_outside = 0;
+  EXPECT_EQ(run(cameraMap(alternate, true), &blind_outside, alternate), 1.0);
+  EXPECT_GE(blind_outside, 18u) << "of 20 blind vertices";
+  // The same 20 blind vertices in one run of the chain: the graph cannot tell them from a
+  // robot whose distance is broken, and the excess alone calls most of them inside.
+  const auto first_half = [](std::size_t i) { return i < 20; };
+  EXPECT_LT(run(cameraMap(first_half, false), &blind_outside, first_half), 0.5);
+  EXPECT_LT(blind_outside, 10u) << "of 20 blind vertices";
+}
+
 // Access points installed after the grid robot's survey: the camera robot hears four of them
 // everywhere, loud. They are ignored (most vertices the map's own access points call inside
 // hear them); those far beyond the map's end, which it never heard either but only the
