@@ -333,7 +333,7 @@ void Merger::estimateDistanceWeights(AppearanceState& state) const
         parts[v] = static_cast<signed char>((near ? 1 : 0) | (quiet ? 2 : 0));
       });
     };
-    constexpr signed char kQuietOnly = 2, kBoth = 3, kNeither = 0;
+    constexpr signed char kNeither = 0, kNearOnly = 1, kQuietOnly = 2, kBoth = 3;
     std::vector<std::size_t> sampled, unread_neighbours;
     for (std::size_t v = 0; v < count; v += stride) sampled.push_back(v);
     readParts(sampled);
@@ -360,7 +360,7 @@ void Merger::estimateDistanceWeights(AppearanceState& state) const
         if (outside > inside) continue;  // the excess's blind spot
       }
       contested += parts[v] != kNeither;
-      disagreeing += parts[v] == kQuietOnly || parts[v] == 1;
+      disagreeing += parts[v] == kNearOnly || parts[v] == kQuietOnly;
     }
     if (contested >= kMinContested)
       state.distance_weights[m] = GridModel::distanceWeight(static_cast<double>(disagreeing) / static_cast<double>(contested));
