@@ -68,7 +68,6 @@ int leafLabel(const Tree& tree, const float* row)
     node = row[tree[node].feature] <= tree[node].threshold ? tree[node].left : tree[node].right;
   return tree[node].label;
 }
-}  // namespace
 
 /// Each column's distinct values, ascending, from the index's postings (shifted: 0 is
 /// unheard); the rows that did not hear an access point share the value 0.
@@ -125,6 +124,7 @@ struct RankedFeatures
   }
   int columns() const { return static_cast<int>(values.size()); }
 };
+}  // namespace
 
 struct WifiForest::Model
 {
@@ -176,7 +176,7 @@ public:
       tree_[task.node].label = majority;
       if (feature < 0) continue;
       const auto middle = std::partition(samples.begin() + task.begin, samples.begin() + task.end,
-                                         [&, column = ranked_.column(feature)](int s) { return column[s] <= threshold_rank; });
+                                         [&, column = ranked_.column(feature)](int s) { return static_cast<int>(column[s]) <= threshold_rank; });
       const int split = static_cast<int>(middle - samples.begin());
       tree_[task.node].feature = feature;
       tree_[task.node].threshold = threshold;
@@ -346,10 +346,7 @@ private:
   std::vector<int> bin_start_;
   Tree tree_;
 };
-}  // namespace
 
-namespace
-{
 template <typename Rank>
 void growTrees(const RankedFeatures<Rank>& ranked, const std::vector<int>& labels, int label_count,
                const ForestOptions& options, std::vector<Tree>& trees)
