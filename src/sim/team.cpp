@@ -1,5 +1,6 @@
 #include "wifi_map_merge/sim/team.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -34,6 +35,7 @@ void validate(const TeamOptions& o)
   require(o.edge_radius > 0.0, "edge radius must be > 0");
   require(std::isnan(o.camera_card_offset_db) || std::abs(o.camera_card_offset_db) <= 30.0,
           "card-offset-db must be within +-30 dB");
+  require(o.grid_coverage > 0.0 && o.grid_coverage <= 1.0, "grid-coverage must be in (0, 1]");
 }
 
 MapFrame drawFrame(const std::string& map, bool random, Rng& rng)
@@ -126,6 +128,84 @@ void writeText(const std::filesystem::path& path, const std::string& text)
   std::ofstream out(path, std::ios::trunc);
   out << text;
   if (!out.flush()) throw std::runtime_error(path.string() + ": cannot write");
+}
+
+/// Drops the grid scans beyond a cut across the camera route's longer side that leaves
+/// `coverage` of the camera's samples within `radius` of the logs on the kept side, and the
+/// grid maps left empty.
+void restrictGridCoverage(SimulatedDataset& data, const RobotRun& camera, double coverage,
+                          double radius, Rng& rng)
+{
+  if (coverage >= 1.0 || camera.samples.empty()) return;
+  Eigen::Vector2d low = camera.samples.front().position, high = low;
+  for (const Pose2& pose : camera.samples)
+  {
+    low = low.cwiseMin(pose.position);
+    high = high.cwiseMax(pose.position);
+  }
+  const int axis = (high - low).x() >= (high - low).y() ? 0 : 1;
+  const bool keep_low = rng.bernoulli(0.5);
+  // The cut is the nearest to the kept end among the grid scans' own coordinates (at 2 %
+  // steps) whose kept scans still cover `coverage` of the camera samples the whole logs cover.
+  std::vector<double> along;
+  for (const auto& [map, poses] : data.grid_truth)
+    for (const GridPoseTruth& p : poses) along.push_back(p.world[axis]);
+  if (along.empty()) return;
+  std::sort(along.begin(), along.end());
+  if (!keep_low) std::reverse(along.begin(), along.end());
+  const auto coveredBy = [&](double cut)
+  {
+    std::size_t covered = 0;
+    for (const Pose2& pose : camera.samples)
+    {
+      bool near = false;
+      for (const auto& [map, poses] : data.grid_truth)
+        for (std::size_t i = 0; i < poses.size() && !near; ++i)
+          near = (keep_low ? poses[i].world[axis] <= cut : poses[i].world[axis] >= cut) &&
+                 (poses[i].world - pose.position).norm() <= radius;
+      covered += near;
+    }
+    return covered;
+  };
+  const double wanted = coverage * static_cast<double>(coveredBy(along.back()));
+  double cut = along.back();
+  for (int step = 1; step <= 50; ++step)
+  {
+    const double candidate = along[static_cast<std::size_t>(step * (along.size() - 1) / 50)];
+    if (static_cast<double>(coveredBy(candidate)) >= wanted)
+    {
+      cut = candidate;
+      break;
+    }
+  }
+  const auto beyond = [&](const Eigen::Vector2d& world)
+  { return keep_low ? world[axis] > cut : world[axis] < cut; };
+  std::vector<GridWifiMap> kept_maps;
+  std::vector<MapFrame> kept_frames;
+  for (std::size_t m = 0; m < data.dataset.grid_maps.size(); ++m)
+  {
+    GridWifiMap& map = data.dataset.grid_maps[m];
+    std::vector<GridPoseTruth>& truth = data.grid_truth[map.name];
+    std::vector<GridScan> scans;
+    std::vector<GridPoseTruth> poses;
+    for (std::size_t i = 0; i < truth.size(); ++i)
+      if (!beyond(truth[i].world))
+      {
+        scans.push_back(map.scans[i]);
+        poses.push_back(truth[i]);
+      }
+    if (scans.empty())
+    {
+      data.grid_truth.erase(map.name);
+      continue;
+    }
+    map.scans = std::move(scans);
+    truth = std::move(poses);
+    kept_maps.push_back(std::move(map));
+    kept_frames.push_back(data.frames[m]);
+  }
+  data.dataset.grid_maps = std::move(kept_maps);
+  data.frames = std::move(kept_frames);
 }
 
 }  // namespace
@@ -231,6 +311,8 @@ SimulatedTeam simulateTeam(const TeamOptions& o)
   }
   appearance.edges = appearanceEdges(world, camera, o, edge_rng);
   data.dataset.appearance_maps.push_back(std::move(appearance));
+  Rng coverage_rng = root.fork(7);
+  restrictGridCoverage(data, camera, o.grid_coverage, o.inside_radius, coverage_rng);
   if (o.truth_sees_walls) data.walls = world.walls;
   data.truth = labelVertices(data, camera.name, ids, positions, o.inside_radius);
   team.robots.push_back(std::move(camera));

@@ -44,7 +44,8 @@ int runGen(const wifi_map_merge::tools::CommandArgs& args)
   const sim::SimulatedTeam simulated = sim::simulateTeam(team);
   const std::string out = options.get("out", "");
   sim::writeSimulatedDataset(simulated.data, out);
-  sim::writeTrueGridMaps(simulated, out);
+  // The true grids are of the whole runs; a cut log has none to match it.
+  if (team.grid_coverage >= 1.0) sim::writeTrueGridMaps(simulated, out);
   std::size_t inside = 0;
   for (const auto& t : simulated.data.truth) inside += t.grid_map.empty() ? 0 : 1;
   std::cout << "wrote " << out << ": world " << team.world << ", "

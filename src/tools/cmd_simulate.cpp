@@ -51,6 +51,8 @@ int runSimulate(const wifi_map_merge::tools::CommandArgs& args)
     return 2;
   }
   const sim::TeamOptions team_options = sim::teamOptionsFrom(options);
+  if (team_options.grid_coverage < 1.0)
+    throw std::invalid_argument("option --grid-coverage is for wmm gen: the bags keep whole runs");
   sim_ros::BagOptions bags;
   bags.sensor_rate_hz = options.getDouble("sensor-rate", bags.sensor_rate_hz);
   bags.camera_rate_hz = options.getDouble("camera-rate", bags.camera_rate_hz);

@@ -40,6 +40,10 @@ struct TeamOptions
   double edge_radius = 2.0;     ///< appearance edges join vertices this close and in sight
   double lap_jitter = 0.25;     ///< metres, waypoint moves between laps
   double start_stamp = 10.0;
+  /// Share (0, 1] of the camera robot's route, cut across the world's longer side, that the
+  /// grid robots' logs keep: their scans beyond the cut are dropped from the dataset (not from
+  /// the bags: `wmm gen` only). 1 keeps everything; the seed picks the side.
+  double grid_coverage = 1.0;
 };
 
 /// The rigid transform from the world frame to a grid map's frame: p_map = R(theta) p + t.

@@ -16,7 +16,7 @@ namespace sim
 constexpr const char* kTeamOptionsUsage =
     "  --world office|two_wing|hall --seed N [--grid-scans N] [--vertices N] [--aps N]\n"
     "  [--card-offset-db X] [--missed P] [--aliasing-edges N] [--frames random|identity]\n"
-    "  [--inside-radius M] [--truth-through-walls]\n";
+    "  [--inside-radius M] [--truth-through-walls] [--grid-coverage F (wmm gen only)]\n";
 
 inline std::size_t nonNegativeOption(const tools::OptionParser& options, const std::string& name,
                                      long fallback)
@@ -42,6 +42,7 @@ inline TeamOptions teamOptionsFrom(const tools::OptionParser& options)
       nonNegativeOption(options, "aliasing-edges", static_cast<long>(team.aliasing_edges));
   team.inside_radius = options.getDouble("inside-radius", team.inside_radius);
   team.truth_sees_walls = !options.has("truth-through-walls");
+  team.grid_coverage = options.getDouble("grid-coverage", team.grid_coverage);
   const std::string frames = options.get("frames", "random");
   if (frames != "random" && frames != "identity")
     throw std::invalid_argument("option --frames must be random or identity, got '" + frames + "'");
