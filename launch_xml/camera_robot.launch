@@ -34,7 +34,10 @@
   <!-- Manager to load into when nodelet is true; empty starts a standalone one. -->
   <arg name="nodelet_manager" default=""/>
 
-  <param name="use_sim_time" value="$(arg use_sim_time)"/>
+  <!-- The global clock parameter, even when this file is included in a namespace (a relative
+       name would become /<ns>/use_sim_time, which ROS ignores). A launch file that includes
+       this one passes its own use_sim_time so that both agree. -->
+  <param name="/use_sim_time" value="$(arg use_sim_time)"/>
 
   <group unless="$(arg nodelet)">
     <node pkg="wifi_map_merge" type="appearance_mapper" name="appearance_mapper" output="screen">

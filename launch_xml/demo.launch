@@ -19,7 +19,8 @@
   <!-- The camera robot's save folder (its appearance_cam/, for `wmm simulate relabel`). -->
   <arg name="camera_output" default=""/>
 
-  <param name="use_sim_time" value="true"/>
+  <!-- Global even when this file is included in a namespace. -->
+  <param name="/use_sim_time" value="true"/>
 
   <node pkg="rosbag" type="play" name="bags" required="false" output="log"
         args="--clock --quiet -r $(arg rate) $(arg sim_dir)/bags/grid_robot.bag $(arg sim_dir)/bags/camera_robot.bag"/>

@@ -29,7 +29,10 @@
   <!-- Wireless interface of the WiFi card reader. -->
   <arg name="wifi_interface" default="wlan0"/>
 
-  <param name="use_sim_time" value="$(arg use_sim_time)"/>
+  <!-- The global clock parameter, even when this file is included in a namespace (a relative
+       name would become /<ns>/use_sim_time, which ROS ignores). A launch file that includes
+       this one passes its own use_sim_time so that both agree. -->
+  <param name="/use_sim_time" value="$(arg use_sim_time)"/>
 
   <group unless="$(arg nodelet)">
     <node pkg="wifi_map_merge" type="grid_mapper" name="grid_mapper" output="screen">

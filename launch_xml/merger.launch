@@ -29,7 +29,10 @@
   <!-- true: also start rviz with rviz/merger.rviz. -->
   <arg name="rviz" default="false"/>
 
-  <param name="use_sim_time" value="$(arg use_sim_time)"/>
+  <!-- The global clock parameter, even when this file is included in a namespace (a relative
+       name would become /<ns>/use_sim_time, which ROS ignores). A launch file that includes
+       this one passes its own use_sim_time so that both agree. -->
+  <param name="/use_sim_time" value="$(arg use_sim_time)"/>
 
   <group unless="$(arg nodelet)">
     <node pkg="wifi_map_merge" type="merger_node" name="merger" output="screen">
@@ -44,11 +47,14 @@
     </node>
   </group>
 
+  <!-- $(eval) must be a whole attribute: the manager's name is computed here. -->
+  <arg name="manager_name" value="$(eval nodelet_manager if nodelet_manager else 'merger_manager')"/>
+
   <group if="$(arg nodelet)">
     <node if="$(eval nodelet_manager == '')" pkg="nodelet" type="nodelet" name="merger_manager"
           args="manager" output="screen"/>
     <node pkg="nodelet" type="nodelet" name="merger" output="screen"
-          args="load wifi_map_merge/MergerNodelet $(eval nodelet_manager if nodelet_manager else 'merger_manager')">
+          args="load wifi_map_merge/MergerNodelet $(arg manager_name)">
       <rosparam command="load" file="$(arg params)"/>
       <rosparam param="grid_robots" subst_value="true">$(arg grid_robots)</rosparam>
       <param name="lcm_url" value="$(arg lcm_url)"/>

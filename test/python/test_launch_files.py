@@ -1,0 +1,63 @@
+"""The launch files of launch_xml/ as roslaunch loads them (no master, no node started):
+/use_sim_time stays global when a file is included in a namespace (issue 15, point 1)."""
+import os
+import sys
+import tempfile
+
+import pytest
+
+ROOT = os.path.realpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+LAUNCH = os.path.join(ROOT, "launch_xml")
+# $(find wifi_map_merge) resolves to this clone even without a sourced workspace.
+os.environ["ROS_PACKAGE_PATH"] = os.pathsep.join(
+    [ROOT] + [p for p in os.environ.get("ROS_PACKAGE_PATH", "").split(os.pathsep) if p])
+
+roslaunch_config = pytest.importorskip("roslaunch.config")
+
+INCLUDABLE = ["grid_robot.launch", "camera_robot.launch", "merger.launch"]
+
+
+def load(xml, args=()):
+    """The roslaunch configuration of a launch file given as XML text, with name:=value args."""
+    with tempfile.NamedTemporaryFile("w", suffix=".launch", delete=False) as f:
+        f.write(xml)
+    saved = list(sys.argv)
+    sys.argv = ["roslaunch"] + list(args)
+    try:
+        return roslaunch_config.load_config_default([f.name], None, verbose=False)
+    finally:
+        sys.argv = saved
+        os.unlink(f.name)
+
+
+def included(launch_file, namespace, args=()):
+    """launch_file included inside <group ns=namespace>, as a fleet launch file does."""
+    arg_xml = "".join('<arg name="%s" value="%s"/>' % a for a in args)
+    return load('<launch><group ns="%s"><include file="%s">%s</include></group></launch>'
+                % (namespace, os.path.join(LAUNCH, launch_file), arg_xml))
+
+
+@pytest.mark.parametrize("launch_file", INCLUDABLE)
+@pytest.mark.parametrize("sim_time", ["true", "false"])
+def test_use_sim_time_is_global_when_included_in_a_namespace(launch_file, sim_time):
+    config = included(launch_file, "robot1", [("use_sim_time", sim_time)])
+    assert config.params["/use_sim_time"].value == (sim_time == "true")
+    assert [p for p in config.params if p.endswith("/use_sim_time") and p != "/use_sim_time"] == []
+
+
+def test_demo_sets_the_global_clock():
+    config = load(open(os.path.join(LAUNCH, "demo.launch")).read(), ["sim_dir:=/tmp/sim"])
+    assert config.params["/use_sim_time"].value is True
+    assert [p for p in config.params if p.endswith("/use_sim_time") and p != "/use_sim_time"] == []
+
+
+@pytest.mark.parametrize("nodelet", ["false", "true"])
+def test_merger_nodelet_loads_into_its_manager(nodelet):
+    config = included("merger.launch", "fleet", [("nodelet", nodelet)])
+    names = {n.namespace + n.name: n for n in config.nodes}
+    if nodelet == "true":
+        assert names["/fleet/merger"].args.split() == ["load", "wifi_map_merge/MergerNodelet",
+                                                       "merger_manager"]
+        assert names["/fleet/merger_manager"].args == "manager"
+    else:
+        assert names["/fleet/merger"].type == "merger_node"
