@@ -9,7 +9,8 @@ merged_frame: merged_map
 # out side by side along x (a display layout, not a measurement).
 grid_poses: {}
 
-# Camera robots over LCM (docs/lcm.md).
+# Camera robots over LCM (docs/lcm.md). merger.launch replaces lcm_url with its argument (default
+# udpm://239.255.76.67:7667?ttl=1, shared with camera_robot.launch); this one is for a bare merger_node.
 lcm_url: "udpm://239.255.76.67:7667?ttl=0"
 lcm_channel_prefix: ""
 # Team key file (mode 0600) for HMAC authentication; empty: none.

@@ -21,8 +21,11 @@
   <arg name="keyframe_interval" default="5.0"/>
   <!-- Shared SIFT features for an edge. -->
   <arg name="similarity_threshold" default="20"/>
-  <!-- LCM: empty URL = no LCM. On a real team, ttl=1 reaches the merger's subnet. -->
-  <arg name="lcm_url" default=""/>
+  <!-- LCM between camera robots and the merger: the same default on both sides (docs/lcm.md),
+       multicast with ttl=1, which reaches the other hosts of this subnet. WMM_LCM_URL set in
+       the environment replaces the default on every host at once; "" turns LCM off;
+       udpm://239.255.76.67:7667?ttl=0 stays on this host. -->
+  <arg name="lcm_url" default="$(optenv WMM_LCM_URL udpm://239.255.76.67:7667?ttl=1)"/>
   <arg name="lcm_robot_id" default="$(arg map_name)"/>
   <arg name="lcm_channel_prefix" default=""/>
   <!-- Team key file (mode 600) for HMAC-SHA256 on every LCM message; empty = none. -->

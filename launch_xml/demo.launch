@@ -10,7 +10,8 @@
   <arg name="rate" default="1.0"/>
   <!-- true: no rviz. -->
   <arg name="headless" default="false"/>
-  <!-- LCM between the camera robot and the merger; a prefix of its own keeps other teams out. -->
+  <!-- LCM between the camera robot and the merger: the demo runs on one host, so ttl=0 (the
+       robots' launch files default to ttl=1, docs/lcm.md); a prefix of its own keeps other teams out. -->
   <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>
   <arg name="lcm_channel_prefix" default="DEMO_"/>
   <!-- The merger's journal (a fresh file for a fresh demo) and default save folder. -->

@@ -7,8 +7,12 @@
 
   <!-- Grid robots, a YAML list of "namespace" or "namespace=map_name". -->
   <arg name="grid_robots" default="['grid_robot=a']"/>
-  <!-- LCM of the camera robots; a channel prefix separates teams on one network. -->
-  <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>
+  <!-- LCM between camera robots and the merger: the same default on both sides (docs/lcm.md),
+       multicast with ttl=1, which reaches the other hosts of this subnet. WMM_LCM_URL set in
+       the environment replaces the default on every host at once; "" turns LCM off;
+       udpm://239.255.76.67:7667?ttl=0 stays on this host. -->
+  <arg name="lcm_url" default="$(optenv WMM_LCM_URL udpm://239.255.76.67:7667?ttl=1)"/>
+  <!-- A channel prefix separates teams on one network. -->
   <arg name="lcm_channel_prefix" default=""/>
   <!-- Team key file (mode 600) for HMAC-SHA256 on every LCM message; empty = none. -->
   <arg name="lcm_key_file" default=""/>

@@ -1,7 +1,9 @@
 """The launch files of launch_xml/ as roslaunch loads them (no master, no node started):
-/use_sim_time stays global when a file is included in a namespace (issue 15, point 1)."""
+/use_sim_time stays global when a file is included in a namespace, and the camera robot and the
+merger agree on one LCM URL default that reaches other hosts (issue 15, points 1 and 7)."""
 import os
 import sys
+import re
 import tempfile
 
 import pytest
@@ -11,6 +13,7 @@ LAUNCH = os.path.join(ROOT, "launch_xml")
 # $(find wifi_map_merge) resolves to this clone even without a sourced workspace.
 os.environ["ROS_PACKAGE_PATH"] = os.pathsep.join(
     [ROOT] + [p for p in os.environ.get("ROS_PACKAGE_PATH", "").split(os.pathsep) if p])
+os.environ.pop("WMM_LCM_URL", None)  # the defaults as written in the files
 
 roslaunch_config = pytest.importorskip("roslaunch.config")
 
@@ -61,3 +64,37 @@ def test_merger_nodelet_loads_into_its_manager(nodelet):
         assert names["/fleet/merger_manager"].args == "manager"
     else:
         assert names["/fleet/merger"].type == "merger_node"
+
+
+def lcm_urls(args=()):
+    """The lcm_url parameters the camera robot's and the merger's nodes get."""
+    urls = {}
+    for launch_file, node in [("camera_robot.launch", "appearance_mapper"), ("merger.launch", "merger")]:
+        config = load(open(os.path.join(LAUNCH, launch_file)).read(), args)
+        urls[launch_file] = config.params["/%s/lcm_url" % node].value
+    return urls
+
+
+def documented_lcm_url():
+    """The multi-host default that docs/lcm.md documents."""
+    with open(os.path.join(ROOT, "docs", "lcm.md"), encoding="utf-8") as f:
+        found = re.search(r"default `(udpm://[^`]+)`", f.read())
+    assert found, "docs/lcm.md does not document the launch files' LCM URL default"
+    return found.group(1)
+
+
+def test_camera_robot_and_merger_share_a_multi_host_lcm_url_default():
+    urls = lcm_urls()
+    assert urls["camera_robot.launch"] == urls["merger.launch"] == documented_lcm_url()
+    ttl = re.search(r"[?&]ttl=(\d+)", urls["merger.launch"])
+    assert ttl and int(ttl.group(1)) >= 1, "ttl=0 never leaves this host"
+
+
+def test_one_environment_variable_sets_both_sides(monkeypatch):
+    monkeypatch.setenv("WMM_LCM_URL", "udpm://239.255.76.68:7668?ttl=2")
+    assert set(lcm_urls().values()) == {"udpm://239.255.76.68:7668?ttl=2"}
+
+
+def test_lcm_url_argument_overrides_the_default():
+    assert set(lcm_urls(["lcm_url:=udpm://239.255.76.67:7667?ttl=0"]).values()) == {
+        "udpm://239.255.76.67:7667?ttl=0"}
