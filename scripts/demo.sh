@@ -85,28 +85,28 @@ for _ in $(seq 100); do rostopic list >/dev/null 2>&1 && break; sleep 0.2; done
 
 # The grid robot's front end, replayed from its dataset folder: latched map + wifi_map, as
 # the grid mapper publishes them (docs/grid_mapper.md).
-/usr/bin/python3 - "$work/office/grid_a" >"$work/grid_robot.log" 2>&1 <<'EOF' &
-import csv, pathlib, sys
+/usr/bin/python3 - "$work/office/grid_a" "$root/python" >"$work/grid_robot.log" 2>&1 <<'EOF' &
+import csv, math, pathlib, sys
 import rospy
 from geometry_msgs.msg import Quaternion
 from nav_msgs.msg import OccupancyGrid
 from wifi_map_merge.msg import LocatedWifiScan, WifiAccessPoint, WifiMap
 
 folder = pathlib.Path(sys.argv[1])
+sys.path.insert(0, sys.argv[2])
+from wmm_maps import load_map  # map_server's YAML + PGM (comment lines and all)
+
 rospy.init_node("grid_robot_replay")
-meta = dict(line.split(":", 1) for line in (folder / "map.yaml").read_text().splitlines() if ":" in line)
-data = (folder / "map.pgm").read_bytes()
-fields = data.split(None, 4)  # P5 width height maxval pixels (no comment lines in our files)
-width, height, pixels = int(fields[1]), int(fields[2]), fields[4]
+grid_map = load_map(folder / "map.yaml")
+width, height = grid_map.width, grid_map.height
 grid = OccupancyGrid()
 grid.header.frame_id = "grid_robot/map"
-grid.info.resolution = float(meta["resolution"])
+grid.info.resolution = grid_map.resolution
 grid.info.width, grid.info.height = width, height
-origin = [float(v) for v in meta["origin"].strip().strip("[]").split(",")]
-grid.info.origin.position.x, grid.info.origin.position.y = origin[0], origin[1]
-grid.info.origin.orientation = Quaternion(0, 0, 0, 1)
-grid.data = [100 if p < 50 else 0 if p > 250 else -1
-             for row in range(height - 1, -1, -1) for p in pixels[row * width:(row + 1) * width]]
+x, y, yaw = grid_map.origin
+grid.info.origin.position.x, grid.info.origin.position.y = x, y
+grid.info.origin.orientation = Quaternion(0, 0, math.sin(yaw / 2), math.cos(yaw / 2))
+grid.data = grid_map.data
 scans = {}
 with open(folder / "wifi.csv", newline="") as f:
     for r in csv.DictReader(f):
