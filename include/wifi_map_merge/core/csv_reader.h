@@ -1,4 +1,4 @@
-// The contract's CSV files (../shared/contract/FORMATS.md: no quoting, a header row) read row
+// The contract's CSV files (docs/formats.md: no quoting, a header row) read row
 // by row with errors that name the file, the line and the reason. Shared by every reader of
 // dataset files (the engine's, the appearance builder's).
 #pragma once

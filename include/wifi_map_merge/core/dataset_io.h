@@ -1,4 +1,4 @@
-// Reading and writing the files of shared/contract/FORMATS.md. Bad input raises
+// Reading and writing the dataset and result files of docs/formats.md. Bad input raises
 // InputError naming the file, the line and the reason; results are written whole or not at all.
 #pragma once
 

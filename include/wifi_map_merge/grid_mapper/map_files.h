@@ -1,4 +1,4 @@
-// map.yaml + map.pgm in map_server's format (trinary), as FORMATS.md asks for grid_<name>/.
+// map.yaml + map.pgm in map_server's format (trinary), as docs/formats.md asks for grid_<name>/.
 #pragma once
 
 #include <nav_msgs/OccupancyGrid.h>

@@ -1,5 +1,5 @@
 // The built-in simulated team: grid robots and a camera robot driving a world, their WiFi
-// scans, the dataset of shared/contract/FORMATS.md they give and its ground truth. ROS-free.
+// scans, the dataset of docs/formats.md they give and its ground truth. ROS-free.
 #pragma once
 
 #include <Eigen/Core>
