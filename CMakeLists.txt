@@ -68,6 +68,9 @@ foreach(component ${WMM_COMPONENTS})
   endforeach()
 endforeach()
 
+# The launch files' checks and rostest, for the components built above.
+include(cmake/launch.cmake)
+
 # ---------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
   file(GLOB WMM_CORE_TESTS CONFIGURE_DEPENDS test/core/*.cpp)

@@ -39,6 +39,9 @@
   <depend>libssl-dev</depend>
   <depend>zlib</depend>
 
+  <exec_depend>rviz</exec_depend>
+
+  <test_depend>roslaunch</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
 
