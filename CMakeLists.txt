@@ -15,6 +15,9 @@ find_package(catkin REQUIRED COMPONENTS ${WMM_CATKIN_COMPONENTS} message_generat
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs ml features2d flann calib3d)
 find_package(Eigen3 REQUIRED)
 
+# python/: wifi_scanner, wmm_lcm, wmm_maps (setup.py), before the messages' Python module.
+catkin_python_setup()
+
 add_message_files(FILES WifiAccessPoint.msg WifiScan.msg LocatedWifiScan.msg WifiMap.msg)
 add_service_files(FILES SaveMap.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
@@ -94,3 +97,6 @@ install(TARGETS wmm_core wmm wmm_engine
 install(DIRECTORY include/wifi_map_merge/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch_xml config maps DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# The Python tools; their modules come from catkin_python_setup() above.
+catkin_install_python(PROGRAMS scripts/wmm_lcm_send_dataset scripts/wmm_lcm_listen
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -33,12 +33,14 @@ TARGETS ?= all
 build: $(WS)/src/wifi_map_merge
 	$(CATKIN) -j$(JOBS) $(TARGETS)
 
-# Every test: gtest and rostest through catkin, then the Python suites.
+# Every test: gtest and rostest through catkin, the Python suites, then the install space
+# (catkin_make install into a temporary prefix, launch files started from there).
 test: deps build
 	$(CATKIN) -j$(JOBS) tests
 	$(SETUP) && $(CATKIN) -j1 run_tests > $(WS)/run_tests.log 2>&1 || (tail -50 $(WS)/run_tests.log; true)
 	$(SETUP) && catkin_test_results --verbose $(WS)/build/test_results
 	$(SETUP) && if ls test/python/test_*.py >/dev/null 2>&1; then /usr/bin/python3 -m pytest -q test/python; fi
+	bash test/install/test_install.sh $(WS)
 
 demo: deps build
 	$(SETUP) && bash scripts/demo.sh $(OUT)

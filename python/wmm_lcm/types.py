@@ -16,12 +16,21 @@ LCM_GEN = "/usr/bin/lcm-gen"
 
 
 def types_dir():
-    """lcm/ of the source tree, or $WMM_LCM_TYPES_DIR (an installed share/.../lcm)."""
+    """$WMM_LCM_TYPES_DIR; else lcm/ of the source tree (python/wmm_lcm/types.py), else
+    share/wifi_map_merge/lcm of the install prefix (PREFIX/lib/python3/dist-packages/wmm_lcm)."""
     env = os.environ.get("WMM_LCM_TYPES_DIR")
-    path = pathlib.Path(env) if env else pathlib.Path(__file__).resolve().parents[2] / "lcm"
-    if not sorted(path.glob("*.lcm")):
-        raise ImportError("wmm_lcm: no .lcm files in %s (set WMM_LCM_TYPES_DIR)" % path)
-    return path
+    here = pathlib.Path(__file__).resolve()
+    if env:
+        candidates = [pathlib.Path(env)]
+    else:
+        candidates = [here.parents[2] / "lcm"]
+        if len(here.parents) > 4:
+            candidates.append(here.parents[4] / "share" / "wifi_map_merge" / "lcm")
+    for path in candidates:
+        if sorted(path.glob("*.lcm")):
+            return path
+    raise ImportError("wmm_lcm: no .lcm files in %s (set WMM_LCM_TYPES_DIR)"
+                      % " or ".join(str(c) for c in candidates))
 
 
 def _generate():
