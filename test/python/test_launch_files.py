@@ -10,14 +10,18 @@ import pytest
 
 ROOT = os.path.realpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 LAUNCH = os.path.join(ROOT, "launch_xml")
-# $(find wifi_map_merge) resolves to this clone even without a sourced workspace.
-os.environ["ROS_PACKAGE_PATH"] = os.pathsep.join(
-    [ROOT] + [p for p in os.environ.get("ROS_PACKAGE_PATH", "").split(os.pathsep) if p])
-os.environ.pop("WMM_LCM_URL", None)  # the defaults as written in the files
-
 roslaunch_config = pytest.importorskip("roslaunch.config")
 
 INCLUDABLE = ["grid_robot.launch", "camera_robot.launch", "merger.launch"]
+
+
+@pytest.fixture(autouse=True)
+def environment(monkeypatch):
+    """$(find wifi_map_merge) is this clone even without a sourced workspace; the LCM defaults
+    as written in the files."""
+    paths = [p for p in os.environ.get("ROS_PACKAGE_PATH", "").split(os.pathsep) if p]
+    monkeypatch.setenv("ROS_PACKAGE_PATH", os.pathsep.join([ROOT] + paths))
+    monkeypatch.delenv("WMM_LCM_URL", raising=False)
 
 
 def load(xml, args=()):
