@@ -26,6 +26,7 @@
 #include "wifi_map_merge/grid_mapper/conversions.h"
 #include "wifi_map_merge/grid_mapper/pipeline.h"
 #include "wifi_map_merge/tools/command.h"
+#include "wifi_map_merge/tools/package_files.h"
 
 namespace wifi_map_merge
 {
@@ -43,10 +44,11 @@ constexpr const char* kUsage =
     "       wmm slam --rawlog FILE --out DIR [--wifi JOURNAL_DIR] [--name NAME] [--config INI]\n"
     "       wmm slam --journal DIR --out DIR [--name NAME]   (rebuild wifi.csv after a crash)\n";
 
-/// The source tree's config/grid_mapper.ini (the same file the launch file passes the node).
+/// config/grid_mapper.ini, the file the launch file passes the node: the installed one, or the
+/// source tree's for a devel space.
 std::string defaultConfig()
 {
-  return WMM_GRID_MAPPER_CONFIG;
+  return packageFile("config/grid_mapper.ini", WMM_GRID_MAPPER_CONFIG);
 }
 
 /// `--robot NS` prefixes topics and frames with NS/ (a namespaced robot); explicit options win.
@@ -257,7 +259,7 @@ int slamCommand(const CommandArgs& args)
       options.positional().size() + options.has("rawlog") + options.has("journal");
   if (options.has("help") || out.empty() || inputs != 1)
   {
-    std::cerr << kUsage;
+    std::cerr << kUsage << "(--config defaults to " << defaultConfig() << ")\n";
     return options.has("help") ? 0 : 2;
   }
   if (!isValidMapName(options.get("name", "a")))

@@ -16,12 +16,15 @@ prefix=$tmp/prefix
 passed=0
 failed=0
 pids=()
+# catkin runs unsourced: it chains an install space to every workspace on CMAKE_PREFIX_PATH
+# when it is configured, and a sourced devel space is no underlay to ship.
+clean_env=(env -i HOME="$HOME" PATH="$PATH" LANG=C.UTF-8)
 
 cleanup() {
   for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null || true; done
   for pid in "${pids[@]}"; do wait "$pid" 2>/dev/null || true; done
   # The workspace's own install prefix again (catkin_make's default).
-  cmake -DCMAKE_INSTALL_PREFIX="$ws/install" "$ws/build" >/dev/null 2>&1 || true
+  "${clean_env[@]}" cmake -DCMAKE_INSTALL_PREFIX="$ws/install" "$ws/build" >/dev/null 2>&1 || true
   rm -rf "$tmp"
 }
 trap cleanup EXIT
@@ -46,7 +49,7 @@ finish() {
 }
 
 echo "== catkin_make install into $prefix"
-if ! catkin_make -C "$ws" -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+if ! "${clean_env[@]}" catkin_make -C "$ws" -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
     -DCMAKE_INSTALL_PREFIX="$prefix" install >"$tmp/install.log" 2>&1; then
   tail -30 "$tmp/install.log"
   failed=1
@@ -98,6 +101,8 @@ assert str(types_dir()) == \"$share/lcm\", types_dir()
 assert wmm_lcm.wmm.vertex_t'"
 check "wmm runs from the prefix" installed "'$bin/wmm' gen --world office --seed 1 --out '$tmp/office' >/dev/null \
   && '$bin/wmm_engine' merge '$tmp/office' --out '$tmp/merged.csv' && [ -s '$tmp/merged.csv' ]"
+check "wmm slam defaults to the installed SLAM configuration" installed \
+  "'$bin/wmm' slam --help 2>&1 | grep -qF '(--config defaults to $share/config/grid_mapper.ini)'"
 
 echo "== launch files from the prefix"
 port=$((20000 + RANDOM % 20000))
