@@ -4,6 +4,7 @@ manager ~manager when given), advertises ~topics and ~services in its private na
 publishes one diagnostic_msgs/DiagnosticArray on its status topic, and the launch file set the
 global /use_sim_time, not one in a namespace."""
 
+import os
 import unittest
 
 import rosgraph
@@ -61,4 +62,9 @@ class LaunchTopicsTest(unittest.TestCase):
 
 if __name__ == "__main__":
     rospy.init_node("test_launch_topics")
-    rostest.rosrun(PKG, "launch_topics", LaunchTopicsTest)
+    try:
+        rostest.rosrun(PKG, "launch_topics", LaunchTopicsTest)
+    finally:
+        leftover = rospy.get_param("~remove_after", "")
+        if leftover and os.path.exists(leftover):
+            os.remove(leftover)
