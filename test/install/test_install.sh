@@ -21,8 +21,14 @@ pids=()
 clean_env=(env -i HOME="$HOME" PATH="$PATH" LANG=C.UTF-8)
 
 cleanup() {
-  for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null || true; done
-  for pid in "${pids[@]}"; do wait "$pid" 2>/dev/null || true; done
+  # Each background launch is a process group of its own (start_installed): roslaunch stops its
+  # nodes on SIGINT; what is still there after that is killed.
+  for pid in "${pids[@]}"; do kill -INT -- "-$pid" 2>/dev/null || true; done
+  for pid in "${pids[@]}"; do
+    for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.2; done
+    kill -KILL -- "-$pid" 2>/dev/null || true
+    wait "$pid" 2>/dev/null || true
+  done
   # The workspace's own install prefix again (catkin_make's default).
   "${clean_env[@]}" cmake -DCMAKE_INSTALL_PREFIX="$ws/install" "$ws/build" >/dev/null 2>&1 || true
   rm -rf "$tmp"
@@ -63,6 +69,14 @@ installed() {
     bash -c "source '$prefix/setup.bash' && cd '$tmp' && $1"
 }
 mkdir -p "$tmp/home" "$tmp/ros_home"
+# installed "COMMAND" in the background, logging to LOG, in a process group of its own whose
+# leader is COMMAND itself (setsid, env and bash exec into it), so that cleanup ends it all.
+start_installed() {
+  setsid env -i HOME="$tmp/home" PATH="$PATH" ROS_HOME="$tmp/ros_home" XDG_CACHE_HOME="$tmp/cache" \
+    ROS_MASTER_URI="$ROS_MASTER_URI" LANG=C.UTF-8 \
+    bash -c "source '$prefix/setup.bash' && cd '$tmp' && exec $2" >"$1" 2>&1 &
+  pids+=($!)
+}
 
 share=$prefix/share/wifi_map_merge
 bin=$prefix/lib/wifi_map_merge
@@ -107,19 +121,15 @@ check "wmm slam defaults to the installed SLAM configuration" installed \
 echo "== launch files from the prefix"
 port=$((20000 + RANDOM % 20000))
 export ROS_MASTER_URI=http://localhost:$port
-installed "exec roscore -p $port" >"$tmp/roscore.log" 2>&1 &
-pids+=($!)
+start_installed "$tmp/roscore.log" "roscore -p $port"
 installed "for i in \$(seq 150); do rostopic list >/dev/null 2>&1 && exit 0; sleep 0.2; done; exit 1" ||
   { echo "FAIL: no ROS master"; failed=$((failed + 1)); finish; }
 url="udpm://239.255.76.67:7667?ttl=0"
-installed "exec roslaunch wifi_map_merge merger.launch nodelet:=true lcm_url:='$url' \
-  lcm_channel_prefix:=INSTALL_TEST_ journal:='$tmp/merger.journal'" >"$tmp/merger.log" 2>&1 &
-pids+=($!)
-installed "ROS_NAMESPACE=robot1 exec roslaunch wifi_map_merge grid_robot.launch" >"$tmp/grid.log" 2>&1 &
-pids+=($!)
-installed "ROS_NAMESPACE=robot2 exec roslaunch wifi_map_merge camera_robot.launch nodelet:=true \
-  lcm_url:='' output_directory:='$tmp/cam'" >"$tmp/camera.log" 2>&1 &
-pids+=($!)
+start_installed "$tmp/merger.log" "roslaunch wifi_map_merge merger.launch nodelet:=true \
+  lcm_url:='$url' lcm_channel_prefix:=INSTALL_TEST_ journal:='$tmp/merger.journal'"
+start_installed "$tmp/grid.log" "env ROS_NAMESPACE=robot1 roslaunch wifi_map_merge grid_robot.launch"
+start_installed "$tmp/camera.log" "env ROS_NAMESPACE=robot2 roslaunch wifi_map_merge camera_robot.launch \
+  nodelet:=true lcm_url:='' output_directory:='$tmp/cam'"
 # Bounded waits (a count, not a speed), so that a node that never comes up fails its check
 # instead of hanging the test.
 wait_for() { installed "for i in \$(seq 300); do $1 && exit 0; sleep 0.4; done; exit 1"; }
