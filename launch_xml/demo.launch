@@ -10,7 +10,8 @@
   <arg name="rate" default="1.0"/>
   <!-- true: no rviz. -->
   <arg name="headless" default="false"/>
-  <!-- LCM between the camera robot and the merger; a prefix of its own keeps other teams out. -->
+  <!-- LCM between the camera robot and the merger: the demo runs on one host, so ttl=0 (the
+       robots' launch files default to ttl=1, docs/lcm.md); a prefix of its own keeps other teams out. -->
   <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>
   <arg name="lcm_channel_prefix" default="DEMO_"/>
   <!-- The merger's journal (a fresh file for a fresh demo) and default save folder. -->
@@ -19,7 +20,8 @@
   <!-- The camera robot's save folder (its appearance_cam/, for `wmm simulate relabel`). -->
   <arg name="camera_output" default=""/>
 
-  <param name="use_sim_time" value="true"/>
+  <!-- Global even when this file is included in a namespace. -->
+  <param name="/use_sim_time" value="true"/>
 
   <node pkg="rosbag" type="play" name="bags" required="false" output="log"
         args="--clock --quiet -r $(arg rate) $(arg sim_dir)/bags/grid_robot.bag $(arg sim_dir)/bags/camera_robot.bag"/>

@@ -7,8 +7,12 @@
 
   <!-- Grid robots, a YAML list of "namespace" or "namespace=map_name". -->
   <arg name="grid_robots" default="['grid_robot=a']"/>
-  <!-- LCM of the camera robots; a channel prefix separates teams on one network. -->
-  <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>
+  <!-- LCM between camera robots and the merger: the same default on both sides (docs/lcm.md),
+       multicast with ttl=1, which reaches the other hosts of this subnet. WMM_LCM_URL set in
+       the environment replaces the default on every host at once; "" turns LCM off;
+       udpm://239.255.76.67:7667?ttl=0 stays on this host. -->
+  <arg name="lcm_url" default="$(optenv WMM_LCM_URL udpm://239.255.76.67:7667?ttl=1)"/>
+  <!-- A channel prefix separates teams on one network. -->
   <arg name="lcm_channel_prefix" default=""/>
   <!-- Team key file (mode 600) for HMAC-SHA256 on every LCM message; empty = none. -->
   <arg name="lcm_key_file" default=""/>
@@ -29,7 +33,10 @@
   <!-- true: also start rviz with rviz/merger.rviz. -->
   <arg name="rviz" default="false"/>
 
-  <param name="use_sim_time" value="$(arg use_sim_time)"/>
+  <!-- The global clock parameter, even when this file is included in a namespace (a relative
+       name would become /<ns>/use_sim_time, which ROS ignores). A launch file that includes
+       this one passes its own use_sim_time so that both agree. -->
+  <param name="/use_sim_time" value="$(arg use_sim_time)"/>
 
   <group unless="$(arg nodelet)">
     <node pkg="wifi_map_merge" type="merger_node" name="merger" output="screen">
@@ -44,11 +51,14 @@
     </node>
   </group>
 
+  <!-- $(eval) must be a whole attribute: the manager's name is computed here. -->
+  <arg name="manager_name" value="$(eval nodelet_manager if nodelet_manager else 'merger_manager')"/>
+
   <group if="$(arg nodelet)">
     <node if="$(eval nodelet_manager == '')" pkg="nodelet" type="nodelet" name="merger_manager"
           args="manager" output="screen"/>
     <node pkg="nodelet" type="nodelet" name="merger" output="screen"
-          args="load wifi_map_merge/MergerNodelet $(eval nodelet_manager if nodelet_manager else 'merger_manager')">
+          args="load wifi_map_merge/MergerNodelet $(arg manager_name)">
       <rosparam command="load" file="$(arg params)"/>
       <rosparam param="grid_robots" subst_value="true">$(arg grid_robots)</rosparam>
       <param name="lcm_url" value="$(arg lcm_url)"/>
