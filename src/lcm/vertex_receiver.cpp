@@ -7,8 +7,7 @@
 #include <set>
 #include <stdexcept>
 
-#include "wifi_map_merge/lcm/codec.h"
-#include "wifi_map_merge/lcm/replay_window.h"
+#include "vertex_receiver_impl.h"
 
 namespace wifi_map_merge::lcm_link
 {
@@ -22,67 +21,6 @@ bool inRanges(std::int64_t id, const std::vector<std::int64_t>& first,
   return last[static_cast<std::size_t>(it - first.begin()) - 1] >= id;
 }
 }  // namespace
-
-struct VertexReceiver::Impl
-{
-  struct Stream
-  {
-    StreamKey key;
-    std::set<std::int64_t> delivered;
-    std::map<std::int64_t, wmm::vertex_t> held;  ///< waiting for an edge's target
-    RangeSet missing;
-    std::int64_t announced = -1;
-    Bytes announced_digest;
-    bool superseded = false;
-    double backoff = 0.0;
-    double next_request = 0.0;
-    std::int64_t result_id = 0;  ///< latest published, 0: none
-    std::int64_t result_id_received = -1;
-    std::vector<wmm::result_t> result_parts;
-    double next_result_repeat = 0.0;
-  };
-  /// What a locked section found to report; fired after the lock is released.
-  struct Events
-  {
-    VertexCallback vertex_callback;
-    SessionCallback session_callback;
-    std::vector<ReceivedVertex> vertices;
-    std::vector<std::pair<StreamKey, std::optional<StreamKey>>> sessions;
-  };
-
-  Impl(Transport& transport, ReceiverOptions options);
-  std::int64_t publishResult(const StreamKey& stream,
-                             const std::vector<VertexPlacement>& placements);
-  void poll();
-  std::vector<StreamStatus> streams() const;
-  void handleVertex(const std::uint8_t* data, std::size_t size);
-  void handleHeartbeat(const std::uint8_t* data, std::size_t size);
-  bool admit(const wmm::header_t& header, DecodeStatus status, const std::string& why,
-             const char* what);
-  Stream* findOrCreateStream(const wmm::header_t& header, Events& events);
-  void acceptVertex(Stream& stream, wmm::vertex_t&& message, Events& events);
-  void deliver(Stream& stream, const wmm::vertex_t& message, Events& events);
-  void releaseHeld(Stream& stream, Events& events);
-  void applyHeartbeat(Stream& stream, const wmm::heartbeat_t& message, Events& events);
-  void requestMissing(Stream& stream, double now);
-  void repeatResult(Stream& stream, double now);
-  void fire(Events& events);
-  wmm::header_t nextHeader();
-  void log(LogLevel level, const std::string& text) const;
-
-  Transport& transport_;
-  ReceiverOptions options_;
-  StreamKey self_;
-  Authenticator auth_;
-  mutable std::mutex mutex_;
-  std::int64_t sequence_ = 0;
-  ReplayGuard replay_;
-  std::map<StreamKey, Stream> streams_;
-  std::map<std::string, std::int64_t> newest_session_;  ///< robot -> largest session id seen
-  VertexCallback vertex_callback_;
-  SessionCallback session_callback_;
-  ReceiverCounters counters_;
-};
 
 VertexReceiver::Impl::Impl(Transport& transport, ReceiverOptions options)
     : transport_(transport),
@@ -172,7 +110,8 @@ void VertexReceiver::Impl::handleVertex(const std::uint8_t* data, std::size_t si
 {
   wmm::vertex_t message;
   std::string why;
-  const DecodeStatus status = decodeChecked(data, size, options_.limits, auth_, message, why, checkVertex);
+  const DecodeStatus status =
+      decodeChecked(data, size, options_.limits, auth_, message, why, checkVertex);
   Events events;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -244,8 +183,9 @@ void VertexReceiver::Impl::releaseHeld(Stream& stream, Events& events)
   for (auto it = stream.held.begin(); it != stream.held.end();)
   {
     const auto& targets = it->second.edge_target;
-    const bool ready = std::all_of(targets.begin(), targets.end(), [&stream](std::int64_t t)
-                                   { return stream.delivered.count(t) != 0; });
+    const bool ready =
+        std::all_of(targets.begin(), targets.end(),
+                    [&stream](std::int64_t t) { return stream.delivered.count(t) != 0; });
     if (!ready)
     {
       ++it;
@@ -260,7 +200,8 @@ void VertexReceiver::Impl::handleHeartbeat(const std::uint8_t* data, std::size_t
 {
   wmm::heartbeat_t message;
   std::string why;
-  const DecodeStatus status = decodeChecked(data, size, options_.limits, auth_, message, why, checkHeartbeat);
+  const DecodeStatus status =
+      decodeChecked(data, size, options_.limits, auth_, message, why, checkHeartbeat);
   Events events;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -347,74 +288,6 @@ void VertexReceiver::Impl::requestMissing(Stream& stream, double now)
   stream.next_request = now + stream.backoff;
 }
 
-std::int64_t VertexReceiver::Impl::publishResult(const StreamKey& key,
-                                                 const std::vector<VertexPlacement>& placements)
-{
-  std::lock_guard<std::mutex> lock(mutex_);
-  const auto found = streams_.find(key);
-  if (found == streams_.end())
-    throw std::invalid_argument("publishResult: unknown stream " + key.str());
-  Stream& stream = found->second;
-  const std::size_t per_part = options_.limits.max_placements_per_part;
-  const std::size_t num_parts =
-      std::max<std::size_t>(1, (placements.size() + per_part - 1) / per_part);
-  if (num_parts > options_.limits.max_result_parts)
-    throw std::invalid_argument("publishResult: " + std::to_string(placements.size()) +
-                                " placements need more than Limits.max_result_parts parts");
-  std::vector<wmm::result_t> parts(num_parts);
-  for (std::size_t p = 0; p < num_parts; ++p)
-  {
-    wmm::result_t& part = parts[p];
-    part.header.robot_id = self_.robot_id;  // sized like the header repeatResult() writes
-    part.header.session_id = self_.session_id;
-    part.header.sequence = 1;
-    part.header.tag_size = 0;
-    part.target_robot_id = key.robot_id;
-    part.target_session_id = key.session_id;
-    part.result_id = stream.result_id + 1;
-    part.part = static_cast<std::int16_t>(p);
-    part.num_parts = static_cast<std::int16_t>(num_parts);
-    const std::size_t end = std::min(placements.size(), (p + 1) * per_part);
-    for (std::size_t i = p * per_part; i < end; ++i)
-    {
-      const VertexPlacement& in = placements[i];
-      wmm::placement_t out;
-      out.vertex_id = static_cast<std::int64_t>(in.id);
-      out.map_name = in.grid_map;
-      out.x = in.placed() ? in.position.x() : 0.0;
-      out.y = in.placed() ? in.position.y() : 0.0;
-      out.confidence = in.overlap_confidence;
-      out.sigma = in.position_sigma;
-      part.placements.push_back(out);
-    }
-    part.num_placements = static_cast<std::int16_t>(part.placements.size());
-    const std::string error = checkResult(part, options_.limits);
-    if (!error.empty())
-      throw std::invalid_argument("publishResult for " + key.str() + ": " + error);
-    if (static_cast<std::size_t>(part.getEncodedSize()) + kTagSize >
-        options_.limits.max_message_bytes)
-      throw std::invalid_argument("publishResult for " + key.str() +
-                                  ": a part exceeds Limits.max_message_bytes");
-  }
-  stream.result_id += 1;
-  stream.result_parts = std::move(parts);
-  stream.next_result_repeat = 0.0;
-  repeatResult(stream, options_.clock());
-  return stream.result_id;
-}
-
-void VertexReceiver::Impl::repeatResult(Stream& stream, double now)
-{
-  if (stream.result_id == 0 || now < stream.next_result_repeat) return;
-  for (wmm::result_t& part : stream.result_parts)
-  {
-    part.header = nextHeader();
-    transport_.publish(options_.channels.result, encodeSigned(part, auth_));
-    ++counters_.results_published;
-  }
-  stream.next_result_repeat = now + options_.result_repeat_interval;
-}
-
 void VertexReceiver::Impl::poll()
 {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -429,29 +302,6 @@ void VertexReceiver::Impl::fire(Events& events)
       events.session_callback(stream, superseded);
   if (events.vertex_callback)
     for (const ReceivedVertex& vertex : events.vertices) events.vertex_callback(vertex);
-}
-
-std::vector<StreamStatus> VertexReceiver::Impl::streams() const
-{
-  std::lock_guard<std::mutex> lock(mutex_);
-  std::vector<StreamStatus> out;
-  for (const auto& [key, stream] : streams_)
-  {
-    StreamStatus status;
-    status.stream = key;
-    status.delivered = stream.delivered.size();
-    status.held = stream.held.size();
-    status.announced = stream.announced;
-    status.in_sync = stream.announced >= 0 &&
-                     static_cast<std::int64_t>(stream.delivered.size()) == stream.announced &&
-                     rangesDigest(toRanges(stream.delivered)) == stream.announced_digest;
-    status.superseded = stream.superseded;
-    status.missing = stream.missing.ranges(std::numeric_limits<std::size_t>::max());
-    status.result_id = stream.result_id;
-    status.result_id_received = stream.result_id_received;
-    out.push_back(status);
-  }
-  return out;
 }
 
 VertexReceiver::VertexReceiver(Transport& transport, ReceiverOptions options)

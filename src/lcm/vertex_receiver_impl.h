@@ -1,0 +1,80 @@
+// The receiver's private state, shared by vertex_receiver.cpp (vertices, heartbeats, resend
+// requests) and receiver_results.cpp (results, stream status). Not installed.
+#pragma once
+
+#include <map>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "wifi_map_merge/lcm/codec.h"
+#include "wifi_map_merge/lcm/replay_window.h"
+#include "wifi_map_merge/lcm/vertex_receiver.h"
+
+namespace wifi_map_merge::lcm_link
+{
+struct VertexReceiver::Impl
+{
+  struct Stream
+  {
+    StreamKey key;
+    std::set<std::int64_t> delivered;
+    std::map<std::int64_t, wmm::vertex_t> held;  ///< waiting for an edge's target
+    RangeSet missing;
+    std::int64_t announced = -1;
+    Bytes announced_digest;
+    bool superseded = false;
+    double backoff = 0.0;
+    double next_request = 0.0;
+    std::int64_t result_id = 0;  ///< latest published, 0: none
+    std::int64_t result_id_received = -1;
+    std::vector<wmm::result_t> result_parts;
+    double next_result_repeat = 0.0;
+  };
+  /// What a locked section found to report; fired after the lock is released.
+  struct Events
+  {
+    VertexCallback vertex_callback;
+    SessionCallback session_callback;
+    std::vector<ReceivedVertex> vertices;
+    std::vector<std::pair<StreamKey, std::optional<StreamKey>>> sessions;
+  };
+
+  Impl(Transport& transport, ReceiverOptions options);
+  std::int64_t publishResult(const StreamKey& stream,
+                             const std::vector<VertexPlacement>& placements);
+  void poll();
+  std::vector<StreamStatus> streams() const;
+  void handleVertex(const std::uint8_t* data, std::size_t size);
+  void handleHeartbeat(const std::uint8_t* data, std::size_t size);
+  bool admit(const wmm::header_t& header, DecodeStatus status, const std::string& why,
+             const char* what);
+  Stream* findOrCreateStream(const wmm::header_t& header, Events& events);
+  void acceptVertex(Stream& stream, wmm::vertex_t&& message, Events& events);
+  void deliver(Stream& stream, const wmm::vertex_t& message, Events& events);
+  void releaseHeld(Stream& stream, Events& events);
+  void applyHeartbeat(Stream& stream, const wmm::heartbeat_t& message, Events& events);
+  void requestMissing(Stream& stream, double now);
+  void repeatResult(Stream& stream, double now);
+  void fire(Events& events);
+  wmm::header_t nextHeader();
+  void log(LogLevel level, const std::string& text) const;
+
+  Transport& transport_;
+  ReceiverOptions options_;
+  StreamKey self_;
+  Authenticator auth_;
+  mutable std::mutex mutex_;
+  std::int64_t sequence_ = 0;
+  ReplayGuard replay_;
+  std::map<StreamKey, Stream> streams_;
+  std::map<std::string, std::int64_t> newest_session_;  ///< robot -> largest session id seen
+  VertexCallback vertex_callback_;
+  SessionCallback session_callback_;
+  ReceiverCounters counters_;
+};
+
+}  // namespace wifi_map_merge::lcm_link
