@@ -36,15 +36,20 @@ class SimulatedNetwork
     explicit Endpoint(SimulatedNetwork& network) : network_(network) {}
     void publish(const std::string& channel, const Bytes& data) override
     {
-      network_.send(channel, data);
+      if (alive_) network_.send(channel, data);
     }
     void subscribe(const std::string& channel, Handler handler) override
     {
-      network_.handlers_[channel].push_back(std::move(handler));
+      network_.handlers_[channel].push_back({this, std::move(handler)});
     }
+    /// A process killed: it neither sends nor receives from now on, so the object behind
+    /// it may be destroyed.
+    void kill() { alive_ = false; }
+    bool alive() const { return alive_; }
 
    private:
     SimulatedNetwork& network_;
+    bool alive_ = true;
   };
 
   explicit SimulatedNetwork(unsigned seed = 1, Faults faults = {}) : random_(seed), faults_(faults)
@@ -62,8 +67,8 @@ class SimulatedNetwork
     batch.swap(queue_);
     if (faults_.reorder) std::shuffle(batch.begin(), batch.end(), random_);
     for (const Packet& packet : batch)
-      for (auto& handler : handlers_[packet.channel])
-        handler(packet.channel, packet.data.data(), packet.data.size());
+      for (auto& [endpoint, handler] : handlers_[packet.channel])
+        if (endpoint->alive()) handler(packet.channel, packet.data.data(), packet.data.size());
     return batch.size();
   }
   /// Injects raw bytes as if a peer had published them.
@@ -100,7 +105,7 @@ class SimulatedNetwork
   std::mt19937 random_;
   Faults faults_;
   std::deque<Endpoint> endpoints_;
-  std::map<std::string, std::vector<Transport::Handler>> handlers_;
+  std::map<std::string, std::vector<std::pair<Endpoint*, Transport::Handler>>> handlers_;
   std::deque<Packet> queue_;
   std::vector<Packet> log_;
   std::size_t dropped_ = 0;
