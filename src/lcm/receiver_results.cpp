@@ -16,6 +16,11 @@ std::int64_t VertexReceiver::Impl::publishResult(const StreamKey& key,
   if (found == streams_.end())
     throw std::invalid_argument("publishResult: unknown stream " + key.str());
   Stream& stream = found->second;
+  // Above what this stream got from us and from any merger before us: a restarted merger
+  // starts at 1 again otherwise, and the robot would keep the dead merger's larger id.
+  const std::int64_t result_id = std::max(stream.result_id, stream.result_id_received) + 1;
+  if (result_id <= 0)
+    throw std::invalid_argument("publishResult for " + key.str() + ": result ids exhausted");
   const std::size_t per_part = options_.limits.max_placements_per_part;
   const std::size_t num_parts =
       std::max<std::size_t>(1, (placements.size() + per_part - 1) / per_part);
@@ -32,7 +37,7 @@ std::int64_t VertexReceiver::Impl::publishResult(const StreamKey& key,
     part.header.tag_size = 0;
     part.target_robot_id = key.robot_id;
     part.target_session_id = key.session_id;
-    part.result_id = stream.result_id + 1;
+    part.result_id = result_id;
     part.part = static_cast<std::int16_t>(p);
     part.num_parts = static_cast<std::int16_t>(num_parts);
     const std::size_t end = std::min(placements.size(), (p + 1) * per_part);
@@ -57,11 +62,27 @@ std::int64_t VertexReceiver::Impl::publishResult(const StreamKey& key,
       throw std::invalid_argument("publishResult for " + key.str() +
                                   ": a part exceeds Limits.max_message_bytes");
   }
-  stream.result_id += 1;
+  stream.result_id = result_id;
   stream.result_parts = std::move(parts);
   stream.next_result_repeat = 0.0;
   repeatResult(stream, options_.clock());
   return stream.result_id;
+}
+
+void VertexReceiver::Impl::outbidResult(Stream& stream, double now)
+{
+  // The robot holds a result with a larger id than our latest: an earlier merger session's.
+  // Ours is newer, so it goes out again under the next id, or the robot would keep the old one.
+  if (stream.result_parts.empty() ||
+      stream.result_id_received == std::numeric_limits<std::int64_t>::max())
+    return;
+  stream.result_id = stream.result_id_received + 1;
+  for (wmm::result_t& part : stream.result_parts) part.result_id = stream.result_id;
+  stream.next_result_repeat = 0.0;
+  log(LogLevel::kInfo,
+      stream.key.str() + " holds result " + std::to_string(stream.result_id_received) +
+          " of an earlier merger session: ours goes out as " + std::to_string(stream.result_id));
+  repeatResult(stream, now);
 }
 
 void VertexReceiver::Impl::repeatResult(Stream& stream, double now)

@@ -262,7 +262,10 @@ void VertexReceiver::Impl::applyHeartbeat(Stream& stream, const wmm::heartbeat_t
     releaseHeld(stream, events);
   }
   requestMissing(stream, now);
-  if (message.result_id_received < stream.result_id) repeatResult(stream, now);
+  if (message.result_id_received < stream.result_id)
+    repeatResult(stream, now);
+  else if (message.result_id_received > stream.result_id)
+    outbidResult(stream, now);
 }
 
 void VertexReceiver::Impl::requestMissing(Stream& stream, double now)

@@ -29,8 +29,8 @@ struct VertexReceiver::Impl
     bool superseded = false;
     double backoff = 0.0;
     double next_request = 0.0;
-    std::int64_t result_id = 0;  ///< latest published, 0: none
-    std::int64_t result_id_received = -1;
+    std::int64_t result_id = 0;            ///< latest published, 0: none
+    std::int64_t result_id_received = -1;  ///< from heartbeats; may be an earlier merger's
     std::vector<wmm::result_t> result_parts;
     double next_result_repeat = 0.0;
   };
@@ -59,6 +59,7 @@ struct VertexReceiver::Impl
   void applyHeartbeat(Stream& stream, const wmm::heartbeat_t& message, Events& events);
   void requestMissing(Stream& stream, double now);
   void repeatResult(Stream& stream, double now);
+  void outbidResult(Stream& stream, double now);
   void fire(Events& events);
   wmm::header_t nextHeader();
   void log(LogLevel level, const std::string& text) const;

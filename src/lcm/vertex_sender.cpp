@@ -28,13 +28,23 @@ std::int64_t otherEnd(const AppearanceVertex& vertex, const AppearanceEdge& edge
   throw std::invalid_argument(vertexName(vertex) + ": edge " + std::to_string(edge.source) + "-" +
                               std::to_string(edge.target) + " does not touch it");
 }
+
+/// Result (merger session a, id a) supersedes (b, b): a restarted merger (a larger session)
+/// may count its ids from where the robot's heartbeat left them or from 1, so the session
+/// comes first.
+bool supersedes(std::int64_t session_a, std::int64_t id_a, std::int64_t session_b,
+                std::int64_t id_b)
+{
+  return session_a != session_b ? session_a > session_b : id_a > id_b;
+}
 }  // namespace
 
 struct VertexSender::Impl
 {
   struct PendingResult
   {
-    std::int64_t result_id = -1;
+    StreamKey merger;
+    std::int64_t result_id = -1;  ///< -1: none
     std::int16_t num_parts = 0;
     std::map<std::int16_t, std::vector<wmm::placement_t>> parts;
   };
@@ -234,7 +244,8 @@ void VertexSender::Impl::handleResend(const std::uint8_t* data, std::size_t size
 {
   wmm::resend_request_t message;
   std::string why;
-  const DecodeStatus status = decodeChecked(data, size, options_.limits, auth_, message, why, checkResend);
+  const DecodeStatus status =
+      decodeChecked(data, size, options_.limits, auth_, message, why, checkResend);
   std::lock_guard<std::mutex> lock(mutex_);
   if (!admit(message.header, status, why, "resend request")) return;
   if (message.target_robot_id != stream_.robot_id ||
@@ -263,7 +274,8 @@ void VertexSender::Impl::handleResult(const std::uint8_t* data, std::size_t size
 {
   wmm::result_t message;
   std::string why;
-  const DecodeStatus status = decodeChecked(data, size, options_.limits, auth_, message, why, checkResult);
+  const DecodeStatus status =
+      decodeChecked(data, size, options_.limits, auth_, message, why, checkResult);
   std::optional<MergeResult> completed;
   ResultCallback callback;
   {
@@ -284,11 +296,20 @@ void VertexSender::Impl::handleResult(const std::uint8_t* data, std::size_t size
 
 std::optional<MergeResult> VertexSender::Impl::addResultPart(const wmm::result_t& message)
 {
-  const std::int64_t have = latest_result_ ? latest_result_->result_id : -1;
-  if (message.result_id <= have || message.result_id < pending_result_.result_id)
+  const StreamKey merger{message.header.robot_id, message.header.session_id};
+  if (latest_result_ && !supersedes(merger.session_id, message.result_id,
+                                    latest_result_->merger.session_id, latest_result_->result_id))
     return std::nullopt;  // an old result, or a repeat of the one we have
-  if (message.result_id > pending_result_.result_id)
-    pending_result_ = PendingResult{message.result_id, message.num_parts, {}};
+  const bool pending = pending_result_.result_id >= 0;
+  if (!pending || !(pending_result_.merger == merger) ||
+      pending_result_.result_id != message.result_id)
+  {
+    if (pending && supersedes(pending_result_.merger.session_id, pending_result_.result_id,
+                              merger.session_id, message.result_id))
+      return std::nullopt;  // older than the result being assembled
+    // Never mixes parts of two results, even of two merger sessions with the same id.
+    pending_result_ = PendingResult{merger, message.result_id, message.num_parts, {}};
+  }
   if (message.num_parts != pending_result_.num_parts)
   {
     ++counters_.rejected_malformed;
@@ -301,6 +322,7 @@ std::optional<MergeResult> VertexSender::Impl::addResultPart(const wmm::result_t
     return std::nullopt;
   MergeResult result;
   result.stream = stream_;
+  result.merger = pending_result_.merger;
   result.result_id = pending_result_.result_id;
   for (const auto& part : pending_result_.parts)
     for (const wmm::placement_t& placement : part.second)

@@ -101,7 +101,10 @@ class VertexReceiver
 
   /// Publishes a merge result (placements of this stream's vertices; appearance_map is
   /// ignored) under a new result id, split into parts under the size limit; repeated while
-  /// the robot's heartbeats say it has not got it. Returns the result id.
+  /// the robot's heartbeats say it has not got it. Returns the result id. Ids go on above the
+  /// one the robot's heartbeat reports, so a restarted merger's results supersede those of the
+  /// merger before it (and when the robot reports a larger id later, the latest result is sent
+  /// again under the next id).
   std::int64_t publishResult(const StreamKey& stream,
                              const std::vector<VertexPlacement>& placements);
   /// Asks again for missing vertices whose backoff expired; call it regularly.

@@ -30,10 +30,13 @@ struct SenderOptions
   Clock clock;                               ///< default steadyClock()
 };
 
-/// One merge result for this robot's stream; appearance_map = robot id.
+/// One merge result for this robot's stream; appearance_map = robot id. Results are ordered
+/// by the merger's session, then by id: a restarted merger's results supersede the earlier
+/// session's whatever their ids.
 struct MergeResult
 {
   StreamKey stream;
+  StreamKey merger;  ///< the merger that sent it (its robot id and session)
   std::int64_t result_id = -1;
   std::vector<VertexPlacement> placements;
 };
