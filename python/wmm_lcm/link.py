@@ -163,32 +163,40 @@ def _stderr_log(text):
 
 
 class ResultAssembler:
-    """Collects the parts of merge results; complete() gives each newest result once."""
+    """Collects the parts of merge results; add() gives each newest result once.
+
+    Results are ordered by (merger session, result id): a restarted merger (a larger session)
+    supersedes the earlier session's results whatever their ids, and parts of two sessions
+    are never assembled into one result."""
 
     def __init__(self):
-        self.pending = {}  # (robot, session) -> (result_id, num_parts, {part: placements})
-        self.latest = {}   # (robot, session) -> result_id
+        # (robot, session) -> ((merger robot, merger session, result_id), num_parts, {part: placements})
+        self.pending = {}
+        self.latest = {}   # (robot, session) -> (merger session, result_id)
 
     def add(self, message):
         stream = (message.target_robot_id, message.target_session_id)
-        if message.result_id <= self.latest.get(stream, -1):
+        merger = (message.header.robot_id, message.header.session_id)
+        order = (merger[1], message.result_id)
+        if stream in self.latest and order <= self.latest[stream]:
             return None
-        result_id, num_parts, parts = self.pending.get(stream, (-1, 0, {}))
-        if message.result_id < result_id:
-            return None
-        if message.result_id > result_id:
-            result_id, num_parts, parts = message.result_id, message.num_parts, {}
+        key, num_parts, parts = self.pending.get(stream, (None, 0, {}))
+        if key != merger + (message.result_id,):
+            if key is not None and order < (key[1], key[2]):
+                return None
+            key, num_parts, parts = merger + (message.result_id,), message.num_parts, {}
         if message.num_parts != num_parts:
             return None
         parts[message.part] = message.placements
-        self.pending[stream] = (result_id, num_parts, parts)
+        self.pending[stream] = (key, num_parts, parts)
         if len(parts) < num_parts:
             return None
         del self.pending[stream]
-        self.latest[stream] = result_id
+        self.latest[stream] = order
         placements = [(p.vertex_id, p.map_name, p.x, p.y, p.confidence, p.sigma)
                       for part in sorted(parts) for p in parts[part]]
-        return {"robot_id": stream[0], "session_id": stream[1], "result_id": result_id,
+        return {"robot_id": stream[0], "session_id": stream[1], "result_id": message.result_id,
+                "merger_robot_id": merger[0], "merger_session_id": merger[1],
                 "placements": placements}
 
 
