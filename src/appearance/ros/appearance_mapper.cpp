@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "wifi_map_merge/core/dataset_io.h"
+#include "wifi_map_merge/ros_parameter.h"
 #ifdef WMM_APPEARANCE_WITH_LCM
 #include "wifi_map_merge/lcm/auth.h"
 #include "wifi_map_merge/lcm/lcm_transport.h"
@@ -23,34 +24,6 @@ namespace appearance
 {
 namespace
 {
-std::string typeName(const std::string&)
-{
-  return "a string";
-}
-std::string typeName(double)
-{
-  return "a number";
-}
-std::string typeName(int)
-{
-  return "an integer";
-}
-std::string typeName(bool)
-{
-  return "true or false";
-}
-
-/// A ~parameter, or `fallback` when unset; a value of the wrong type is an error, not ignored.
-template <typename T>
-T readParameter(const ros::NodeHandle& nh, const std::string& name, const T& fallback)
-{
-  if (!nh.hasParam(name)) return fallback;
-  T value;
-  if (!nh.getParam(name, value))
-    throw std::invalid_argument("parameter ~" + name + " must be " + typeName(fallback));
-  return value;
-}
-
 template <typename T>
 void readInto(const ros::NodeHandle& nh, const std::string& name, T& value)
 {
