@@ -73,6 +73,10 @@ JournalRecord parseRecord(const std::string& line)
     reading.bssid = field<std::string>(in, "bssid");
     reading.rssi = field<double>(in, "rssi");
     if (!std::isfinite(reading.rssi)) throw std::invalid_argument("rssi is not finite");
+    // The range every reader of readings applies (CsvReader::rssi, the LCM decoder).
+    if (reading.rssi < kMinRssi || reading.rssi > kMaxRssi)
+      throw std::invalid_argument("rssi " + exact(reading.rssi) + " of " + reading.bssid +
+                                  " is outside [-120, 0] dBm");
     r.vertex.readings.push_back(reading);
   }
   const auto edges = field<std::size_t>(in, "edges");

@@ -132,6 +132,25 @@ TEST(JournalRecordTest, ParseRefusesBadRecords)
   EXPECT_THROW(parseRecord("v1 cam 1 5 10.0 2 a4:2b:8c:01:02:03 -50 0 end"), std::invalid_argument);
 }
 
+TEST(JournalRecordTest, RssiIsRangeCheckedAsTheCsvReaderDoes)
+{
+  EXPECT_NO_THROW(parseRecord("v1 cam 1 5 10.0 1 a4:2b:8c:01:02:03 0 0 end"));
+  EXPECT_NO_THROW(parseRecord("v1 cam 1 5 10.0 1 a4:2b:8c:01:02:03 -120 0 end"));
+  for (const char* rssi : {"50", "0.5", "-120.5", "-1e9"})
+  {
+    try
+    {
+      parseRecord(std::string("v1 cam 1 5 10.0 1 a4:2b:8c:01:02:03 ") + rssi + " 0 end");
+      ADD_FAILURE() << "rssi " << rssi << " accepted";
+    }
+    catch (const std::invalid_argument& error)
+    {
+      EXPECT_NE(std::string(error.what()).find("outside [-120, 0] dBm"), std::string::npos)
+          << error.what();
+    }
+  }
+}
+
 TEST(JournalOpenTest, AnUnwritablePathIsAnErrorNamingIt)
 {
   try
