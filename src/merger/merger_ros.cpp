@@ -15,6 +15,7 @@
 #include "wifi_map_merge/lcm/auth.h"
 #include "wifi_map_merge/lcm/lcm_transport.h"
 #include "wifi_map_merge/lcm/vertex_receiver.h"
+#include "wifi_map_merge/merger/merger_status.h"
 
 namespace wifi_map_merge::merger
 {
@@ -533,6 +534,7 @@ void MergerRos::onGridMap(const GridRobot& robot, const nav_msgs::OccupancyGrid:
   const std::string why = grid.check();
   if (!why.empty())
   {
+    ++ros_input_errors_;
     ROS_ERROR("merger: %s/map of grid map '%s' refused: %s", robot.ns.c_str(), robot.name.c_str(),
               why.c_str());
     return;
@@ -559,6 +561,7 @@ void MergerRos::onWifiMap(const GridRobot& robot, const WifiMap::ConstPtr& messa
   }
   std::vector<std::string> problems;
   GridWifiMap map = toGridWifiMap(*message, robot.name, problems);
+  if (!problems.empty()) ++ros_input_errors_;  // one per message, however many entries dropped
   for (std::size_t i = 0; i < problems.size() && i < 5; ++i)
     ROS_ERROR("merger: %s", problems[i].c_str());
   if (problems.size() > 5)
@@ -787,43 +790,19 @@ void MergerRos::onResultTimer(const ros::WallTimerEvent&)
 
 void MergerRos::onDiagnosticsTimer(const ros::WallTimerEvent&)
 {
-  const LiveMergerStats stats = live_->stats();
-  const ll::ReceiverCounters lcm = receiver_->counters();
-  std::vector<double> latencies;
+  MergerStatusInputs in;
+  in.robot_id = params_.robot_id;
+  in.engine = live_->stats();
+  in.lcm = receiver_->counters();
+  in.streams = receiver_->streams();
+  in.ros_input_errors = ros_input_errors_;
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
-    latencies = latencies_;
+    in.latencies = latencies_;
   }
-  std::sort(latencies.begin(), latencies.end());
-  double mean = 0.0;
-  for (double l : latencies) mean += l / latencies.size();
-  const auto ms = [](double seconds) { return std::to_string(1e3 * seconds); };
-  diagnostic_msgs::DiagnosticStatus status;
-  status.name = "merger: engine";
-  status.hardware_id = params_.robot_id;
-  status.level = stats.errors ? diagnostic_msgs::DiagnosticStatus::WARN
-                              : diagnostic_msgs::DiagnosticStatus::OK;
-  status.message = std::to_string(stats.vertices) + " vertices, " + std::to_string(stats.errors) +
-                   " input errors";
-  status.values = {
-      keyValue("vertices", std::to_string(stats.vertices)),
-      keyValue("merges", std::to_string(stats.merges)),
-      keyValue("full merges", std::to_string(stats.full_merges)),
-      keyValue("trainings", std::to_string(stats.trainings)),
-      keyValue("trainings skipped", std::to_string(stats.trainings_skipped)),
-      keyValue("errors", std::to_string(stats.errors)),
-      keyValue("latency samples", std::to_string(latencies.size())),
-      keyValue("latency mean ms", ms(mean)),
-      keyValue("latency p50 ms", ms(latencies.empty() ? 0.0 : latencies[latencies.size() / 2])),
-      keyValue("latency max ms", ms(latencies.empty() ? 0.0 : latencies.back())),
-      keyValue("lcm delivered", std::to_string(lcm.delivered)),
-      keyValue("lcm duplicates", std::to_string(lcm.duplicates)),
-      keyValue("lcm rejected",
-               std::to_string(lcm.rejected_auth + lcm.rejected_malformed + lcm.rejected_limits)),
-      keyValue("lcm results published", std::to_string(lcm.results_published))};
   diagnostic_msgs::DiagnosticArray array;
   array.header.stamp = ros::Time::now();
-  array.status.push_back(status);
+  array.status.push_back(mergerStatus(in));
   status_pub_.publish(array);
 }
 

@@ -10,6 +10,7 @@
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <atomic>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -135,6 +136,7 @@ class MergerRos
   std::map<std::string, std::pair<std::string, Eigen::Vector3d>> published_poses_;
   std::map<std::string, std::uint64_t> results_sent_;  ///< appearance map -> snapshot revision
   std::vector<double> latencies_;  ///< seconds, receipt -> publication, newest last
+  std::atomic<std::uint64_t> ros_input_errors_{0};  ///< grid and WiFi maps refused or cut
 
   std::vector<ros::Subscriber> subscribers_;
   ros::Publisher markers_pub_;
