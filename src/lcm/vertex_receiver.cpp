@@ -33,6 +33,16 @@ VertexReceiver::Impl::Impl(Transport& transport, ReceiverOptions options)
       options_.resend_max_backoff < options_.resend_initial_backoff)
     throw std::invalid_argument(
         "ReceiverOptions.resend_initial_backoff must be > 0 and <= resend_max_backoff");
+  const Limits& limits = options_.limits;
+  const std::pair<const char*, std::size_t> positive[] = {
+      {"max_streams", limits.max_streams},
+      {"max_streams_without_key", limits.max_streams_without_key},
+      {"max_held_vertices", limits.max_held_vertices},
+      {"max_held_per_robot", limits.max_held_per_robot},
+      {"max_held_total", limits.max_held_total}};
+  for (const auto& [name, value] : positive)
+    if (value == 0)
+      throw std::invalid_argument(std::string("ReceiverOptions.limits.") + name + " must be > 0");
   if (options_.session_id == 0) options_.session_id = newSessionId();
   if (!options_.logger) options_.logger = stderrLogger();
   if (!options_.clock) options_.clock = steadyClock();
@@ -73,11 +83,19 @@ VertexReceiver::Impl::Stream* VertexReceiver::Impl::findOrCreateStream(const wmm
   const StreamKey key{header.robot_id, header.session_id};
   auto found = streams_.find(key);
   if (found != streams_.end()) return &found->second;
-  if (streams_.size() >= options_.limits.max_streams)
+  // Without a key anyone can start streams: at most max_streams_without_key robots (a
+  // restarted robot's new session replaces its old one there, so restarts do not count).
+  const bool keyless = !auth_.enabled() && newest_session_.count(key.robot_id) == 0 &&
+                       newest_session_.size() >= options_.limits.max_streams_without_key;
+  if (streams_.size() >= options_.limits.max_streams || keyless)
   {
-    ++counters_.rejected_limits;
-    log(LogLevel::kError, "refused stream " + key.str() + ": already " +
-                              std::to_string(streams_.size()) + " streams (Limits.max_streams)");
+    // One line per refused stream would let a flood of new streams flood the log.
+    if (++counters_.rejected_limits % 1000 == 1)
+      log(LogLevel::kError,
+          "refused stream " + key.str() + ": already " + std::to_string(streams_.size()) +
+              " streams (Limits." +
+              (keyless ? "max_streams_without_key robots and no team key" : "max_streams") + "; " +
+              std::to_string(counters_.rejected_limits) + " refusals so far)");
     return nullptr;
   }
   Stream& stream = streams_[key];
@@ -154,19 +172,11 @@ void VertexReceiver::Impl::acceptVertex(Stream& stream, wmm::vertex_t&& message,
     releaseHeld(stream, events);
     return;
   }
-  if (stream.held.size() >= options_.limits.max_held_vertices)
-  {
-    ++counters_.rejected_limits;
-    log(LogLevel::kError, "refused vertex " + std::to_string(id) + " of " + stream.key.str() +
-                              ": Limits.max_held_vertices wait for edges already");
-    return;
-  }
   // Edges only point to vertices the sender published before, so the absent ones are lost
   // or late: hold this vertex and ask for them.
   for (const std::int64_t target : absent)
     if (stream.held.count(target) == 0) stream.missing.insert({target, target});
-  stream.held.emplace(id, std::move(message));
-  ++counters_.held;
+  hold(stream, std::move(message));
 }
 
 void VertexReceiver::Impl::deliver(Stream& stream, const wmm::vertex_t& message, Events& events)
@@ -182,7 +192,7 @@ void VertexReceiver::Impl::releaseHeld(Stream& stream, Events& events)
   // Targets have smaller ids, so one pass in id order releases whole chains.
   for (auto it = stream.held.begin(); it != stream.held.end();)
   {
-    const auto& targets = it->second.edge_target;
+    const auto& targets = it->second.message.edge_target;
     const bool ready =
         std::all_of(targets.begin(), targets.end(),
                     [&stream](std::int64_t t) { return stream.delivered.count(t) != 0; });
@@ -191,8 +201,8 @@ void VertexReceiver::Impl::releaseHeld(Stream& stream, Events& events)
       ++it;
       continue;
     }
-    deliver(stream, it->second, events);
-    it = stream.held.erase(it);
+    deliver(stream, it->second.message, events);
+    it = unhold(stream, it);
   }
 }
 
@@ -236,8 +246,9 @@ void VertexReceiver::Impl::applyHeartbeat(Stream& stream, const wmm::heartbeat_t
       for (const IdRange& gap : missingIn({message.range_first[i], message.range_last[i]},
                                           stream.delivered, options_.limits.max_ranges_per_message))
         stream.missing.insert(gap);
-    for (auto& [id, held] : stream.held)
+    for (auto& [id, entry] : stream.held)
     {
+      wmm::vertex_t& held = entry.message;
       stream.missing.erase(id);
       // An edge to an id this page says was never sent can never be satisfied.
       for (std::size_t e = 0; e < held.edge_target.size();)

@@ -18,11 +18,17 @@ namespace wifi_map_merge::lcm_link
 {
 struct VertexReceiver::Impl
 {
+  struct HeldVertex
+  {
+    wmm::vertex_t message;
+    std::uint64_t arrival = 0;  ///< order of holding, over all streams
+  };
   struct Stream
   {
     StreamKey key;
     std::set<std::int64_t> delivered;
-    std::map<std::int64_t, wmm::vertex_t> held;  ///< waiting for an edge's target
+    std::map<std::int64_t, HeldVertex> held;           ///< waiting for an edge's target
+    std::map<std::uint64_t, std::int64_t> held_order;  ///< arrival -> id, oldest first
     RangeSet missing;
     std::int64_t announced = -1;
     Bytes announced_digest;
@@ -56,6 +62,13 @@ struct VertexReceiver::Impl
   void acceptVertex(Stream& stream, wmm::vertex_t&& message, Events& events);
   void deliver(Stream& stream, const wmm::vertex_t& message, Events& events);
   void releaseHeld(Stream& stream, Events& events);
+  // Held vertices within Limits (receiver_held.cpp): per stream, per robot, in total.
+  void hold(Stream& stream, wmm::vertex_t&& message);
+  std::map<std::int64_t, HeldVertex>::iterator unhold(
+      Stream& stream, std::map<std::int64_t, HeldVertex>::iterator it);
+  /// The stream with the oldest held vertex, of `robot_id` or of anyone when empty.
+  Stream* oldestHolder(const std::string& robot_id);
+  void dropOldestHeld(Stream& stream, const char* limit);
   void applyHeartbeat(Stream& stream, const wmm::heartbeat_t& message, Events& events);
   void requestMissing(Stream& stream, double now);
   void repeatResult(Stream& stream, double now);
@@ -73,6 +86,9 @@ struct VertexReceiver::Impl
   ReplayGuard replay_;
   std::map<StreamKey, Stream> streams_;
   std::map<std::string, std::int64_t> newest_session_;  ///< robot -> largest session id seen
+  std::uint64_t held_arrivals_ = 0;
+  std::size_t held_total_ = 0;
+  std::map<std::string, std::size_t> held_per_robot_;
   VertexCallback vertex_callback_;
   SessionCallback session_callback_;
   ReceiverCounters counters_;

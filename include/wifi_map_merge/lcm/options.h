@@ -32,8 +32,17 @@ struct Limits
   std::size_t max_placements_per_part = 400;
   std::size_t max_result_parts = 1000;
   std::uint64_t max_vertices_per_stream = 1000000;
-  std::size_t max_streams = 256;          ///< replay windows and receiver streams kept
-  std::size_t max_held_vertices = 10000;  ///< per stream, waiting for an edge's target
+  std::size_t max_streams = 256;  ///< replay windows and receiver streams kept
+  /// Robots (their newest streams) a receiver without a team key accepts: anyone on the
+  /// network could start streams. A restarted robot's new session does not count again.
+  std::size_t max_streams_without_key = 64;
+  // Vertices held waiting for an edge's target; past a bound the oldest held one is dropped
+  // (and asked for again once a heartbeat shows it missing). A held vertex takes at most
+  // about max_message_bytes, so the total bounds that memory to ~0.4 GB (~8 kB each: 50 MB
+  // for a vertex of 20 readings and a 5 kB thumbnail).
+  std::size_t max_held_vertices = 2000;   ///< per stream
+  std::size_t max_held_per_robot = 4000;  ///< over all sessions of one robot id
+  std::size_t max_held_total = 6000;      ///< over all streams
 };
 
 /// The stream a message belongs to: one robot during one process run.

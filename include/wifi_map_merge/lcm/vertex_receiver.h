@@ -55,6 +55,7 @@ struct ReceiverCounters
   std::uint64_t delivered = 0;
   std::uint64_t duplicates = 0;      ///< vertices already delivered or held
   std::uint64_t held = 0;            ///< vertices that waited for an edge's target
+  std::uint64_t held_dropped = 0;    ///< held vertices dropped, the oldest, past a Limits bound
   std::uint64_t edges_rejected = 0;  ///< edges to vertices the sender never sent
   std::uint64_t heartbeats = 0;
   std::uint64_t resend_requests_sent = 0;
@@ -64,7 +65,7 @@ struct ReceiverCounters
   std::uint64_t sessions_superseded = 0;
   std::uint64_t rejected_auth = 0;
   std::uint64_t rejected_malformed = 0;
-  std::uint64_t rejected_limits = 0;  ///< too many streams or held vertices
+  std::uint64_t rejected_limits = 0;  ///< too many streams or vertices in a stream
   std::uint64_t replayed = 0;         ///< sequence seen before (replays and network duplicates)
 };
 
