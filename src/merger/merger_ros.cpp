@@ -16,6 +16,7 @@
 #include "wifi_map_merge/lcm/lcm_transport.h"
 #include "wifi_map_merge/lcm/vertex_receiver.h"
 #include "wifi_map_merge/merger/merger_status.h"
+#include "wifi_map_merge/ros_parameter.h"
 
 namespace wifi_map_merge::merger
 {
@@ -39,6 +40,34 @@ double positiveParam(const ros::NodeHandle& pnh, const std::string& name, double
     throw badParam(name, "must be a number " + std::string(zero_ok ? ">= 0" : "> 0") + ", got " +
                              std::to_string(value));
   return value;
+}
+
+/// A strictly read integer >= 1 (ros_parameter.h), as a count.
+std::size_t countParam(const ros::NodeHandle& pnh, const std::string& name, std::size_t fallback)
+{
+  const int value = readParameter<int>(pnh, name, static_cast<int>(fallback));
+  if (value < 1) throw badParam(name, "must be an integer >= 1, got " + std::to_string(value));
+  return static_cast<std::size_t>(value);
+}
+
+/// The receiver's bounds on what strangers can make it hold (docs/lcm.md).
+lcm_link::Limits loadLcmLimits(const ros::NodeHandle& pnh)
+{
+  lcm_link::Limits l;
+  l.max_held_vertices = countParam(pnh, "lcm_max_held_per_stream", l.max_held_vertices);
+  l.max_held_per_robot = countParam(pnh, "lcm_max_held_per_robot", l.max_held_per_robot);
+  l.max_held_total = countParam(pnh, "lcm_max_held_total", l.max_held_total);
+  l.max_streams_without_key =
+      countParam(pnh, "lcm_max_streams_without_key", l.max_streams_without_key);
+  if (l.max_held_vertices > l.max_held_per_robot)
+    throw badParam("lcm_max_held_per_stream", "must not exceed ~lcm_max_held_per_robot (" +
+                                                  std::to_string(l.max_held_per_robot) + "), got " +
+                                                  std::to_string(l.max_held_vertices));
+  if (l.max_held_per_robot > l.max_held_total)
+    throw badParam("lcm_max_held_per_robot", "must not exceed ~lcm_max_held_total (" +
+                                                 std::to_string(l.max_held_total) + "), got " +
+                                                 std::to_string(l.max_held_per_robot));
+  return l;
 }
 
 std::string defaultMapName(const std::string& ns)
@@ -105,7 +134,8 @@ EngineOptions loadEngine(const ros::NodeHandle& pnh)
   pnh.param("engine/card_offset", e.overlap.estimate_card_offset, e.overlap.estimate_card_offset);
   pnh.param("engine/ignore_new_aps", e.overlap.ignore_new_access_points,
             e.overlap.ignore_new_access_points);
-  pnh.param("engine/distance_weight", e.overlap.adapt_distance_weight, e.overlap.adapt_distance_weight);
+  pnh.param("engine/distance_weight", e.overlap.adapt_distance_weight,
+            e.overlap.adapt_distance_weight);
   pnh.param("engine/deficit", e.overlap.deficit, e.overlap.deficit);
   pnh.param("engine/dispersion", e.overlap.dispersion, e.overlap.dispersion);
   pnh.param("engine/smoothing", e.overlap.graph_smoothing, e.overlap.graph_smoothing);
@@ -322,6 +352,8 @@ MergerParams MergerParams::load(const ros::NodeHandle& pnh)
   p.live.min_train_interval = positiveParam(pnh, "min_train_interval", 2.0, true);
   p.live.idle_full_merge_delay =
       positiveParam(pnh, "idle_full_merge_delay", p.live.idle_full_merge_delay, true);
+  p.lcm_limits = loadLcmLimits(pnh);
+  p.max_wifi_map_scans = countParam(pnh, "max_wifi_map_scans", p.max_wifi_map_scans);
   p.live.engine = loadEngine(pnh);
   return p;
 }
@@ -361,6 +393,14 @@ GridWifiMap toGridWifiMap(const WifiMap& message, const std::string& name,
     map.scans.push_back(std::move(out));
   }
   return map;
+}
+
+std::string checkWifiMapSize(const WifiMap& message, const GridRobot& robot, std::size_t max_scans)
+{
+  if (message.scans.size() <= max_scans) return "";
+  return robot.ns + "/wifi_map of grid map '" + robot.name +
+         "' refused: " + std::to_string(message.scans.size()) +
+         " scans, more than ~max_wifi_map_scans (" + std::to_string(max_scans) + ")";
 }
 
 GridImage toGridImage(const nav_msgs::OccupancyGrid& message, const std::string& name)
@@ -439,6 +479,7 @@ void MergerRos::start(ll::Transport& transport)
   ll::ReceiverOptions options;
   options.robot_id = params_.robot_id;
   options.channels = ll::Channels::withPrefix(params_.lcm_channel_prefix);
+  options.limits = params_.lcm_limits;
   if (!params_.lcm_key_file.empty()) options.key = ll::loadTeamKey(params_.lcm_key_file);
   options.logger = [](ll::LogLevel level, const std::string& text)
   {
@@ -557,6 +598,13 @@ void MergerRos::onWifiMap(const GridRobot& robot, const WifiMap::ConstPtr& messa
   {
     ROS_DEBUG("merger: %s/wifi_map of grid map '%s' has no scan yet", robot.ns.c_str(),
               robot.name.c_str());
+    return;
+  }
+  const std::string too_big = checkWifiMapSize(*message, robot, params_.max_wifi_map_scans);
+  if (!too_big.empty())
+  {
+    ++ros_input_errors_;
+    ROS_ERROR("merger: %s", too_big.c_str());
     return;
   }
   std::vector<std::string> problems;

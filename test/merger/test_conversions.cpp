@@ -157,3 +157,15 @@ TEST(MarkersTest, UndecidedVerticesAreNotDrawnAsOutside)
   EXPECT_TRUE(
       toMarkers(snapshot, {}, {}, "merged_map", 0.25, ros::Time(1.0), live).markers.empty());
 }
+
+TEST(ConversionsTest, WifiMapLargerThanTheBoundIsRefusedNamingRobotAndSize)
+{
+  WifiMap message;
+  for (int i = 0; i < 11; ++i) message.scans.push_back(scan(i, 0.0, 0.0, {}));
+  const GridRobot robot{"/robot_a", "a"};
+  EXPECT_EQ(checkWifiMapSize(message, robot, 11), "");
+  const std::string why = checkWifiMapSize(message, robot, 10);
+  EXPECT_NE(why.find("/robot_a/wifi_map of grid map 'a'"), std::string::npos) << why;
+  EXPECT_NE(why.find("11 scans"), std::string::npos) << why;
+  EXPECT_NE(why.find("~max_wifi_map_scans (10)"), std::string::npos) << why;
+}

@@ -20,6 +20,7 @@
 
 #include "wifi_map_merge/SaveMap.h"
 #include "wifi_map_merge/WifiMap.h"
+#include "wifi_map_merge/lcm/options.h"
 #include "wifi_map_merge/merger/journal.h"
 #include "wifi_map_merge/merger/live_merger.h"
 #include "wifi_map_merge/merger/map_output.h"
@@ -60,6 +61,10 @@ struct MergerParams
   double diagnostics_period = 1.0;
   double service_timeout = 60.0;  ///< seconds merge_now and save_map wait for the engine
   double vertex_scale = 0.25;     ///< marker size, metres
+  /// Bounds of the LCM receiver: lcm_max_held_per_stream, lcm_max_held_per_robot,
+  /// lcm_max_held_total, lcm_max_streams_without_key (the rest keep Limits' defaults).
+  lcm_link::Limits lcm_limits;
+  std::size_t max_wifi_map_scans = 20000;  ///< a larger WifiMap is refused
   LiveMergerOptions live;
 
   /// Throws std::invalid_argument naming the parameter to fix.
@@ -71,6 +76,9 @@ struct MergerParams
 GridWifiMap toGridWifiMap(const WifiMap& message, const std::string& name,
                           std::vector<std::string>& problems);
 GridImage toGridImage(const nav_msgs::OccupancyGrid& message, const std::string& name);
+/// Empty when `message` has at most `max_scans` scans; else why it is refused, naming the
+/// grid robot (its namespace and map name) and the size.
+std::string checkWifiMapSize(const WifiMap& message, const GridRobot& robot, std::size_t max_scans);
 /// The markers of a snapshot in `frame` (docs/merger.md); markers of `live` (ns, id) that are
 /// gone are sent with action DELETE, and `live` becomes the markers sent now.
 visualization_msgs::MarkerArray toMarkers(const MergeSnapshot& snapshot,
