@@ -217,9 +217,12 @@ class Camera:
     on LCM, then keeps answering resend requests (a burst of datagrams may lose some on
     loopback) and collecting results until stop()."""
 
-    def __init__(self, folder, prefix, robot="cam", session=None, interval=0.0):
+    def __init__(self, folder, prefix, robot="cam", session=None, interval=0.0, held_back_from=None):
         vertices, self.edges = SEND.read_appearance(folder)
         self.vertices = [(v,) + vertices[v] for v in sorted(vertices)]
+        # Vertices from id held_back_from on wait for release().
+        self.held_back = [v for v in self.vertices if held_back_from is not None and v[0] >= held_back_from]
+        self.vertices = self.vertices[:len(self.vertices) - len(self.held_back)]
         self.lc = lcm.LCM(URL)
         self.sender = wmm_lcm.VertexSender(self.lc, robot, session_id=session, channels=wmm_lcm.Channels(prefix),
                                            heartbeat_period=0.2, log=lambda text: None)
@@ -239,11 +242,23 @@ class Camera:
     def loop(self):
         next_vertex = time.monotonic()
         while self.running:
+            if self.vertices and not self.interval:
+                self.publish(self.vertices.pop(0))
+                continue
             if self.vertices and time.monotonic() >= next_vertex:
                 self.publish(self.vertices.pop(0))
                 next_vertex += self.interval
             self.lc.handle_timeout(max(1, int(1000 * self.interval)) if self.vertices else 50)
             self.sender.poll()
+
+    def release(self):
+        """The held-back vertices go out from the camera's thread, as fast as it can."""
+        self.vertices.extend(self.held_back)
+        self.held_back = []
+
+    def result_id(self):
+        latest = self.sender.latest_result
+        return latest["result_id"] if latest else 0
 
     def result(self):
         """{id: (map, x, y)} of the newest complete result, or None."""
@@ -415,6 +430,54 @@ class MergerLiveTest(unittest.TestCase):
             camera.stop()
         self.assertEqual(len(journal.read_text().splitlines()), 250)  # none twice
         self.assertIn("replayed %d vertices" % journaled, pathlib.Path(merger.log).read_text())
+
+    def test_5_camera_robot_ends_with_the_restarted_mergers_result(self):
+        name, prefix = "result_merger", self.prefix + "S_"
+        status_topic = Latest("/%s/overlap" % name, DiagnosticArray)
+        merger = self.start_merger(name, prefix)
+        # The camera robot runs through the merger's restart: half its vertices before it.
+        camera = Camera(self.office / "appearance_cam", prefix, session=555, held_back_from=125)
+        try:
+            wait_for(lambda: decided(status_topic.message, "cam", 125), 30, "the first 125 vertices")
+            # Many results of the first merger: its ids run ahead of what the next one will send.
+            for _ in range(10):
+                before = camera.result_id()
+                merger.merge_now()
+                wait_for(lambda: camera.result_id() > before, 20, "a new result on the camera robot")
+            self.assertGreaterEqual(camera.result_id(), 10)
+            self.assertEqual(len(camera.result()), 125)
+            merger.kill()
+            status_topic.message = None
+            merger.start()
+            camera.release()
+            wait_for(lambda: decided(status_topic.message, "cam", 250), 60, "all 250 vertices after the restart")
+            saved = merger.save(self.tmp / "save_result")
+            self.assertSameMerge(saved, self.offline)
+
+            def same_as_saved():
+                result = camera.result()
+                return result is not None and sorted(result) == sorted(saved) and all(
+                    result[v][0] == p[0] and (not p[0] or (abs(result[v][1] - p[1]) <= 6e-4 and
+                                                           abs(result[v][2] - p[2]) <= 6e-4))
+                    for v, p in saved.items())
+            wait_for(same_as_saved, 30, "the restarted merger's full result on the camera robot")
+        finally:
+            camera.stop()
+
+    def test_6_bad_bounds_stop_the_node_naming_the_parameter(self):
+        for params, named in [({"lcm_max_held_total": 0}, "~lcm_max_held_total"),
+                              ({"lcm_max_held_per_stream": 5000}, "~lcm_max_held_per_stream"),
+                              ({"max_wifi_map_scans": "many"}, "~max_wifi_map_scans")]:
+            ns = "/bounds_merger"
+            if rospy.has_param(ns):
+                rospy.delete_param(ns)
+            rospy.set_param(ns + "/journal", str(self.tmp / "bounds.journal"))
+            for key, value in params.items():
+                rospy.set_param(ns + "/" + key, value)
+            run = subprocess.run([executable("merger_node"), "__name:=bounds_merger"], capture_output=True,
+                                 text=True, timeout=60)
+            self.assertNotEqual(run.returncode, 0)
+            self.assertIn("parameter " + named, run.stdout + run.stderr)
 
 
 if __name__ == "__main__":
