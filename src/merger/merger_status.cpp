@@ -58,6 +58,7 @@ diagnostic_msgs::DiagnosticStatus mergerStatus(const MergerStatusInputs& in)
       entry("lcm replayed", lcm.replayed),
       entry("lcm held now", held_now),
       entry("lcm held total", lcm.held),
+      entry("lcm held dropped", lcm.held_dropped),
       entry("lcm rejected", lcm.rejected_auth + lcm.rejected_malformed + lcm.rejected_limits),
       entry("lcm rejected auth", lcm.rejected_auth),
       entry("lcm rejected malformed", lcm.rejected_malformed),

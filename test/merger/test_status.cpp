@@ -27,6 +27,7 @@ TEST(MergerStatusTest, ShowsReplayedHeldAndRejectedCountsApart)
   in.lcm.delivered = 250;
   in.lcm.replayed = 17;
   in.lcm.held = 40;
+  in.lcm.held_dropped = 9;
   in.lcm.rejected_auth = 3;
   in.lcm.rejected_malformed = 5;
   in.lcm.rejected_limits = 7;
@@ -39,6 +40,7 @@ TEST(MergerStatusTest, ShowsReplayedHeldAndRejectedCountsApart)
   EXPECT_EQ(v.at("lcm replayed"), "17");
   EXPECT_EQ(v.at("lcm held now"), "10");
   EXPECT_EQ(v.at("lcm held total"), "40");
+  EXPECT_EQ(v.at("lcm held dropped"), "9");
   EXPECT_EQ(v.at("lcm rejected auth"), "3");
   EXPECT_EQ(v.at("lcm rejected malformed"), "5");
   EXPECT_EQ(v.at("lcm rejected limits"), "7");
