@@ -18,6 +18,16 @@ lcm_key_file: ""
 robot_id: merger
 # Seconds between two results sent to one camera robot on WMM_RESULT.
 result_period: 1.0
+# Vertices held waiting for an edge's target (integers >= 1, per stream <= per robot <= total);
+# past a bound the oldest held vertex is dropped and asked for again (docs/lcm.md). Each takes
+# at most ~60 kB (a full thumbnail), ~8 kB for 20 readings and a 5 kB thumbnail.
+lcm_max_held_per_stream: 2000
+lcm_max_held_per_robot: 4000
+lcm_max_held_total: 6000
+# Without a team key, streams of at most this many camera robots are accepted.
+lcm_max_streams_without_key: 64
+# A grid robot's wifi_map with more scans is refused (an error naming it; ~status counts it).
+max_wifi_map_scans: 20000
 
 # Every vertex is written here (and synced) before it counts as received; a restart replays it.
 # Default: $ROS_HOME/wmm_merger/<robot_id>.journal. Delete the file to start a new mission.
