@@ -112,6 +112,7 @@ std::vector<StreamStatus> VertexReceiver::Impl::streams() const
                      static_cast<std::int64_t>(stream.delivered.size()) == stream.announced &&
                      rangesDigest(toRanges(stream.delivered)) == stream.announced_digest;
     status.superseded = stream.superseded;
+    status.heard = stream.heard;
     status.missing = stream.missing.ranges(std::numeric_limits<std::size_t>::max());
     status.result_id = stream.result_id;
     status.result_id_received = stream.result_id_received;

@@ -98,6 +98,12 @@ VertexReceiver::Impl::Stream* VertexReceiver::Impl::findOrCreateStream(const wmm
               std::to_string(counters_.rejected_limits) + " refusals so far)");
     return nullptr;
   }
+  return &createStream(key, events);
+}
+
+VertexReceiver::Impl::Stream& VertexReceiver::Impl::createStream(const StreamKey& key,
+                                                                 Events& events)
+{
   Stream& stream = streams_[key];
   stream.key = key;
   ++counters_.streams;
@@ -121,7 +127,28 @@ VertexReceiver::Impl::Stream* VertexReceiver::Impl::findOrCreateStream(const wmm
   log(LogLevel::kInfo, "new stream " + key.str() +
                            (superseded ? ", supersedes " + superseded->str() : std::string()));
   events.sessions.emplace_back(key, superseded);
-  return &stream;
+  return stream;
+}
+
+void VertexReceiver::Impl::addDelivered(const StreamKey& key, const std::vector<std::int64_t>& ids)
+{
+  Events events;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto found = streams_.find(key);
+    Stream& stream = found != streams_.end() ? found->second : createStream(key, events);
+    for (const std::int64_t id : ids)
+    {
+      stream.delivered.insert(id);
+      stream.missing.erase(id);
+      const auto held = stream.held.find(id);
+      if (held != stream.held.end()) unhold(stream, held);
+    }
+    releaseHeld(stream, events);
+    events.vertex_callback = vertex_callback_;
+    events.session_callback = session_callback_;
+  }
+  fire(events);
 }
 
 void VertexReceiver::Impl::handleVertex(const std::uint8_t* data, std::size_t size)
@@ -136,7 +163,11 @@ void VertexReceiver::Impl::handleVertex(const std::uint8_t* data, std::size_t si
     ++counters_.received;
     if (!admit(message.header, status, why, "vertex")) return;
     Stream* stream = findOrCreateStream(message.header, events);
-    if (stream != nullptr) acceptVertex(*stream, std::move(message), events);
+    if (stream != nullptr)
+    {
+      stream->heard = true;
+      acceptVertex(*stream, std::move(message), events);
+    }
     events.vertex_callback = vertex_callback_;
     events.session_callback = session_callback_;
   }
@@ -218,7 +249,11 @@ void VertexReceiver::Impl::handleHeartbeat(const std::uint8_t* data, std::size_t
     ++counters_.received;
     if (!admit(message.header, status, why, "heartbeat")) return;
     Stream* stream = findOrCreateStream(message.header, events);
-    if (stream != nullptr) applyHeartbeat(*stream, message, events);
+    if (stream != nullptr)
+    {
+      stream->heard = true;
+      applyHeartbeat(*stream, message, events);
+    }
     events.vertex_callback = vertex_callback_;
     events.session_callback = session_callback_;
   }
@@ -324,6 +359,11 @@ VertexReceiver::VertexReceiver(Transport& transport, ReceiverOptions options)
 }
 
 VertexReceiver::~VertexReceiver() = default;
+
+void VertexReceiver::addDelivered(const StreamKey& stream, const std::vector<std::int64_t>& ids)
+{
+  impl_->addDelivered(stream, ids);
+}
 
 void VertexReceiver::onVertex(VertexCallback callback)
 {

@@ -33,6 +33,7 @@ struct VertexReceiver::Impl
     std::int64_t announced = -1;
     Bytes announced_digest;
     bool superseded = false;
+    bool heard = false;  ///< a message of it arrived (not only addDelivered)
     double backoff = 0.0;
     double next_request = 0.0;
     std::int64_t result_id = 0;            ///< latest published, 0: none
@@ -59,6 +60,8 @@ struct VertexReceiver::Impl
   bool admit(const wmm::header_t& header, DecodeStatus status, const std::string& why,
              const char* what);
   Stream* findOrCreateStream(const wmm::header_t& header, Events& events);
+  Stream& createStream(const StreamKey& key, Events& events);  ///< no limit checked
+  void addDelivered(const StreamKey& key, const std::vector<std::int64_t>& ids);
   void acceptVertex(Stream& stream, wmm::vertex_t&& message, Events& events);
   void deliver(Stream& stream, const wmm::vertex_t& message, Events& events);
   void releaseHeld(Stream& stream, Events& events);

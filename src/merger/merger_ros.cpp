@@ -500,6 +500,14 @@ void MergerRos::start(ll::Transport& transport)
     }
   };
   receiver_ = std::make_unique<ll::VertexReceiver>(transport, options);
+  {
+    // What the journal holds is never asked for again after a restart.
+    std::map<ll::StreamKey, std::vector<std::int64_t>> journaled;
+    std::lock_guard<std::mutex> lock(vertex_mutex_);
+    for (const auto& [robot, session, id] : journaled_)
+      journaled[ll::StreamKey{robot, session}].push_back(static_cast<std::int64_t>(id));
+    for (const auto& [stream, ids] : journaled) receiver_->addDelivered(stream, ids);
+  }
   receiver_->onVertex([this](const ll::ReceivedVertex& v) { onVertex(v); });
   receiver_->onSession(
       [](const ll::StreamKey& stream, const std::optional<ll::StreamKey>& old)
@@ -803,7 +811,7 @@ void MergerRos::onResultTimer(const ros::WallTimerEvent&)
   // its result once its robot speaks again.
   std::set<std::pair<std::string, std::int64_t>> heard;
   for (const ll::StreamStatus& status : receiver_->streams())
-    heard.emplace(status.stream.robot_id, status.stream.session_id);
+    if (status.heard) heard.emplace(status.stream.robot_id, status.stream.session_id);
   std::map<std::string, std::vector<VertexPlacement>> by_map;
   for (const VertexPlacement& p : snapshot->placements) by_map[p.appearance_map].push_back(p);
   for (auto& [map, placements] : by_map)

@@ -3,6 +3,8 @@
 // memory of the result ids it used before.
 #include <gtest/gtest.h>
 
+#include <numeric>
+
 #include "lcm_link_fixture.h"
 
 namespace wifi_map_merge::lcm_link::test
@@ -153,6 +155,31 @@ TEST(LcmRestart, PartsOfTwoMergerSessionsWithTheSameIdAreNeverMixed)
   link.runUntil([&] { return latestHasTag(*link.sender, 200.0); }, 40);
   EXPECT_TRUE(latestHasTag(*link.sender, 200.0));
   EXPECT_EQ(link.sender->latestResult()->merger, (StreamKey{"merger", 8}));
+}
+
+TEST(LcmRestart, WhatTheJournalHoldsIsNeverAskedForAgain)
+{
+  Link link;
+  // The first merger got vertices 0..49 and journaled them; this one starts from its journal.
+  std::vector<std::int64_t> journaled(50);
+  std::iota(journaled.begin(), journaled.end(), 0);
+  link.receiver->addDelivered(kCam, journaled);
+  ASSERT_EQ(link.receiver->streams().size(), 1u);
+  EXPECT_FALSE(link.receiver->streams()[0].heard);
+  link.network.setFaults(Faults{1.0, 0.0, false});
+  sendGraph(*link.sender, 50);
+  link.network.setFaults(Faults{});
+  for (VertexId id = 50; id < 100; ++id)
+    link.sender->publishVertex(makeVertex(id), {{id, id - 1, 1.0}});
+  link.network.deliver();
+  EXPECT_EQ(link.delivered.size(), 50u);  // 50..99, none waits for a journaled target
+  link.runUntil([&] { return allInSync(*link.receiver); }, 20);
+  EXPECT_TRUE(allInSync(*link.receiver));
+  EXPECT_TRUE(link.receiver->streams()[0].heard);
+  const ReceiverCounters counters = link.receiver->counters();
+  EXPECT_EQ(counters.resend_requests_sent, 0u);
+  EXPECT_EQ(counters.resend_ids_requested, 0u);
+  EXPECT_EQ(link.delivered.size(), 50u);
 }
 
 }  // namespace wifi_map_merge::lcm_link::test

@@ -77,6 +77,7 @@ struct StreamStatus
   std::int64_t announced = -1;  ///< vertex_count of the last heartbeat; -1: none yet
   bool in_sync = false;         ///< delivered ids are exactly the ones the last heartbeat announced
   bool superseded = false;
+  bool heard = false;  ///< a message of it arrived; false for a stream only addDelivered knows
   std::vector<IdRange> missing;
   std::int64_t result_id = 0;            ///< latest published; 0: none
   std::int64_t result_id_received = -1;  ///< newest result the robot reports complete
@@ -99,6 +100,11 @@ class VertexReceiver
 
   void onVertex(VertexCallback callback);
   void onSession(SessionCallback callback);
+
+  /// Vertex ids of `stream` the caller has already (a merger's journal after a restart):
+  /// never asked for, never delivered again (arrivals count as duplicates), and edges to them
+  /// are satisfied. Creates the stream when new (onSession reports it; no limit applies).
+  void addDelivered(const StreamKey& stream, const std::vector<std::int64_t>& ids);
 
   /// Publishes a merge result (placements of this stream's vertices; appearance_map is
   /// ignored) under a new result id, split into parts under the size limit; repeated while
