@@ -106,6 +106,31 @@ bool RangeSet::contains(std::int64_t id) const
   return std::prev(it)->second >= id;
 }
 
+bool RangeSet::overlaps(const IdRange& range) const
+{
+  // The range starting last at or before range.last ends last among those that could overlap.
+  auto it = ranges_.upper_bound(range.last);
+  if (it == ranges_.begin()) return false;
+  return std::prev(it)->second >= range.first;
+}
+
+std::vector<IdRange> RangeSet::absentIn(const IdRange& range) const
+{
+  std::vector<IdRange> out;
+  std::int64_t next = range.first;
+  auto it = ranges_.upper_bound(range.first);
+  if (it != ranges_.begin()) --it;
+  for (; it != ranges_.end() && it->first <= range.last; ++it)
+  {
+    if (it->second < next) continue;
+    if (it->first > next) out.push_back({next, it->first - 1});
+    if (it->second >= range.last) return out;
+    next = it->second + 1;
+  }
+  out.push_back({next, range.last});
+  return out;
+}
+
 std::vector<IdRange> RangeSet::ranges(std::size_t max_ranges) const
 {
   std::vector<IdRange> out;

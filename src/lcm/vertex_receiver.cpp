@@ -33,6 +33,10 @@ VertexReceiver::Impl::Impl(Transport& transport, ReceiverOptions options)
       options_.resend_max_backoff < options_.resend_initial_backoff)
     throw std::invalid_argument(
         "ReceiverOptions.resend_initial_backoff must be > 0 and <= resend_max_backoff");
+  if (!(options_.resend_grace >= 0.0))
+    throw std::invalid_argument("ReceiverOptions.resend_grace must be >= 0");
+  if (options_.max_ids_per_request == 0)
+    throw std::invalid_argument("ReceiverOptions.max_ids_per_request must be > 0");
   const Limits& limits = options_.limits;
   const std::pair<const char*, std::size_t> positive[] = {
       {"max_streams", limits.max_streams},
@@ -189,11 +193,7 @@ void VertexReceiver::Impl::acceptVertex(Stream& stream, wmm::vertex_t&& message,
                               ": Limits.max_vertices_per_stream reached");
     return;
   }
-  if (stream.missing.contains(id))
-  {
-    stream.missing.erase(id);
-    stream.backoff = 0.0;  // progress: the next gap is asked for after the initial backoff
-  }
+  stream.missing.erase(id);
   std::vector<std::int64_t> absent;
   for (const std::int64_t target : message.edge_target)
     if (stream.delivered.count(target) == 0) absent.push_back(target);
@@ -205,8 +205,9 @@ void VertexReceiver::Impl::acceptVertex(Stream& stream, wmm::vertex_t&& message,
   }
   // Edges only point to vertices the sender published before, so the absent ones are lost
   // or late: hold this vertex and ask for them.
+  const double now = options_.clock();
   for (const std::int64_t target : absent)
-    if (stream.held.count(target) == 0) stream.missing.insert({target, target});
+    if (stream.held.count(target) == 0) addMissing(stream, {target, target}, stream.missing, now);
   hold(stream, std::move(message));
 }
 
@@ -276,11 +277,12 @@ void VertexReceiver::Impl::applyHeartbeat(Stream& stream, const wmm::heartbeat_t
     const std::int64_t span_first = first_page ? 0 : message.range_first.front();
     const std::int64_t span_last =
         last_page ? std::numeric_limits<std::int64_t>::max() : message.range_last.back();
+    const RangeSet known = stream.missing;  // gaps not in it are new: maybe still in flight
     stream.missing.eraseSpan(span_first, span_last);
     for (int i = 0; i < message.num_ranges; ++i)
       for (const IdRange& gap : missingIn({message.range_first[i], message.range_last[i]},
                                           stream.delivered, options_.limits.max_ranges_per_message))
-        stream.missing.insert(gap);
+        addMissing(stream, gap, known, now);
     for (auto& [id, entry] : stream.held)
     {
       wmm::vertex_t& held = entry.message;
@@ -312,29 +314,6 @@ void VertexReceiver::Impl::applyHeartbeat(Stream& stream, const wmm::heartbeat_t
     repeatResult(stream, now);
   else if (message.result_id_received > stream.result_id)
     outbidResult(stream, now);
-}
-
-void VertexReceiver::Impl::requestMissing(Stream& stream, double now)
-{
-  if (stream.superseded || stream.missing.empty() || now < stream.next_request) return;
-  const std::vector<IdRange> ranges = stream.missing.ranges(options_.limits.max_ranges_per_message);
-  wmm::resend_request_t message;
-  message.header = nextHeader();
-  message.target_robot_id = stream.key.robot_id;
-  message.target_session_id = stream.key.session_id;
-  for (const IdRange& range : ranges)
-  {
-    message.range_first.push_back(range.first);
-    message.range_last.push_back(range.last);
-    counters_.resend_ids_requested += static_cast<std::uint64_t>(range.last - range.first) + 1;
-  }
-  message.num_ranges = static_cast<std::int16_t>(ranges.size());
-  transport_.publish(options_.channels.resend, encodeSigned(message, auth_));
-  ++counters_.resend_requests_sent;
-  stream.backoff = stream.backoff == 0.0
-                       ? options_.resend_initial_backoff
-                       : std::min(2.0 * stream.backoff, options_.resend_max_backoff);
-  stream.next_request = now + stream.backoff;
 }
 
 void VertexReceiver::Impl::poll()

@@ -34,8 +34,14 @@ struct VertexReceiver::Impl
     Bytes announced_digest;
     bool superseded = false;
     bool heard = false;  ///< a message of it arrived (not only addDelivered)
+    // Resend pacing (receiver_resend.cpp): gaps found lately wait resend_grace (they may be
+    // in flight); one request is outstanding at a time, until its ids all arrived or its
+    // backoff expired.
+    RangeSet fresh;  ///< missing ids found less than resend_grace ago
+    double fresh_until = 0.0;
+    RangeSet asked;  ///< the ids of the outstanding request
+    double asked_until = 0.0;
     double backoff = 0.0;
-    double next_request = 0.0;
     std::int64_t result_id = 0;            ///< latest published, 0: none
     std::int64_t result_id_received = -1;  ///< from heartbeats; may be an earlier merger's
     std::vector<wmm::result_t> result_parts;
@@ -73,6 +79,8 @@ struct VertexReceiver::Impl
   Stream* oldestHolder(const std::string& robot_id);
   void dropOldestHeld(Stream& stream, const char* limit);
   void applyHeartbeat(Stream& stream, const wmm::heartbeat_t& message, Events& events);
+  /// Adds the ids of `gap` to stream.missing; those not in `known` are fresh.
+  void addMissing(Stream& stream, const IdRange& gap, const RangeSet& known, double now);
   void requestMissing(Stream& stream, double now);
   void repeatResult(Stream& stream, double now);
   void outbidResult(Stream& stream, double now);

@@ -81,6 +81,14 @@ class SimulatedNetwork
     return out;
   }
   std::size_t dropped() const { return dropped_; }
+  /// Whether each packet of `channel` (in published() order) was dropped.
+  std::vector<bool> droppedFlags(const std::string& channel) const
+  {
+    std::vector<bool> out;
+    for (const auto& packet : log_)
+      if (packet.channel == channel) out.push_back(packet.dropped);
+    return out;
+  }
   void setFaults(Faults faults) { faults_ = faults; }
 
  private:
@@ -88,12 +96,14 @@ class SimulatedNetwork
   {
     std::string channel;
     Bytes data;
+    bool dropped = false;
   };
   void send(const std::string& channel, const Bytes& data)
   {
-    log_.push_back({channel, data});
     std::uniform_real_distribution<double> unit(0.0, 1.0);
-    if (unit(random_) < faults_.drop)
+    const bool drop = unit(random_) < faults_.drop;
+    log_.push_back({channel, data, drop});
+    if (drop)
     {
       ++dropped_;
       return;

@@ -351,6 +351,15 @@ TEST(LcmCodec, RangesAndDigests)
   EXPECT_EQ(set.ranges(10), (std::vector<IdRange>{{1, 1}, {10, 12}}));
   EXPECT_TRUE(set.contains(11));
   EXPECT_FALSE(set.contains(5));
+  EXPECT_TRUE(set.overlaps({0, 1}));
+  EXPECT_TRUE(set.overlaps({12, 20}));
+  EXPECT_TRUE(set.overlaps({2, 10}));
+  EXPECT_FALSE(set.overlaps({2, 9}));
+  EXPECT_FALSE(set.overlaps({13, 20}));
+  EXPECT_EQ(set.absentIn({0, 20}), (std::vector<IdRange>{{0, 0}, {2, 9}, {13, 20}}));
+  EXPECT_EQ(set.absentIn({10, 12}), (std::vector<IdRange>{}));
+  EXPECT_EQ(set.absentIn({11, 14}), (std::vector<IdRange>{{13, 14}}));
+  EXPECT_EQ(RangeSet().absentIn({3, 4}), (std::vector<IdRange>{{3, 4}}));
 }
 
 TEST(LcmCodec, TeamKeyFileRules)

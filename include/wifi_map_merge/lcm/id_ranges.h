@@ -35,6 +35,10 @@ class RangeSet
   /// Removes every id in [first, last].
   void eraseSpan(std::int64_t first, std::int64_t last);
   bool contains(std::int64_t id) const;
+  /// Whether an id of [first, last] is in the set.
+  bool overlaps(const IdRange& range) const;
+  /// The parts of `range` not in the set, in order.
+  std::vector<IdRange> absentIn(const IdRange& range) const;
   bool empty() const { return ranges_.empty(); }
   std::vector<IdRange> ranges(std::size_t max_ranges) const;
 

@@ -32,11 +32,13 @@ struct ReceiverOptions
   Channels channels;
   Bytes key;  ///< team key (loadTeamKey); empty: no authentication
   Limits limits;
+  double resend_grace = 0.1;            ///< seconds a newly found gap waits (it may be in flight)
   double resend_initial_backoff = 0.5;  ///< seconds before asking again for the same gap
   double resend_max_backoff = 8.0;
-  double result_repeat_interval = 1.0;  ///< least time between two repeats of a result
-  Logger logger;                        ///< default stderrLogger()
-  Clock clock;                          ///< default steadyClock()
+  std::size_t max_ids_per_request = 256;  ///< VertexSender answers 256 per request
+  double result_repeat_interval = 1.0;    ///< least time between two repeats of a result
+  Logger logger;                          ///< default stderrLogger()
+  Clock clock;                            ///< default steadyClock()
 };
 
 /// One vertex as the merger gets it: every edge's target was delivered before, in the same
