@@ -5,9 +5,7 @@
 #include <tf2/utils.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 
@@ -16,7 +14,6 @@
 #include "wifi_map_merge/lcm/lcm_transport.h"
 #include "wifi_map_merge/lcm/vertex_receiver.h"
 #include "wifi_map_merge/merger/merger_status.h"
-#include "wifi_map_merge/ros_parameter.h"
 
 namespace wifi_map_merge::merger
 {
@@ -25,134 +22,6 @@ namespace ll = lcm_link;
 namespace
 {
 constexpr std::size_t kMaxLatencies = 2000;
-
-std::invalid_argument badParam(const std::string& name, const std::string& why)
-{
-  return std::invalid_argument("parameter ~" + name + ": " + why);
-}
-
-double positiveParam(const ros::NodeHandle& pnh, const std::string& name, double fallback,
-                     bool zero_ok = false)
-{
-  double value = fallback;
-  pnh.param(name, value, fallback);
-  if (!std::isfinite(value) || value < 0.0 || (!zero_ok && value == 0.0))
-    throw badParam(name, "must be a number " + std::string(zero_ok ? ">= 0" : "> 0") + ", got " +
-                             std::to_string(value));
-  return value;
-}
-
-/// A strictly read integer >= 1 (ros_parameter.h), as a count.
-std::size_t countParam(const ros::NodeHandle& pnh, const std::string& name, std::size_t fallback)
-{
-  const int value = readParameter<int>(pnh, name, static_cast<int>(fallback));
-  if (value < 1) throw badParam(name, "must be an integer >= 1, got " + std::to_string(value));
-  return static_cast<std::size_t>(value);
-}
-
-/// The receiver's bounds on what strangers can make it hold (docs/lcm.md).
-lcm_link::Limits loadLcmLimits(const ros::NodeHandle& pnh)
-{
-  lcm_link::Limits l;
-  l.max_held_vertices = countParam(pnh, "lcm_max_held_per_stream", l.max_held_vertices);
-  l.max_held_per_robot = countParam(pnh, "lcm_max_held_per_robot", l.max_held_per_robot);
-  l.max_held_total = countParam(pnh, "lcm_max_held_total", l.max_held_total);
-  l.max_streams_without_key =
-      countParam(pnh, "lcm_max_streams_without_key", l.max_streams_without_key);
-  if (l.max_held_vertices > l.max_held_per_robot)
-    throw badParam("lcm_max_held_per_stream", "must not exceed ~lcm_max_held_per_robot (" +
-                                                  std::to_string(l.max_held_per_robot) + "), got " +
-                                                  std::to_string(l.max_held_vertices));
-  if (l.max_held_per_robot > l.max_held_total)
-    throw badParam("lcm_max_held_per_robot", "must not exceed ~lcm_max_held_total (" +
-                                                 std::to_string(l.max_held_total) + "), got " +
-                                                 std::to_string(l.max_held_per_robot));
-  return l;
-}
-
-std::string defaultMapName(const std::string& ns)
-{
-  std::string last = ns;
-  while (!last.empty() && last.back() == '/') last.pop_back();
-  last = last.substr(last.find_last_of('/') + 1);
-  for (char& c : last)
-    c = std::isalnum(static_cast<unsigned char>(c)) ? std::tolower(static_cast<unsigned char>(c))
-                                                    : '_';
-  return last;
-}
-
-GridRobot parseGridRobot(const std::string& entry)
-{
-  GridRobot robot;
-  const std::size_t equals = entry.find('=');
-  robot.ns = entry.substr(0, equals);
-  robot.name = equals == std::string::npos ? defaultMapName(robot.ns) : entry.substr(equals + 1);
-  if (robot.ns.empty())
-    throw badParam("grid_robots", "entry '" + entry + "' has an empty namespace");
-  if (!isValidMapName(robot.name))
-    throw badParam("grid_robots", "entry '" + entry + "': map name '" + robot.name +
-                                      "' is not [a-z0-9_]+ (write it as namespace=name)");
-  return robot;
-}
-
-double number(XmlRpc::XmlRpcValue& value)
-{
-  if (value.getType() == XmlRpc::XmlRpcValue::TypeInt) return static_cast<int>(value);
-  if (value.getType() == XmlRpc::XmlRpcValue::TypeDouble) return static_cast<double>(value);
-  throw std::invalid_argument("not a number");
-}
-
-EngineOptions loadEngine(const ros::NodeHandle& pnh)
-{
-  // The same names and defaults as `wmm merge` (src/tools/engine_options.cpp), so that the
-  // live merge and the offline one agree.
-  std::string mode;
-  pnh.param<std::string>("engine/mode", mode, "improved");
-  if (mode != "paper" && mode != "improved")
-    throw badParam("engine/mode", "must be paper or improved, got '" + mode + "'");
-  EngineOptions e = mode == "paper" ? EngineOptions::paper() : EngineOptions();
-  pnh.param("engine/occ", e.overlap.method, e.overlap.method);
-  std::string occ_params;
-#ifdef WMM_SOURCE_DIR
-  const std::string shipped = std::string(WMM_SOURCE_DIR) + "/config/occ_params.yaml";
-  if (std::filesystem::exists(shipped)) occ_params = shipped;
-#endif
-  pnh.param("engine/occ_params", e.overlap.parameters_file, occ_params);
-  int seed = 0;
-  pnh.param("engine/seed", seed, 0);
-  if (seed < 0) throw badParam("engine/seed", "must not be negative");
-  e.forest.seed = seed;
-  e.clustering.seed = static_cast<unsigned>(seed);
-  pnh.param("engine/trees", e.forest.trees, e.forest.trees);
-  pnh.param("engine/sigma", e.gmm_sigma, e.gmm_sigma);
-  pnh.param("engine/k", e.regression_neighbours, e.regression_neighbours);
-  pnh.param("engine/distance_power", e.regression_distance_power, e.regression_distance_power);
-  pnh.param("engine/dbm_neighbours", e.dbm_neighbours_on_mismatch, e.dbm_neighbours_on_mismatch);
-  pnh.param("engine/place", e.placement, e.placement);
-  pnh.param("engine/refine", e.refine, e.refine);
-  pnh.param("engine/refine_method", e.refine_method, e.refine_method);
-  pnh.param("engine/card_offset", e.overlap.estimate_card_offset, e.overlap.estimate_card_offset);
-  pnh.param("engine/ignore_new_aps", e.overlap.ignore_new_access_points,
-            e.overlap.ignore_new_access_points);
-  pnh.param("engine/distance_weight", e.overlap.adapt_distance_weight,
-            e.overlap.adapt_distance_weight);
-  pnh.param("engine/deficit", e.overlap.deficit, e.overlap.deficit);
-  pnh.param("engine/dispersion", e.overlap.dispersion, e.overlap.dispersion);
-  pnh.param("engine/smoothing", e.overlap.graph_smoothing, e.overlap.graph_smoothing);
-  pnh.param("engine/smoothing_strength", e.overlap.smoothing_strength,
-            e.overlap.smoothing_strength);
-  pnh.param("engine/boundary_radius", e.overlap.boundary_radius, e.overlap.boundary_radius);
-  pnh.param("engine/excess_cap", e.overlap.excess_cap_db, e.overlap.excess_cap_db);
-  try
-  {
-    e.validate();
-  }
-  catch (const std::invalid_argument& error)
-  {
-    throw std::invalid_argument(std::string("parameter ~engine/...: ") + error.what());
-  }
-  return e;
-}
 
 std::string joined(const std::vector<std::string>& items)
 {
@@ -293,69 +162,6 @@ visualization_msgs::MarkerArray toMarkers(const MergeSnapshot& snapshot,
   }
   live = now;
   return array;
-}
-
-MergerParams MergerParams::load(const ros::NodeHandle& pnh)
-{
-  MergerParams p;
-  std::vector<std::string> robots;
-  if (pnh.hasParam("grid_robots") && !pnh.getParam("grid_robots", robots))
-    throw badParam("grid_robots", "must be a list of strings 'namespace' or 'namespace=map_name'");
-  std::set<std::string> names;
-  for (const std::string& entry : robots)
-  {
-    p.grid_robots.push_back(parseGridRobot(entry));
-    if (!names.insert(p.grid_robots.back().name).second)
-      throw badParam("grid_robots",
-                     "two grid robots have the map name '" + p.grid_robots.back().name + "'");
-  }
-  pnh.param("merged_frame", p.merged_frame, p.merged_frame);
-  if (p.merged_frame.empty()) throw badParam("merged_frame", "must not be empty");
-  XmlRpc::XmlRpcValue poses;
-  if (pnh.getParam("grid_poses", poses))
-  {
-    if (poses.getType() != XmlRpc::XmlRpcValue::TypeStruct)
-      throw badParam("grid_poses", "must be a dictionary map_name: [x, y, yaw]");
-    for (auto& [name, value] : poses)
-    {
-      if (value.getType() != XmlRpc::XmlRpcValue::TypeArray || value.size() != 3)
-        throw badParam("grid_poses/" + name, "must be [x, y, yaw]");
-      try
-      {
-        p.grid_poses[name] = Pose2{number(value[0]), number(value[1]), number(value[2])};
-      }
-      catch (const std::invalid_argument&)
-      {
-        throw badParam("grid_poses/" + name, "must be three numbers [x, y, yaw]");
-      }
-    }
-  }
-  pnh.param("lcm_url", p.lcm_url, p.lcm_url);
-  pnh.param("lcm_channel_prefix", p.lcm_channel_prefix, p.lcm_channel_prefix);
-  pnh.param("lcm_key_file", p.lcm_key_file, p.lcm_key_file);
-  pnh.param("robot_id", p.robot_id, p.robot_id);
-  if (!isValidMapName(p.robot_id))
-    throw badParam("robot_id", "must be [a-z0-9_]+, got '" + p.robot_id + "'");
-  const char* home = std::getenv("ROS_HOME");
-  const std::string ros_home =
-      home ? home : std::string(std::getenv("HOME") ? std::getenv("HOME") : "/tmp") + "/.ros";
-  pnh.param("journal", p.journal_path, ros_home + "/wmm_merger/" + p.robot_id + ".journal");
-  if (p.journal_path.empty()) throw badParam("journal", "must name a file");
-  pnh.param("journal_sync", p.journal_sync, p.journal_sync);
-  pnh.param("save_directory", p.save_directory, p.save_directory);
-  p.result_period = positiveParam(pnh, "result_period", p.result_period);
-  p.diagnostics_period = positiveParam(pnh, "diagnostics_period", p.diagnostics_period);
-  p.service_timeout = positiveParam(pnh, "service_timeout", p.service_timeout);
-  p.vertex_scale = positiveParam(pnh, "vertex_scale", p.vertex_scale);
-  p.live.min_merge_interval =
-      positiveParam(pnh, "min_merge_interval", p.live.min_merge_interval, true);
-  p.live.min_train_interval = positiveParam(pnh, "min_train_interval", 2.0, true);
-  p.live.idle_full_merge_delay =
-      positiveParam(pnh, "idle_full_merge_delay", p.live.idle_full_merge_delay, true);
-  p.lcm_limits = loadLcmLimits(pnh);
-  p.max_wifi_map_scans = countParam(pnh, "max_wifi_map_scans", p.max_wifi_map_scans);
-  p.live.engine = loadEngine(pnh);
-  return p;
 }
 
 GridWifiMap toGridWifiMap(const WifiMap& message, const std::string& name,
