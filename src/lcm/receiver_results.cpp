@@ -78,7 +78,7 @@ void VertexReceiver::Impl::outbidResult(Stream& stream, double now)
     return;
   stream.result_id = stream.result_id_received + 1;
   for (wmm::result_t& part : stream.result_parts) part.result_id = stream.result_id;
-  stream.next_result_repeat = 0.0;
+  // Within result_repeat_interval as any repeat: forged heartbeats cannot make it a flood.
   log(LogLevel::kInfo,
       stream.key.str() + " holds result " + std::to_string(stream.result_id_received) +
           " of an earlier merger session: ours goes out as " + std::to_string(stream.result_id));
