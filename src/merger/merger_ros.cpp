@@ -306,14 +306,7 @@ void MergerRos::start(ll::Transport& transport)
     }
   };
   receiver_ = std::make_unique<ll::VertexReceiver>(transport, options);
-  {
-    // What the journal holds is never asked for again after a restart.
-    std::map<ll::StreamKey, std::vector<std::int64_t>> journaled;
-    std::lock_guard<std::mutex> lock(vertex_mutex_);
-    for (const auto& [robot, session, id] : journaled_)
-      journaled[ll::StreamKey{robot, session}].push_back(static_cast<std::int64_t>(id));
-    for (const auto& [stream, ids] : journaled) receiver_->addDelivered(stream, ids);
-  }
+  giveJournalToReceiver();
   receiver_->onVertex([this](const ll::ReceivedVertex& v) { onVertex(v); });
   receiver_->onSession(
       [](const ll::StreamKey& stream, const std::optional<ll::StreamKey>& old)
@@ -341,6 +334,16 @@ void MergerRos::replayJournal()
   if (!records.empty())
     ROS_INFO("merger: replayed %zu vertices of %zu appearance maps from %s", records.size(),
              maps.size(), journal_->path().c_str());
+}
+
+void MergerRos::giveJournalToReceiver()
+{
+  // What the journal holds is never asked for again after a restart.
+  std::map<ll::StreamKey, std::vector<std::int64_t>> journaled;
+  std::lock_guard<std::mutex> lock(vertex_mutex_);
+  for (const auto& [robot, session, id] : journaled_)
+    journaled[ll::StreamKey{robot, session}].push_back(static_cast<std::int64_t>(id));
+  for (const auto& [stream, ids] : journaled) receiver_->addDelivered(stream, ids);
 }
 
 std::string MergerRos::appearanceMapName(const std::string& robot_id, std::int64_t session_id)

@@ -38,8 +38,8 @@ diagnostic_msgs::DiagnosticStatus mergerStatus(const MergerStatusInputs& in)
   const std::uint64_t errors = engine.errors + in.ros_input_errors;
   status.level =
       errors ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK;
-  status.message = std::to_string(engine.vertices) + " vertices, " + std::to_string(errors) +
-                   " input errors";
+  status.message =
+      std::to_string(engine.vertices) + " vertices, " + std::to_string(errors) + " input errors";
   status.values = {
       entry("vertices", engine.vertices),
       entry("merges", engine.merges),

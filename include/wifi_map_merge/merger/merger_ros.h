@@ -103,6 +103,7 @@ class MergerRos
  private:
   void start(lcm_link::Transport& transport);
   void replayJournal();
+  void giveJournalToReceiver();
   std::string appearanceMapName(const std::string& robot_id, std::int64_t session_id);
   void onVertex(const lcm_link::ReceivedVertex& received);
   void onGridMap(const GridRobot& robot, const nav_msgs::OccupancyGrid::ConstPtr& message);
