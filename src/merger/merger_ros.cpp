@@ -5,9 +5,7 @@
 #include <tf2/utils.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 
@@ -15,6 +13,7 @@
 #include "wifi_map_merge/lcm/auth.h"
 #include "wifi_map_merge/lcm/lcm_transport.h"
 #include "wifi_map_merge/lcm/vertex_receiver.h"
+#include "wifi_map_merge/merger/merger_status.h"
 
 namespace wifi_map_merge::merger
 {
@@ -23,105 +22,6 @@ namespace ll = lcm_link;
 namespace
 {
 constexpr std::size_t kMaxLatencies = 2000;
-
-std::invalid_argument badParam(const std::string& name, const std::string& why)
-{
-  return std::invalid_argument("parameter ~" + name + ": " + why);
-}
-
-double positiveParam(const ros::NodeHandle& pnh, const std::string& name, double fallback,
-                     bool zero_ok = false)
-{
-  double value = fallback;
-  pnh.param(name, value, fallback);
-  if (!std::isfinite(value) || value < 0.0 || (!zero_ok && value == 0.0))
-    throw badParam(name, "must be a number " + std::string(zero_ok ? ">= 0" : "> 0") + ", got " +
-                             std::to_string(value));
-  return value;
-}
-
-std::string defaultMapName(const std::string& ns)
-{
-  std::string last = ns;
-  while (!last.empty() && last.back() == '/') last.pop_back();
-  last = last.substr(last.find_last_of('/') + 1);
-  for (char& c : last)
-    c = std::isalnum(static_cast<unsigned char>(c)) ? std::tolower(static_cast<unsigned char>(c))
-                                                    : '_';
-  return last;
-}
-
-GridRobot parseGridRobot(const std::string& entry)
-{
-  GridRobot robot;
-  const std::size_t equals = entry.find('=');
-  robot.ns = entry.substr(0, equals);
-  robot.name = equals == std::string::npos ? defaultMapName(robot.ns) : entry.substr(equals + 1);
-  if (robot.ns.empty())
-    throw badParam("grid_robots", "entry '" + entry + "' has an empty namespace");
-  if (!isValidMapName(robot.name))
-    throw badParam("grid_robots", "entry '" + entry + "': map name '" + robot.name +
-                                      "' is not [a-z0-9_]+ (write it as namespace=name)");
-  return robot;
-}
-
-double number(XmlRpc::XmlRpcValue& value)
-{
-  if (value.getType() == XmlRpc::XmlRpcValue::TypeInt) return static_cast<int>(value);
-  if (value.getType() == XmlRpc::XmlRpcValue::TypeDouble) return static_cast<double>(value);
-  throw std::invalid_argument("not a number");
-}
-
-EngineOptions loadEngine(const ros::NodeHandle& pnh)
-{
-  // The same names and defaults as `wmm merge` (src/tools/engine_options.cpp), so that the
-  // live merge and the offline one agree.
-  std::string mode;
-  pnh.param<std::string>("engine/mode", mode, "improved");
-  if (mode != "paper" && mode != "improved")
-    throw badParam("engine/mode", "must be paper or improved, got '" + mode + "'");
-  EngineOptions e = mode == "paper" ? EngineOptions::paper() : EngineOptions();
-  pnh.param("engine/occ", e.overlap.method, e.overlap.method);
-  std::string occ_params;
-#ifdef WMM_SOURCE_DIR
-  const std::string shipped = std::string(WMM_SOURCE_DIR) + "/config/occ_params.yaml";
-  if (std::filesystem::exists(shipped)) occ_params = shipped;
-#endif
-  pnh.param("engine/occ_params", e.overlap.parameters_file, occ_params);
-  int seed = 0;
-  pnh.param("engine/seed", seed, 0);
-  if (seed < 0) throw badParam("engine/seed", "must not be negative");
-  e.forest.seed = seed;
-  e.clustering.seed = static_cast<unsigned>(seed);
-  pnh.param("engine/trees", e.forest.trees, e.forest.trees);
-  pnh.param("engine/sigma", e.gmm_sigma, e.gmm_sigma);
-  pnh.param("engine/k", e.regression_neighbours, e.regression_neighbours);
-  pnh.param("engine/distance_power", e.regression_distance_power, e.regression_distance_power);
-  pnh.param("engine/dbm_neighbours", e.dbm_neighbours_on_mismatch, e.dbm_neighbours_on_mismatch);
-  pnh.param("engine/place", e.placement, e.placement);
-  pnh.param("engine/refine", e.refine, e.refine);
-  pnh.param("engine/refine_method", e.refine_method, e.refine_method);
-  pnh.param("engine/card_offset", e.overlap.estimate_card_offset, e.overlap.estimate_card_offset);
-  pnh.param("engine/ignore_new_aps", e.overlap.ignore_new_access_points,
-            e.overlap.ignore_new_access_points);
-  pnh.param("engine/distance_weight", e.overlap.adapt_distance_weight, e.overlap.adapt_distance_weight);
-  pnh.param("engine/deficit", e.overlap.deficit, e.overlap.deficit);
-  pnh.param("engine/dispersion", e.overlap.dispersion, e.overlap.dispersion);
-  pnh.param("engine/smoothing", e.overlap.graph_smoothing, e.overlap.graph_smoothing);
-  pnh.param("engine/smoothing_strength", e.overlap.smoothing_strength,
-            e.overlap.smoothing_strength);
-  pnh.param("engine/boundary_radius", e.overlap.boundary_radius, e.overlap.boundary_radius);
-  pnh.param("engine/excess_cap", e.overlap.excess_cap_db, e.overlap.excess_cap_db);
-  try
-  {
-    e.validate();
-  }
-  catch (const std::invalid_argument& error)
-  {
-    throw std::invalid_argument(std::string("parameter ~engine/...: ") + error.what());
-  }
-  return e;
-}
 
 std::string joined(const std::vector<std::string>& items)
 {
@@ -264,67 +164,6 @@ visualization_msgs::MarkerArray toMarkers(const MergeSnapshot& snapshot,
   return array;
 }
 
-MergerParams MergerParams::load(const ros::NodeHandle& pnh)
-{
-  MergerParams p;
-  std::vector<std::string> robots;
-  if (pnh.hasParam("grid_robots") && !pnh.getParam("grid_robots", robots))
-    throw badParam("grid_robots", "must be a list of strings 'namespace' or 'namespace=map_name'");
-  std::set<std::string> names;
-  for (const std::string& entry : robots)
-  {
-    p.grid_robots.push_back(parseGridRobot(entry));
-    if (!names.insert(p.grid_robots.back().name).second)
-      throw badParam("grid_robots",
-                     "two grid robots have the map name '" + p.grid_robots.back().name + "'");
-  }
-  pnh.param("merged_frame", p.merged_frame, p.merged_frame);
-  if (p.merged_frame.empty()) throw badParam("merged_frame", "must not be empty");
-  XmlRpc::XmlRpcValue poses;
-  if (pnh.getParam("grid_poses", poses))
-  {
-    if (poses.getType() != XmlRpc::XmlRpcValue::TypeStruct)
-      throw badParam("grid_poses", "must be a dictionary map_name: [x, y, yaw]");
-    for (auto& [name, value] : poses)
-    {
-      if (value.getType() != XmlRpc::XmlRpcValue::TypeArray || value.size() != 3)
-        throw badParam("grid_poses/" + name, "must be [x, y, yaw]");
-      try
-      {
-        p.grid_poses[name] = Pose2{number(value[0]), number(value[1]), number(value[2])};
-      }
-      catch (const std::invalid_argument&)
-      {
-        throw badParam("grid_poses/" + name, "must be three numbers [x, y, yaw]");
-      }
-    }
-  }
-  pnh.param("lcm_url", p.lcm_url, p.lcm_url);
-  pnh.param("lcm_channel_prefix", p.lcm_channel_prefix, p.lcm_channel_prefix);
-  pnh.param("lcm_key_file", p.lcm_key_file, p.lcm_key_file);
-  pnh.param("robot_id", p.robot_id, p.robot_id);
-  if (!isValidMapName(p.robot_id))
-    throw badParam("robot_id", "must be [a-z0-9_]+, got '" + p.robot_id + "'");
-  const char* home = std::getenv("ROS_HOME");
-  const std::string ros_home =
-      home ? home : std::string(std::getenv("HOME") ? std::getenv("HOME") : "/tmp") + "/.ros";
-  pnh.param("journal", p.journal_path, ros_home + "/wmm_merger/" + p.robot_id + ".journal");
-  if (p.journal_path.empty()) throw badParam("journal", "must name a file");
-  pnh.param("journal_sync", p.journal_sync, p.journal_sync);
-  pnh.param("save_directory", p.save_directory, p.save_directory);
-  p.result_period = positiveParam(pnh, "result_period", p.result_period);
-  p.diagnostics_period = positiveParam(pnh, "diagnostics_period", p.diagnostics_period);
-  p.service_timeout = positiveParam(pnh, "service_timeout", p.service_timeout);
-  p.vertex_scale = positiveParam(pnh, "vertex_scale", p.vertex_scale);
-  p.live.min_merge_interval =
-      positiveParam(pnh, "min_merge_interval", p.live.min_merge_interval, true);
-  p.live.min_train_interval = positiveParam(pnh, "min_train_interval", 2.0, true);
-  p.live.idle_full_merge_delay =
-      positiveParam(pnh, "idle_full_merge_delay", p.live.idle_full_merge_delay, true);
-  p.live.engine = loadEngine(pnh);
-  return p;
-}
-
 GridWifiMap toGridWifiMap(const WifiMap& message, const std::string& name,
                           std::vector<std::string>& problems)
 {
@@ -360,6 +199,14 @@ GridWifiMap toGridWifiMap(const WifiMap& message, const std::string& name,
     map.scans.push_back(std::move(out));
   }
   return map;
+}
+
+std::string checkWifiMapSize(const WifiMap& message, const GridRobot& robot, std::size_t max_scans)
+{
+  if (message.scans.size() <= max_scans) return "";
+  return robot.ns + "/wifi_map of grid map '" + robot.name +
+         "' refused: " + std::to_string(message.scans.size()) +
+         " scans, more than ~max_wifi_map_scans (" + std::to_string(max_scans) + ")";
 }
 
 GridImage toGridImage(const nav_msgs::OccupancyGrid& message, const std::string& name)
@@ -438,6 +285,7 @@ void MergerRos::start(ll::Transport& transport)
   ll::ReceiverOptions options;
   options.robot_id = params_.robot_id;
   options.channels = ll::Channels::withPrefix(params_.lcm_channel_prefix);
+  options.limits = params_.lcm_limits;
   if (!params_.lcm_key_file.empty()) options.key = ll::loadTeamKey(params_.lcm_key_file);
   options.logger = [](ll::LogLevel level, const std::string& text)
   {
@@ -458,6 +306,7 @@ void MergerRos::start(ll::Transport& transport)
     }
   };
   receiver_ = std::make_unique<ll::VertexReceiver>(transport, options);
+  giveJournalToReceiver();
   receiver_->onVertex([this](const ll::ReceivedVertex& v) { onVertex(v); });
   receiver_->onSession(
       [](const ll::StreamKey& stream, const std::optional<ll::StreamKey>& old)
@@ -485,6 +334,16 @@ void MergerRos::replayJournal()
   if (!records.empty())
     ROS_INFO("merger: replayed %zu vertices of %zu appearance maps from %s", records.size(),
              maps.size(), journal_->path().c_str());
+}
+
+void MergerRos::giveJournalToReceiver()
+{
+  // What the journal holds is never asked for again after a restart.
+  std::map<ll::StreamKey, std::vector<std::int64_t>> journaled;
+  std::lock_guard<std::mutex> lock(vertex_mutex_);
+  for (const auto& [robot, session, id] : journaled_)
+    journaled[ll::StreamKey{robot, session}].push_back(static_cast<std::int64_t>(id));
+  for (const auto& [stream, ids] : journaled) receiver_->addDelivered(stream, ids);
 }
 
 std::string MergerRos::appearanceMapName(const std::string& robot_id, std::int64_t session_id)
@@ -533,6 +392,7 @@ void MergerRos::onGridMap(const GridRobot& robot, const nav_msgs::OccupancyGrid:
   const std::string why = grid.check();
   if (!why.empty())
   {
+    ++ros_input_errors_;
     ROS_ERROR("merger: %s/map of grid map '%s' refused: %s", robot.ns.c_str(), robot.name.c_str(),
               why.c_str());
     return;
@@ -557,8 +417,16 @@ void MergerRos::onWifiMap(const GridRobot& robot, const WifiMap::ConstPtr& messa
               robot.name.c_str());
     return;
   }
+  const std::string too_big = checkWifiMapSize(*message, robot, params_.max_wifi_map_scans);
+  if (!too_big.empty())
+  {
+    ++ros_input_errors_;
+    ROS_ERROR("merger: %s", too_big.c_str());
+    return;
+  }
   std::vector<std::string> problems;
   GridWifiMap map = toGridWifiMap(*message, robot.name, problems);
+  if (!problems.empty()) ++ros_input_errors_;  // one per message, however many entries dropped
   for (std::size_t i = 0; i < problems.size() && i < 5; ++i)
     ROS_ERROR("merger: %s", problems[i].c_str());
   if (problems.size() > 5)
@@ -752,7 +620,7 @@ void MergerRos::onResultTimer(const ros::WallTimerEvent&)
   // its result once its robot speaks again.
   std::set<std::pair<std::string, std::int64_t>> heard;
   for (const ll::StreamStatus& status : receiver_->streams())
-    heard.emplace(status.stream.robot_id, status.stream.session_id);
+    if (status.heard) heard.emplace(status.stream.robot_id, status.stream.session_id);
   std::map<std::string, std::vector<VertexPlacement>> by_map;
   for (const VertexPlacement& p : snapshot->placements) by_map[p.appearance_map].push_back(p);
   for (auto& [map, placements] : by_map)
@@ -787,43 +655,19 @@ void MergerRos::onResultTimer(const ros::WallTimerEvent&)
 
 void MergerRos::onDiagnosticsTimer(const ros::WallTimerEvent&)
 {
-  const LiveMergerStats stats = live_->stats();
-  const ll::ReceiverCounters lcm = receiver_->counters();
-  std::vector<double> latencies;
+  MergerStatusInputs in;
+  in.robot_id = params_.robot_id;
+  in.engine = live_->stats();
+  in.lcm = receiver_->counters();
+  in.streams = receiver_->streams();
+  in.ros_input_errors = ros_input_errors_;
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
-    latencies = latencies_;
+    in.latencies = latencies_;
   }
-  std::sort(latencies.begin(), latencies.end());
-  double mean = 0.0;
-  for (double l : latencies) mean += l / latencies.size();
-  const auto ms = [](double seconds) { return std::to_string(1e3 * seconds); };
-  diagnostic_msgs::DiagnosticStatus status;
-  status.name = "merger: engine";
-  status.hardware_id = params_.robot_id;
-  status.level = stats.errors ? diagnostic_msgs::DiagnosticStatus::WARN
-                              : diagnostic_msgs::DiagnosticStatus::OK;
-  status.message = std::to_string(stats.vertices) + " vertices, " + std::to_string(stats.errors) +
-                   " input errors";
-  status.values = {
-      keyValue("vertices", std::to_string(stats.vertices)),
-      keyValue("merges", std::to_string(stats.merges)),
-      keyValue("full merges", std::to_string(stats.full_merges)),
-      keyValue("trainings", std::to_string(stats.trainings)),
-      keyValue("trainings skipped", std::to_string(stats.trainings_skipped)),
-      keyValue("errors", std::to_string(stats.errors)),
-      keyValue("latency samples", std::to_string(latencies.size())),
-      keyValue("latency mean ms", ms(mean)),
-      keyValue("latency p50 ms", ms(latencies.empty() ? 0.0 : latencies[latencies.size() / 2])),
-      keyValue("latency max ms", ms(latencies.empty() ? 0.0 : latencies.back())),
-      keyValue("lcm delivered", std::to_string(lcm.delivered)),
-      keyValue("lcm duplicates", std::to_string(lcm.duplicates)),
-      keyValue("lcm rejected",
-               std::to_string(lcm.rejected_auth + lcm.rejected_malformed + lcm.rejected_limits)),
-      keyValue("lcm results published", std::to_string(lcm.results_published))};
   diagnostic_msgs::DiagnosticArray array;
   array.header.stamp = ros::Time::now();
-  array.status.push_back(status);
+  array.status.push_back(mergerStatus(in));
   status_pub_.publish(array);
 }
 

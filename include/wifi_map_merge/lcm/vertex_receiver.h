@@ -32,11 +32,13 @@ struct ReceiverOptions
   Channels channels;
   Bytes key;  ///< team key (loadTeamKey); empty: no authentication
   Limits limits;
+  double resend_grace = 0.1;            ///< seconds a newly found gap waits (it may be in flight)
   double resend_initial_backoff = 0.5;  ///< seconds before asking again for the same gap
   double resend_max_backoff = 8.0;
-  double result_repeat_interval = 1.0;  ///< least time between two repeats of a result
-  Logger logger;                        ///< default stderrLogger()
-  Clock clock;                          ///< default steadyClock()
+  std::size_t max_ids_per_request = 256;  ///< VertexSender answers 256 per request
+  double result_repeat_interval = 1.0;    ///< least time between two repeats of a result
+  Logger logger;                          ///< default stderrLogger()
+  Clock clock;                            ///< default steadyClock()
 };
 
 /// One vertex as the merger gets it: every edge's target was delivered before, in the same
@@ -55,6 +57,7 @@ struct ReceiverCounters
   std::uint64_t delivered = 0;
   std::uint64_t duplicates = 0;      ///< vertices already delivered or held
   std::uint64_t held = 0;            ///< vertices that waited for an edge's target
+  std::uint64_t held_dropped = 0;    ///< held vertices dropped, the oldest, past a Limits bound
   std::uint64_t edges_rejected = 0;  ///< edges to vertices the sender never sent
   std::uint64_t heartbeats = 0;
   std::uint64_t resend_requests_sent = 0;
@@ -64,7 +67,7 @@ struct ReceiverCounters
   std::uint64_t sessions_superseded = 0;
   std::uint64_t rejected_auth = 0;
   std::uint64_t rejected_malformed = 0;
-  std::uint64_t rejected_limits = 0;  ///< too many streams or held vertices
+  std::uint64_t rejected_limits = 0;  ///< too many streams or vertices in a stream
   std::uint64_t replayed = 0;         ///< sequence seen before (replays and network duplicates)
 };
 
@@ -76,6 +79,7 @@ struct StreamStatus
   std::int64_t announced = -1;  ///< vertex_count of the last heartbeat; -1: none yet
   bool in_sync = false;         ///< delivered ids are exactly the ones the last heartbeat announced
   bool superseded = false;
+  bool heard = false;  ///< a message of it arrived; false for a stream only addDelivered knows
   std::vector<IdRange> missing;
   std::int64_t result_id = 0;            ///< latest published; 0: none
   std::int64_t result_id_received = -1;  ///< newest result the robot reports complete
@@ -99,9 +103,17 @@ class VertexReceiver
   void onVertex(VertexCallback callback);
   void onSession(SessionCallback callback);
 
+  /// Vertex ids of `stream` the caller has already (a merger's journal after a restart):
+  /// never asked for, never delivered again (arrivals count as duplicates), and edges to them
+  /// are satisfied. Creates the stream when new (onSession reports it; no limit applies).
+  void addDelivered(const StreamKey& stream, const std::vector<std::int64_t>& ids);
+
   /// Publishes a merge result (placements of this stream's vertices; appearance_map is
   /// ignored) under a new result id, split into parts under the size limit; repeated while
-  /// the robot's heartbeats say it has not got it. Returns the result id.
+  /// the robot's heartbeats say it has not got it. Returns the result id. Ids go on above the
+  /// one the robot's heartbeat reports, so a restarted merger's results supersede those of the
+  /// merger before it (and when the robot reports a larger id later, the latest result is sent
+  /// again under the next id).
   std::int64_t publishResult(const StreamKey& stream,
                              const std::vector<VertexPlacement>& placements);
   /// Asks again for missing vertices whose backoff expired; call it regularly.

@@ -10,6 +10,7 @@
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <atomic>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -19,6 +20,7 @@
 
 #include "wifi_map_merge/SaveMap.h"
 #include "wifi_map_merge/WifiMap.h"
+#include "wifi_map_merge/lcm/options.h"
 #include "wifi_map_merge/merger/journal.h"
 #include "wifi_map_merge/merger/live_merger.h"
 #include "wifi_map_merge/merger/map_output.h"
@@ -59,6 +61,10 @@ struct MergerParams
   double diagnostics_period = 1.0;
   double service_timeout = 60.0;  ///< seconds merge_now and save_map wait for the engine
   double vertex_scale = 0.25;     ///< marker size, metres
+  /// Bounds of the LCM receiver: lcm_max_held_per_stream, lcm_max_held_per_robot,
+  /// lcm_max_held_total, lcm_max_streams_without_key (the rest keep Limits' defaults).
+  lcm_link::Limits lcm_limits;
+  std::size_t max_wifi_map_scans = 20000;  ///< a larger WifiMap is refused
   LiveMergerOptions live;
 
   /// Throws std::invalid_argument naming the parameter to fix.
@@ -70,6 +76,9 @@ struct MergerParams
 GridWifiMap toGridWifiMap(const WifiMap& message, const std::string& name,
                           std::vector<std::string>& problems);
 GridImage toGridImage(const nav_msgs::OccupancyGrid& message, const std::string& name);
+/// Empty when `message` has at most `max_scans` scans; else why it is refused, naming the
+/// grid robot (its namespace and map name) and the size.
+std::string checkWifiMapSize(const WifiMap& message, const GridRobot& robot, std::size_t max_scans);
 /// The markers of a snapshot in `frame` (docs/merger.md); markers of `live` (ns, id) that are
 /// gone are sent with action DELETE, and `live` becomes the markers sent now.
 visualization_msgs::MarkerArray toMarkers(const MergeSnapshot& snapshot,
@@ -94,6 +103,7 @@ class MergerRos
  private:
   void start(lcm_link::Transport& transport);
   void replayJournal();
+  void giveJournalToReceiver();
   std::string appearanceMapName(const std::string& robot_id, std::int64_t session_id);
   void onVertex(const lcm_link::ReceivedVertex& received);
   void onGridMap(const GridRobot& robot, const nav_msgs::OccupancyGrid::ConstPtr& message);
@@ -135,6 +145,7 @@ class MergerRos
   std::map<std::string, std::pair<std::string, Eigen::Vector3d>> published_poses_;
   std::map<std::string, std::uint64_t> results_sent_;  ///< appearance map -> snapshot revision
   std::vector<double> latencies_;  ///< seconds, receipt -> publication, newest last
+  std::atomic<std::uint64_t> ros_input_errors_{0};  ///< grid and WiFi maps refused or cut
 
   std::vector<ros::Subscriber> subscribers_;
   ros::Publisher markers_pub_;
