@@ -60,8 +60,8 @@ void EngineOptions::validate() const
   require(regression_distance_power >= 0.0, "option regression_distance_power (--distance-power) must be >= 0");
   require(placement == "gmm" || placement == "knn", "option placement must be gmm or knn");
   require(baseline_neighbours >= 1, "option baseline_neighbours must be >= 1");
-  require(refine_method == "fusion" || refine_method == "mixture",
-          "option refine_method (--refine-method) must be fusion or mixture");
+  require(refine_method == "graph" || refine_method == "fusion" || refine_method == "mixture",
+          "option refine_method (--refine-method) must be graph, fusion or mixture");
   require(refine_epsilon > 0.0, "option refine_epsilon must be > 0");
   require(refine_max_iterations >= 1, "option refine_max_iterations must be >= 1");
   require(neighbour_weight >= 0.0, "option neighbour_weight must be >= 0");
@@ -89,6 +89,11 @@ void EngineOptions::validate() const
   if (overlap.method != "calibrated") makeOneClassClassifier(overlap.method);  // throws if unknown
 }
 
+double ConfidenceCalibration::probability(double gap, double inside_share) const
+{
+  return 1.0 / (1.0 + std::exp(-(intercept + gap_slope * gap + inside_share_slope * inside_share)));
+}
+
 EngineOptions EngineOptions::paper()
 {
   EngineOptions options;
@@ -103,6 +108,8 @@ EngineOptions EngineOptions::paper()
   options.refine_method = "mixture";
   options.dbm_neighbours_on_mismatch = false;
   options.overlap.graph_smoothing = false;
+  // Not fit on anything: the one-class classifiers' decisions have scales of their own.
+  options.overlap.confidence = {0.0, 1.5, 0.0};
   return options;
 }
 
@@ -437,12 +444,32 @@ double GridModel::overlapMargin(const Neighbours& nearest, const std::vector<Wif
   double distance = distanceMargin(nearest);
   if (options_.overlap.deficit)
     distance += std::min(0.0, deficitMargin(nearest, readings, offset_db));
-  const double combined =
-      (distance_weight * distance + excessMargin(readings, offset_db)) / (distance_weight + 1.0);
+  const double excess = excessMargin(readings, offset_db);
+  const double combined = options_.overlap.excess_only_lowers
+                              ? distance + std::min(0.0, excess)
+                              : (distance_weight * distance + excess) / (distance_weight + 1.0);
   // Scattered nearest scans say "no one place of this map"; compact ones say no more than the
   // signal distance already does, so the dispersion too only lowers.
   return options_.overlap.dispersion ? combined + std::min(0.0, dispersionMargin(nearest))
                                      : combined;
+}
+
+OverlapParts GridModel::overlapParts(const Neighbours& nearest,
+                                     const std::vector<WifiReading>& readings,
+                                     double offset_db) const
+{
+  const auto clip = [](double margin)
+  { return std::clamp(margin, -OverlapParts::kPartClip, OverlapParts::kPartClip); };
+  OverlapParts parts;
+  parts.distance = clip(distanceMargin(nearest));
+  parts.excess = clip(excessMargin(readings, offset_db));
+  parts.deficit = clip(deficitMargin(nearest, readings, offset_db));
+  parts.dispersion = clip(dispersionMargin(nearest));
+  std::size_t known = 0;
+  for (const WifiReading& reading : readings) known += access_points_.find(reading.bssid) >= 0;
+  parts.known_share =
+      readings.empty() ? 0.0 : static_cast<double>(known) / static_cast<double>(readings.size());
+  return parts;
 }
 
 double GridModel::classifierDecision(const FeatureVector& row) const

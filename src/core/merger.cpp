@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <limits>
 #include <set>
@@ -40,6 +41,7 @@ struct MapEvidence
 {
   FeatureVector row;
   float outside_energy = 0.0f;
+  OverlapParts parts;
   double margin = -std::numeric_limits<double>::infinity();
   VertexEvidence placement;
 };
@@ -54,6 +56,7 @@ struct Merger::AppearanceState
   std::vector<char> evaluated;
   std::vector<int> label;  ///< -1: the null label; else an index into grid_models_
   std::vector<double> confidence;
+  std::vector<double> gap;  ///< cost of the best other label less that of the chosen one
   std::vector<PlacementResult> placement;
   std::vector<char> placement_stale;
   std::vector<double> offsets;  ///< per grid map: dB added to this robot's readings
@@ -165,6 +168,7 @@ void Merger::addVertices(const std::string& appearance_map, const std::vector<Ap
       state.evaluated.push_back(0);
       state.label.push_back(-1);
       state.confidence.push_back(0.0);
+      state.gap.push_back(0.0);
       state.placement.emplace_back();
       state.placement_stale.push_back(1);
     }
@@ -198,14 +202,28 @@ void Merger::addVertices(const std::string& appearance_map, const std::vector<Ap
 void Merger::estimateCardOffsets(AppearanceState& state)
 {
   // Cards differ by a few dB (Sec. II's hardware differences); a constant shift moves every
-  // reading of one robot and defeats distance-based overlap tests. Estimate it as the median
-  // difference between the robot's readings and those of the grid scans nearest in signal
-  // space, over the access points both heard, using the better-matching half of the vertices.
+  // reading of one robot and defeats distance-based overlap tests. Estimate it from the
+  // differences between the robot's readings and those of the grid scans nearest in signal
+  // space, over the access points both heard. Only vertices that match one place of the map
+  // vote: those whose differences are most alike (smallest spread about their median). The
+  // spread does not depend on the offset, so a robot mostly outside the map, which hears the
+  // map's access points weaker by amounts that vary with the access point, does not drag the
+  // offset towards its own weakness (a median over all vertices would, and outside vertices
+  // would then look inside).
   state.offsets.assign(grid_models_.size(), 0.0);
   state.offsets_vertex_count = state.vertices.size();
   state.offsets_stale = false;
   if (!options_.overlap.estimate_card_offset) return;
+  constexpr std::size_t kMinShared = 4;  // differences a vertex needs to vote
+  constexpr std::size_t kMinVoters = 5;
+  constexpr double kVotingShare = 0.25;  // of the vertices with enough shared access points
   const std::size_t stride = std::max<std::size_t>(1, state.vertices.size() / 300);
+  // A sampled vertex's vote: the spread of its differences about their median, and the median.
+  struct Vote
+  {
+    double spread = std::nan("");
+    double median = 0.0;
+  };
   for (std::size_t m = 0; m < grid_models_.size(); ++m)
   {
     const GridModel& model = *grid_models_[m];
@@ -214,9 +232,8 @@ void Merger::estimateCardOffsets(AppearanceState& state)
     for (int iteration = 0; iteration < 3; ++iteration)
     {
       features.rssi_offset_db = offset;
-      // (nearest distance, residual) per sampled vertex; NaN: too few shared access points
       const std::size_t sampled = (state.vertices.size() + stride - 1) / stride;
-      std::vector<std::pair<double, double>> slots(sampled, {std::nan(""), 0.0});
+      std::vector<Vote> votes(sampled);
       parallelFor(sampled, [&](std::size_t s) {
         const auto& readings = state.vertices[s * stride].readings;
         float outside = 0.0f;
@@ -233,17 +250,23 @@ void Merger::estimateCardOffsets(AppearanceState& state)
             if (heard > static_cast<float>(kUnheardRssi)) differences.push_back(reading.rssi + offset - heard);
           }
         }
-        if (differences.size() >= 3 && !nearest.distances.empty())
-          slots[s] = {nearest.distances[0], medianOf(differences)};
+        if (differences.size() < kMinShared * nearest.scans.size()) return;
+        Vote& vote = votes[s];
+        vote.median = medianOf(differences);
+        for (double& d : differences) d = std::abs(d - vote.median);
+        vote.spread = medianOf(differences);
       });
-      std::vector<std::pair<double, double>> residual_by_distance;
-      for (const auto& slot : slots)
-        if (!std::isnan(slot.first)) residual_by_distance.push_back(slot);
-      if (residual_by_distance.size() < 3) break;
-      std::sort(residual_by_distance.begin(), residual_by_distance.end());
+      std::vector<std::pair<double, double>> candidates;
+      for (const Vote& vote : votes)
+        if (!std::isnan(vote.spread)) candidates.emplace_back(vote.spread, vote.median);
+      const std::size_t voters =
+          std::max(kMinVoters,
+                   static_cast<std::size_t>(kVotingShare * static_cast<double>(candidates.size())));
+      if (candidates.size() < voters) break;
+      std::nth_element(candidates.begin(), candidates.begin() + static_cast<long>(voters - 1),
+                       candidates.end());
       std::vector<double> residuals;
-      for (std::size_t i = 0; i < (residual_by_distance.size() + 1) / 2; ++i)
-        residuals.push_back(residual_by_distance[i].second);
+      for (std::size_t i = 0; i < voters; ++i) residuals.push_back(candidates[i].second);
       offset -= medianOf(residuals);
     }
     state.offsets[m] = offset;
@@ -410,6 +433,7 @@ void Merger::evaluateVertex(AppearanceState& state, std::size_t v) const
     e.margin = model.usesClassifier() ? model.classifierDecision(e.row)
                                       : model.overlapMargin(nearest, readings, state.offsets[m],
                                                             state.distance_weights[m]);
+    if (!model.usesClassifier()) e.parts = model.overlapParts(nearest, readings, state.offsets[m]);
     nearest.scans.resize(std::min<std::size_t>(nearest.scans.size(), static_cast<std::size_t>(options_.regression_neighbours)));
     nearest.distances.resize(nearest.scans.size());
     if (options_.dbm_neighbours_on_mismatch && state.distance_weights[m] < 0.5)
@@ -426,7 +450,8 @@ void Merger::evaluateVertex(AppearanceState& state, std::size_t v) const
     const Eigen::MatrixXf votes = model.forest().voteDistribution(one);
     e.placement.gmm = buildGmm(votes.row(0).transpose(), model.centroids(), model.gmmSigma());
     e.placement.own.reset();
-    if (options_.refine_method == "fusion")  // cached: adding a vertex then costs its neighbourhood
+    if (options_.refine_method !=
+        "mixture")  // cached: adding a vertex then costs its neighbourhood
       e.placement.own = ownEstimate(e.placement, model, options_.regression_distance_power);
   }
 }
@@ -480,12 +505,20 @@ void Merger::smoothLabels(AppearanceState& state, bool everything)
       if (cost(v, l, labels) < cost(v, best, labels) - 1e-12) best = l;
     return best;
   };
+  double inside_share = 0.0;  // of the labels being settled: the calibration's context
+  auto measureInsideShare = [&](const std::vector<int>& labels)
+  {
+    std::size_t inside = 0;
+    for (const int label : labels) inside += label >= 0;
+    inside_share = count ? static_cast<double>(inside) / static_cast<double>(count) : 0.0;
+  };
   auto settle = [&](std::size_t v, const std::vector<int>& labels) {
     double alternative = std::numeric_limits<double>::infinity();
     for (int l = -1; l < maps; ++l)
       if (l != labels[v]) alternative = std::min(alternative, cost(v, l, labels));
     const double gap = std::isfinite(alternative) ? alternative - cost(v, labels[v], labels) : kMarginClip;
-    state.confidence[v] = 1.0 / (1.0 + std::exp(-1.5 * gap));
+    state.gap[v] = gap;
+    state.confidence[v] = options_.overlap.confidence.probability(gap, inside_share);
     if (labels[v] != state.label[v])
     {
       state.label[v] = labels[v];
@@ -510,6 +543,7 @@ void Merger::smoothLabels(AppearanceState& state, bool everything)
       }
       if (!changed) break;
     }
+    measureInsideShare(labels);
     for (std::size_t v = 0; v < count; ++v) settle(v, labels);
   }
   else
@@ -544,6 +578,7 @@ void Merger::smoothLabels(AppearanceState& state, bool everything)
       for (const auto& [n, w] : state.adjacency[v]) enqueue(static_cast<std::size_t>(n));
     }
     for (const int d : state.unsettled) touched[static_cast<std::size_t>(d)] = 1;
+    measureInsideShare(labels);
     for (std::size_t v = 0; v < count; ++v)
       if (touched[v])
       {
@@ -614,8 +649,9 @@ void Merger::placeInMap(AppearanceState& state, std::size_t map)
   }
   RefinementOptions refinement;
   refinement.use_edges = options_.refine;
-  refinement.method =
-      options_.refine_method == "fusion" ? RefinementMethod::kFusion : RefinementMethod::kMixture;
+  refinement.method = options_.refine_method == "graph"    ? RefinementMethod::kGraph
+                      : options_.refine_method == "fusion" ? RefinementMethod::kFusion
+                                                           : RefinementMethod::kMixture;
   refinement.epsilon = options_.refine_epsilon;
   refinement.max_iterations = options_.refine_max_iterations;
   refinement.distance_power = options_.regression_distance_power;
@@ -701,6 +737,38 @@ std::vector<OverlapSummary> Merger::overlapSummaries() const
     summaries.push_back(s);
   }
   return summaries;
+}
+
+std::string OverlapSummary::verdict() const
+{
+  if (tooFewToDecide()) return "too few vertices to decide";
+  char accuracy[48];
+  std::snprintf(accuracy, sizeof accuracy, "expected accuracy %.2f", mean_confidence);
+  return uncertain() ? "uncertain (" + std::string(accuracy) + ")" : std::string(accuracy);
+}
+
+std::vector<EvidenceRow> Merger::evidenceRows() const
+{
+  std::vector<EvidenceRow> rows;
+  for (const auto& [name, state] : appearance_)
+    for (std::size_t v = 0; v < state->vertices.size(); ++v)
+      for (std::size_t m = 0; m < state->evidence[v].size() && m < grid_models_.size(); ++m)
+      {
+        if (!state->evaluated[v] || grid_models_[m]->usesClassifier()) continue;
+        EvidenceRow row;
+        row.appearance_map = name;
+        row.id = state->vertices[v].id;
+        row.grid_map = grid_models_[m]->name();
+        row.parts = state->evidence[v][m].parts;
+        row.margin = state->evidence[v][m].margin;
+        row.offset_db = m < state->offsets.size() ? state->offsets[m] : 0.0;
+        row.gap = state->gap[v];
+        row.label = state->label[v] >= 0
+                        ? grid_models_[static_cast<std::size_t>(state->label[v])]->name()
+                        : "";
+        rows.push_back(row);
+      }
+  return rows;
 }
 
 std::vector<std::string> Merger::gridMapNames() const

@@ -98,6 +98,41 @@ PlacementResult fuseWithNeighbours(int vertex, const std::vector<PlacementResult
   return fused;
 }
 
+void placeOnGraph(const std::vector<PlacementResult>& own,
+                  const std::vector<std::vector<PlacementEdge>>& adjacency, double offset_variance,
+                  const std::vector<int>& work, std::vector<PlacementResult>& results,
+                  double epsilon, int max_iterations)
+{
+  // Cauchy weight of a squared residual in units of its scale: 1 / (1 + r^2 / c^2).
+  const auto cauchy = [](double squared, double scale)
+  { return 1.0 / (1.0 + squared / (scale * scale)); };
+  for (int iteration = 0; iteration < std::max(1, max_iterations); ++iteration)
+  {
+    double moved = 0.0;
+    for (const int v : work)
+    {
+      const std::size_t i = static_cast<std::size_t>(v);
+      const double variance = estimateVariance(own[i]);
+      const Eigen::Vector2d current = results[i].position;
+      double precision =
+          cauchy((current - own[i].position).squaredNorm() / variance, kGraphUnaryScale) / variance;
+      Eigen::Vector2d weighted = precision * own[i].position;
+      for (const PlacementEdge& edge : adjacency[i])
+      {
+        const Eigen::Vector2d& there = results[static_cast<std::size_t>(edge.neighbour)].position;
+        const double w = edge.weight / offset_variance *
+                         cauchy((current - there).squaredNorm() / offset_variance, kGraphEdgeScale);
+        weighted += w * there;
+        precision += w;
+      }
+      results[i].position = weighted / precision;
+      results[i].sigma = std::sqrt(1.0 / precision);
+      moved += (results[i].position - current).norm();
+    }
+    if (work.empty() || moved / static_cast<double>(work.size()) < epsilon) break;
+  }
+}
+
 Neighbours unionOfNeighbours(const Neighbours& a, const Neighbours& b)
 {
   Neighbours both;
@@ -257,14 +292,36 @@ std::vector<PlacementResult> placeVertices(const std::vector<VertexEvidence>& ev
   const std::vector<int>& work = active ? *active : all;
   std::vector<PlacementResult> results = previous.size() == count ? std::move(previous)
                                                                   : std::vector<PlacementResult>(count);
-  if (options.use_edges && options.method == RefinementMethod::kFusion)
+  if (options.use_edges && options.method != RefinementMethod::kMixture)
   {
     std::vector<PlacementResult> own(count);
     for (std::size_t v = 0; v < count; ++v)
       own[v] = ownEstimate(evidence[v], model, options.distance_power);
     const double offset_variance = neighbourOffsetVariance(own, graph);
+    if (options.method == RefinementMethod::kFusion)
+    {
+      for (const int v : work)
+        results[static_cast<std::size_t>(v)] = fuseWithNeighbours(v, own, graph, offset_variance);
+      return results;
+    }
+    // The whole graph: the work and its neighbours move, starting from their one-hop fusion
+    // (new vertices) or where they were; the rest hold still.
+    std::vector<char> moving(count, 0);
+    std::vector<int> region;
+    const auto join = [&](int v)
+    {
+      if (!moving[static_cast<std::size_t>(v)]) region.push_back(v);
+      moving[static_cast<std::size_t>(v)] = 1;
+    };
+    for (const int v : work)
+    {
+      join(v);
+      for (const PlacementEdge& edge : graph[static_cast<std::size_t>(v)]) join(edge.neighbour);
+    }
     for (const int v : work)
       results[static_cast<std::size_t>(v)] = fuseWithNeighbours(v, own, graph, offset_variance);
+    placeOnGraph(own, graph, offset_variance, region, results, options.epsilon,
+                 options.max_iterations);
     return results;
   }
   // Initial estimate: the aggregated mixture without pruning (the paper's bootstrap).

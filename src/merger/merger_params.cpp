@@ -124,6 +124,8 @@ EngineOptions loadEngine(const ros::NodeHandle& pnh)
             e.overlap.ignore_new_access_points);
   pnh.param("engine/distance_weight", e.overlap.adapt_distance_weight,
             e.overlap.adapt_distance_weight);
+  pnh.param("engine/excess_only_lowers", e.overlap.excess_only_lowers,
+            e.overlap.excess_only_lowers);
   pnh.param("engine/deficit", e.overlap.deficit, e.overlap.deficit);
   pnh.param("engine/dispersion", e.overlap.dispersion, e.overlap.dispersion);
   pnh.param("engine/smoothing", e.overlap.graph_smoothing, e.overlap.graph_smoothing);

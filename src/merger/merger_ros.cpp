@@ -577,6 +577,7 @@ void MergerRos::publishOverlap(const MergeSnapshot& snapshot)
     }
     status.values.push_back(keyValue("outside", std::to_string(summary->vertices_outside)));
     status.values.push_back(keyValue("mean confidence", std::to_string(summary->mean_confidence)));
+    status.values.push_back(keyValue("verdict", summary->verdict()));
     status.values.push_back(
         keyValue("decision", overlapping.empty() ? "none" : joined(overlapping)));
     std::ostringstream text;
@@ -588,12 +589,14 @@ void MergerRos::publishOverlap(const MergeSnapshot& snapshot)
     }
     else
     {
-      status.level = diagnostic_msgs::DiagnosticStatus::OK;
+      // A shaky decision is a warning: the map it draws is plausible and may be wrong.
+      status.level = summary->uncertain() ? diagnostic_msgs::DiagnosticStatus::WARN
+                                          : diagnostic_msgs::DiagnosticStatus::OK;
       text << "overlaps " << joined(overlapping) << " (" << (count - summary->vertices_outside)
            << " of " << count << " vertices inside)";
       if (!apart.empty()) text << "; does not overlap " << joined(apart);
     }
-    text << ", mean confidence " << summary->mean_confidence;
+    text << ", mean confidence " << summary->mean_confidence << "; " << summary->verdict();
     status.message = text.str();
     array.status.push_back(status);
 

@@ -1,6 +1,8 @@
 // `wmm merge DATASET_DIR --out merged.csv`: the whole engine on a dataset of the contract.
 #include <chrono>
+#include <fstream>
 #include <iostream>
+#include <stdexcept>
 
 #include "wifi_map_merge/core/dataset_io.h"
 #include "wifi_map_merge/core/evaluation.h"
@@ -14,12 +16,28 @@ namespace tools
 {
 namespace
 {
+/// Each vertex's overlap evidence per grid map (the parts of the calibrated score).
+void writeEvidenceCsv(const std::vector<EvidenceRow>& rows, const std::string& path)
+{
+  if (path.empty()) throw std::invalid_argument("option --evidence needs a file");
+  std::ofstream out(path, std::ios::trunc);
+  out << "appearance,id,map,distance,excess,deficit,dispersion,known_share,margin,offset_db,label,"
+         "gap\n";
+  for (const EvidenceRow& r : rows)
+    out << r.appearance_map << "," << r.id << "," << r.grid_map << "," << r.parts.distance << ","
+        << r.parts.excess << "," << r.parts.deficit << "," << r.parts.dispersion << ","
+        << r.parts.known_share << "," << r.margin << "," << r.offset_db << "," << r.label << ","
+        << r.gap << "\n";
+  if (!out.flush()) throw std::runtime_error(path + ": cannot write");
+}
+
 int runMerge(const CommandArgs& args)
 {
   const OptionParser options(args);
   if (options.positional().size() != 1 || !options.has("out"))
   {
-    std::cerr << "usage: wmm merge DATASET_DIR --out merged.csv " << engineOptionsUsage() << " [--times]\n";
+    std::cerr << "usage: wmm merge DATASET_DIR --out merged.csv " << engineOptionsUsage()
+              << " [--times] [--evidence FILE]\n";
     return 2;
   }
   const auto start = std::chrono::steady_clock::now();
@@ -40,6 +58,7 @@ int runMerge(const CommandArgs& args)
   for (const AppearanceMap& map : dataset.appearance_maps) merger.addAppearanceMap(map);
   merger.merge();
   writeMergedCsv(merger.placements(), options.get("out", ""), dataset.appearance_maps.size() > 1);
+  if (options.has("evidence")) writeEvidenceCsv(merger.evidenceRows(), options.get("evidence", ""));
 
   for (const OverlapSummary& s : merger.overlapSummaries())
   {
@@ -53,7 +72,7 @@ int runMerge(const CommandArgs& args)
       if (added != s.new_access_points.end() && added->second > 0)
         std::cerr << " (" << added->second << " access points new to it ignored)";
     }
-    std::cerr << ", " << s.vertices_outside << " outside every grid map\n";
+    std::cerr << ", " << s.vertices_outside << " outside every grid map; " << s.verdict() << "\n";
     for (const auto& [grid, count] : s.vertices_in)
       if (count == 0) std::cerr << "  note: appearance map '" << s.appearance_map << "' does not overlap grid map '" << grid << "'\n";
   }

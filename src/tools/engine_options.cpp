@@ -24,9 +24,10 @@ std::string engineOptionsUsage()
 {
   return "[--mode paper|improved] [--occ calibrated|svm|pca|kmeans|nnratio|gaussian] "
          "[--occ-params FILE] [--seed N] [--trees N] [--sigma M] [--k N] [--distance-power P] "
-         "[--place gmm|knn] [--no-refine] [--refine-method fusion|mixture] [--neighbour-weight W] "
+         "[--place gmm|knn] [--no-refine] [--refine-method fusion|graph|mixture] "
+         "[--neighbour-weight W] "
          "[--no-card-offset] [--keep-new-aps] [--no-deficit] [--no-dispersion] "
-         "[--no-distance-weight] "
+         "[--distance-weight] [--excess-averages] "
          "[--no-dbm-neighbours] "
          "[--no-smoothing] "
          "[--smoothing X] [--boundary-radius M] [--score distance|excess|combined] "
@@ -56,6 +57,8 @@ EngineOptions engineOptionsFrom(const OptionParser& o)
   if (o.has("keep-new-aps")) e.overlap.ignore_new_access_points = false;
   if (o.has("no-deficit")) e.overlap.deficit = false;
   if (o.has("no-dispersion")) e.overlap.dispersion = false;
+  if (o.has("excess-averages")) e.overlap.excess_only_lowers = false;
+  if (o.has("distance-weight")) e.overlap.adapt_distance_weight = true;
   if (o.has("no-distance-weight")) e.overlap.adapt_distance_weight = false;
   if (o.has("no-dbm-neighbours")) e.dbm_neighbours_on_mismatch = false;
   if (o.has("no-smoothing")) e.overlap.graph_smoothing = false;

@@ -22,6 +22,15 @@ EngineOptions fastOptions()
   return options;
 }
 
+/// The adaptive distance weight (off by default) with the averaged margin it was made for.
+EngineOptions adaptiveOptions()
+{
+  EngineOptions options = fastOptions();
+  options.overlap.adapt_distance_weight = true;
+  options.overlap.excess_only_lowers = false;
+  return options;
+}
+
 std::map<VertexId, VertexPlacement> byId(const std::vector<VertexPlacement>& placements)
 {
   std::map<VertexId, VertexPlacement> result;
@@ -90,7 +99,7 @@ TEST(Merger, AnAppearanceMapThatNeverOverlapsIsLeftOutside)
 TEST(Merger, DistanceLosesItsWeightOnARobotWhereItContradictsTheExcessScore)
 {
   test::SyntheticRadio radio(-5, 45, -5, 8, 5.0, 9);
-  Merger merger(fastOptions());
+  Merger merger(adaptiveOptions());
   merger.setGridMap(radio.gridMap("a", 0, 20, 0, 3));
   const auto path = segment({2, 1.5}, {18, 1.5}, 30);
   AppearanceMap drifted = radio.chain("drifted", path);
@@ -119,7 +128,7 @@ TEST(Merger, DistanceLosesItsWeightOnARobotWhereItContradictsTheExcessScore)
   ASSERT_GT(placed, 0u);
   EXPECT_LT(error / static_cast<double>(placed), 2.0);
 
-  EngineOptions fixed = fastOptions();
+  EngineOptions fixed = adaptiveOptions();
   fixed.overlap.adapt_distance_weight = false;
   Merger without(fixed);
   without.setGridMap(radio.gridMap("a", 0, 20, 0, 3));
@@ -161,8 +170,9 @@ TEST(Merger, DistanceKeepsItsWeightWhereTheGraphPutsTheExcessBlindSpotOutside)
     return map;
   };
   auto run = [&](const AppearanceMap& camera, std::size_t* blind_outside,
-                 const std::function<bool(std::size_t)>& blind) {
-    Merger merger(fastOptions());
+                 const std::function<bool(std::size_t)>& blind)
+  {
+    Merger merger(adaptiveOptions());
     merger.setGridMap(grid);
     merger.addAppearanceMap(camera);
     merger.merge();
@@ -370,4 +380,71 @@ TEST(Merger, PaperModeRunsTheOneClassSvm)
   int right = 0;
   for (const auto& p : merger.placements()) right += p.placed() == (p.id < 30);
   EXPECT_GE(right, 48) << "of 60 with the same card on both robots";
+}
+
+// The confidence is a probability of being right: it grows with the decision's cost gap and
+// falls as the share of vertices put inside grows (a map put all inside is more often wrong).
+TEST(Merger, ConfidenceGrowsWithTheGapAndFallsWithTheShareInside)
+{
+  const ConfidenceCalibration calibration;
+  EXPECT_LT(calibration.probability(0.5, 0.3), calibration.probability(3.0, 0.3));
+  EXPECT_GT(calibration.probability(3.0, 0.1), calibration.probability(3.0, 0.95));
+  for (const double gap : {-3.0, 0.0, 6.0})
+    for (const double share : {0.0, 1.0})
+    {
+      const double p = calibration.probability(gap, share);
+      EXPECT_GT(p, 0.0);
+      EXPECT_LT(p, 1.0);
+    }
+}
+
+// An appearance map of one vertex (or none) is no error: its verdict says so.
+TEST(Merger, TooFewVerticesAreReportedNotRefused)
+{
+  test::SyntheticRadio radio(-5, 45, -5, 8, 5.0, 3);
+  Merger merger(fastOptions());
+  merger.setGridMap(radio.gridMap("a", 0, 20, 0, 3));
+  merger.addAppearanceMap(radio.chain("single", segment({5, 1.5}, {5, 1.5}, 1)));
+  merger.addVertices("empty", {}, {});
+  ASSERT_NO_THROW(merger.merge());
+  for (const OverlapSummary& s : merger.overlapSummaries())
+  {
+    EXPECT_TRUE(s.tooFewToDecide()) << s.appearance_map;
+    EXPECT_TRUE(s.uncertain());
+    EXPECT_EQ(s.verdict(), "too few vertices to decide");
+  }
+  EXPECT_EQ(merger.placements().size(), 1u);
+}
+
+// A whole-graph placement: all placed vertices at once against the edges, robust to one
+// aliased edge between far places.
+TEST(Merger, GraphRefinementPlacesAChainNoWorseThanItsOwnEstimates)
+{
+  test::SyntheticRadio radio(-5, 45, -5, 8, 5.0, 4);
+  const auto path = segment({2, 1.5}, {18, 1.5}, 40);
+  AppearanceMap chain = radio.chain("cam", path);
+  chain.edges.push_back({0, 39, chain.edges.front().weight});  // look-alike ends, 16 m apart
+  auto meanError = [&](const std::string& method, bool refine)
+  {
+    EngineOptions options = fastOptions();
+    options.refine = refine;
+    options.refine_method = method;
+    Merger merger(options);
+    merger.setGridMap(radio.gridMap("a", 0, 20, 0, 3));
+    merger.addAppearanceMap(chain);
+    merger.merge();
+    double error = 0.0;
+    std::size_t placed = 0;
+    for (const VertexPlacement& p : merger.placements())
+      if (p.placed())
+      {
+        error += (p.position - path[p.id]).norm();
+        ++placed;
+      }
+    EXPECT_GT(placed, 30u) << method;
+    return error / static_cast<double>(std::max<std::size_t>(placed, 1));
+  };
+  const double alone = meanError("graph", false), graph = meanError("graph", true);
+  EXPECT_LT(graph, alone) << "the edges must help a chain";
+  EXPECT_LT(graph, 1.5);
 }

@@ -390,6 +390,7 @@ TEST(Overlap, DeficitCountsStrongAccessPointsOfTheNearestScansHeardWeakerLessThe
     return std::vector<WifiReading>{{"aa", -60.0}, {"cc", -50.0 - 3.0 * i}};
   });
   options.overlap.dispersion = false;  // the deficit alone
+  options.overlap.excess_only_lowers = false;  // the weighted mean of distance and excess
   const auto graded = GridModel::train(sloped, options);
   const std::vector<WifiReading> full = {{"aa", -60.0}, {"cc", -50.0}}, missing = {{"aa", -60.0}};
   for (const bool misses_cc : {false, true})
@@ -408,6 +409,21 @@ TEST(Overlap, DeficitCountsStrongAccessPointsOfTheNearestScansHeardWeakerLessThe
   EXPECT_NEAR(without->overlapMargin(nearest, missing, 0.0, 0.5),
               (0.5 * without->distanceMargin(nearest) + without->excessMargin(missing, 0.0)) / 1.5,
               1e-9);
+
+  // The default: the excess only lowers the distance margin (a vertex far outside hears the
+  // map only weaker, so "never louder" is no evidence of being inside).
+  options.overlap.excess_only_lowers = true;
+  const auto lowering = GridModel::train(sloped, options);
+  for (const double louder_by : {0.0, 30.0})
+  {
+    const std::vector<WifiReading> vertex = {{"aa", -60.0 + louder_by}, {"cc", -50.0 + louder_by}};
+    const double d = lowering->distanceMargin(nearest), e = lowering->excessMargin(vertex, 0.0);
+    EXPECT_NEAR(lowering->overlapMargin(nearest, vertex, 0.0, 0.5), d + std::min(0.0, e), 1e-9);
+    if (louder_by > 0.0)
+    {
+      EXPECT_LT(e, 0.0) << "both 30 dB louder than the map ever heard them";
+    }
+  }
 }
 
 // Scans 1 m apart along a line, aa 2 dB weaker per metre: the nearest scans of a boundary

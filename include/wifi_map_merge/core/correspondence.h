@@ -42,7 +42,8 @@ struct Gmm
   Eigen::Vector2d weightedMean() const;
 };
 
-/// Random forest over WiFi features with cluster labels (OpenCV's RTrees).
+/// Random forest over WiFi features with cluster labels (grown here on ranked features; see
+/// correspondence.cpp for why not OpenCV's RTrees).
 class WifiForest
 {
 public:

@@ -15,6 +15,21 @@
 
 namespace wifi_map_merge
 {
+/// The overlap confidence: the probability that a vertex's label is right, from the
+/// decision's cost gap (the cost of the best other label less that of the chosen one, after
+/// graph smoothing) and the share of the appearance map's vertices put inside a grid map: a
+/// map put nearly all inside is more often a map whose outside vertices look inside than one
+/// truly inside, so its labels deserve less trust. Logistic in both; the constants are fit on
+/// the sweep's tuning part (bench/fit_confidence.py) and checked on its reporting part.
+struct ConfidenceCalibration
+{
+  // bench/fit_confidence.py on the tuning part of bench/sweep_parts.txt.
+  double intercept = 0.061;
+  double gap_slope = 0.348;
+  double inside_share_slope = -0.288;
+  double probability(double gap, double inside_share) const;
+};
+
 struct OverlapOptions
 {
   /// "calibrated" (default: distance to the k nearest scans, threshold calibrated on the grid
@@ -37,6 +52,10 @@ struct OverlapOptions
   /// a phone's odd antenna) says little; leaving the map makes many of them louder at once.
   double excess_cap_db = 4.0;
   double excess_quantile = 0.97;     ///< of the boundary scans' excess: the threshold
+  /// "combined": the excess margin only lowers the distance margin (louder than the map ever
+  /// heard says "elsewhere"; not louder says nothing: a vertex far outside hears the map's
+  /// access points weaker, never louder).
+  bool excess_only_lowers = true;
   /// Also score the *deficit* ("combined" only, with the distance's weight): access points the
   /// nearest grid scans heard at deficit_strong_dbm or louder that the vertex hears more than
   /// deficit_tolerance_db weaker or not at all, at most excess_cap_db counted per access point.
@@ -62,10 +81,13 @@ struct OverlapOptions
   bool ignore_new_access_points = true;
   /// Weigh the distance margin down for a robot on whose vertices it often contradicts the
   /// excess score (another phone, another day, access points gone: far in signal space even
-  /// where it overlaps, while never louder than the map).
-  bool adapt_distance_weight = true;
+  /// where it overlaps, while never louder than the map). Off by default: on the sweep's
+  /// tuning part it left the excess alone on maps mostly outside, which then called nearly
+  /// everything inside (the excess cannot see a vertex that hears the map only weaker).
+  bool adapt_distance_weight = false;
   bool graph_smoothing = true;
   double smoothing_strength = 1.0;  ///< cost of disagreeing with all of a vertex's neighbours
+  ConfidenceCalibration confidence;
 };
 
 struct EngineOptions
@@ -89,8 +111,10 @@ struct EngineOptions
   std::string placement = "gmm";
   int baseline_neighbours = 3;
   bool refine = true;  ///< use the graph's edges in placement
-  /// "fusion" (each vertex's own estimate fused with its neighbours' by precision) or
-  /// "mixture" (the paper: the aggregated mixture of Algorithm 2, pruned by Algorithm 3).
+  /// "graph" (all placed vertices at once: robust least squares of their own estimates
+  /// against the graph's edges), "fusion" (each vertex's own estimate fused with its direct
+  /// neighbours' by precision) or "mixture" (the paper: the aggregated mixture of Algorithm 2,
+  /// pruned by Algorithm 3).
   std::string refine_method = "fusion";
   double refine_epsilon = 0.01;    ///< metres: stop when the mean move is below it
   int refine_max_iterations = 20;
@@ -117,6 +141,19 @@ struct TrainingTimes
     calibration += other.calibration;
     return *this;
   }
+};
+
+/// The parts of one vertex's calibrated overlap evidence in one grid map, each a margin in
+/// units of its own calibration spread (> 0 looks inside), clipped to +-kPartClip.
+struct OverlapParts
+{
+  static constexpr double kPartClip = 5.0;
+  double distance = 0.0;    ///< distanceMargin
+  double excess = 0.0;      ///< excessMargin
+  double deficit = 0.0;     ///< deficitMargin
+  double dispersion = 0.0;  ///< dispersionMargin (kPartClip for a map too small for it)
+  /// Share of the vertex's readings (by count) from access points the map heard: offset-free.
+  double known_share = 0.0;
 };
 
 class GridModel
@@ -151,6 +188,9 @@ public:
   /// to the result.
   double overlapMargin(const Neighbours& nearest, const std::vector<WifiReading>& readings, double offset_db,
                        double distance_weight = 1.0) const;
+  /// Every part of the calibrated evidence at once (for the learned score and for reports).
+  OverlapParts overlapParts(const Neighbours& nearest, const std::vector<WifiReading>& readings,
+                            double offset_db) const;
   /// The parts of the calibrated margin: signal distance to the nearest scans, excess, deficit.
   double distanceMargin(const Neighbours& nearest) const;
   double excessMargin(const std::vector<WifiReading>& readings, double offset_db) const;

@@ -25,7 +25,32 @@ struct OverlapSummary
   std::map<std::string, double> distance_weight;   ///< grid map -> the distance margin's weight
   /// grid map -> access points ignored as new since its survey
   std::map<std::string, std::size_t> new_access_points;
+  /// The expected share of right labels: the confidences are calibrated probabilities.
   double mean_confidence = 0.0;
+
+  static constexpr std::size_t kMinVerticesToDecide = 2;
+  static constexpr double kUncertainBelow = 0.8;  ///< expected share of right labels
+  bool tooFewToDecide() const { return vertices < kMinVerticesToDecide; }
+  /// The decision as a whole is shaky (for instance nearly all vertices inside at low
+  /// margins): report it so, not as a clean success.
+  bool uncertain() const { return tooFewToDecide() || mean_confidence < kUncertainBelow; }
+  /// "too few vertices to decide", "uncertain (expected accuracy 0.71)" or
+  /// "expected accuracy 0.93".
+  std::string verdict() const;
+};
+
+/// One vertex's overlap evidence in one grid map: for reports and for fitting the learned
+/// score (bench/fit_overlap.py).
+struct EvidenceRow
+{
+  std::string appearance_map;
+  VertexId id = 0;
+  std::string grid_map;
+  OverlapParts parts;
+  double margin = 0.0;     ///< the unary margin the decision used
+  double offset_db = 0.0;  ///< the card offset it was read with
+  std::string label;       ///< the grid map the vertex was placed in; empty: none
+  double gap = 0.0;        ///< the decision's cost gap (OverlapOptions::confidence's input)
 };
 
 /// Time spent in each stage by the last calls, seconds.
@@ -65,6 +90,8 @@ public:
   // --- read
   std::vector<VertexPlacement> placements() const;
   std::vector<OverlapSummary> overlapSummaries() const;
+  /// Every evaluated vertex's evidence in every grid map (calibrated methods only).
+  std::vector<EvidenceRow> evidenceRows() const;
   std::vector<std::string> gridMapNames() const;
   std::shared_ptr<const GridModel> gridModel(const std::string& name) const;
   const StageTimes& stageTimes() const { return times_; }

@@ -94,10 +94,25 @@ PlacementResult fuseWithNeighbours(int vertex, const std::vector<PlacementResult
                                    const std::vector<std::vector<PlacementEdge>>& adjacency,
                                    double offset_variance);
 
+/// Robust least squares over the whole graph: minimises, over the positions p of the placed
+/// vertices, sum_i rho_u(|p_i - own_i|^2 / var_i) + sum_edges w_ij rho_e(|p_i - p_j|^2 /
+/// offset_variance), with Cauchy losses rho (an aliased edge, joining look-alike places far
+/// apart, or a WiFi estimate metres off, stops pulling once it disagrees with the rest), by
+/// iteratively reweighted Gauss-Seidel sweeps over `work` (the others stay at `results`).
+/// `results` holds the starting positions and receives the solution; sigma: the std of each
+/// position given its neighbours'.
+void placeOnGraph(const std::vector<PlacementResult>& own,
+                  const std::vector<std::vector<PlacementEdge>>& adjacency, double offset_variance,
+                  const std::vector<int>& work, std::vector<PlacementResult>& results,
+                  double epsilon, int max_iterations);
+constexpr double kGraphUnaryScale = 3.0;  ///< Cauchy scale of the own estimate's residual, in std
+constexpr double kGraphEdgeScale = 3.0;   ///< of an edge's length, in neighbour-offset std
+
 enum class RefinementMethod
 {
   kMixture,  ///< the paper: Algorithm 2 on the aggregated mixture, then Algorithm 3
   kFusion,   ///< own estimates fused with the neighbours' by precision (fuseWithNeighbours)
+  kGraph,    ///< every position at once against all edges (placeOnGraph)
 };
 
 struct RefinementOptions

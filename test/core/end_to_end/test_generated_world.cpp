@@ -9,6 +9,7 @@
 
 #include "wifi_map_merge/core/dataset_io.h"
 #include "wifi_map_merge/core/evaluation.h"
+#include "wifi_map_merge/core/merger.h"
 
 namespace fs = std::filesystem;
 using namespace wifi_map_merge;
@@ -79,4 +80,42 @@ TEST_F(GeneratedWorld, OneAppearanceMapJoinsTwoWings)
   EXPECT_GT(in_a, 20u);
   EXPECT_GT(in_b, 20u);
   EXPECT_GT(outside, 10u) << "the hallway between the wings lies in neither map";
+}
+
+namespace
+{
+/// The merge's card offset estimate for grid map a of a dataset directory.
+double estimatedCardOffset(const std::string& dataset)
+{
+  const Dataset data = readDataset(dataset);
+  Merger merger;
+  for (const GridWifiMap& map : data.grid_maps) merger.setGridMap(map);
+  for (const AppearanceMap& map : data.appearance_maps) merger.addAppearanceMap(map);
+  merger.merge();
+  return merger.overlapSummaries().at(0).card_offset_db.at("a");
+}
+}  // namespace
+
+// Known answers: with about 90 % of the camera robot's vertices outside the grid map (they
+// hear its access points weaker than anywhere in it), the card offset must stay near the
+// cards' own difference instead of following the outside vertices' weakness (the median over
+// the better-matching half of the vertices was 5 dB off here). Within 3 dB: the +-1 dB the overlap
+// needs is not yet met at this share outside (errors of 0-3 dB over these seeds).
+TEST_F(GeneratedWorld, CardOffsetIgnoresTheVerticesOutside)
+{
+  for (const int seed : {1, 2, 3, 4})
+    for (const double camera_weaker_by : {0.0, 5.0})
+    {
+      ASSERT_EQ(wmm("gen --world office --seed " + std::to_string(seed) +
+                    " --grid-coverage 0.1 --card-offset-db " + std::to_string(-camera_weaker_by) +
+                    " --out " + dataset()),
+                0);
+      std::size_t outside = 0;
+      const auto truth = readTruth(dataset());
+      for (const TruthVertex& t : truth) outside += t.grid_map.empty();
+      ASSERT_GE(outside, 85 * truth.size() / 100) << "the scenario: most vertices outside";
+      EXPECT_NEAR(estimatedCardOffset(dataset()), camera_weaker_by, 3.0)
+          << "seed " << seed << ", camera card " << camera_weaker_by << " dB weaker";
+      fs::remove_all(dataset());
+    }
 }
