@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Speed of the camera robot's appearance-graph builder (issue 5): images per second at 250 and
+# Speed of the camera robot's appearance-graph builder: images per second at 250 and
 # 2,500 images with vocabulary candidate selection, and brute force (every earlier image) on
 # the first BRUTE images for comparison. Procedural 320x240 frames (no data files); only the
 # builder is timed. About 20 minutes on one core of the 2-core CI machine.

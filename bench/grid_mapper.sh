@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Quality and speed of the grid robot's front end (issue 4), offline through `wmm slam`:
+# Quality and speed of the grid robot's front end, offline through `wmm slam`:
 #   bench/grid_mapper.sh [SEEDS]      (default 1 seed per simulated world)
 # 1. the synthetic loop bag of the tests (test/data/grid_mapper/loop.bag);
 # 2. when `wmm simulate` is built, the simulated team's grid robot bags (docs/sim.md) of the

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Throughput of the LCM link (issue 5): a camera robot (wmm_lcm_tool send) publishes N vertices
+# Throughput of the LCM link: a camera robot (wmm_lcm_tool send) publishes N vertices
 # with edges and 5 kB thumbnails over udpm ttl=0 (this host only) to a merger
 # (wmm_lcm_tool receive), which sends a result back; prints the wall time until the result was
 # acknowledged, the vertices per second and the receiver's counters. With and without a key.

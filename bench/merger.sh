@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Latency of the live merger (issue 6 target: <= 100 ms from receipt to publication of one new
+# Latency of the live merger (target: <= 100 ms from receipt to publication of one new
 # vertex on a 250-vertex graph): wmm_merger_bench trains the office grid map, merges 250
 # vertices, then times 60 more vertices one at a time through the merge thread to the
 # snapshot callback (where the node publishes). Needs devel/setup.bash sourced.

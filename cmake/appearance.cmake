@@ -1,4 +1,4 @@
-# Camera robot: appearance-graph builder (issue 5). ROS-free core `wmm_appearance`, the
+# Camera robot: appearance-graph builder. ROS-free core `wmm_appearance`, the
 # `wmm appearance` command, the bench, and the ROS glue (node appearance_mapper and nodelet
 # wifi_map_merge/AppearanceMapperNodelet). See docs/appearance.md.
 

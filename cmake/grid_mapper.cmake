@@ -1,4 +1,4 @@
-# The grid robot's front end (issue 4): MRPT ICP occupancy-grid SLAM + the WiFi log, the ROS
+# The grid robot's front end: MRPT ICP occupancy-grid SLAM + the WiFi log, the ROS
 # node/nodelet around them, and the `wmm slam` offline command. See docs/grid_mapper.md.
 find_package(mrpt-slam REQUIRED)
 find_package(mrpt-maps REQUIRED)

@@ -1,4 +1,4 @@
-# The launch files of launch_xml/ (issue 15): each is loaded by roslaunch-check with the
+# The launch files of launch_xml/: each is loaded by roslaunch-check with the
 # argument combinations that matter (nodelet on/off, with/without a key file, in a namespace),
 # and a rostest starts merger.launch as a nodelet and sees its topics. Included by the root
 # CMakeLists.txt after the components, so that a launch file is checked only when the

@@ -1,4 +1,4 @@
-# The merger (issue 6, docs/merger.md): the live engine, journal and map outputs (ROS-free
+# The merger (docs/merger.md): the live engine, journal and map outputs (ROS-free
 # library wmm_merger), the ROS glue (wmm_merger_ros), merger_node, the MergerNodelet, the
 # latency bench and the tests. Needs the lcm component for the camera robots' link.
 if(NOT TARGET wmm_lcm)

@@ -331,8 +331,11 @@ bool GridMapperPipeline::addWifiScan(const WifiScan& scan)
   };
   const std::string& frame = scan.header.frame_id;
   if (frame.empty()) return refuse("wifi.frame", "empty frame_id (set it to the antenna's frame)");
-  if (frame != params_.base_frame && !tf_._frameExists(frame))
-    return refuse("wifi.frame", "unknown frame (not ~base_frame and not in tf)");
+  // Known to tf: joined to ~base_frame at the latest time (the public question; the scan's own
+  // stamp may still be ahead of tf, which the queue waits for).
+  if (frame != params_.base_frame &&
+      !tf_.canTransform(params_.base_frame, frame, ros::Time(0), nullptr))
+    return refuse("wifi.frame", "unknown frame (not ~base_frame and not joined to it in tf)");
   const WifiScanCheck check = checkWifiScan(stamp, toReadings(scan), last_wifi_stamp_);
   if (!check.accepted) return refuse("wifi.scan." + check.kind, check.rejection);
   for (const auto& dropped : check.dropped)

@@ -1,4 +1,4 @@
-// VertexReceiver: resend requests, paced (issue 18: under a burst the merger asked for 4-7x
+// VertexReceiver: resend requests, paced (under a burst the merger asked for 4-7x
 // more vertices than were missing). A gap found by a heartbeat or an edge waits resend_grace,
 // as its vertex may still be in flight; then at most one request per stream is outstanding,
 // for at most max_ids_per_request ids (what the sender answers at once), until all of them

@@ -1,6 +1,6 @@
 // Held vertices (waiting for an edge's target) are bounded per stream, per robot and in
 // total, the oldest going first; a receiver without a team key accepts a bounded number of
-// robots (issue 18: a stranger's vertices with edges to ids never sent filled the memory).
+// robots (a stranger's vertices with edges to ids never sent filled the memory).
 #include <gtest/gtest.h>
 
 #include "lcm_link_fixture.h"

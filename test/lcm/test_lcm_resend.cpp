@@ -1,4 +1,4 @@
-// Resend requests under a burst (issue 18: the merger asked for 4-7x more vertices than were
+// Resend requests under a burst (the merger asked for 4-7x more vertices than were
 // missing): many camera robots send their graphs at once over a network that loses 20 % of
 // the packets and reorders the rest; each lost vertex is sent again about once.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// A merger killed and started again while a camera robot keeps running (issue 18): the robot
+// A merger killed and started again while a camera robot keeps running: the robot
 // must end with the restarted merger's result, although the new session starts with no
 // memory of the result ids it used before.
 #include <gtest/gtest.h>

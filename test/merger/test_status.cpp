@@ -1,4 +1,4 @@
-// The merger's ~status diagnostics from plain counters (issue 18: replayed, held,
+// The merger's ~status diagnostics from plain counters (replayed, held,
 // authentication-rejected and ROS input error counts were missing).
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-"""The documentation is self-contained (issue 15, point 12): every relative link of README.md and
+"""The documentation is self-contained: every relative link of README.md and
 docs/*.md, and every *.md file they name in plain text, resolves to a file inside this clone."""
 import glob
 import os

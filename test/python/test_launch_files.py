@@ -1,6 +1,6 @@
 """The launch files of launch_xml/ as roslaunch loads them (no master, no node started):
 /use_sim_time stays global when a file is included in a namespace, and the camera robot and the
-merger agree on one LCM URL default that reaches other hosts (issue 15, points 1 and 7)."""
+merger agree on one LCM URL default that reaches other hosts."""
 import os
 import sys
 import re

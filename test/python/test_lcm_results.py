@@ -1,4 +1,4 @@
-"""The Python client's result assembly when the merger restarts (issue 18): results are
+"""The Python client's result assembly when the merger restarts: results are
 ordered by (merger session, result id), and parts of two merger sessions never mix."""
 
 import pathlib

@@ -1,6 +1,5 @@
 """python/wmm_maps: map_server's map.yaml + image as the demo's grid replay reads them, on the
-files the grid mapper writes (a PGM with a comment line) and those OpenCV writes (issue 15,
-point 13)."""
+files the grid mapper writes (a PGM with a comment line) and those OpenCV writes."""
 import os
 import sys
 
