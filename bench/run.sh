@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # `make bench`: speed, memory and accuracy of the engine and the components, written to
 # out/bench/ (summary.txt and the figures). Timings belong here, never in tests.
-# WMM_BENCH_QUICK=1 skips the slow parts (10x size, Fig. 3 with 50 repetitions);
+# WMM_BENCH_QUICK=1 skips the slow parts (10x size, Fig. 3 with 50 repetitions, the full sweep);
 # WMM_BENCH_SIZES="10 100" adds 100x the paper's size (about 5 minutes and 3 GB here).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -48,6 +48,11 @@ for variant in "" "--mode paper" "--place knn" "--refine-method mixture" "--no-r
   say "### ${variant:-improved}"
   WMM="$wmm" bash "$root/bench/accuracy.sh" 3 -- $variant | grep MEAN | tee -a "$summary"
 done
+
+# Generalisation: every database x grid fraction x seed and the worlds x coverage, by part.
+say "## sweep (bench/sweep.sh; tuning and reporting parts: bench/sweep_parts.txt)"
+sweep_args=(); [ "$quick" = 1 ] && sweep_args=(--quick)
+WMM="$wmm" BENCH_OUT="$out" bash "$root/bench/sweep.sh" "${sweep_args[@]}" | tee -a "$summary"
 
 if [ -d "$data" ]; then
   repetitions=50; [ "$quick" = 1 ] && repetitions=5

@@ -6,7 +6,8 @@
 # usage: bench/sweep.sh [--quick] [-- extra wmm merge options for the default mode]
 #   --quick: a development subset (fractions 0.1 0.3 0.5, seed 1 and 2; coverage 0.2 0.5 0.8)
 # Environment: SWEEP_DBS, SWEEP_FRACTIONS, SWEEP_SEEDS, SWEEP_WORLDS, SWEEP_COVERAGES,
-# SWEEP_MODES (default: "default paper knn"), WMM (the wmm binary), WMM_DATA (the databases).
+# SWEEP_MODES (default: "default paper knn"; "previous" runs the default mode of the wmm binary
+# SWEEP_PREVIOUS_WMM, e.g. the previous commit's), WMM (the wmm binary), WMM_DATA (the databases).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 wmm=${WMM:-$root/.ws/devel/lib/wifi_map_merge/wmm}
@@ -39,13 +40,15 @@ run_split() {  # name, dataset generator command...
   mkdir -p "$dir"
   [ -f "$dir/truth/appearance_cam.csv" ] || "$@" --out "$dir" > /dev/null
   for mode in $modes; do
+    local binary=$wmm
     case $mode in
       default) options=("${extra[@]}" --evidence "$dir/evidence.csv") ;;
       paper) options=(--mode paper) ;;
       knn) options=("${extra[@]}" --place knn) ;;
+      previous) options=(); binary=${SWEEP_PREVIOUS_WMM:?previous mode needs SWEEP_PREVIOUS_WMM} ;;
       *) echo "sweep: unknown mode $mode" >&2; exit 2 ;;
     esac
-    "$wmm" merge "$dir" --out "$dir/merged_$mode.csv" --seed 1 "${options[@]}" \
+    "$binary" merge "$dir" --out "$dir/merged_$mode.csv" --seed 1 "${options[@]}" \
       2> "$dir/summary_$mode.txt"
   done
   echo "$name" >> "$out/splits.txt"

@@ -165,7 +165,7 @@ def main():
         say("## %s, %s: %d splits" % (part, kind, len(members)))
         for mode in modes:
             rs = [results[(n, mode)] for n in members if (n, mode) in results]
-            if not rs:
+            if not rs or mode == "knn":  # knn shares the default's decisions: only its errors count
                 continue
             acc = [r["accuracy"] for r in rs]
             say("%-8s accuracy median %.3f p10 %.3f worst %.3f | precision median %.3f p10 %.3f | "
@@ -200,20 +200,15 @@ def plot(sweep_dir, names, results, parts, modes):
         print("sweep: no matplotlib, no plots", file=sys.stderr)
         return
     figure, axis = plt.subplots(figsize=(7, 4.5))
-    for mode, marker in zip(modes, "os^"):
+    for mode, marker in zip(modes, "os^Dv"):
         if mode == "knn":
             continue
         xs = [results[(n, mode)]["share_inside"] for n in names if (n, mode) in results]
         ys = [results[(n, mode)]["accuracy"] for n in names if (n, mode) in results]
         axis.scatter(xs, ys, marker=marker, s=14, alpha=0.6, label=mode)
-    axis.set_xlabel("share of the camera robot's vertices inside the grid map")
-    axis.set_ylabel("overlap accuracy")
     axis.set_ylim(0, 1.02)
-    axis.legend()
-    axis.grid(alpha=0.3)
-    figure.tight_layout()
-    figure.savefig(os.path.join(sweep_dir, "accuracy_vs_inside.png"), dpi=110)
-    plt.close(figure)
+    finish(plt, figure, axis, "share of the camera robot's vertices inside the grid map",
+           "overlap accuracy", os.path.join(sweep_dir, "accuracy_vs_inside.png"))
 
     figure, axis = plt.subplots(figsize=(5, 5))
     axis.plot([0, 1], [0, 1], "k--", lw=1)
@@ -223,14 +218,19 @@ def plot(sweep_dir, names, results, parts, modes):
         ece, _, table = calibration(per_vertex)
         if table:
             axis.plot([t[3] for t in table], [t[4] for t in table], "o-", label="%s (ECE %.3f)" % (part, ece))
-    axis.set_xlabel("overlap confidence (default mode)")
-    axis.set_ylabel("share of decisions right")
     axis.set_xlim(0, 1)
     axis.set_ylim(0, 1)
+    finish(plt, figure, axis, "overlap confidence (default mode)", "share of decisions right",
+           os.path.join(sweep_dir, "reliability.png"))
+
+
+def finish(plt, figure, axis, xlabel, ylabel, path):
+    axis.set_xlabel(xlabel)
+    axis.set_ylabel(ylabel)
     axis.legend()
     axis.grid(alpha=0.3)
     figure.tight_layout()
-    figure.savefig(os.path.join(sweep_dir, "reliability.png"), dpi=110)
+    figure.savefig(path, dpi=110)
     plt.close(figure)
 
 
