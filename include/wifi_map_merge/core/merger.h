@@ -21,8 +21,8 @@ struct OverlapSummary
   std::size_t vertices = 0;
   std::map<std::string, std::size_t> vertices_in;  ///< grid map -> vertices judged inside it
   std::size_t vertices_outside = 0;
-  std::map<std::string, double> card_offset_db;    ///< grid map -> estimated card offset
-  std::map<std::string, double> distance_weight;   ///< grid map -> the distance margin's weight
+  std::map<std::string, double> card_offset_db;   ///< grid map -> estimated card offset
+  std::map<std::string, double> distance_weight;  ///< grid map -> the distance margin's weight
   /// grid map -> access points ignored as new since its survey
   std::map<std::string, std::size_t> new_access_points;
   /// The expected share of right labels: the confidences are calibrated probabilities.
@@ -58,14 +58,14 @@ struct StageTimes
 {
   double train = 0.0;
   TrainingTimes training;  ///< train's parts, summed over the grid maps
-  double evaluate = 0.0;  ///< per-vertex features, overlap margins, votes, neighbours
+  double evaluate = 0.0;   ///< per-vertex features, overlap margins, votes, neighbours
   double overlap = 0.0;
   double place = 0.0;
 };
 
 class Merger
 {
-public:
+ public:
   explicit Merger(const EngineOptions& options = EngineOptions());
   ~Merger();
 
@@ -80,12 +80,19 @@ public:
   /// an edge to an unknown vertex or a weight <= 0, adding nothing of that call.
   void addVertices(const std::string& appearance_map, const std::vector<AppearanceVertex>& vertices,
                    const std::vector<AppearanceEdge>& edges);
-  void addAppearanceMap(const AppearanceMap& map) { addVertices(map.name, map.vertices, map.edges); }
+  void addAppearanceMap(const AppearanceMap& map)
+  {
+    addVertices(map.name, map.vertices, map.edges);
+  }
 
   // --- verbs (each does only what changed since the last call)
   void decideOverlap();
   void place();
-  void merge() { decideOverlap(); place(); }
+  void merge()
+  {
+    decideOverlap();
+    place();
+  }
 
   // --- read
   std::vector<VertexPlacement> placements() const;
@@ -97,8 +104,10 @@ public:
   const StageTimes& stageTimes() const { return times_; }
   const EngineOptions& options() const { return options_; }
 
-private:
+ private:
+  /// One appearance map's vertices, evidence and labels (src/core/merger_state.h).
   struct AppearanceState;
+  friend class LabelSmoother;  // merger_labels.cpp
   /// Evaluates the vertices not evaluated yet; true when that was all of them.
   bool evaluate(AppearanceState& state);
   void estimateCardOffsets(AppearanceState& state);
@@ -113,7 +122,8 @@ private:
   /// The labels by ICM: over everything, or from the unsettled vertices outwards.
   void smoothLabels(AppearanceState& state, bool everything);
   void placeInMap(AppearanceState& state, std::size_t map);
-  void placeByFingerprinting(AppearanceState& state, const std::vector<int>& members, std::size_t map);
+  void placeByFingerprinting(AppearanceState& state, const std::vector<int>& members,
+                             std::size_t map);
 
   EngineOptions options_;
   std::vector<std::shared_ptr<const GridModel>> grid_models_;
