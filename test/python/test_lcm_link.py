@@ -14,6 +14,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "python"))
 import lcm  # noqa: E402
 import wmm_lcm  # noqa: E402
+from fake_lcm import FakeLcm  # noqa: E402
 from wmm_lcm.link import sign  # noqa: E402
 
 KEY = b"k" * 32
@@ -55,17 +56,6 @@ def make_dataset(folder, count):
     (folder / "edges.csv").write_text("\n".join(edges) + "\n")
     (folder / "images").mkdir()
     (folder / "images" / "0.jpg").write_bytes(b"\xff\xd8\xff\xe0" + b"x" * 5000)
-
-
-class FakeLcm:
-    def __init__(self):
-        self.published, self.handlers = [], {}
-
-    def subscribe(self, channel, handler):
-        self.handlers[channel] = handler
-
-    def publish(self, channel, data):
-        self.published.append((channel, data))
 
 
 def test_key_file_rules(tmp_path):

@@ -8,19 +8,9 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "python"))
 import wmm_lcm  # noqa: E402
 from wmm_lcm.link import sign  # noqa: E402
+from fake_lcm import FakeLcm  # noqa: E402
 
 wmm = wmm_lcm.wmm
-
-
-class FakeLcm:
-    def __init__(self):
-        self.published, self.handlers = [], {}
-
-    def subscribe(self, channel, handler):
-        self.handlers[channel] = handler
-
-    def publish(self, channel, data):
-        self.published.append((channel, data))
 
 
 class Merger:
