@@ -20,8 +20,8 @@ void Merger::estimateCardOffsets(AppearanceState& state)
   // vote: those whose differences are most alike (smallest spread about their median). The
   // spread does not depend on the offset, so a robot mostly outside the map, which hears the
   // map's access points weaker by amounts that vary with the access point, does not drag the
-  // offset towards its own weakness (a median over all vertices would, and outside vertices
-  // would then look inside).
+  // offset towards its own weakness (the median over the better-matching half of the vertices
+  // did, and outside vertices then looked inside).
   state.offsets.assign(grid_models_.size(), 0.0);
   state.offsets_vertex_count = state.vertices.size();
   state.offsets_stale = false;
