@@ -7,6 +7,11 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 add_compile_options(-Wall -Wextra)
+# CI builds with -DWMM_WERROR=ON (.ci/run): a warning in the package's own code fails it.
+option(WMM_WERROR "treat the package's warnings as errors" OFF)
+if(WMM_WERROR)
+  add_compile_options(-Werror)
+endif()
 
 set(WMM_CATKIN_COMPONENTS
   roscpp rospy std_msgs std_srvs geometry_msgs sensor_msgs nav_msgs visualization_msgs

@@ -8,7 +8,9 @@ JOBS ?= 2
 OUT ?= $(ROOT)/out
 DEBS := $(shell grep -v '^\#' $(ROOT)/.ci/debs.txt)
 SETUP := source $(WS)/devel/setup.bash
-CATKIN := catkin_make -C $(WS) -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3
+# WMM_CMAKE_ARGS: more CMake arguments, e.g. -DWMM_WERROR=ON (CI).
+WMM_CMAKE_ARGS ?=
+CATKIN := catkin_make -C $(WS) -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 $(WMM_CMAKE_ARGS)
 
 .PHONY: deps build test demo bench clean format
 

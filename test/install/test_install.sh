@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The install space : `catkin_make install` of the built workspace WS into a
+# The install space: `catkin_make install` of the built workspace WS into a
 # temporary prefix, then, in an environment that knows only that prefix (no source tree, no
 # devel space): the nodes, nodelets, launch files, rviz config, maps, Python modules and LCM
 # types are there; no installed text file points into the source or build tree; and the three

@@ -333,7 +333,10 @@ TEST(SimTeam, TruthIsConsistentWithTheDefinitionOfInside)
     EXPECT_GT(inside, o.vertices / 5) << world;
     EXPECT_LT(inside, o.vertices * 9 / 10) << world;
     // Rooms next to a grid robot's corridor that it never entered are outside its map.
-    if (world != "hall") EXPECT_GT(behind_walls, 0u) << world;
+    if (world != "hall")
+    {
+      EXPECT_GT(behind_walls, 0u) << world;
+    }
   }
 }
 
