@@ -57,7 +57,8 @@ void EngineOptions::validate() const
   require(forest.max_depth >= 1, "option max_depth must be >= 1");
   require(gmm_sigma >= 0.0, "option gmm_sigma must be >= 0 (0: automatic)");
   require(regression_neighbours >= 1, "option regression_neighbours (k) must be >= 1");
-  require(regression_distance_power >= 0.0, "option regression_distance_power (--distance-power) must be >= 0");
+  require(regression_distance_power >= 0.0,
+          "option regression_distance_power (--distance-power) must be >= 0");
   require(placement == "gmm" || placement == "knn", "option placement must be gmm or knn");
   require(baseline_neighbours >= 1, "option baseline_neighbours must be >= 1");
   require(refine_method == "graph" || refine_method == "fusion" || refine_method == "mixture",
@@ -113,13 +114,15 @@ EngineOptions EngineOptions::paper()
   return options;
 }
 
-std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map, const EngineOptions& options)
+std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map,
+                                                  const EngineOptions& options)
 {
   options.validate();
   if (map.scans.empty()) throw std::invalid_argument("grid map '" + map.name + "' has no scans");
   using Clock = std::chrono::steady_clock;
   auto lap = Clock::now();
-  auto seconds = [&lap] {
+  auto seconds = [&lap]
+  {
     const auto now = Clock::now();
     const double elapsed = std::chrono::duration<double>(now - lap).count();
     lap = now;
@@ -151,7 +154,8 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map, const 
     // A scan missing from the postings read exactly kUnheardRssi.
     float loudest = heard.size() < map.scans.size() ? static_cast<float>(kUnheardRssi)
                                                     : -std::numeric_limits<float>::infinity();
-    for (const auto& [scan, shifted] : heard) loudest = std::max(loudest, shifted + static_cast<float>(kUnheardRssi));
+    for (const auto& [scan, shifted] : heard)
+      loudest = std::max(loudest, shifted + static_cast<float>(kUnheardRssi));
     model->loudest_[c] = loudest;
   }
   for (const GridScan& scan : map.scans) model->positions_.push_back(scan.position);
@@ -165,7 +169,8 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map, const 
     for (const std::size_t member : model->clusters_[c].members)
       model->cluster_of_scan_[member] = static_cast<int>(c);
   }
-  model->gmm_sigma_ = options.gmm_sigma > 0.0 ? options.gmm_sigma : defaultGmmSigma(model->centroids_);
+  model->gmm_sigma_ =
+      options.gmm_sigma > 0.0 ? options.gmm_sigma : defaultGmmSigma(model->centroids_);
   model->training_times_.clustering = seconds();
   model->forest_.train(model->feature_index_, model->cluster_of_scan_,
                        static_cast<int>(model->clusters_.size()), options.forest);
@@ -200,8 +205,9 @@ Neighbours GridModel::nearest(const FeatureVector& row, float outside_energy, in
 float GridModel::rssiAt(int scan, int column) const
 {
   const auto& entries = rssi_index_.row(scan);  // in column order
-  const auto found = std::lower_bound(entries.begin(), entries.end(), column,
-                                      [](const std::pair<int, float>& e, int c) { return e.first < c; });
+  const auto found =
+      std::lower_bound(entries.begin(), entries.end(), column,
+                       [](const std::pair<int, float>& e, int c) { return e.first < c; });
   if (found == entries.end() || found->first != column) return static_cast<float>(kUnheardRssi);
   return found->second + static_cast<float>(kUnheardRssi);
 }
@@ -214,7 +220,8 @@ Neighbours GridModel::nearestInDbm(const FeatureVector& dbm_row, int count) cons
 double GridModel::distanceScore(const Neighbours& neighbours) const
 {
   // The mean distance to the k nearest (neighbours may hold more, for the regression).
-  const std::size_t k = std::min<std::size_t>(neighbours.distances.size(), static_cast<std::size_t>(options_.overlap.neighbours));
+  const std::size_t k = std::min<std::size_t>(
+      neighbours.distances.size(), static_cast<std::size_t>(options_.overlap.neighbours));
   double sum = 0.0;
   for (std::size_t i = 0; i < k; ++i) sum += neighbours.distances[i];
   return k == 0 ? 0.0 : sum / static_cast<double>(k);
@@ -236,31 +243,35 @@ void GridModel::calibrate()
   // -1: too few scans that far
   std::vector<double> sample_scores(samples.size(), -1.0), sample_deficits(samples.size(), -1.0),
       sample_dispersions(samples.size(), -1.0);
-  parallelFor(samples.size(), [&](std::size_t s) {
-    const std::size_t i = samples[s];
-    std::vector<float> d2;
-    feature_index_.squaredDistances(feature_index_.queryOfRow(static_cast<int>(i)), 0.0f, d2);
-    std::vector<std::pair<float, int>> far;
-    for (std::size_t j = 0; j < count; ++j)
-      if ((positions_[j] - positions_[i]).squaredNorm() >= radius2)
-        far.emplace_back(d2[j], static_cast<int>(j));
-    if (static_cast<int>(far.size()) < k) return;
-    const std::size_t sorted =
-        std::min(far.size(), std::max(static_cast<std::size_t>(k), scattered));
-    std::partial_sort(far.begin(), far.begin() + static_cast<long>(sorted), far.end());
-    double sum = 0.0;
-    std::vector<int> nearest_far;
-    for (int j = 0; j < k; ++j)
-    {
-      sum += std::sqrt(far[static_cast<std::size_t>(j)].first);
-      nearest_far.push_back(far[static_cast<std::size_t>(j)].second);
-    }
-    sample_scores[s] = sum / k;
-    sample_deficits[s] = deficitOf(rssi_index_.row(static_cast<int>(i)), nearest_far);
-    std::vector<int> scatter;
-    for (std::size_t j = 0; j < std::min(sorted, scattered); ++j) scatter.push_back(far[j].second);
-    sample_dispersions[s] = dispersionOf(scatter);
-  });
+  parallelFor(samples.size(),
+              [&](std::size_t s)
+              {
+                const std::size_t i = samples[s];
+                std::vector<float> d2;
+                feature_index_.squaredDistances(feature_index_.queryOfRow(static_cast<int>(i)),
+                                                0.0f, d2);
+                std::vector<std::pair<float, int>> far;
+                for (std::size_t j = 0; j < count; ++j)
+                  if ((positions_[j] - positions_[i]).squaredNorm() >= radius2)
+                    far.emplace_back(d2[j], static_cast<int>(j));
+                if (static_cast<int>(far.size()) < k) return;
+                const std::size_t sorted =
+                    std::min(far.size(), std::max(static_cast<std::size_t>(k), scattered));
+                std::partial_sort(far.begin(), far.begin() + static_cast<long>(sorted), far.end());
+                double sum = 0.0;
+                std::vector<int> nearest_far;
+                for (int j = 0; j < k; ++j)
+                {
+                  sum += std::sqrt(far[static_cast<std::size_t>(j)].first);
+                  nearest_far.push_back(far[static_cast<std::size_t>(j)].second);
+                }
+                sample_scores[s] = sum / k;
+                sample_deficits[s] = deficitOf(rssi_index_.row(static_cast<int>(i)), nearest_far);
+                std::vector<int> scatter;
+                for (std::size_t j = 0; j < std::min(sorted, scattered); ++j)
+                  scatter.push_back(far[j].second);
+                sample_dispersions[s] = dispersionOf(scatter);
+              });
   std::vector<double> scores, deficits, dispersions;
   for (std::size_t s = 0; s < samples.size(); ++s)
     if (sample_scores[s] >= 0.0)
@@ -304,23 +315,26 @@ void GridModel::calibrateExcess(const std::vector<std::size_t>& samples)
   // than boundary_radius from it is what a vertex just outside the map's log looks like.
   const double radius2 = options_.overlap.boundary_radius * options_.overlap.boundary_radius;
   std::vector<double> sample_excesses(samples.size(), -1.0);  // -1: no scan that far
-  parallelFor(samples.size(), [&](std::size_t s) {
-    const std::size_t i = samples[s];
-    std::vector<char> far(positions_.size());
-    bool any_far = false;
-    for (std::size_t j = 0; j < positions_.size(); ++j)
-      any_far |= far[j] = (positions_[j] - positions_[i]).squaredNorm() >= radius2;
-    if (!any_far) return;
-    double excess = 0.0;
-    for (const auto& [column, value] : rssi_index_.row(static_cast<int>(i)))
-    {
-      float loudest_far = 0.0f;  // shifted: 0 is unheard
-      for (const auto& [j, other] : rssi_index_.postings(column))
-        if (far[static_cast<std::size_t>(j)]) loudest_far = std::max(loudest_far, other);
-      excess += excessTerm(static_cast<double>(value - loudest_far));
-    }
-    sample_excesses[s] = excess;
-  });
+  parallelFor(samples.size(),
+              [&](std::size_t s)
+              {
+                const std::size_t i = samples[s];
+                std::vector<char> far(positions_.size());
+                bool any_far = false;
+                for (std::size_t j = 0; j < positions_.size(); ++j)
+                  any_far |= far[j] = (positions_[j] - positions_[i]).squaredNorm() >= radius2;
+                if (!any_far) return;
+                double excess = 0.0;
+                for (const auto& [column, value] : rssi_index_.row(static_cast<int>(i)))
+                {
+                  float loudest_far = 0.0f;  // shifted: 0 is unheard
+                  for (const auto& [j, other] : rssi_index_.postings(column))
+                    if (far[static_cast<std::size_t>(j)])
+                      loudest_far = std::max(loudest_far, other);
+                  excess += excessTerm(static_cast<double>(value - loudest_far));
+                }
+                sample_excesses[s] = excess;
+              });
   std::vector<double> excesses;
   for (const double excess : sample_excesses)
     if (excess >= 0.0) excesses.push_back(excess);
@@ -436,35 +450,36 @@ double GridModel::excessMargin(const std::vector<WifiReading>& readings, double 
 double GridModel::overlapMargin(const Neighbours& nearest, const std::vector<WifiReading>& readings,
                                 double offset_db, double distance_weight) const
 {
+  return combinedMargin(overlapParts(nearest, readings, offset_db), distance_weight);
+}
+
+double GridModel::combinedMargin(const OverlapParts& parts, double distance_weight) const
+{
   const std::string& score = options_.overlap.score;
-  if (score == "distance") return distanceMargin(nearest);
-  if (score == "excess") return excessMargin(readings, offset_db);
+  if (score == "distance") return parts.distance;
+  if (score == "excess") return parts.excess;
   // A deficit says "elsewhere"; hearing all the nearest scans heard says little more than the
   // distance does (a weak map scan is matched by weak readings), so the deficit only lowers.
-  double distance = distanceMargin(nearest);
-  if (options_.overlap.deficit)
-    distance += std::min(0.0, deficitMargin(nearest, readings, offset_db));
-  const double excess = excessMargin(readings, offset_db);
-  const double combined = options_.overlap.excess_only_lowers
-                              ? distance + std::min(0.0, excess)
-                              : (distance_weight * distance + excess) / (distance_weight + 1.0);
+  double distance = parts.distance;
+  if (options_.overlap.deficit) distance += std::min(0.0, parts.deficit);
+  const double combined =
+      options_.overlap.excess_only_lowers
+          ? distance + std::min(0.0, parts.excess)
+          : (distance_weight * distance + parts.excess) / (distance_weight + 1.0);
   // Scattered nearest scans say "no one place of this map"; compact ones say no more than the
   // signal distance already does, so the dispersion too only lowers.
-  return options_.overlap.dispersion ? combined + std::min(0.0, dispersionMargin(nearest))
-                                     : combined;
+  return options_.overlap.dispersion ? combined + std::min(0.0, parts.dispersion) : combined;
 }
 
 OverlapParts GridModel::overlapParts(const Neighbours& nearest,
                                      const std::vector<WifiReading>& readings,
                                      double offset_db) const
 {
-  const auto clip = [](double margin)
-  { return std::clamp(margin, -OverlapParts::kPartClip, OverlapParts::kPartClip); };
   OverlapParts parts;
-  parts.distance = clip(distanceMargin(nearest));
-  parts.excess = clip(excessMargin(readings, offset_db));
-  parts.deficit = clip(deficitMargin(nearest, readings, offset_db));
-  parts.dispersion = clip(dispersionMargin(nearest));
+  parts.distance = distanceMargin(nearest);
+  parts.excess = excessMargin(readings, offset_db);
+  parts.deficit = deficitMargin(nearest, readings, offset_db);
+  parts.dispersion = dispersionMargin(nearest);
   std::size_t known = 0;
   for (const WifiReading& reading : readings) known += access_points_.find(reading.bssid) >= 0;
   parts.known_share =
@@ -472,9 +487,21 @@ OverlapParts GridModel::overlapParts(const Neighbours& nearest,
   return parts;
 }
 
+OverlapParts OverlapParts::clipped() const
+{
+  const auto clip = [](double margin) { return std::clamp(margin, -kPartClip, kPartClip); };
+  OverlapParts out = *this;
+  out.distance = clip(distance);
+  out.excess = clip(excess);
+  out.deficit = clip(deficit);
+  out.dispersion = clip(dispersion);
+  return out;
+}
+
 double GridModel::classifierDecision(const FeatureVector& row) const
 {
-  if (!classifier_) throw std::logic_error("grid model '" + name_ + "' has no one-class classifier");
+  if (!classifier_)
+    throw std::logic_error("grid model '" + name_ + "' has no one-class classifier");
   FeatureMatrix one(1, row.size());
   one.row(0) = row;
   return classifier_->decision(one)[0];

@@ -183,10 +183,13 @@ void Merger::evaluateVertex(AppearanceState& state, std::size_t v) const
         model.nearest(e.row, e.outside_energy,
                       std::max({options_.regression_neighbours, options_.overlap.neighbours,
                                 options_.overlap.dispersion_neighbours}));
-    e.margin = model.usesClassifier() ? model.classifierDecision(e.row)
-                                      : model.overlapMargin(nearest, readings, state.offsets[m],
-                                                            state.distance_weights[m]);
-    if (!model.usesClassifier()) e.parts = model.overlapParts(nearest, readings, state.offsets[m]);
+    if (model.usesClassifier())
+      e.margin = model.classifierDecision(e.row);
+    else
+    {
+      e.parts = model.overlapParts(nearest, readings, state.offsets[m]);
+      e.margin = model.combinedMargin(e.parts, state.distance_weights[m]);
+    }
     nearest.scans.resize(std::min<std::size_t>(
         nearest.scans.size(), static_cast<std::size_t>(options_.regression_neighbours)));
     nearest.distances.resize(nearest.scans.size());
@@ -388,7 +391,7 @@ std::vector<EvidenceRow> Merger::evidenceRows() const
         row.appearance_map = name;
         row.id = state->vertices[v].id;
         row.grid_map = grid_models_[m]->name();
-        row.parts = state->evidence[v][m].parts;
+        row.parts = state->evidence[v][m].parts.clipped();
         row.margin = state->evidence[v][m].margin;
         row.offset_db = m < state->offsets.size() ? state->offsets[m] : 0.0;
         row.gap = state->gap[v];

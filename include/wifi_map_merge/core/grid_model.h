@@ -36,10 +36,10 @@ struct OverlapOptions
   /// map itself at boundary_radius) or a one-class classifier of the paper: svm, pca,
   /// kmeans, nnratio, gaussian.
   std::string method = "calibrated";
-  std::string parameters_file;  ///< the classifiers' parameters; empty: built-in defaults
+  std::string parameters_file;   ///< the classifiers' parameters; empty: built-in defaults
   double boundary_radius = 2.0;  ///< metres from the grid robot's log that still count as inside
   double boundary_quantile = 0.7;
-  int neighbours = 3;            ///< k of the distance score
+  int neighbours = 3;  ///< k of the distance score
   /// What the calibrated margin looks at: "distance" (signal distance to the k nearest
   /// scans), "excess" (dB by which a vertex hears access points louder than the grid robot
   /// ever did: robust to holes in the log, since being near a map never makes a reading
@@ -51,7 +51,7 @@ struct OverlapOptions
   /// than the map ever heard it (a doorway's line of sight, a moved or replaced access point,
   /// a phone's odd antenna) says little; leaving the map makes many of them louder at once.
   double excess_cap_db = 4.0;
-  double excess_quantile = 0.97;     ///< of the boundary scans' excess: the threshold
+  double excess_quantile = 0.97;  ///< of the boundary scans' excess: the threshold
   /// "combined": the excess margin only lowers the distance margin (louder than the map ever
   /// heard says "elsewhere"; not louder says nothing: a vertex far outside hears the map's
   /// access points weaker, never louder).
@@ -96,8 +96,8 @@ struct EngineOptions
   FeatureOptions features;  ///< rssi_offset_db is set per map pair by the card estimate
   ForestOptions forest;
   OverlapOptions overlap;
-  double gmm_sigma = 0.0;          ///< 0: from the spacing of neighbouring centroids
-  int regression_neighbours = 8;   ///< k of Algorithm 2
+  double gmm_sigma = 0.0;         ///< 0: from the spacing of neighbouring centroids
+  int regression_neighbours = 8;  ///< k of Algorithm 2
   /// Algorithm 2 weighs each of the k scans by the mixture's density there; this also weighs
   /// it by (signal distance)^-power: the mixture says where the forest and the graph agree,
   /// the distance how well that scan matches (0: the paper's weights).
@@ -116,9 +116,9 @@ struct EngineOptions
   /// neighbours' by precision) or "mixture" (the paper: the aggregated mixture of Algorithm 2,
   /// pruned by Algorithm 3).
   std::string refine_method = "fusion";
-  double refine_epsilon = 0.01;    ///< metres: stop when the mean move is below it
+  double refine_epsilon = 0.01;  ///< metres: stop when the mean move is below it
   int refine_max_iterations = 20;
-  double neighbour_weight = 1.0;   ///< scale of an edge's weight in the aggregated mixture
+  double neighbour_weight = 1.0;  ///< scale of an edge's weight in the aggregated mixture
 
   /// Throws std::invalid_argument naming the option to fix.
   void validate() const;
@@ -129,7 +129,7 @@ struct EngineOptions
 /// Seconds spent in each part of GridModel::train.
 struct TrainingTimes
 {
-  double features = 0.0;     ///< feature matrices and signal indexes
+  double features = 0.0;  ///< feature matrices and signal indexes
   double clustering = 0.0;
   double forest = 0.0;
   double calibration = 0.0;  ///< the overlap model
@@ -144,23 +144,26 @@ struct TrainingTimes
 };
 
 /// The parts of one vertex's calibrated overlap evidence in one grid map, each a margin in
-/// units of its own calibration spread (> 0 looks inside), clipped to +-kPartClip.
+/// units of its own calibration spread (> 0 looks inside).
 struct OverlapParts
 {
   static constexpr double kPartClip = 5.0;
   double distance = 0.0;    ///< distanceMargin
   double excess = 0.0;      ///< excessMargin
   double deficit = 0.0;     ///< deficitMargin
-  double dispersion = 0.0;  ///< dispersionMargin (kPartClip for a map too small for it)
+  double dispersion = 0.0;  ///< dispersionMargin (+infinity for a map too small for it)
   /// Share of the vertex's readings (by count) from access points the map heard: offset-free.
   double known_share = 0.0;
+  /// The margins clipped to +-kPartClip (for reports: a tiny map's dispersion is infinite).
+  OverlapParts clipped() const;
 };
 
 class GridModel
 {
-public:
+ public:
   /// Trains everything for one grid map. Throws std::invalid_argument for an empty map.
-  static std::shared_ptr<const GridModel> train(const GridWifiMap& map, const EngineOptions& options);
+  static std::shared_ptr<const GridModel> train(const GridWifiMap& map,
+                                                const EngineOptions& options);
 
   const std::string& name() const { return name_; }
   const AccessPointIndex& accessPoints() const { return access_points_; }
@@ -186,11 +189,13 @@ public:
   /// `distance_weight` in [0, 1]: the distance margin's weight against the excess margin's 1;
   /// a negative deficit margin is added to the distance margin, a negative dispersion margin
   /// to the result.
-  double overlapMargin(const Neighbours& nearest, const std::vector<WifiReading>& readings, double offset_db,
-                       double distance_weight = 1.0) const;
-  /// Every part of the calibrated evidence at once (for the learned score and for reports).
+  double overlapMargin(const Neighbours& nearest, const std::vector<WifiReading>& readings,
+                       double offset_db, double distance_weight = 1.0) const;
+  /// Every part of the calibrated evidence at once; overlapMargin is combinedMargin of them.
   OverlapParts overlapParts(const Neighbours& nearest, const std::vector<WifiReading>& readings,
                             double offset_db) const;
+  /// The margin options().overlap.score makes of the parts (see overlapMargin).
+  double combinedMargin(const OverlapParts& parts, double distance_weight = 1.0) const;
   /// The parts of the calibrated margin: signal distance to the nearest scans, excess, deficit.
   double distanceMargin(const Neighbours& nearest) const;
   double excessMargin(const std::vector<WifiReading>& readings, double offset_db) const;
@@ -223,7 +228,7 @@ public:
   double calibrationThreshold() const { return threshold_; }
   double calibrationSpread() const { return spread_; }
 
-private:
+ private:
   GridModel() = default;
   void calibrate();
   void calibrateExcess(const std::vector<std::size_t>& samples);
