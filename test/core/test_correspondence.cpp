@@ -1,0 +1,127 @@
+// Known answers for the forest over cluster labels and its mixture (Algorithm 1).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <set>
+#include "wifi_map_merge/core/correspondence.h"
+#include "wifi_map_merge/core/signal_index.h"
+
+using namespace wifi_map_merge;
+
+TEST(Gmm, DensityEqualsTheClosedForm)
+{
+  Gmm gmm;
+  gmm.sigma = 0.7;
+  gmm.components = {{0, {0.0, 0.0}, 0.25}, {1, {2.0, -1.0}, 0.75}};
+  const Eigen::Vector2d x(0.5, -0.2);
+  const double s2 = 0.49;
+  const double expected = 0.25 / (2 * M_PI * s2) * std::exp(-(0.25 + 0.04) / (2 * s2)) +
+                          0.75 / (2 * M_PI * s2) * std::exp(-(2.25 + 0.64) / (2 * s2));
+  EXPECT_NEAR(gmm.pdf(x), expected, 1e-12);
+  EXPECT_NEAR(gmm.totalWeight(), 1.0, 1e-12);
+  EXPECT_NEAR((gmm.weightedMean() - Eigen::Vector2d(1.5, -0.75)).norm(), 0.0, 1e-12);
+}
+
+TEST(Gmm, BuiltFromVotesWithMeansAtCentroidsAndZeroWeightsLeftOut)
+{
+  const std::vector<Eigen::Vector2d> centroids = {{0, 0}, {2, 0}, {4, 0}};
+  Eigen::VectorXf votes(3);
+  votes << 0.6f, 0.0f, 0.4f;
+  const Gmm gmm = buildGmm(votes, centroids, 1.5);
+  ASSERT_EQ(gmm.components.size(), 2u);
+  EXPECT_EQ(gmm.components[0].cluster, 0);
+  EXPECT_NEAR(gmm.components[0].weight, 0.6, 1e-6);
+  EXPECT_EQ(gmm.components[1].mean, centroids[2]);
+  EXPECT_DOUBLE_EQ(gmm.sigma, 1.5);
+}
+
+TEST(Gmm, DefaultSigmaIsTheMedianNearestCentroidSpacing)
+{
+  std::vector<Eigen::Vector2d> centroids;
+  for (int i = 0; i < 10; ++i) centroids.emplace_back(2.0 * i, 0.0);
+  centroids.emplace_back(100.0, 0.0);  // an outlier does not move the median
+  EXPECT_NEAR(defaultGmmSigma(centroids), 2.0, 1e-9);
+}
+
+TEST(Forest, VotesForTheLabelOfTheNearestTrainingRows)
+{
+  // Three well separated label classes.
+  FeatureMatrix features(90, 4);
+  std::vector<int> labels;
+  std::mt19937 random(5);
+  std::normal_distribution<float> noise(0.0f, 0.3f);
+  for (int r = 0; r < 90; ++r)
+  {
+    const int label = r % 3;
+    labels.push_back(label);
+    for (int c = 0; c < 4; ++c) features(r, c) = (c == label ? 5.0f : 0.0f) + noise(random);
+  }
+  WifiForest forest;
+  ForestOptions options;
+  options.trees = 50;
+  forest.train(features, labels, 3, options);
+  ASSERT_TRUE(forest.trained());
+  FeatureMatrix queries(3, 4);
+  queries << 5, 0, 0, 0, 0, 5, 0, 0, 0, 0, 5, 0;
+  const Eigen::MatrixXf votes = forest.voteDistribution(queries);
+  for (int q = 0; q < 3; ++q)
+  {
+    EXPECT_NEAR(votes.row(q).sum(), 1.0f, 1e-5f);
+    Eigen::Index best = 0;
+    votes.row(q).maxCoeff(&best);
+    EXPECT_EQ(best, q);
+    EXPECT_GT(votes(q, q), 0.8f);
+  }
+}
+
+TEST(Forest, SparseRowsGrowTheSameTreesAsTheDenseMatrix)
+{
+  // WiFi-like rows: most access points unheard (-100), the rest at a few dB values. The
+  // index's shift (its unheard value) must not change a single split or threshold.
+  FeatureMatrix dense = FeatureMatrix::Constant(120, 12, -100.0f);
+  std::vector<int> labels;
+  std::mt19937 random(7);
+  std::uniform_int_distribution<int> level(-90, -40);
+  for (int r = 0; r < 120; ++r)
+  {
+    labels.push_back(r % 6);
+    for (int c = 2 * (r % 6); c < 2 * (r % 6) + 3 && c < 12; ++c)
+      dense(r, c) = static_cast<float>(level(random));
+  }
+  ForestOptions options;
+  options.trees = 30;
+  options.seed = 3;
+  WifiForest from_dense, from_sparse;
+  from_dense.train(dense, labels, 6, options);
+  from_sparse.train(SignalIndex(dense, -100.0f), labels, 6, options);
+  FeatureMatrix queries = dense.topRows(40);
+  queries.array() += 0.5f;  // between training values: thresholds are compared, not just ranks
+  const Eigen::MatrixXf a = from_dense.voteDistribution(queries),
+                        b = from_sparse.voteDistribution(queries);
+  EXPECT_EQ(a, b);
+  EXPECT_GT(a.rowwise().maxCoeff().mean(), 0.5f);  // the trees did learn something
+}
+
+// Ranks are stored in the narrowest type that holds them: one byte for WiFi readings, more for
+// a column with more distinct values than 16 bits count, which must not wrap around.
+TEST(Forest, RanksAColumnWithMoreDistinctValuesThanSixteenBitsHold)
+{
+  const int rows = 70000;
+  FeatureMatrix features(rows, 1);
+  std::vector<int> labels;
+  for (int r = 0; r < rows; ++r)
+  {
+    features(r, 0) = static_cast<float>(r);
+    labels.push_back(r >= 50000 ? 1 : 0);
+  }
+  ForestOptions options;
+  options.trees = 5;
+  WifiForest forest;
+  forest.train(features, labels, 2, options);
+  FeatureMatrix queries(7, 1);
+  queries << 1000, 30000, 49900, 50100, 60000, 66000, 69000;
+  const Eigen::MatrixXf votes = forest.voteDistribution(queries);
+  for (int q = 0; q < 7; ++q)
+    EXPECT_EQ(votes(q, 1), q < 3 ? 0.0f : 1.0f) << "query " << queries(q, 0);
+}
