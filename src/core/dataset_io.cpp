@@ -33,19 +33,6 @@ std::string formatNumber(double value, int decimals)
   return out.str();
 }
 
-/// Writes through a temporary file and a rename, so a reader never sees half a file.
-void writeAtomically(const std::string& path, const std::string& content)
-{
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::trunc);
-    if (!out) throw std::runtime_error(path + ": cannot write");
-    out << content;
-    if (!out.flush()) throw std::runtime_error(path + ": write failed");
-  }
-  fs::rename(temporary, path);
-}
-
 void appendReadings(std::ostringstream& out, const std::string& prefix,
                     const std::vector<WifiReading>& readings)
 {
@@ -53,6 +40,23 @@ void appendReadings(std::ostringstream& out, const std::string& prefix,
     out << prefix << reading.bssid << "," << formatNumber(reading.rssi, 1) << "\n";
 }
 }  // namespace
+
+void writeAtomically(const std::string& path, const std::string& content)
+{
+  const fs::path parent = fs::path(path).parent_path();
+  std::error_code error;
+  if (!parent.empty()) fs::create_directories(parent, error);
+  if (error) throw std::runtime_error(parent.string() + ": cannot create: " + error.message());
+  const std::string temporary = path + ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::trunc | std::ios::binary);
+    if (!out) throw std::runtime_error(path + ": cannot write");
+    out << content;
+    if (!out.flush()) throw std::runtime_error(path + ": write failed");
+  }
+  fs::rename(temporary, path, error);
+  if (error) throw std::runtime_error(path + ": cannot write: " + error.message());
+}
 
 InputError::InputError(const std::string& file, std::size_t line, const std::string& reason)
   : std::runtime_error(describe(file, line, reason)), file_(file), line_(line)

@@ -12,37 +12,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "wifi_map_merge/core/dataset_io.h"
+
 namespace wifi_map_merge::merger
 {
 namespace
 {
-void renameInto(const std::string& temporary, const std::string& path)
-{
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) throw std::runtime_error("cannot write " + path + ": " + error.message());
-}
-
-void makeParent(const std::string& path)
-{
-  const auto parent = std::filesystem::path(path).parent_path();
-  std::error_code error;
-  if (!parent.empty()) std::filesystem::create_directories(parent, error);
-  if (error) throw std::runtime_error("cannot create " + parent.string() + ": " + error.message());
-}
-
-void writeText(const std::string& text, const std::string& path)
-{
-  makeParent(path);
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::trunc);
-    out << text;
-    if (!out) throw std::runtime_error("cannot write " + temporary);
-  }
-  renameInto(temporary, path);
-}
-
 std::string xmlEscape(const std::string& text)
 {
   std::string out;
@@ -75,15 +50,7 @@ cv::Mat trinary(const GridImage& grid)
   cv::Mat image(grid.height, grid.width, CV_8UC1);
   for (int row = 0; row < grid.height; ++row)
     for (int col = 0; col < grid.width; ++col)
-    {
-      const int value = grid.cells[static_cast<std::size_t>(row) * grid.width + col];
-      std::uint8_t pixel = 205;
-      if (value >= 65)
-        pixel = 0;
-      else if (value >= 0 && value <= 19)
-        pixel = 254;
-      image.at<std::uint8_t>(grid.height - 1 - row, col) = pixel;
-    }
+      image.at<std::uint8_t>(grid.height - 1 - row, col) = mapServerPixel(grid.at(col, row));
   return image;
 }
 
@@ -97,29 +64,6 @@ cv::Scalar bgr(const Eigen::Vector3d& rgb)
   return cv::Scalar(255.0 * rgb.z(), 255.0 * rgb.y(), 255.0 * rgb.x());
 }
 }  // namespace
-
-std::string GridImage::check() const
-{
-  if (width <= 0 || height <= 0)
-    return "size " + std::to_string(width) + "x" + std::to_string(height) + " is empty";
-  if (!(resolution > 0.0) || !std::isfinite(resolution))
-    return "resolution " + std::to_string(resolution) + " is not > 0";
-  if (cells.size() != static_cast<std::size_t>(width) * height)
-    return std::to_string(cells.size()) + " cells for a " + std::to_string(width) + "x" +
-           std::to_string(height) + " grid";
-  if (!origin.allFinite() || !std::isfinite(origin_yaw)) return "origin is not finite";
-  for (std::size_t i = 0; i < cells.size(); ++i)
-    if (cells[i] < -1 || cells[i] > 100)
-      return "cell " + std::to_string(i) + " has value " + std::to_string(cells[i]) +
-             ", outside -1..100";
-  return "";
-}
-
-Eigen::Vector2d Pose2::apply(const Eigen::Vector2d& p) const
-{
-  const double c = std::cos(yaw), s = std::sin(yaw);
-  return {x + c * p.x() - s * p.y(), y + s * p.x() + c * p.y()};
-}
 
 std::map<std::string, Pose2> layoutGrids(const std::vector<GridImage>& grids,
                                          const std::map<std::string, Pose2>& known, double gap)
@@ -144,23 +88,6 @@ std::map<std::string, Pose2> layoutGrids(const std::vector<GridImage>& grids,
     cursor = pose.x + g->origin.x() + g->width * g->resolution + gap;
   }
   return layout;
-}
-
-void writeMapServerFiles(const GridImage& grid, const std::string& directory)
-{
-  const std::string why = grid.check();
-  if (!why.empty()) throw std::runtime_error("grid map '" + grid.name + "': " + why);
-  const std::string pgm = directory + "/map.pgm";
-  makeParent(pgm);
-  const std::string temporary = directory + "/map.tmp.pgm";  // OpenCV picks the codec by extension
-  if (!cv::imwrite(temporary, trinary(grid))) throw std::runtime_error("cannot write " + temporary);
-  renameInto(temporary, pgm);
-  std::ostringstream yaml;
-  yaml.precision(10);
-  yaml << "image: map.pgm\nresolution: " << grid.resolution << "\norigin: [" << grid.origin.x()
-       << ", " << grid.origin.y() << ", " << grid.origin_yaw
-       << "]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
-  writeText(yaml.str(), directory + "/map.yaml");
 }
 
 void writeGraphMl(const std::vector<VertexPlacement>& placements,
@@ -204,7 +131,7 @@ void writeGraphMl(const std::vector<VertexPlacement>& placements,
           << "\"><data key=\"weight\">" << e.weight << "</data></edge>\n";
     }
   out << "  </graph>\n</graphml>\n";
-  writeText(out.str(), path);
+  writeAtomically(path, out.str());
 }
 
 Eigen::Vector3d mapColour(int index)
@@ -332,10 +259,9 @@ void renderMergedPng(const std::vector<GridImage>& grids,
                 pixel({low.x() + 0.1, low.y() - 0.3}), cv::FONT_HERSHEY_SIMPLEX, 0.4,
                 cv::Scalar(80, 80, 80));
 
-  makeParent(path);
-  const std::string temporary = path + ".tmp.png";
-  if (!cv::imwrite(temporary, canvas)) throw std::runtime_error("cannot write " + temporary);
-  renameInto(temporary, path);
+  std::vector<std::uint8_t> png;
+  if (!cv::imencode(".png", canvas, png)) throw std::runtime_error(path + ": cannot encode");
+  writeAtomically(path, std::string(png.begin(), png.end()));
 }
 
 }  // namespace wifi_map_merge::merger

@@ -2,19 +2,13 @@
 
 #include <limits>
 
+#include "wifi_map_merge/core/pose2.h"
 #include "wifi_map_merge/sim/rng.h"
 
 namespace wifi_map_merge
 {
 namespace sim
 {
-namespace
-{
-double wrapAngle(double angle)
-{
-  return std::atan2(std::sin(angle), std::cos(angle));
-}
-}  // namespace
 
 std::vector<float> simulateLaser(const World& world, const Pose2& laser, const LaserParams& params,
                                  Rng& rng)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "wifi_map_merge/core/pose2.h"
 #include "wifi_map_merge/sim/rng.h"
 
 namespace wifi_map_merge
@@ -13,11 +14,6 @@ namespace sim
 namespace
 {
 constexpr double kTurnBlend = 0.25;  // metres before and after a corner over which heading turns
-
-double wrapAngle(double angle)
-{
-  return std::atan2(std::sin(angle), std::cos(angle));
-}
 
 std::vector<double> cumulativeLengths(const Polyline& points)
 {

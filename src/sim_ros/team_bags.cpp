@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "conversions.h"
+#include "wifi_map_merge/core/pose2.h"
 #include "wifi_map_merge/sim/rng.h"
 
 namespace wifi_map_merge
@@ -25,11 +26,6 @@ namespace
 namespace fs = std::filesystem;
 
 constexpr std::uint64_t kBagStream = 0x6261677300000000ULL;  // "bags": apart from the team's
-
-double wrapAngle(double angle)
-{
-  return std::atan2(std::sin(angle), std::cos(angle));
-}
 
 struct Frames
 {

@@ -7,16 +7,13 @@
 #include <optional>
 #include <string>
 
+#include "wifi_map_merge/core/pose2.h"
+
 namespace wifi_map_merge
 {
 namespace appearance
 {
-struct Pose2D
-{
-  double x = 0.0;
-  double y = 0.0;
-  double yaw = 0.0;  ///< radians
-};
+using ::wifi_map_merge::Pose2D;  // the package's one planar pose (core/pose2.h)
 
 struct KeyframeParameters
 {

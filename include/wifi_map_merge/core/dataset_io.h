@@ -52,6 +52,10 @@ struct TruthVertex
 std::vector<TruthVertex> readTruth(const std::string& dataset_directory);
 void writeTruth(const std::vector<TruthVertex>& truth, const std::string& dataset_directory);
 
+/// Writes `content` to `path` (its parents created) through a temporary file and a rename,
+/// so a reader never sees half a file. Throws std::runtime_error naming the file.
+void writeAtomically(const std::string& path, const std::string& content);
+
 /// True for `[a-z0-9_]+`.
 bool isValidMapName(const std::string& name);
 

@@ -8,44 +8,23 @@
 #include <string>
 #include <vector>
 
+#include "wifi_map_merge/core/occupancy_grid.h"
+#include "wifi_map_merge/core/pose2.h"
 #include "wifi_map_merge/core/wifi_types.h"
 
 namespace wifi_map_merge::merger
 {
-/// An occupancy grid as nav_msgs/OccupancyGrid holds it: row-major from the origin cell,
-/// values -1 (unknown) or 0..100.
-struct GridImage
-{
-  std::string name;
-  std::string frame;
-  int width = 0;
-  int height = 0;
-  double resolution = 0.05;                          ///< metres per cell
-  Eigen::Vector2d origin = Eigen::Vector2d::Zero();  ///< of cell (0, 0), the map's frame
-  double origin_yaw = 0.0;
-  std::vector<std::int8_t> cells;
-  /// Empty string, or what is wrong (sizes, resolution, values).
-  std::string check() const;
-};
+/// An occupancy grid as nav_msgs/OccupancyGrid holds it (the package's one grid type).
+using GridImage = ::wifi_map_merge::OccupancyGrid;
 
 /// Where each grid map is drawn in the merged frame: x offset, y offset, yaw.
-struct Pose2
-{
-  double x = 0.0;
-  double y = 0.0;
-  double yaw = 0.0;
-  Eigen::Vector2d apply(const Eigen::Vector2d& p) const;
-};
+using Pose2 = ::wifi_map_merge::Pose2D;
 
 /// Grid maps side by side along x (a display layout, not a measured transform), unless a
 /// pose is given for a map in `known`.
 std::map<std::string, Pose2> layoutGrids(const std::vector<GridImage>& grids,
                                          const std::map<std::string, Pose2>& known,
                                          double gap = 2.0);
-
-/// `directory`/map.pgm + map.yaml (map_server trinary, thresholds 0.65 / 0.196); written to
-/// temporary names and renamed. Throws std::runtime_error naming the file.
-void writeMapServerFiles(const GridImage& grid, const std::string& directory);
 
 /// The placed graph: one node per vertex (map, grid map, x, y, confidence, sigma), one edge
 /// per appearance edge (weight). Throws std::runtime_error naming the file.
