@@ -1,0 +1,87 @@
+// Grid-to-grid alignment through WiFi: two grid robots that covered common ground logged
+// scans with matching fingerprints there. Pairs of scans close in signal space are putative
+// correspondences between the two maps' frames; a robust rigid fit over them (RANSAC, then
+// Cauchy-weighted least squares) gives the transform and its covariance, or "no common
+// ground" when the consensus is no larger than look-alike places give by chance. With three
+// or more maps every pair is estimated and a spanning tree of the most confident pairs puts
+// every aligned map in the root's frame. ROS-free; a refinement on the occupancy grids
+// themselves (MRPT's ICP, grid_mapper/grid_refinement.h) is injected by the caller.
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "wifi_map_merge/core/pose2.h"
+#include "wifi_map_merge/core/wifi_types.h"
+
+namespace wifi_map_merge
+{
+struct GridAlignmentOptions
+{
+  int neighbours = 3;               ///< signal-space nearest scans of the other map per scan
+  int ransac_iterations = 2000;
+  double inlier_distance = 3.0;     ///< metres: a correspondence's residual to count as inlier
+  std::size_t min_inliers = 12;     ///< fewer consistent correspondences: no common ground
+  double min_confidence = 0.5;      ///< below: no common ground, never published
+  std::uint64_t seed = 1;
+};
+
+/// The pose of `map`'s frame in `parent`'s frame, or why there is none.
+struct PairAlignment
+{
+  std::string parent;
+  std::string map;
+  bool aligned = false;
+  Pose2D pose;  ///< a point p of map's frame is pose.apply(p) in parent's frame
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  ///< of (x, y, yaw)
+  double confidence = 0.0;                                ///< in [0, 1]
+  std::size_t correspondences = 0;                        ///< putative, before the fit
+  std::size_t inliers = 0;
+  bool refined = false;  ///< the grid refinement accepted and moved the pose
+  std::string reason;    ///< when not aligned: what was missing ("no common ground: ...")
+};
+
+/// One row of transforms.csv: `map`'s frame in `parent`'s; an empty parent is unaligned.
+struct MapTransform
+{
+  std::string map;
+  std::string parent;
+  Pose2D pose;
+  double confidence = 0.0;
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  bool aligned() const { return !parent.empty(); }
+};
+
+/// Moves an estimate of `map` in `parent` onto the occupancy grids (for example MRPT's ICP);
+/// returns nothing when the grids are missing or do not confirm it.
+using GridRefinement =
+    std::function<std::optional<Pose2D>(const std::string& parent, const std::string& map,
+                                        const Pose2D& initial)>;
+
+PairAlignment alignPair(const GridWifiMap& parent, const GridWifiMap& map,
+                        const GridAlignmentOptions& options,
+                        const GridRefinement& refine = nullptr);
+
+/// Every pair of maps, then the spanning tree of the most confident aligned pairs rooted at
+/// `root` (the first map in name order when empty). One row per map except the root.
+std::vector<MapTransform> alignGridMaps(const std::vector<GridWifiMap>& maps,
+                                        const GridAlignmentOptions& options,
+                                        const std::string& root = "",
+                                        const GridRefinement& refine = nullptr);
+
+/// The pose of every aligned map's frame in the root's frame, following parents (the root
+/// itself: identity). Maps whose chain does not reach `root` are left out.
+std::map<std::string, Pose2D> posesInRoot(const std::vector<MapTransform>& transforms,
+                                          const std::string& root);
+
+/// transforms.csv (docs/formats.md): map,parent,x,y,yaw,confidence,cov_xx,cov_xy,cov_xt,cov_yy,
+/// cov_yt,cov_tt. Written whole through a temporary file; the reader throws InputError naming
+/// the file, the line and the reason.
+void writeTransformsCsv(const std::vector<MapTransform>& transforms, const std::string& path);
+std::vector<MapTransform> readTransformsCsv(const std::string& path);
+
+}  // namespace wifi_map_merge
