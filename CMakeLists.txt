@@ -44,7 +44,7 @@ set_target_properties(wmm_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The offline command behind scripts/wmm: the engine's commands here, each component's
 # commands (src/tools/cmd_*.cpp, listed below) only when that component is built.
 add_library(wmm_engine_commands OBJECT src/tools/wmm_main.cpp src/tools/engine_options.cpp
-  src/tools/cmd_merge.cpp src/tools/cmd_tune.cpp src/tools/cmd_bench.cpp)
+  src/tools/cmd_merge.cpp src/tools/cmd_align.cpp src/tools/cmd_tune.cpp src/tools/cmd_bench.cpp)
 target_link_libraries(wmm_engine_commands PUBLIC wmm_core)
 target_compile_definitions(wmm_engine_commands PRIVATE WMM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 add_executable(wmm $<TARGET_OBJECTS:wmm_engine_commands>)
@@ -61,7 +61,7 @@ target_link_libraries(wmm_engine wmm_core)
 set(WMM_COMPONENTS "sim;lcm;grid_mapper;appearance;merger" CACHE STRING
   "components around the engine to build (cmake/<component>.cmake)")
 set(WMM_TOOLS_sim cmd_gen.cpp cmd_realdata.cpp cmd_simulate.cpp cmd_fig3.cpp)
-set(WMM_TOOLS_grid_mapper cmd_slam.cpp)
+set(WMM_TOOLS_grid_mapper cmd_slam.cpp grid_refinement_tool.cpp)
 set(WMM_TOOLS_appearance cmd_appearance.cpp)
 foreach(component ${WMM_COMPONENTS})
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cmake/${component}.cmake)

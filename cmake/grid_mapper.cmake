@@ -9,7 +9,8 @@ find_package(mrpt-ros1bridge REQUIRED)
 add_library(wmm_grid_mapper_core
   src/grid_mapper/scan_checks.cpp
   src/grid_mapper/wifi_log.cpp
-  src/grid_mapper/grid_mapper.cpp)
+  src/grid_mapper/grid_mapper.cpp
+  src/grid_mapper/grid_refinement.cpp)
 target_include_directories(wmm_grid_mapper_core PUBLIC include)
 target_link_libraries(wmm_grid_mapper_core PUBLIC wmm_core mrpt::slam mrpt::maps mrpt::obs)
 set_target_properties(wmm_grid_mapper_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -52,6 +53,7 @@ if(CATKIN_ENABLE_TESTING)
 
   catkin_add_gtest(wmm_grid_mapper_test test/test_main.cpp
     test/grid_mapper/test_pose_interpolation.cpp
+    test/grid_mapper/test_grid_refinement.cpp
     test/grid_mapper/test_scan_checks.cpp
     test/grid_mapper/test_pipeline.cpp
     test/grid_mapper/test_slam_command.cpp

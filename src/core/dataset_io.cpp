@@ -148,7 +148,10 @@ AppearanceMap readAppearanceMap(const std::string& directory, const std::string&
   return map;
 }
 
-Dataset readDataset(const std::string& directory)
+namespace
+{
+/// The dataset's map folders; only grid_ ones when `grids_only`.
+Dataset readMapFolders(const std::string& directory, bool grids_only)
 {
   if (!fs::is_directory(directory)) throw InputError(directory, 0, "not a dataset directory");
   std::vector<fs::path> entries;
@@ -162,7 +165,7 @@ Dataset readDataset(const std::string& directory)
     if (!fs::is_directory(path)) continue;
     for (const std::string prefix : {"grid_", "appearance_"})
     {
-      if (folder.rfind(prefix, 0) != 0) continue;
+      if (folder.rfind(prefix, 0) != 0 || (grids_only && prefix != std::string("grid_"))) continue;
       const std::string name = folder.substr(prefix.size());
       if (!isValidMapName(name))
         throw InputError(path.string(), 0, "map name '" + name + "' is not [a-z0-9_]+");
@@ -173,9 +176,21 @@ Dataset readDataset(const std::string& directory)
     }
   }
   if (dataset.grid_maps.empty()) throw InputError(directory, 0, "no grid_<name>/ map");
+  return dataset;
+}
+}  // namespace
+
+Dataset readDataset(const std::string& directory)
+{
+  Dataset dataset = readMapFolders(directory, false);
   if (dataset.appearance_maps.empty())
     throw InputError(directory, 0, "no appearance_<name>/ map");
   return dataset;
+}
+
+std::vector<GridWifiMap> readGridMaps(const std::string& directory)
+{
+  return readMapFolders(directory, true).grid_maps;
 }
 
 void writeGridWifiCsv(const GridWifiMap& map, const std::string& path)

@@ -4,11 +4,13 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "wifi_map_merge/core/alignment_evaluation.h"
 #include "wifi_map_merge/core/dataset_io.h"
 #include "wifi_map_merge/core/evaluation.h"
 #include "wifi_map_merge/core/merger.h"
 #include "wifi_map_merge/tools/command.h"
 #include "wifi_map_merge/tools/engine_options.h"
+#include "wifi_map_merge/tools/grid_alignment_tool.h"
 
 namespace wifi_map_merge
 {
@@ -37,7 +39,8 @@ int runMerge(const CommandArgs& args)
   if (options.positional().size() != 1 || !options.has("out"))
   {
     std::cerr << "usage: wmm merge DATASET_DIR --out merged.csv " << engineOptionsUsage()
-              << " [--times] [--evidence FILE]\n";
+              << " [--times] [--evidence FILE] [--transforms FILE " << alignmentOptionsUsage()
+              << "]\n";
     return 2;
   }
   const auto start = std::chrono::steady_clock::now();
@@ -59,6 +62,13 @@ int runMerge(const CommandArgs& args)
   merger.merge();
   writeMergedCsv(merger.placements(), options.get("out", ""), dataset.appearance_maps.size() > 1);
   if (options.has("evidence")) writeEvidenceCsv(merger.evidenceRows(), options.get("evidence", ""));
+  if (options.has("transforms"))
+  {
+    if (options.get("transforms", "").empty())
+      throw std::invalid_argument("option --transforms needs a file");
+    writeTransformsCsv(alignDatasetGrids(dataset.grid_maps, options.positional()[0], options),
+                       options.get("transforms", ""));
+  }
 
   for (const OverlapSummary& s : merger.overlapSummaries())
   {
@@ -89,14 +99,52 @@ int runMerge(const CommandArgs& args)
   return 0;
 }
 
+/// Each transform against truth/frames.csv: printed, and written with --transforms-csv OUT.
+int evaluateTransformsFile(const OptionParser& options)
+{
+  const std::string dataset = options.positional()[0];
+  const auto frames = readTrueFrames(dataset);
+  if (frames.empty())
+  {
+    std::cerr << "wmm eval: " << dataset << "/truth has no frames.csv\n";
+    return 1;
+  }
+  const auto rows = evaluateTransforms(readTransformsCsv(options.get("transforms", "")), frames,
+                                       readGridMaps(dataset));
+  for (const TransformError& r : rows)
+  {
+    std::cout << "transform " << r.map << " in " << (r.parent.empty() ? "-" : r.parent) << ": ";
+    if (r.estimated)
+      std::cout << "translation_error " << r.translation_error << " rotation_error_deg "
+                << r.rotation_error_deg << "\n";
+    else
+      std::cout << "not aligned\n";
+  }
+  if (options.has("transforms-csv"))
+    writeTransformErrorsCsv(rows, options.get("transforms-csv", ""));
+  return 0;
+}
+
 int runEval(const CommandArgs& args)
 {
   const OptionParser options(args);
-  if (options.positional().size() != 2)
+  const bool transforms = options.has("transforms");
+  if (options.positional().size() != 2 && !(transforms && options.positional().size() == 1))
   {
-    std::cerr << "usage: wmm eval DATASET_DIR merged.csv\n";
+    std::cerr << "usage: wmm eval DATASET_DIR [merged.csv] [--transforms transforms.csv "
+                 "[--transforms-csv OUT]]\n";
     return 2;
   }
+  try
+  {
+    if (transforms && evaluateTransformsFile(options) != 0) return 1;
+  }
+  catch (const InputError& error)
+  {
+    std::cerr << "wmm eval: " << error.what() << "\n";
+    return 1;
+  }
+  if (options.positional().size() == 1) return 0;
   const auto truth = readTruth(options.positional()[0]);
   if (truth.empty())
   {
@@ -109,7 +157,8 @@ int runEval(const CommandArgs& args)
 }  // namespace
 
 WMM_REGISTER_COMMAND("merge", "merge a dataset directory: grid maps + appearance maps -> merged.csv", runMerge);
-WMM_REGISTER_COMMAND("eval", "compare merged.csv with the dataset's truth/", runEval);
+WMM_REGISTER_COMMAND("eval", "compare merged.csv and/or transforms.csv with the dataset's truth/",
+                     runEval);
 
 }  // namespace tools
 }  // namespace wifi_map_merge

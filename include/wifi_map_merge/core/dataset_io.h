@@ -24,6 +24,8 @@ private:
 
 /// Reads grid_<name>/wifi.csv and appearance_<name>/{vertices,edges}.csv of a dataset directory.
 Dataset readDataset(const std::string& directory);
+/// Only the grid_<name>/wifi.csv logs (a dataset for aligning grid maps needs no appearance map).
+std::vector<GridWifiMap> readGridMaps(const std::string& directory);
 GridWifiMap readGridWifiCsv(const std::string& path, const std::string& name);
 AppearanceMap readAppearanceMap(const std::string& directory, const std::string& name);
 

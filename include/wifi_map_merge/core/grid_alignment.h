@@ -9,6 +9,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <optional>
@@ -22,11 +23,23 @@ namespace wifi_map_merge
 {
 struct GridAlignmentOptions
 {
-  int neighbours = 3;               ///< signal-space nearest scans of the other map per scan
+  /// Correspondences from the engine's overlap decision and placement (the map's scans as
+  /// appearance vertices); false: from the signal-space nearest scans below.
+  bool engine_correspondences = true;
+  int neighbours = 3;  ///< signal-space nearest scans of the other map per scan
+  /// A match counts when its signal distance is within this quantile of the distances between
+  /// the parent's own scans taken within same_place_radius of each other.
+  double same_place_radius = 1.0;  ///< metres
+  double same_place_quantile = 0.9;
   int ransac_iterations = 2000;
-  double inlier_distance = 3.0;     ///< metres: a correspondence's residual to count as inlier
-  std::size_t min_inliers = 12;     ///< fewer consistent correspondences: no common ground
-  double min_confidence = 0.5;      ///< below: no common ground, never published
+  double inlier_distance = 3.0;  ///< metres: a correspondence's residual to count as inlier
+  double min_sample_span = 4.0;  ///< metres between a RANSAC sample's two scans (for a heading)
+  std::size_t min_inliers = 12;  ///< fewer consistent correspondences: no common ground
+  double min_confidence = 0.5;   ///< below: no common ground, never published
+  /// Logistic of log(inliers) and the share of the map's scans that are inliers.
+  double confidence_bias = -6.0;
+  double confidence_log_inliers = 1.5;
+  double confidence_share = 4.0;
   std::uint64_t seed = 1;
 };
 
@@ -62,16 +75,23 @@ using GridRefinement =
     std::function<std::optional<Pose2D>(const std::string& parent, const std::string& map,
                                         const Pose2D& initial)>;
 
+/// The confidence of a fitted pair: how likely its transform is right, from how many of the
+/// map's scans (of `map_scans`) agree with it.
+double alignmentConfidence(const PairAlignment& pair, std::size_t map_scans,
+                           const GridAlignmentOptions& options);
+
 PairAlignment alignPair(const GridWifiMap& parent, const GridWifiMap& map,
                         const GridAlignmentOptions& options,
                         const GridRefinement& refine = nullptr);
 
 /// Every pair of maps, then the spanning tree of the most confident aligned pairs rooted at
 /// `root` (the first map in name order when empty). One row per map except the root.
+/// `pairs` (optional) receives every pair's estimate, with the reason of those not aligned.
 std::vector<MapTransform> alignGridMaps(const std::vector<GridWifiMap>& maps,
                                         const GridAlignmentOptions& options,
                                         const std::string& root = "",
-                                        const GridRefinement& refine = nullptr);
+                                        const GridRefinement& refine = nullptr,
+                                        std::vector<PairAlignment>* pairs = nullptr);
 
 /// The pose of every aligned map's frame in the root's frame, following parents (the root
 /// itself: identity). Maps whose chain does not reach `root` are left out.

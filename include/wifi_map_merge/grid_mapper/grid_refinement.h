@@ -3,6 +3,7 @@
 // WiFi estimate. ROS-free (MRPT only); the engine's alignment takes it as a GridRefinement.
 #pragma once
 
+#include <cstddef>
 #include <optional>
 
 #include "wifi_map_merge/core/occupancy_grid.h"
@@ -14,9 +15,13 @@ namespace grid_mapper
 {
 struct GridRefinementOptions
 {
-  double max_correction = 3.0;       ///< metres: ICP may move the estimate this far
-  double max_rotation = 0.35;        ///< radians
-  double min_goodness = 0.6;         ///< MRPT ICP's share of matched points to accept
+  double max_correction = 4.0;   ///< metres: ICP may move the estimate this far
+  double max_rotation = 0.35;    ///< radians
+  double min_goodness = 0.2;     ///< MRPT ICP's share of matched points, to accept
+  double start_distance = 2.0;   ///< metres: ICP's first matching distance
+  double start_step = 1.0;       ///< metres between the starts around the estimate
+  double start_yaw_step = 0.05;  ///< radians between the starts' headings
+  std::size_t min_points = 30;   ///< occupied cells each grid needs
 };
 
 /// The pose of `map`'s frame in `parent`'s, refined from `initial`; nothing when either grid

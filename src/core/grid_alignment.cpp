@@ -1,0 +1,291 @@
+// The pair estimate of core/grid_alignment.h: putative correspondences from signal space,
+// RANSAC over rigid 2-D transforms, a Cauchy-weighted least-squares fit with its covariance.
+#include "wifi_map_merge/core/grid_alignment.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+
+#include "wifi_map_merge/core/features.h"
+#include "wifi_map_merge/core/merger.h"
+#include "wifi_map_merge/core/signal_index.h"
+
+namespace wifi_map_merge
+{
+namespace
+{
+/// A scan of `map` at `from` whose signal resembles a scan of `parent` at `to`.
+struct Correspondence
+{
+  Eigen::Vector2d from;  ///< map's frame
+  Eigen::Vector2d to;    ///< parent's frame
+  std::size_t scan = 0;  ///< the map scan it came from (one vote per scan)
+  double weight = 1.0;
+};
+
+/// Squared signal distances between scans of one map taken within `radius` of each other:
+/// what "the same place" looks like in signal space, in this map's own log.
+std::vector<float> samePlaceDistances(const GridWifiMap& map, const SignalIndex& index,
+                                      double radius, std::size_t max_anchors, std::mt19937_64& rng)
+{
+  std::vector<std::size_t> anchors(map.scans.size());
+  std::iota(anchors.begin(), anchors.end(), 0);
+  std::shuffle(anchors.begin(), anchors.end(), rng);
+  anchors.resize(std::min(anchors.size(), max_anchors));
+  std::vector<float> distances, all;
+  for (std::size_t a : anchors)
+  {
+    index.squaredDistances(index.queryOfRow(static_cast<int>(a)), 0.0f, all);
+    for (std::size_t b = 0; b < map.scans.size(); ++b)
+      if (b != a && (map.scans[b].position - map.scans[a].position).norm() <= radius)
+        distances.push_back(all[b]);
+  }
+  return distances;
+}
+
+float quantile(std::vector<float> values, double q)
+{
+  if (values.empty()) return 0.0f;
+  const std::size_t k =
+      std::min(values.size() - 1, static_cast<std::size_t>(q * static_cast<double>(values.size())));
+  std::nth_element(values.begin(), values.begin() + static_cast<long>(k), values.end());
+  return values[k];
+}
+
+/// For each scan of `map`, its `neighbours` nearest scans of `parent` in signal space that lie
+/// within the parent's own same-place distance.
+std::vector<Correspondence> findCorrespondences(const GridWifiMap& parent, const GridWifiMap& map,
+                                                const GridAlignmentOptions& options,
+                                                std::mt19937_64& rng)
+{
+  FeatureOptions features;
+  const AccessPointIndex access_points = indexAccessPoints(parent.scans);
+  const SignalIndex index(featureMatrix(parent.scans, access_points, features),
+                          unheardFeatureValue(features));
+  const float threshold =
+      quantile(samePlaceDistances(parent, index, options.same_place_radius, 400, rng),
+               options.same_place_quantile);
+  std::vector<Correspondence> out;
+  for (std::size_t i = 0; i < map.scans.size(); ++i)
+  {
+    float outside = 0.0f;
+    const FeatureVector row = featureRow(map.scans[i].readings, access_points, features, &outside);
+    const Neighbours near = index.nearest(index.query(row), outside, options.neighbours);
+    for (std::size_t k = 0; k < near.scans.size(); ++k)
+      if (near.distances[k] * near.distances[k] <= threshold)  // nearest() gives distances
+        out.push_back({map.scans[i].position, parent.scans[near.scans[k]].position, i,
+                       1.0 / static_cast<double>(k + 1)});
+  }
+  return out;
+}
+
+/// The engine's own decision (core/merger.h): the map's scans as appearance vertices (chained by
+/// their order, as a camera robot's graph would be), judged inside the parent or not and
+/// placed in it; each placed scan is one correspondence, weighted by its confidence.
+std::vector<Correspondence> correspondencesFromEngine(const GridWifiMap& parent,
+                                                      const GridWifiMap& map)
+{
+  AppearanceMap graph;
+  graph.name = "scans";
+  for (std::size_t i = 0; i < map.scans.size(); ++i)
+  {
+    graph.vertices.push_back({static_cast<VertexId>(i), map.scans[i].stamp, map.scans[i].readings});
+    if (i > 0 && (map.scans[i].position - map.scans[i - 1].position).norm() <= 2.0)
+      graph.edges.push_back({static_cast<VertexId>(i - 1), static_cast<VertexId>(i), 100.0});
+  }
+  Merger merger;
+  merger.setGridMap(parent);
+  merger.addAppearanceMap(graph);
+  merger.merge();
+  std::vector<Correspondence> out;
+  for (const VertexPlacement& p : merger.placements())
+    if (p.placed())
+      out.push_back({map.scans[p.id].position, p.position, static_cast<std::size_t>(p.id),
+                     p.overlap_confidence});
+  std::sort(out.begin(), out.end(),
+            [](const Correspondence& a, const Correspondence& b) { return a.scan < b.scan; });
+  return out;
+}
+
+/// The rigid transform taking a to b through two pairs (a0 -> b0, a1 -> b1).
+Pose2D fromTwoPairs(const Correspondence& c0, const Correspondence& c1)
+{
+  const Eigen::Vector2d da = c1.from - c0.from, db = c1.to - c0.to;
+  const double yaw = wrapAngle(std::atan2(db.y(), db.x()) - std::atan2(da.y(), da.x()));
+  Pose2D pose{0.0, 0.0, yaw};
+  const Eigen::Vector2d mid_a = 0.5 * (c0.from + c1.from), mid_b = 0.5 * (c0.to + c1.to);
+  const Eigen::Vector2d t = mid_b - pose.apply(mid_a);
+  return {t.x(), t.y(), yaw};
+}
+
+/// Each map scan votes once: its best residual among its candidates, if within `radius`.
+std::size_t countInliers(const std::vector<Correspondence>& all, const Pose2D& pose, double radius,
+                         std::vector<std::size_t>* chosen = nullptr)
+{
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < all.size();)
+  {
+    std::size_t best = all.size();
+    double best_residual = radius;
+    std::size_t j = i;
+    for (; j < all.size() && all[j].scan == all[i].scan; ++j)
+    {
+      const double r = (pose.apply(all[j].from) - all[j].to).norm();
+      if (r <= best_residual)
+      {
+        best_residual = r;
+        best = j;
+      }
+    }
+    if (best < all.size())
+    {
+      ++count;
+      if (chosen) chosen->push_back(best);
+    }
+    i = j;
+  }
+  return count;
+}
+
+struct RansacResult
+{
+  Pose2D pose;
+  std::size_t inliers = 0;
+};
+
+RansacResult ransac(const std::vector<Correspondence>& all, const GridAlignmentOptions& options,
+                    std::mt19937_64& rng)
+{
+  RansacResult best;
+  if (all.size() < 2) return best;
+  std::uniform_int_distribution<std::size_t> pick(0, all.size() - 1);
+  const double min_span = options.min_sample_span;
+  for (int iteration = 0; iteration < options.ransac_iterations; ++iteration)
+  {
+    const Correspondence& c0 = all[pick(rng)];
+    const Correspondence& c1 = all[pick(rng)];
+    const double span_a = (c1.from - c0.from).norm(), span_b = (c1.to - c0.to).norm();
+    // Two scans too close give no heading; a pair whose lengths disagree is not rigid.
+    if (span_a < min_span || std::abs(span_a - span_b) > options.inlier_distance) continue;
+    const Pose2D pose = fromTwoPairs(c0, c1);
+    const std::size_t inliers = countInliers(all, pose, options.inlier_distance);
+    if (inliers > best.inliers) best = {pose, inliers};
+  }
+  return best;
+}
+
+/// Weighted least-squares rigid fit (closed form, Umeyama without scale) of the chosen pairs.
+Pose2D weightedFit(const std::vector<Correspondence>& pairs, const std::vector<double>& weights)
+{
+  double total = 0.0;
+  Eigen::Vector2d mean_a = Eigen::Vector2d::Zero(), mean_b = Eigen::Vector2d::Zero();
+  for (std::size_t i = 0; i < pairs.size(); ++i)
+  {
+    total += weights[i];
+    mean_a += weights[i] * pairs[i].from;
+    mean_b += weights[i] * pairs[i].to;
+  }
+  mean_a /= total;
+  mean_b /= total;
+  double sin_sum = 0.0, cos_sum = 0.0;
+  for (std::size_t i = 0; i < pairs.size(); ++i)
+  {
+    const Eigen::Vector2d a = pairs[i].from - mean_a, b = pairs[i].to - mean_b;
+    cos_sum += weights[i] * a.dot(b);
+    sin_sum += weights[i] * (a.x() * b.y() - a.y() * b.x());
+  }
+  Pose2D pose{0.0, 0.0, std::atan2(sin_sum, cos_sum)};
+  const Eigen::Vector2d t = mean_b - pose.apply(mean_a);
+  return {t.x(), t.y(), pose.yaw};
+}
+
+/// Cauchy IRLS from the RANSAC pose: look-alike places far apart get little weight instead of
+/// being cut by a hard threshold. Returns the pose and its covariance (sigma^2 (J'WJ)^-1).
+std::pair<Pose2D, Eigen::Matrix3d> robustFit(const std::vector<Correspondence>& pairs, Pose2D pose,
+                                             double scale)
+{
+  std::vector<double> weights(pairs.size(), 1.0);
+  for (int iteration = 0; iteration < 10; ++iteration)
+  {
+    for (std::size_t i = 0; i < pairs.size(); ++i)
+    {
+      const double r = (pose.apply(pairs[i].from) - pairs[i].to).norm() / scale;
+      weights[i] = pairs[i].weight / (1.0 + r * r);
+    }
+    pose = weightedFit(pairs, weights);
+  }
+  Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
+  double weighted_squares = 0.0, total = 0.0;
+  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+  for (std::size_t i = 0; i < pairs.size(); ++i)
+  {
+    const Eigen::Vector2d a = pairs[i].from;
+    Eigen::Matrix<double, 2, 3> jacobian;
+    jacobian << 1.0, 0.0, -s * a.x() - c * a.y(), 0.0, 1.0, c * a.x() - s * a.y();
+    information += weights[i] * jacobian.transpose() * jacobian;
+    weighted_squares += weights[i] * (pose.apply(a) - pairs[i].to).squaredNorm();
+    total += weights[i];
+  }
+  // Per-axis variance of one residual; the pairs are not independent (neighbouring scans hear
+  // alike), so the covariance is a lower bound, which the confidence does not rely on.
+  const double variance = weighted_squares / std::max(1e-9, 2.0 * total);
+  return {pose, variance * information.inverse()};
+}
+
+/// The pairs that vote for a pose, one per map scan.
+std::vector<Correspondence> inliersOf(const std::vector<Correspondence>& all, const Pose2D& pose,
+                                      double radius)
+{
+  std::vector<std::size_t> chosen;
+  countInliers(all, pose, radius, &chosen);
+  std::vector<Correspondence> out;
+  for (std::size_t i : chosen) out.push_back(all[i]);
+  return out;
+}
+}  // namespace
+
+PairAlignment alignPair(const GridWifiMap& parent, const GridWifiMap& map,
+                        const GridAlignmentOptions& options, const GridRefinement& refine)
+{
+  PairAlignment result;
+  result.parent = parent.name;
+  result.map = map.name;
+  std::mt19937_64 rng(options.seed);
+  const std::vector<Correspondence> all = options.engine_correspondences
+                                              ? correspondencesFromEngine(parent, map)
+                                              : findCorrespondences(parent, map, options, rng);
+  result.correspondences = all.size();
+  const RansacResult consensus = ransac(all, options, rng);
+  result.inliers = consensus.inliers;
+  if (consensus.inliers < options.min_inliers)
+  {
+    result.reason = "no common ground: " + std::to_string(consensus.inliers) +
+                    " consistent scan matches (at least " + std::to_string(options.min_inliers) +
+                    " needed) of " + std::to_string(all.size());
+    return result;
+  }
+  const auto [pose, covariance] = robustFit(inliersOf(all, consensus.pose, options.inlier_distance),
+                                            consensus.pose, 0.5 * options.inlier_distance);
+  result.pose = pose;
+  result.covariance = covariance;
+  result.inliers = countInliers(all, pose, options.inlier_distance);
+  result.confidence = alignmentConfidence(result, map.scans.size(), options);
+  if (result.confidence < options.min_confidence)
+  {
+    result.reason = "no common ground: confidence " + std::to_string(result.confidence) +
+                    " below " + std::to_string(options.min_confidence);
+    return result;
+  }
+  result.aligned = true;
+  if (refine)
+    if (const std::optional<Pose2D> refined = refine(parent.name, map.name, result.pose))
+    {
+      result.pose = *refined;
+      result.refined = true;
+    }
+  return result;
+}
+
+}  // namespace wifi_map_merge

@@ -1,0 +1,164 @@
+// Grid-to-grid alignment through WiFi (core/grid_alignment.h), on the synthetic radio, whose
+// true frames are known: overlapping maps recover the transform, disjoint ones get none.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "../test_support.h"
+#include "synthetic_radio.h"
+#include "wifi_map_merge/core/alignment_evaluation.h"
+#include "wifi_map_merge/core/dataset_io.h"
+#include "wifi_map_merge/core/grid_alignment.h"
+
+namespace wifi_map_merge
+{
+namespace
+{
+/// The radio's world frame is the parent's; `pose` is the true pose of the map's frame in it.
+GridWifiMap inFrame(GridWifiMap map, const Pose2D& pose)
+{
+  const Pose2D to_map = inverse(pose);
+  for (GridScan& scan : map.scans) scan.position = to_map.apply(scan.position);
+  return map;
+}
+
+void expectNear(const Pose2D& estimate, const Pose2D& truth, double metres, double radians)
+{
+  EXPECT_NEAR(estimate.x, truth.x, metres);
+  EXPECT_NEAR(estimate.y, truth.y, metres);
+  EXPECT_NEAR(wrapAngle(estimate.yaw - truth.yaw), 0.0, radians);
+}
+
+TEST(Pose2D, ComposeInverseAndRelativeAreConsistent)
+{
+  const Pose2D a{1.0, 2.0, 0.5}, b{-3.0, 0.5, -2.0};
+  expectNear(compose(a, inverse(a)), Pose2D{}, 1e-12, 1e-12);
+  expectNear(compose(a, relative(a, b)), b, 1e-12, 1e-12);
+  const Eigen::Vector2d p(0.3, -0.7);
+  EXPECT_TRUE(compose(a, b).apply(p).isApprox(a.apply(b.apply(p))));
+}
+
+TEST(GridAlignment, OverlappingMapsRecoverTheTrueTransform)
+{
+  test::SyntheticRadio radio(0.0, 40.0, 0.0, 16.0, 8.0, 7);
+  const Pose2D truth{12.0, -5.0, 2.1};
+  const GridWifiMap a = radio.gridMap("a", 0.0, 26.0, 0.0, 16.0);
+  const GridWifiMap b = inFrame(radio.gridMap("b", 14.0, 40.0, 0.0, 16.0), truth);
+  for (const bool engine : {true, false})
+  {
+    GridAlignmentOptions options;
+    options.engine_correspondences = engine;
+    const PairAlignment pair = alignPair(a, b, options);
+    ASSERT_TRUE(pair.aligned) << (engine ? "engine: " : "signal: ") << pair.reason;
+    // WiFi alone locates a scan to about a metre; the fit over many scans does better.
+    expectNear(pair.pose, truth, 1.0, 0.05);
+    EXPECT_GT(pair.confidence, 0.5);
+    EXPECT_GT(pair.covariance(0, 0), 0.0);
+  }
+}
+
+TEST(GridAlignment, DisjointMapsHaveNoCommonGround)
+{
+  test::SyntheticRadio radio(0.0, 60.0, 0.0, 16.0, 8.0, 11);
+  const GridWifiMap a = radio.gridMap("a", 0.0, 16.0, 0.0, 16.0);
+  const GridWifiMap b = inFrame(radio.gridMap("b", 44.0, 60.0, 0.0, 16.0), {3.0, 4.0, 1.0});
+  const PairAlignment pair = alignPair(a, b, GridAlignmentOptions{});
+  EXPECT_FALSE(pair.aligned);
+  EXPECT_EQ(pair.reason.rfind("no common ground", 0), 0u) << pair.reason;
+  const std::vector<MapTransform> rows = alignGridMaps({a, b}, GridAlignmentOptions{});
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].map, "b");
+  EXPECT_FALSE(rows[0].aligned());
+}
+
+TEST(GridAlignment, ChainOfThreeMapsReachesTheRootThroughTheMiddleOne)
+{
+  test::SyntheticRadio radio(0.0, 48.0, 0.0, 16.0, 8.0, 5);
+  const Pose2D pose_b{5.0, 1.0, 0.7}, pose_c{-4.0, 9.0, -2.5};
+  const GridWifiMap a = radio.gridMap("a", 0.0, 20.0, 0.0, 16.0);
+  const GridWifiMap b = inFrame(radio.gridMap("b", 12.0, 36.0, 0.0, 16.0), pose_b);
+  const GridWifiMap c = inFrame(radio.gridMap("c", 28.0, 48.0, 0.0, 16.0), pose_c);
+  std::vector<PairAlignment> pairs;
+  const std::vector<MapTransform> rows =
+      alignGridMaps({c, a, b}, GridAlignmentOptions{}, "", nullptr, &pairs);
+  ASSERT_EQ(pairs.size(), 3u);
+  ASSERT_EQ(rows.size(), 2u);
+  for (const MapTransform& row : rows) EXPECT_TRUE(row.aligned()) << row.map;
+  const auto poses = posesInRoot(rows, "a");
+  ASSERT_EQ(poses.count("c"), 1u);
+  expectNear(poses.at("b"), pose_b, 1.0, 0.05);
+  expectNear(poses.at("c"), pose_c, 1.5, 0.08);
+}
+
+TEST(GridAlignment, RefinementIsAppliedAlongTheTree)
+{
+  test::SyntheticRadio radio(0.0, 40.0, 0.0, 16.0, 8.0, 7);
+  const Pose2D truth{2.0, 3.0, 0.3};
+  const GridWifiMap a = radio.gridMap("a", 0.0, 26.0, 0.0, 16.0);
+  const GridWifiMap b = inFrame(radio.gridMap("b", 14.0, 40.0, 0.0, 16.0), truth);
+  int calls = 0;
+  const GridRefinement exact = [&](const std::string& parent, const std::string& map, const Pose2D&)
+  {
+    ++calls;
+    EXPECT_EQ(parent, "a");
+    EXPECT_EQ(map, "b");
+    return std::optional<Pose2D>(truth);
+  };
+  const std::vector<MapTransform> rows = alignGridMaps({a, b}, GridAlignmentOptions{}, "a", exact);
+  EXPECT_EQ(calls, 1);
+  ASSERT_TRUE(rows.at(0).aligned());
+  expectNear(rows[0].pose, truth, 1e-12, 1e-12);
+}
+
+TEST(TransformsCsv, RoundTripAndBadInputNamesTheLine)
+{
+  test::TempDir dir("transforms");
+  const std::string path = dir.str() + "/transforms.csv";
+  MapTransform b{"b", "a", {3.2, -1.05, 1.5708}, 0.97, Eigen::Matrix3d::Identity() * 0.01};
+  MapTransform c{"c", "", {}, 0.0, Eigen::Matrix3d::Zero()};
+  writeTransformsCsv({b, c}, path);
+  const auto back = readTransformsCsv(path);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0].parent, "a");
+  expectNear(back[0].pose, b.pose, 1e-4, 1e-6);
+  EXPECT_NEAR(back[0].covariance(1, 1), 0.01, 1e-9);
+  EXPECT_FALSE(back[1].aligned());
+
+  std::ofstream(path) << "map,parent,x,y,yaw,confidence\nb,a,1,2,0.5,0.9\nb,a,1,2,0.5,0.9\n";
+  try
+  {
+    readTransformsCsv(path);
+    FAIL() << "a map listed twice was accepted";
+  }
+  catch (const InputError& error)
+  {
+    EXPECT_EQ(error.line(), 3u);
+    EXPECT_NE(std::string(error.what()).find("listed twice"), std::string::npos);
+  }
+  std::ofstream(path) << "map,parent,x,y,yaw,confidence\nb,a,1,2,north,0.9\n";
+  EXPECT_THROW(readTransformsCsv(path), InputError);
+}
+
+TEST(AlignmentEvaluation, ErrorIsTheDisplacementOfTheMapsOwnScans)
+{
+  // World -> map transforms: a is the world frame, b's frame is the world turned by 90 degrees.
+  const std::map<std::string, Pose2D> world_to_map = {{"a", {}},
+                                                      {"b", inverse(Pose2D{10.0, 0.0, M_PI / 2})}};
+  expectNear(trueRelativePose(world_to_map, "a", "b"), Pose2D{10.0, 0.0, M_PI / 2}, 1e-12, 1e-12);
+  GridWifiMap b;
+  b.name = "b";
+  for (const double x : {-1.0, 1.0}) b.scans.push_back({0.0, Eigen::Vector2d(x + 5.0, 0.0), {}});
+  // Shifted by one metre and turned by one degree about the origin of b's frame.
+  const MapTransform estimate{
+      "b", "a", {11.0, 0.0, M_PI / 2 + M_PI / 180.0}, 0.9, Eigen::Matrix3d::Zero()};
+  const auto rows = evaluateTransforms({estimate}, world_to_map, {b});
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_NEAR(rows[0].rotation_error_deg, 1.0, 1e-9);
+  // The scans' centroid (5, 0) moves by the shift plus 5 m x 1 degree sideways.
+  EXPECT_NEAR(rows[0].translation_error,
+              std::hypot(1.0 - 5.0 * std::sin(M_PI / 180.0), 5.0 * (1.0 - std::cos(M_PI / 180.0))),
+              1e-9);
+}
+
+}  // namespace
+}  // namespace wifi_map_merge
