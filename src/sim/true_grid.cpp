@@ -1,13 +1,12 @@
 #include "wifi_map_merge/sim/true_grid.h"
 
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <limits>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
+
+#include "wifi_map_merge/core/occupancy_grid.h"
 
 namespace wifi_map_merge
 {
@@ -69,18 +68,24 @@ void writeTrueGridMap(const World& world, const RobotRun& robot, const TrueGridO
   for (const Beam& b : beams)
     if (b.hit) image.at<std::uint8_t>(pixel(b.to)) = 0;
 
-  namespace fs = std::filesystem;
-  fs::create_directories(folder);
-  const std::string pgm = (fs::path(folder) / "map.pgm").string();
-  if (!cv::imwrite(pgm, image, {cv::IMWRITE_PXM_BINARY, 1}))
-    throw std::runtime_error(pgm + ": cannot write");
-  const std::string yaml_path = (fs::path(folder) / "map.yaml").string();
-  std::ofstream yaml(yaml_path);
-  char line[256];
-  std::snprintf(line, sizeof line, "image: map.pgm\nresolution: %.3f\norigin: [%.3f, %.3f, 0.0]\n",
-                o.resolution, map_origin.x(), map_origin.y());
-  yaml << line << "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
-  if (!yaml.flush()) throw std::runtime_error(yaml_path + ": cannot write");
+  OccupancyGrid grid;
+  grid.name = robot.name;
+  grid.frame = robot.name;
+  grid.width = cols;
+  grid.height = rows;
+  grid.resolution = o.resolution;
+  // Millimetres, as the yaml always carried it (the cells stay where they were drawn).
+  grid.origin = (map_origin * 1000.0).array().round() / 1000.0;
+  grid.cells.resize(static_cast<std::size_t>(cols) * rows);
+  for (int row = 0; row < rows; ++row)
+    for (int col = 0; col < cols; ++col)
+    {
+      const std::uint8_t pixel = image.at<std::uint8_t>(rows - 1 - row, col);
+      grid.cells[static_cast<std::size_t>(row) * cols + col] =
+          pixel == 0 ? 100 : (pixel == 254 ? 0 : -1);
+    }
+  std::filesystem::create_directories(folder);
+  writeMapServerFiles(grid, folder);
 }
 
 void writeTrueGridMaps(const SimulatedTeam& team, const std::string& directory,
