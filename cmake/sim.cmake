@@ -29,7 +29,7 @@ if(CATKIN_ENABLE_TESTING)
   # Physics and files of the ROS-free simulation.
   catkin_add_gtest(wmm_sim_test test/test_main.cpp test/sim/test_sim_core.cpp
     test/sim/test_sim_sensors.cpp test/sim/test_sim_true_grid.cpp
-    test/sim/test_sim_relabel.cpp
+    test/sim/test_sim_relabel.cpp test/sim/test_sim_grid_team.cpp
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(wmm_sim_test wmm_sim)
   target_compile_definitions(wmm_sim_test PRIVATE

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "wifi_map_merge/sim/grid_team.h"
 #include "wifi_map_merge/sim/rng.h"
 
 namespace wifi_map_merge
@@ -36,6 +37,11 @@ void validate(const TeamOptions& o)
   require(std::isnan(o.camera_card_offset_db) || std::abs(o.camera_card_offset_db) <= 30.0,
           "card-offset-db must be within +-30 dB");
   require(o.grid_coverage > 0.0 && o.grid_coverage <= 1.0, "grid-coverage must be in (0, 1]");
+  require(o.grid_robots == 0 || (o.grid_robots >= 2 && o.grid_robots <= 4),
+          "grid-robots must be 2..4");
+  require(o.grid_overlap >= 0.0 && o.grid_overlap <= 0.9, "grid-overlap must be in [0, 0.9]");
+  require(o.grid_robots == 0 || o.grid_coverage >= 1.0,
+          "grid-coverage and grid-robots do not go together (the team's logs are whole)");
 }
 
 MapFrame drawFrame(const std::string& map, bool random, Rng& rng)
@@ -108,6 +114,45 @@ RobotRun driveRobot(const std::string& name, bool camera, const Card& card, cons
     run.samples.push_back(run.poseAt(run.stamps.back()));
   }
   return run;
+}
+
+/// The routes of a team with chosen overlap, each robot driven with its own generator (filled
+/// into `rngs`, so the final drive repeats the plan's scans exactly).
+std::vector<RobotRoute> gridTeamRoutes(const World& world, const TeamOptions& o, Rng& path_rng,
+                                       std::vector<Rng>& rngs)
+{
+  Rng team_rng = path_rng.fork(8);
+  for (int r = 0; r < o.grid_robots; ++r)
+    rngs.push_back(team_rng.fork(static_cast<std::uint64_t>(r)));
+  const DriveScans drive = [&](std::size_t robot, const Polyline& route)
+  {
+    Rng rng = rngs[robot];
+    const RobotRun run = driveRobot(gridTeamMapName(robot), false, Card{"grid", 0.0}, route,
+                                    o.grid_scans, 1.0 / o.scan_rate_hz, o, rng);
+    std::vector<Eigen::Vector2d> positions;
+    for (const Pose2& pose : run.samples) positions.push_back(pose.position);
+    return positions;
+  };
+  const GridTeamPlan plan =
+      planGridTeam(world, o.grid_robots, o.grid_overlap, o.grid_overlap_radius, drive);
+  std::vector<RobotRoute> routes;
+  for (std::size_t r = 0; r < plan.routes.size(); ++r)
+    routes.push_back({gridTeamMapName(r), plan.routes[r]});
+  return routes;
+}
+
+std::vector<GridOverlapTruth> measuredOverlaps(const SimulatedDataset& data, double radius)
+{
+  std::vector<GridOverlapTruth> overlaps;
+  for (auto a = data.grid_truth.begin(); a != data.grid_truth.end(); ++a)
+    for (auto b = std::next(a); b != data.grid_truth.end(); ++b)
+    {
+      std::vector<Eigen::Vector2d> pa, pb;
+      for (const GridPoseTruth& p : a->second) pa.push_back(p.world);
+      for (const GridPoseTruth& p : b->second) pb.push_back(p.world);
+      overlaps.push_back({a->first, b->first, scanOverlap(pa, pb, radius)});
+    }
+  return overlaps;
 }
 
 void scanAlong(const RadioModel& radio, RobotRun& run, Rng& rng)
@@ -276,10 +321,16 @@ SimulatedTeam simulateTeam(const TeamOptions& o)
       std::isnan(o.camera_card_offset_db) ? drawn_offset : o.camera_card_offset_db;
 
   SimulatedDataset& data = team.data;
-  for (const RobotRoute& route : world.grid_routes)
+  std::vector<Rng> team_rngs;  // empty: the world's routes, driven with path_rng
+  const std::vector<RobotRoute> routes =
+      o.grid_robots > 0 ? gridTeamRoutes(world, o, path_rng, team_rngs) : world.grid_routes;
+  for (std::size_t r = 0; r < routes.size(); ++r)
   {
-    RobotRun run = driveRobot(route.map, false, Card{"grid_" + route.map, 0.0}, route.waypoints,
-                              o.grid_scans, 1.0 / o.scan_rate_hz, o, path_rng);
+    const RobotRoute& route = routes[r];
+    Rng team_rng = team_rngs.empty() ? Rng(0) : team_rngs[r];
+    RobotRun run =
+        driveRobot(route.map, false, Card{"grid_" + route.map, 0.0}, route.waypoints, o.grid_scans,
+                   1.0 / o.scan_rate_hz, o, team_rngs.empty() ? path_rng : team_rng);
     scanAlong(team.radio, run, scan_rng);
     run.frame = drawFrame(route.map, o.random_frames, frame_rng);
     GridWifiMap map;
@@ -313,6 +364,7 @@ SimulatedTeam simulateTeam(const TeamOptions& o)
   data.dataset.appearance_maps.push_back(std::move(appearance));
   Rng coverage_rng = root.fork(7);
   restrictGridCoverage(data, camera, o.grid_coverage, o.inside_radius, coverage_rng);
+  if (o.grid_robots > 0) data.grid_overlaps = measuredOverlaps(data, o.grid_overlap_radius);
   if (o.truth_sees_walls) data.walls = world.walls;
   data.truth = labelVertices(data, camera.name, ids, positions, o.inside_radius);
   team.robots.push_back(std::move(camera));
@@ -342,6 +394,16 @@ void writeSimulatedDataset(const SimulatedDataset& data, const std::string& dire
     frames << f.map
            << formatRow(",%.4f,%.4f,%.6f\n", f.translation.x(), f.translation.y(), f.theta, 0);
   writeText(truth / "frames.csv", frames.str());
+  if (!data.grid_overlaps.empty())
+  {
+    std::ostringstream overlaps;
+    overlaps << "map,other,overlap,common_area\n";
+    for (const GridOverlapTruth& g : data.grid_overlaps)
+      overlaps << g.map << "," << g.other << formatRow(",%.4f,", g.overlap, 0, 0, 0)
+               << (std::isnan(g.common_area) ? "" : formatRow("%.4f", g.common_area, 0, 0, 0))
+               << "\n";
+    writeText(truth / "grid_overlap.csv", overlaps.str());
+  }
   if (data.walls.empty()) return;
   std::ostringstream walls;
   walls << "x0,y0,x1,y1\n";

@@ -52,6 +52,8 @@ int runGen(const wifi_map_merge::tools::CommandArgs& args)
             << simulated.data.dataset.grid_maps.size() << " grid map(s), "
             << simulated.data.truth.size() << " vertices (" << inside << " inside a grid map), "
             << simulated.radio.accessPoints().size() << " access points\n";
+  for (const sim::GridOverlapTruth& g : simulated.data.grid_overlaps)
+    std::cout << "overlap " << g.map << "-" << g.other << ": " << g.overlap << "\n";
   return 0;
 }
 }  // namespace

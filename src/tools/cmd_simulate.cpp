@@ -53,6 +53,10 @@ int runSimulate(const wifi_map_merge::tools::CommandArgs& args)
   const sim::TeamOptions team_options = sim::teamOptionsFrom(options);
   if (team_options.grid_coverage < 1.0)
     throw std::invalid_argument("option --grid-coverage is for wmm gen: the bags keep whole runs");
+  if (team_options.grid_robots > 0)
+    throw std::invalid_argument(
+        "option --grid-robots is for wmm gen: the bags have one grid robot "
+        "per world route");
   sim_ros::BagOptions bags;
   bags.sensor_rate_hz = options.getDouble("sensor-rate", bags.sensor_rate_hz);
   bags.camera_rate_hz = options.getDouble("camera-rate", bags.camera_rate_hz);

@@ -44,6 +44,12 @@ struct TeamOptions
   /// grid robots' logs keep: their scans beyond the cut are dropped from the dataset (not from
   /// the bags: `wmm gen` only). 1 keeps everything; the seed picks the side.
   double grid_coverage = 1.0;
+  /// 0: the world's own grid routes. 2..4: that many grid robots along the survey tour (the
+  /// whole building), neighbours overlapping by `grid_overlap` (sim/grid_team.h: the share of
+  /// one robot's scans within `grid_overlap_radius` of the other's, the larger of the two).
+  int grid_robots = 0;
+  double grid_overlap = 0.15;
+  double grid_overlap_radius = 2.0;
 };
 
 /// The rigid transform from the world frame to a grid map's frame: p_map = R(theta) p + t.
@@ -85,6 +91,15 @@ struct GridPoseTruth
   Eigen::Vector2d world = Eigen::Vector2d::Zero();
 };
 
+/// The measured overlap of two grid maps (sim/grid_team.h, scanOverlap).
+struct GridOverlapTruth
+{
+  std::string map;
+  std::string other;
+  double overlap = 0.0;
+  double common_area = std::numeric_limits<double>::quiet_NaN();  ///< real data's dealt band
+};
+
 /// A dataset with its ground truth, as `wmm gen` and `wmm realdata` write it.
 struct SimulatedDataset
 {
@@ -95,6 +110,8 @@ struct SimulatedDataset
   /// The world's walls (empty for real data): a vertex behind a wall from every scan position
   /// near it lies in a room the grid robot never entered, so not in its map.
   std::vector<Wall> walls;
+  /// Every pair of grid maps of a team with chosen overlap (else empty, and no file).
+  std::vector<GridOverlapTruth> grid_overlaps;
 };
 
 struct SimulatedTeam
@@ -109,7 +126,8 @@ SimulatedTeam simulateTeam(const TeamOptions& options);
 
 /// Writes the dataset (writeDataset), truth/appearance_<name>.csv (writeTruth),
 /// truth/grid_<name>.csv (stamp,x,y,world_x,world_y), truth/frames.csv (map,tx,ty,theta) and,
-/// for a simulated world, truth/walls.csv (x0,y0,x1,y1).
+/// for a simulated world, truth/walls.csv (x0,y0,x1,y1); truth/grid_overlap.csv
+/// (map,other,overlap,common_area) when data.grid_overlaps is not empty.
 void writeSimulatedDataset(const SimulatedDataset& data, const std::string& directory);
 
 /// A vertex lies in grid map M when within `radius` of a position where M's robot logged WiFi

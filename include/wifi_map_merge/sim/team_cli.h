@@ -16,7 +16,8 @@ namespace sim
 constexpr const char* kTeamOptionsUsage =
     "  --world office|two_wing|hall --seed N [--grid-scans N] [--vertices N] [--aps N]\n"
     "  [--card-offset-db X] [--missed P] [--aliasing-edges N] [--frames random|identity]\n"
-    "  [--inside-radius M] [--truth-through-walls] [--grid-coverage F (wmm gen only)]\n";
+    "  [--inside-radius M] [--truth-through-walls] [--grid-coverage F (wmm gen only)]\n"
+    "  [--grid-robots 2..4 --grid-overlap F (wmm gen only; F in [0, 0.9], 0.15)]\n";
 
 inline std::size_t nonNegativeOption(const tools::OptionParser& options, const std::string& name,
                                      long fallback)
@@ -43,6 +44,10 @@ inline TeamOptions teamOptionsFrom(const tools::OptionParser& options)
   team.inside_radius = options.getDouble("inside-radius", team.inside_radius);
   team.truth_sees_walls = !options.has("truth-through-walls");
   team.grid_coverage = options.getDouble("grid-coverage", team.grid_coverage);
+  team.grid_robots = static_cast<int>(options.getInt("grid-robots", team.grid_robots));
+  team.grid_overlap = options.getDouble("grid-overlap", team.grid_overlap);
+  if (options.has("grid-overlap") && team.grid_robots == 0)
+    throw std::invalid_argument("option --grid-overlap needs --grid-robots");
   const std::string frames = options.get("frames", "random");
   if (frames != "random" && frames != "identity")
     throw std::invalid_argument("option --frames must be random or identity, got '" + frames + "'");
