@@ -44,7 +44,8 @@ set_target_properties(wmm_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The offline command behind scripts/wmm: the engine's commands here, each component's
 # commands (src/tools/cmd_*.cpp, listed below) only when that component is built.
 add_library(wmm_engine_commands OBJECT src/tools/wmm_main.cpp src/tools/engine_options.cpp
-  src/tools/cmd_merge.cpp src/tools/cmd_tune.cpp src/tools/cmd_bench.cpp)
+  src/tools/cmd_merge.cpp src/tools/cmd_tune.cpp src/tools/cmd_bench.cpp
+  src/tools/feature_alignment.cpp)
 target_link_libraries(wmm_engine_commands PUBLIC wmm_core)
 target_compile_definitions(wmm_engine_commands PRIVATE WMM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 add_executable(wmm $<TARGET_OBJECTS:wmm_engine_commands>)
@@ -85,6 +86,8 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(wmm_core_test test/test_main.cpp ${WMM_CORE_TESTS}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(wmm_core_test wmm_core)
+  # The grid-image baseline of the alignment benchmark lives with the tools.
+  target_sources(wmm_core_test PRIVATE src/tools/feature_alignment.cpp)
   target_compile_definitions(wmm_core_test PRIVATE
     WMM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     WMM_TOOL_PATH="$<TARGET_FILE:wmm>")
