@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
 
 #include "wifi_map_merge/core/dataset_io.h"
+#include "wifi_map_merge/sim/grid_team.h"
 #include "wifi_map_merge/sim/rng.h"
 
 namespace wifi_map_merge
@@ -91,6 +93,87 @@ std::vector<FingerprintRecord> onFloor(std::vector<FingerprintRecord> records,
                                { return r.building != floor.first || r.floor != floor.second; }),
                 records.end());
   return records;
+}
+
+/// The camera robot: the test records in walking order, edges between close consecutive ones.
+void addCamera(SimulatedDataset& data, const std::vector<FingerprintRecord>& test,
+               const RealDataOptions& o, std::vector<VertexId>& ids,
+               std::vector<Eigen::Vector2d>& positions)
+{
+  AppearanceMap camera;
+  camera.name = "cam";
+  for (std::size_t i = 0; i < test.size(); ++i)
+  {
+    camera.vertices.push_back({i, static_cast<double>(i), test[i].readings});
+    ids.push_back(i);
+    positions.push_back(test[i].position);
+    if (i == 0) continue;
+    const double distance = (test[i].position - test[i - 1].position).norm();
+    if (distance < o.edge_max_distance)
+      camera.edges.push_back({i - 1, i, std::round(20.0 + 280.0 * std::exp(-distance / 1.5))});
+  }
+  data.dataset.appearance_maps.push_back(std::move(camera));
+}
+
+/// A vertex not within the inside radius of a record but on the grid part of the floor lies in
+/// the first map that covered its stretch of the axis (the outermost robots' stretches open
+/// outwards) and has a record within `radius`: the records only sample the area covered.
+template <typename GridSide>
+void labelCovered(SimulatedDataset& data, int axis, const GridSide& grid_side, double radius)
+{
+  const double inf = std::numeric_limits<double>::infinity();
+  double part_low = inf, part_high = -inf;
+  std::map<std::string, std::pair<double, double>> stretch;
+  for (const auto& [map, records] : data.grid_truth)
+  {
+    auto& [low, high] = stretch[map];
+    low = inf;
+    high = -inf;
+    for (const GridPoseTruth& r : records)
+    {
+      low = std::min(low, r.world[axis]);
+      high = std::max(high, r.world[axis]);
+    }
+    part_low = std::min(part_low, low);
+    part_high = std::max(part_high, high);
+  }
+  for (TruthVertex& t : data.truth)
+  {
+    if (!t.grid_map.empty() || !grid_side(t.world)) continue;
+    for (const MapFrame& frame : data.frames)
+    {
+      auto [low, high] = stretch[frame.map];
+      const double c = t.world[axis];
+      if ((low > part_low && c < low) || (high < part_high && c > high)) continue;
+      const auto& records = data.grid_truth[frame.map];
+      if (std::none_of(records.begin(), records.end(),
+                       [&](const GridPoseTruth& r)
+                       { return (r.world - t.world).norm() <= radius; }))
+        continue;
+      t.grid_map = frame.map;
+      t.position = frame.toMap(t.world);
+      break;
+    }
+  }
+}
+
+/// Every pair of the team's maps: the overlap of their records (scanOverlap) and, for
+/// neighbours, the common area of their dealt band.
+std::vector<GridOverlapTruth> teamOverlaps(const SimulatedDataset& data,
+                                           const std::vector<double>& common, double radius)
+{
+  std::vector<GridOverlapTruth> overlaps;
+  for (std::size_t a = 0; a < data.frames.size(); ++a)
+    for (std::size_t b = a + 1; b < data.frames.size(); ++b)
+    {
+      std::vector<Eigen::Vector2d> pa, pb;
+      for (const GridPoseTruth& p : data.grid_truth.at(data.frames[a].map)) pa.push_back(p.world);
+      for (const GridPoseTruth& p : data.grid_truth.at(data.frames[b].map)) pb.push_back(p.world);
+      GridOverlapTruth o{data.frames[a].map, data.frames[b].map, scanOverlap(pa, pb, radius)};
+      if (b == a + 1) o.common_area = common[a];
+      overlaps.push_back(o);
+    }
+  return overlaps;
 }
 
 }  // namespace
@@ -175,54 +258,56 @@ SimulatedDataset convertRealData(const RealDataOptions& o)
   const double split = coordinates[static_cast<std::size_t>(quantile * (coordinates.size() - 1))];
 
   SimulatedDataset data;
-  MapFrame frame;
-  frame.map = "a";
-  if (o.random_frames)
-  {
-    frame.theta = rng.uniform(-M_PI, M_PI);
-    frame.translation = {rng.uniform(-20.0, 20.0), rng.uniform(-20.0, 20.0)};
-  }
-  data.frames.push_back(frame);
-  GridWifiMap grid;
-  grid.name = frame.map;
+  std::vector<const FingerprintRecord*> part;  // the grid part of the floor
   for (const FingerprintRecord& r : train)
+    if (keep_low ? r.position[axis] <= split : r.position[axis] >= split) part.push_back(&r);
+  const int robots = std::max(1, o.grid_robots);
+  for (int m = 0; m < robots; ++m)
   {
-    if (keep_low ? r.position[axis] > split : r.position[axis] < split) continue;
-    const double stamp = static_cast<double>(grid.scans.size());
-    grid.scans.push_back({stamp, frame.toMap(r.position), r.readings});
-    data.grid_truth[grid.name].push_back({stamp, frame.toMap(r.position), r.position});
+    MapFrame frame;
+    frame.map = gridTeamMapName(static_cast<std::size_t>(m));
+    if (o.random_frames)
+    {
+      frame.theta = rng.uniform(-M_PI, M_PI);
+      frame.translation = {rng.uniform(-20.0, 20.0), rng.uniform(-20.0, 20.0)};
+    }
+    data.frames.push_back(frame);
   }
-  data.dataset.grid_maps.push_back(std::move(grid));
+  std::vector<int> robot_of(part.size(), 0);
+  std::vector<double> common;
+  if (o.grid_robots > 0)
+  {
+    std::vector<double> along;
+    for (const FingerprintRecord* r : part) along.push_back(r->position[axis]);
+    Rng deal_rng = rng.fork(1);
+    RecordSplit dealt = splitRecords(along, o.grid_robots, o.common_area, deal_rng);
+    robot_of = std::move(dealt.robot_of);
+    common = std::move(dealt.common_area);
+  }
+  for (int m = 0; m < robots; ++m)
+  {
+    const MapFrame& frame = data.frames[m];
+    GridWifiMap grid;
+    grid.name = frame.map;
+    for (std::size_t i = 0; i < part.size(); ++i)
+    {
+      if (robot_of[i] != m) continue;
+      const double stamp = static_cast<double>(grid.scans.size());
+      grid.scans.push_back({stamp, frame.toMap(part[i]->position), part[i]->readings});
+      data.grid_truth[grid.name].push_back(
+          {stamp, frame.toMap(part[i]->position), part[i]->position});
+    }
+    data.dataset.grid_maps.push_back(std::move(grid));
+  }
 
-  AppearanceMap camera;
-  camera.name = "cam";
   std::vector<VertexId> ids;
   std::vector<Eigen::Vector2d> positions;
-  for (std::size_t i = 0; i < test.size(); ++i)
-  {
-    camera.vertices.push_back({i, static_cast<double>(i), test[i].readings});
-    ids.push_back(i);
-    positions.push_back(test[i].position);
-    if (i == 0) continue;
-    const double distance = (test[i].position - test[i - 1].position).norm();
-    if (distance < o.edge_max_distance)
-      camera.edges.push_back({i - 1, i, std::round(20.0 + 280.0 * std::exp(-distance / 1.5))});
-  }
-  data.dataset.appearance_maps.push_back(std::move(camera));
+  addCamera(data, test, o, ids, positions);
   data.truth = labelVertices(data, "cam", ids, positions, o.inside_radius);
-  const std::vector<GridPoseTruth>& records = data.grid_truth[frame.map];
-  for (TruthVertex& t : data.truth)
-  {
-    const bool grid_side = keep_low ? t.world[axis] <= split : t.world[axis] >= split;
-    if (!t.grid_map.empty() || !grid_side) continue;
-    for (const GridPoseTruth& record : records)
-      if ((record.world - t.world).norm() <= o.coverage_radius)
-      {
-        t.grid_map = frame.map;
-        t.position = frame.toMap(t.world);
-        break;
-      }
-  }
+  const auto grid_side = [&](const Eigen::Vector2d& p)
+  { return keep_low ? p[axis] <= split : p[axis] >= split; };
+  labelCovered(data, axis, grid_side, o.coverage_radius);
+  if (o.grid_robots > 0) data.grid_overlaps = teamOverlaps(data, common, o.inside_radius);
   return data;
 }
 

@@ -1,4 +1,5 @@
 // `wmm realdata`: a two-robot dataset from a real WiFi fingerprint database (docs/sim.md).
+#include <cmath>
 #include <iostream>
 #include <stdexcept>
 
@@ -12,7 +13,9 @@ namespace sim = wifi_map_merge::sim;
 
 const char* const kUsage =
     "usage: wmm realdata NAME --out DIR [--data DIR] [--seed N] [--floor F]\n"
-    "                    [--grid-fraction F] [--inside-radius M] [--coverage-radius M] [--frames identity|random]\n"
+    "                    [--grid-fraction F] [--inside-radius M] [--coverage-radius M] [--frames "
+    "identity|random]\n"
+    "                    [--grid-robots 2|3 [--common-area F (0.3)]]\n"
     "  NAME: DSI1, DSI2, LIB1, LIB2, TUT1..TUT7 (files NAME_train.csv.gz, NAME_test.csv.gz)\n";
 
 int runRealData(const wifi_map_merge::tools::CommandArgs& args)
@@ -42,6 +45,13 @@ int runRealData(const wifi_map_merge::tools::CommandArgs& args)
   if (frames != "random" && frames != "identity")
     throw std::invalid_argument("option --frames must be random or identity, got '" + frames + "'");
   real.random_frames = frames == "random";
+  real.grid_robots = static_cast<int>(options.getInt("grid-robots", 0));
+  if (real.grid_robots != 0 && real.grid_robots != 2 && real.grid_robots != 3)
+    throw std::invalid_argument("option --grid-robots must be 2 or 3, got " +
+                                std::to_string(real.grid_robots));
+  if (options.has("common-area") && real.grid_robots == 0)
+    throw std::invalid_argument("option --common-area needs --grid-robots");
+  real.common_area = options.getDouble("common-area", real.common_area);
 
   const sim::SimulatedDataset data = sim::convertRealData(real);
   const std::string out = options.get("out", "");
@@ -52,6 +62,12 @@ int runRealData(const wifi_map_merge::tools::CommandArgs& args)
             << data.dataset.grid_maps.front().scans.size() << " grid records, " << data.truth.size()
             << " vertices (" << inside << " inside), "
             << data.dataset.appearance_maps.front().edges.size() << " edges\n";
+  for (const sim::GridOverlapTruth& g : data.grid_overlaps)
+    std::cout << "grid maps " << g.map << "-" << g.other << ": " << g.overlap
+              << " of the records within " << real.inside_radius << " m of the other's"
+              << (std::isnan(g.common_area) ? std::string()
+                                            : ", common area " + std::to_string(g.common_area))
+              << "\n";
   return 0;
 }
 }  // namespace

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "wifi_map_merge/sim/grid_team.h"
+#include "wifi_map_merge/sim/realdata.h"
 #include "wifi_map_merge/sim/team.h"
 #include "wifi_map_merge/sim/true_grid.h"
 
@@ -157,6 +158,37 @@ TEST(SimGridTeam, DefaultTeamsAreUntouchedAndBadValuesNamed)
     catch (const std::invalid_argument& e)
     {
       EXPECT_NE(std::string(e.what()).find(word), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(SimGridTeam, RealDataIsDealtBetweenRobotsWithTheAskedCommonArea)
+{
+  RealDataOptions o;
+  o.name = "DSI1";
+  o.data_directory = (fs::path(WMM_SOURCE_DIR) / "test" / "data" / "fingerprints").string();
+  o.random_frames = true;
+  const std::size_t alone = convertRealData(o).dataset.grid_maps.at(0).scans.size();
+  for (const auto& [robots, asked] : {std::make_pair(2, 0.3), std::make_pair(2, 0.5),
+                                      std::make_pair(3, 0.3), std::make_pair(2, 0.0)})
+  {
+    o.grid_robots = robots;
+    o.common_area = asked;
+    const SimulatedDataset data = convertRealData(o);
+    ASSERT_EQ(data.dataset.grid_maps.size(), static_cast<std::size_t>(robots));
+    ASSERT_EQ(data.frames.size(), static_cast<std::size_t>(robots));
+    std::size_t records = 0;
+    for (const auto& map : data.dataset.grid_maps) records += map.scans.size();
+    EXPECT_EQ(records, alone) << "the grid part is dealt, not copied";
+    EXPECT_NE(data.frames[0].theta, data.frames[1].theta);
+    for (const GridOverlapTruth& g : data.grid_overlaps)
+    {
+      if (std::isnan(g.common_area)) continue;
+      EXPECT_NEAR(g.common_area, asked, 0.06) << robots << " robots, " << g.map << "-" << g.other;
+    }
+    if (asked == 0.0)
+    {
+      EXPECT_LT(data.grid_overlaps.at(0).overlap, 0.2) << "only the boundary";
     }
   }
 }

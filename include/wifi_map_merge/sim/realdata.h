@@ -15,6 +15,8 @@ namespace wifi_map_merge
 {
 namespace sim
 {
+class Rng;
+
 struct FingerprintRecord
 {
   Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< X_m, Y_m
@@ -41,7 +43,25 @@ struct RealDataOptions
   double coverage_radius = 5.0;
   double edge_max_distance = 3.0;  ///< consecutive test records closer than this are joined
   bool random_frames = false;      ///< true: the grid map gets a random rigid frame
+  /// 0: one grid robot. 2..3: the grid part dealt between that many robots along the floor's
+  /// longer axis, neighbours sharing a band that holds `common_area` of the smaller one's
+  /// records (splitRecords); each robot in its own frame when random_frames.
+  int grid_robots = 0;
+  double common_area = 0.3;
 };
+
+/// Records along one axis (`coordinates`) dealt between `robots` robots: robot k the k-th
+/// slab, the records of the band around each boundary dealt at random between its two robots.
+/// The bands' half-width (in quantiles of the records) is searched so that the mean over the
+/// boundaries of the common area, the larger of the two robots' shares of records in their
+/// band, is nearest `common`.
+struct RecordSplit
+{
+  std::vector<int> robot_of;        ///< per record
+  std::vector<double> common_area;  ///< measured, per boundary
+};
+RecordSplit splitRecords(const std::vector<double>& coordinates, int robots, double common,
+                         Rng& rng);
 
 SimulatedDataset convertRealData(const RealDataOptions& options);
 
