@@ -54,6 +54,11 @@ say "## sweep (bench/sweep.sh; tuning and reporting parts: bench/sweep_parts.txt
 sweep_args=(); [ "$quick" = 1 ] && sweep_args=(--quick)
 WMM="$wmm" BENCH_OUT="$out" bash "$root/bench/sweep.sh" "${sweep_args[@]}" | tee -a "$summary"
 
+# Grid-to-grid alignment, WiFi against the image-feature baseline (tuning seeds 1-4, reporting 5-12).
+say "## grid alignment (bench/align.sh)"
+align_args=(); [ "$quick" = 1 ] && align_args=(--quick)
+WMM="$wmm" WMM_DATA="$data" BENCH_OUT="$out" bash "$root/bench/align.sh" "${align_args[@]}" | tee -a "$summary"
+
 if [ -d "$data" ]; then
   repetitions=50; [ "$quick" = 1 ] && repetitions=5
   say "## Fig. 3: one-class accuracy against observations per location (LIB1, $repetitions repetitions)"
