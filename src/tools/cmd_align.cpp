@@ -20,6 +20,7 @@ GridAlignmentOptions alignmentOptionsFrom(const OptionParser& options)
   GridAlignmentOptions o;
   o.neighbours = static_cast<int>(options.getInt("align-neighbours", o.neighbours));
   o.inlier_distance = options.getDouble("align-inlier", o.inlier_distance);
+  o.min_sample_span = options.getDouble("align-min-span", o.min_sample_span);
   o.min_inliers = static_cast<std::size_t>(
       options.getInt("align-min-inliers", static_cast<long>(o.min_inliers)));
   o.min_confidence = options.getDouble("align-min-confidence", o.min_confidence);
@@ -30,6 +31,7 @@ GridAlignmentOptions alignmentOptionsFrom(const OptionParser& options)
   o.seed = static_cast<std::uint64_t>(options.getInt("seed", static_cast<long>(o.seed)));
   if (o.neighbours < 1) throw std::invalid_argument("option --align-neighbours must be >= 1");
   if (!(o.inlier_distance > 0.0)) throw std::invalid_argument("option --align-inlier must be > 0");
+  if (!(o.min_sample_span >= 0.0)) throw std::invalid_argument("option --align-min-span must be >= 0");
   if (o.min_inliers < 3) throw std::invalid_argument("option --align-min-inliers must be >= 3");
   if (o.min_confidence < 0.0 || o.min_confidence > 1.0)
     throw std::invalid_argument("option --align-min-confidence must be in [0, 1]");
@@ -44,7 +46,7 @@ GridAlignmentOptions alignmentOptionsFrom(const OptionParser& options)
 
 std::string alignmentOptionsUsage()
 {
-  return "[--root NAME] [--no-grid-refine] [--align-neighbours N] [--align-inlier M] "
+  return "[--root NAME] [--no-grid-refine] [--align-neighbours N] [--align-inlier M] [--align-min-span M] "
          "[--align-min-inliers N] [--align-min-confidence C] [--align-same-radius M] "
          "[--align-same-quantile Q] [--align-signal-matches] [--align-iterations N] [--seed N]";
 }

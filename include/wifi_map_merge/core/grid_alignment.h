@@ -32,7 +32,7 @@ struct GridAlignmentOptions
   double same_place_radius = 1.0;  ///< metres
   double same_place_quantile = 0.9;
   int ransac_iterations = 2000;
-  double inlier_distance = 3.0;  ///< metres: a correspondence's residual to count as inlier
+  double inlier_distance = 5.0;  ///< metres: a correspondence's residual to count as inlier
   double min_sample_span = 4.0;  ///< metres between a RANSAC sample's two scans (for a heading)
   std::size_t min_inliers = 12;  ///< fewer consistent correspondences: no common ground
   double min_confidence = 0.5;   ///< below: no common ground, never published

@@ -18,7 +18,7 @@ namespace tools
 using GridRefinementFactory = std::function<GridRefinement(const std::string& dataset_directory)>;
 GridRefinementFactory& gridRefinementFactory();
 
-/// --align-neighbours N, --align-inlier M, --align-min-inliers N, --align-min-confidence C,
+/// --align-neighbours N, --align-inlier M, --align-min-span M, --align-min-inliers N, --align-min-confidence C,
 /// --align-same-radius M, --align-same-quantile Q, --align-iterations N, --seed N. Throws
 /// std::invalid_argument naming the option.
 GridAlignmentOptions alignmentOptionsFrom(const OptionParser& options);
