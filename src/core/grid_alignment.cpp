@@ -6,27 +6,18 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <random>
 
+#include "grid_alignment_detail.h"
 #include "wifi_map_merge/core/features.h"
 #include "wifi_map_merge/core/merger.h"
 #include "wifi_map_merge/core/signal_index.h"
 
 namespace wifi_map_merge
 {
-namespace
+namespace detail
 {
-/// A scan of `map` at `from` whose signal resembles a scan of `parent` at `to`.
-struct Correspondence
-{
-  Eigen::Vector2d from;  ///< map's frame
-  Eigen::Vector2d to;    ///< parent's frame
-  std::size_t scan = 0;  ///< the map scan it came from (one vote per scan)
-  double weight = 1.0;
-};
-
-/// Squared signal distances between scans of one map taken within `radius` of each other:
-/// what "the same place" looks like in signal space, in this map's own log.
 std::vector<float> samePlaceDistances(const GridWifiMap& map, const SignalIndex& index,
                                       double radius, std::size_t max_anchors, std::mt19937_64& rng)
 {
@@ -53,6 +44,13 @@ float quantile(std::vector<float> values, double q)
   std::nth_element(values.begin(), values.begin() + static_cast<long>(k), values.end());
   return values[k];
 }
+}  // namespace detail
+
+namespace
+{
+using detail::Correspondence;
+using detail::quantile;
+using detail::samePlaceDistances;
 
 /// For each scan of `map`, its `neighbours` nearest scans of `parent` in signal space that lie
 /// within the parent's own same-place distance.
@@ -109,6 +107,40 @@ std::vector<Correspondence> correspondencesFromEngine(const GridWifiMap& parent,
   return out;
 }
 
+/// How far the parent's own scans are from where their nearest other scans in signal space
+/// put them (the median over a sample): the map's WiFi positioning error, which sets how far
+/// a right correspondence may lie from the transform (sub-metre on a dense survey, metres on a
+/// sparse crowdsourced one).
+double selfPositioningError(const GridWifiMap& parent, std::mt19937_64& rng)
+{
+  FeatureOptions features;
+  const AccessPointIndex access_points = indexAccessPoints(parent.scans);
+  const SignalIndex index(featureMatrix(parent.scans, access_points, features),
+                          unheardFeatureValue(features));
+  std::vector<std::size_t> sample(parent.scans.size());
+  std::iota(sample.begin(), sample.end(), 0);
+  std::shuffle(sample.begin(), sample.end(), rng);
+  sample.resize(std::min<std::size_t>(sample.size(), 300));
+  std::vector<double> errors;
+  for (std::size_t i : sample)
+  {
+    const Neighbours near = index.nearest(index.queryOfRow(static_cast<int>(i)), 0.0f, 4);
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    int count = 0;
+    for (int j : near.scans)
+      if (static_cast<std::size_t>(j) != i && count < 3)
+      {
+        sum += parent.scans[static_cast<std::size_t>(j)].position;
+        ++count;
+      }
+    if (count) errors.push_back((sum / count - parent.scans[i].position).norm());
+  }
+  if (errors.empty()) return 0.0;
+  std::nth_element(errors.begin(), errors.begin() + static_cast<long>(errors.size() / 2),
+                   errors.end());
+  return errors[errors.size() / 2];
+}
+
 /// The rigid transform taking a to b through two pairs (a0 -> b0, a1 -> b1).
 Pose2D fromTwoPairs(const Correspondence& c0, const Correspondence& c1)
 {
@@ -156,7 +188,7 @@ struct RansacResult
 };
 
 RansacResult ransac(const std::vector<Correspondence>& all, const GridAlignmentOptions& options,
-                    std::mt19937_64& rng)
+                    double radius, std::mt19937_64& rng)
 {
   RansacResult best;
   if (all.size() < 2) return best;
@@ -168,9 +200,9 @@ RansacResult ransac(const std::vector<Correspondence>& all, const GridAlignmentO
     const Correspondence& c1 = all[pick(rng)];
     const double span_a = (c1.from - c0.from).norm(), span_b = (c1.to - c0.to).norm();
     // Two scans too close give no heading; a pair whose lengths disagree is not rigid.
-    if (span_a < min_span || std::abs(span_a - span_b) > options.inlier_distance) continue;
+    if (span_a < min_span || std::abs(span_a - span_b) > radius) continue;
     const Pose2D pose = fromTwoPairs(c0, c1);
-    const std::size_t inliers = countInliers(all, pose, options.inlier_distance);
+    const std::size_t inliers = countInliers(all, pose, radius);
     if (inliers > best.inliers) best = {pose, inliers};
   }
   return best;
@@ -234,6 +266,21 @@ std::pair<Pose2D, Eigen::Matrix3d> robustFit(const std::vector<Correspondence>& 
   return {pose, variance * information.inverse()};
 }
 
+/// The standard deviation of the matched map scans across their main direction: near zero
+/// when they lie along one corridor.
+double narrowestSpread(const std::vector<Correspondence>& pairs)
+{
+  if (pairs.size() < 2) return 0.0;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const Correspondence& c : pairs) mean += c.from;
+  mean /= static_cast<double>(pairs.size());
+  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+  for (const Correspondence& c : pairs) scatter += (c.from - mean) * (c.from - mean).transpose();
+  scatter /= static_cast<double>(pairs.size());
+  return std::sqrt(
+      std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(scatter).eigenvalues()(0)));
+}
+
 /// The pairs that vote for a pose, one per map scan.
 std::vector<Correspondence> inliersOf(const std::vector<Correspondence>& all, const Pose2D& pose,
                                       double radius)
@@ -257,20 +304,43 @@ PairAlignment alignPair(const GridWifiMap& parent, const GridWifiMap& map,
                                               ? correspondencesFromEngine(parent, map)
                                               : findCorrespondences(parent, map, options, rng);
   result.correspondences = all.size();
-  const RansacResult consensus = ransac(all, options, rng);
+  const double radius = options.inlier_distance > 0.0
+                            ? options.inlier_distance
+                            : std::clamp(options.inlier_scale * selfPositioningError(parent, rng),
+                                         options.min_inlier_distance, options.max_inlier_distance);
+  result.inlier_distance = radius;
+  const RansacResult consensus = ransac(all, options, radius, rng);
   result.inliers = consensus.inliers;
   if (consensus.inliers < options.min_inliers)
   {
     result.reason = "no common ground: " + std::to_string(consensus.inliers) +
                     " consistent scan matches (at least " + std::to_string(options.min_inliers) +
                     " needed) of " + std::to_string(all.size());
+    detail::alignOnSharedPlace(result, parent, map, all, radius, options, refine);
     return result;
   }
-  const auto [pose, covariance] = robustFit(inliersOf(all, consensus.pose, options.inlier_distance),
-                                            consensus.pose, 0.5 * options.inlier_distance);
+  const auto [pose, covariance] =
+      robustFit(inliersOf(all, consensus.pose, radius), consensus.pose, 0.5 * radius);
   result.pose = pose;
   result.covariance = covariance;
-  result.inliers = countInliers(all, pose, options.inlier_distance);
+  result.inliers = countInliers(all, pose, radius);
+  const std::vector<Correspondence> inliers = inliersOf(all, pose, radius);
+  if (refine && narrowestSpread(inliers) < options.min_spread)
+  {
+    // Matches along one corridor fix the heading poorly: ask the grids, as for one place.
+    PairAlignment on_grids = result;
+    detail::alignOnSharedPlace(on_grids, parent, map, inliers, radius, options, refine);
+    if (on_grids.aligned) return on_grids;
+  }
+  if (refine)
+    if (const std::optional<GridMatch> refined = refine(parent.name, map.name, result.pose))
+    {
+      result.pose = refined->pose;
+      result.refined = true;
+    }
+  const detail::SignalConsistency consistency(parent, map, rng);
+  result.signal_agreement =
+      consistency.agreement(result.pose, options.consistency_distance, result.predicted_overlap);
   result.confidence = alignmentConfidence(result, map.scans.size(), options);
   if (result.confidence < options.min_confidence)
   {
@@ -279,12 +349,6 @@ PairAlignment alignPair(const GridWifiMap& parent, const GridWifiMap& map,
     return result;
   }
   result.aligned = true;
-  if (refine)
-    if (const std::optional<Pose2D> refined = refine(parent.name, map.name, result.pose))
-    {
-      result.pose = *refined;
-      result.refined = true;
-    }
   return result;
 }
 

@@ -73,9 +73,9 @@ std::vector<MapTransform> alignGridMaps(const std::vector<GridWifiMap>& maps,
   for (std::size_t i = 0; i < sorted.size(); ++i)
     for (std::size_t j = i + 1; j < sorted.size(); ++j) jobs.emplace_back(i, j);
   std::vector<PairAlignment> pairs(jobs.size());
-  // The refinement is the caller's and need not be thread-safe: run it after the pairs.
-  parallelFor(jobs.size(), [&](std::size_t k)
-              { pairs[k] = alignPair(*sorted[jobs[k].first], *sorted[jobs[k].second], options); });
+  parallelFor(
+      jobs.size(), [&](std::size_t k)
+      { pairs[k] = alignPair(*sorted[jobs[k].first], *sorted[jobs[k].second], options, refine); });
 
   // Prim's algorithm on confidence: the tree grows from the root by the most confident pair
   // joining a map in the tree to one outside it.
@@ -98,10 +98,7 @@ std::vector<MapTransform> alignGridMaps(const std::vector<GridWifiMap>& maps,
       }
     }
     if (!best) break;
-    PairAlignment edge = best_reversed ? reversed(*best) : *best;
-    if (refine)
-      if (const std::optional<Pose2D> refined = refine(edge.parent, edge.map, edge.pose))
-        edge.pose = *refined;
+    const PairAlignment edge = best_reversed ? reversed(*best) : *best;
     in_tree.insert(edge.map);
     out.push_back({edge.map, edge.parent, edge.pose, edge.confidence, edge.covariance});
     grown = true;

@@ -6,6 +6,8 @@
 #include <mrpt/slam/CICP.h>
 
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 namespace wifi_map_merge
 {
@@ -25,6 +27,52 @@ mrpt::maps::CSimplePointsMap occupiedPoints(const OccupancyGrid& grid)
         points.insertPoint(static_cast<float>(p.x()), static_cast<float>(p.y()), 0.0f);
       }
   return points;
+}
+
+/// Where both grids know the ground, how much they agree: the share of the map's occupied
+/// cells, put into the parent's frame by `pose`, that land on a known cell of the parent and
+/// within two cells of one of its walls. MRPT's ICP goodness counts every cell of the map, so
+/// a map that covers ground the parent never saw scores low even when placed right, and a
+/// self-similar building (a row of equal rooms) scores high when folded onto itself.
+struct Agreement
+{
+  std::size_t known = 0;
+  double share = 0.0;
+};
+
+Agreement agreementOnKnownGround(const OccupancyGrid& parent,
+                                 const mrpt::maps::CSimplePointsMap& map, const Pose2D& pose)
+{
+  // The parent's walls dilated by two cells, and its known cells, by cell index.
+  std::vector<std::uint8_t> near_wall(parent.cells.size(), 0);
+  for (int row = 0; row < parent.height; ++row)
+    for (int col = 0; col < parent.width; ++col)
+      if (parent.at(col, row) >= 100.0 * kOccupiedThresh)
+        for (int dr = -2; dr <= 2; ++dr)
+          for (int dc = -2; dc <= 2; ++dc)
+          {
+            const int r = row + dr, c = col + dc;
+            if (r >= 0 && c >= 0 && r < parent.height && c < parent.width)
+              near_wall[static_cast<std::size_t>(r) * parent.width + c] = 1;
+          }
+  const Pose2D to_cells =
+      compose(inverse(Pose2D{parent.origin.x(), parent.origin.y(), parent.origin_yaw}), pose);
+  Agreement agreement;
+  std::size_t matched = 0;
+  for (std::size_t i = 0; i < map.size(); ++i)
+  {
+    float x = 0.0f, y = 0.0f, z = 0.0f;
+    map.getPoint(i, x, y, z);
+    const Eigen::Vector2d p = to_cells.apply({x, y}) / parent.resolution;
+    const int col = static_cast<int>(std::floor(p.x())), row = static_cast<int>(std::floor(p.y()));
+    if (col < 0 || row < 0 || col >= parent.width || row >= parent.height) continue;
+    const std::size_t cell = static_cast<std::size_t>(row) * parent.width + col;
+    if (parent.cells[cell] < 0 && !near_wall[cell]) continue;
+    ++agreement.known;
+    matched += near_wall[cell];
+  }
+  agreement.share = agreement.known ? static_cast<double>(matched) / agreement.known : 0.0;
+  return agreement;
 }
 
 struct IcpResult
@@ -55,8 +103,8 @@ IcpResult runIcp(const mrpt::maps::CSimplePointsMap& parent,
 }
 }  // namespace
 
-std::optional<Pose2D> refineOnGrids(const OccupancyGrid& parent, const OccupancyGrid& map,
-                                    const Pose2D& initial, const GridRefinementOptions& options)
+std::optional<GridMatch> refineOnGrids(const OccupancyGrid& parent, const OccupancyGrid& map,
+                                       const Pose2D& initial, const GridRefinementOptions& options)
 {
   if (!parent.check().empty() || !map.check().empty()) return std::nullopt;
   const mrpt::maps::CSimplePointsMap parent_points = occupiedPoints(parent);
@@ -78,10 +126,13 @@ std::optional<Pose2D> refineOnGrids(const OccupancyGrid& parent, const Occupancy
       if (r.goodness > best.goodness) best = r;
     }
   const double moved = std::hypot(best.pose.x - initial.x, best.pose.y - initial.y);
-  if (best.goodness < options.min_goodness || moved > options.max_correction ||
+  if (moved > options.max_correction ||
       std::abs(wrapAngle(best.pose.yaw - initial.yaw)) > options.max_rotation)
     return std::nullopt;
-  return best.pose;
+  const Agreement agreement = agreementOnKnownGround(parent, map_points, best.pose);
+  if (agreement.known < options.min_points || agreement.share < options.min_goodness)
+    return std::nullopt;
+  return GridMatch{best.pose, agreement.share};
 }
 
 }  // namespace grid_mapper

@@ -20,6 +20,7 @@ GridAlignmentOptions alignmentOptionsFrom(const OptionParser& options)
   GridAlignmentOptions o;
   o.neighbours = static_cast<int>(options.getInt("align-neighbours", o.neighbours));
   o.inlier_distance = options.getDouble("align-inlier", o.inlier_distance);
+  o.inlier_scale = options.getDouble("align-inlier-scale", o.inlier_scale);
   o.min_sample_span = options.getDouble("align-min-span", o.min_sample_span);
   o.min_inliers = static_cast<std::size_t>(
       options.getInt("align-min-inliers", static_cast<long>(o.min_inliers)));
@@ -30,7 +31,10 @@ GridAlignmentOptions alignmentOptionsFrom(const OptionParser& options)
   o.ransac_iterations = static_cast<int>(options.getInt("align-iterations", o.ransac_iterations));
   o.seed = static_cast<std::uint64_t>(options.getInt("seed", static_cast<long>(o.seed)));
   if (o.neighbours < 1) throw std::invalid_argument("option --align-neighbours must be >= 1");
-  if (!(o.inlier_distance > 0.0)) throw std::invalid_argument("option --align-inlier must be > 0");
+  if (!(o.inlier_distance >= 0.0))
+    throw std::invalid_argument("option --align-inlier must be >= 0");
+  if (!(o.inlier_scale > 0.0))
+    throw std::invalid_argument("option --align-inlier-scale must be > 0");
   if (!(o.min_sample_span >= 0.0)) throw std::invalid_argument("option --align-min-span must be >= 0");
   if (o.min_inliers < 3) throw std::invalid_argument("option --align-min-inliers must be >= 3");
   if (o.min_confidence < 0.0 || o.min_confidence > 1.0)
@@ -46,7 +50,9 @@ GridAlignmentOptions alignmentOptionsFrom(const OptionParser& options)
 
 std::string alignmentOptionsUsage()
 {
-  return "[--root NAME] [--no-grid-refine] [--align-neighbours N] [--align-inlier M] [--align-min-span M] "
+  return "[--root NAME] [--no-grid-refine] [--align-neighbours N] [--align-inlier M] "
+         "[--align-inlier-scale F] "
+         "[--align-min-span M] "
          "[--align-min-inliers N] [--align-min-confidence C] [--align-same-radius M] "
          "[--align-same-quantile Q] [--align-signal-matches] [--align-iterations N] [--seed N]";
 }
@@ -70,7 +76,9 @@ void printTransforms(const std::vector<MapTransform>& transforms,
 {
   for (const PairAlignment& p : pairs)
     std::cerr << "pair '" << p.parent << "' <- '" << p.map << "': " << p.correspondences
-              << " signal matches, " << p.inliers << " consistent"
+              << " signal matches, " << p.inliers << " consistent within " << p.inlier_distance
+              << " m, signals agree on " << p.signal_agreement << " of " << p.predicted_overlap
+              << " scans put together"
               << (p.aligned ? ", confidence " + std::to_string(p.confidence) : "; " + p.reason)
               << "\n";
   for (const MapTransform& t : transforms)

@@ -4,6 +4,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <mutex>
 
 #include "wifi_map_merge/grid_mapper/grid_refinement.h"
 #include "wifi_map_merge/tools/grid_alignment_tool.h"
@@ -16,10 +17,14 @@ namespace
 {
 GridRefinement refinementOnDatasetGrids(const std::string& dataset_directory)
 {
-  // Grids are read once, when a pair first needs them; a missing grid leaves the WiFi estimate.
+  // Grids are read once, when a pair first needs them (pairs run in parallel, hence the lock;
+  // a map's entries never move once made); a missing grid leaves the WiFi estimate.
   auto grids = std::make_shared<std::map<std::string, std::optional<OccupancyGrid>>>();
-  const auto gridOf = [grids, dataset_directory](const std::string& name) -> const OccupancyGrid*
+  auto lock = std::make_shared<std::mutex>();
+  const auto gridOf = [grids, lock,
+                       dataset_directory](const std::string& name) -> const OccupancyGrid*
   {
+    const std::lock_guard<std::mutex> guard(*lock);
     auto it = grids->find(name);
     if (it == grids->end())
     {
@@ -41,7 +46,7 @@ GridRefinement refinementOnDatasetGrids(const std::string& dataset_directory)
     return it->second ? &*it->second : nullptr;
   };
   return [gridOf](const std::string& parent, const std::string& map,
-                  const Pose2D& initial) -> std::optional<Pose2D>
+                  const Pose2D& initial) -> std::optional<GridMatch>
   {
     const OccupancyGrid* a = gridOf(parent);
     const OccupancyGrid* b = gridOf(map);

@@ -2,6 +2,7 @@
 // true frames are known: overlapping maps recover the transform, disjoint ones get none.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <fstream>
 
 #include "../test_support.h"
@@ -96,18 +97,49 @@ TEST(GridAlignment, RefinementIsAppliedAlongTheTree)
   const Pose2D truth{2.0, 3.0, 0.3};
   const GridWifiMap a = radio.gridMap("a", 0.0, 26.0, 0.0, 16.0);
   const GridWifiMap b = inFrame(radio.gridMap("b", 14.0, 40.0, 0.0, 16.0), truth);
-  int calls = 0;
+  std::atomic<int> calls{0};
   const GridRefinement exact = [&](const std::string& parent, const std::string& map, const Pose2D&)
   {
     ++calls;
     EXPECT_EQ(parent, "a");
     EXPECT_EQ(map, "b");
-    return std::optional<Pose2D>(truth);
+    return std::optional<GridMatch>(GridMatch{truth, 0.9});
   };
   const std::vector<MapTransform> rows = alignGridMaps({a, b}, GridAlignmentOptions{}, "a", exact);
   EXPECT_EQ(calls, 1);
   ASSERT_TRUE(rows.at(0).aligned());
   expectNear(rows[0].pose, truth, 1e-12, 1e-12);
+}
+
+TEST(GridAlignment, SharedPlaceTooSmallForAHeadingTakesTheGridsBestHeading)
+{
+  // The maps share one spot, about (20, 7): b's three rows of scans start where a's end.
+  test::SyntheticRadio radio(0.0, 40.0, 0.0, 16.0, 8.0, 3);
+  const Pose2D truth{4.0, -6.0, 1.2};
+  const GridWifiMap a = radio.gridMap("a", 0.0, 20.0, 0.0, 16.0);
+  const GridWifiMap b = inFrame(radio.gridMap("b", 20.0, 40.0, 6.0, 8.0), truth);
+  GridAlignmentOptions options;
+  options.min_inliers = 4;
+  // A grid score that peaks at the true heading and is flat elsewhere: the search must pick it
+  // from the candidates, and the refusal must follow when the peak is not clear.
+  for (const double peak : {0.8, 0.25})
+  {
+    const GridRefinement grids = [&](const std::string&, const std::string&, const Pose2D& start)
+    {
+      const bool near_truth = std::abs(wrapAngle(start.yaw - truth.yaw)) < M_PI / 12.0;
+      return std::optional<GridMatch>(
+          GridMatch{near_truth ? truth : start, near_truth ? peak : 0.2});
+    };
+    const PairAlignment pair = alignPair(a, b, options, grids);
+    EXPECT_LT(pair.inliers, options.min_inliers) << "RANSAC found a heading: not the case tested";
+    if (peak > 0.5)
+    {
+      ASSERT_TRUE(pair.aligned) << pair.reason;
+      expectNear(pair.pose, truth, 1e-9, 1e-9);
+    }
+    else
+      EXPECT_FALSE(pair.aligned) << "a flat grid score must not give a heading";
+  }
 }
 
 TEST(TransformsCsv, RoundTripAndBadInputNamesTheLine)

@@ -40,11 +40,12 @@ TEST(GridRefinement, IcpPullsARoughEstimateOntoTheWalls)
   const Pose2D truth{1.5, -2.0, 0.4};
   const OccupancyGrid parent = roomSeenFrom({}), map = roomSeenFrom(truth);
   const Pose2D rough{truth.x + 0.8, truth.y - 0.6, truth.yaw + 0.05};
-  const std::optional<Pose2D> refined = refineOnGrids(parent, map, rough);
+  const std::optional<GridMatch> refined = refineOnGrids(parent, map, rough);
   ASSERT_TRUE(refined.has_value());
-  EXPECT_NEAR(refined->x, truth.x, 0.1);
-  EXPECT_NEAR(refined->y, truth.y, 0.1);
-  EXPECT_NEAR(wrapAngle(refined->yaw - truth.yaw), 0.0, 0.02);
+  EXPECT_NEAR(refined->pose.x, truth.x, 0.1);
+  EXPECT_NEAR(refined->pose.y, truth.y, 0.1);
+  EXPECT_NEAR(wrapAngle(refined->pose.yaw - truth.yaw), 0.0, 0.02);
+  EXPECT_GT(refined->score, 0.9);  // the same room: nearly every wall cell matches
 }
 
 TEST(GridRefinement, RefusesGridsWithoutWalls)

@@ -32,7 +32,12 @@ struct GridAlignmentOptions
   double same_place_radius = 1.0;  ///< metres
   double same_place_quantile = 0.9;
   int ransac_iterations = 2000;
-  double inlier_distance = 5.0;  ///< metres: a correspondence's residual to count as inlier
+  /// Metres: a correspondence's residual to count as an inlier; 0: inlier_scale times the
+  /// parent's own WiFi positioning error, within [min_inlier_distance, max_inlier_distance].
+  double inlier_distance = 0.0;
+  double inlier_scale = 2.5;
+  double min_inlier_distance = 3.0;
+  double max_inlier_distance = 10.0;
   double min_sample_span = 4.0;  ///< metres between a RANSAC sample's two scans (for a heading)
   std::size_t min_inliers = 12;  ///< fewer consistent correspondences: no common ground
   double min_confidence = 0.5;   ///< below: no common ground, never published
@@ -40,6 +45,16 @@ struct GridAlignmentOptions
   double confidence_bias = -6.0;
   double confidence_log_inliers = 1.5;
   double confidence_share = 4.0;
+  /// Where the shared ground is too small for a heading (RANSAC finds no pair of matches far
+  /// enough apart) and grids exist: this many headings tried on the grids around the shared
+  /// place, the best kept when its score is this many times any other pose's.
+  int heading_candidates = 12;
+  /// Metres: matches whose spread across their main direction is smaller (one corridor) take
+  /// their heading from the grids too, when they exist.
+  double min_spread = 1.5;
+  double heading_score_ratio = 1.3;
+  /// Metres: a map scan this close to a parent scan under a candidate pose should hear alike.
+  double consistency_distance = 1.5;
   std::uint64_t seed = 1;
 };
 
@@ -54,6 +69,11 @@ struct PairAlignment
   double confidence = 0.0;                                ///< in [0, 1]
   std::size_t correspondences = 0;                        ///< putative, before the fit
   std::size_t inliers = 0;
+  double inlier_distance = 0.0;  ///< metres: the inlier radius used
+  /// Of the map's scans the pose puts next to a parent scan (predicted_overlap of a sample of
+  /// at most 300), the share that hear alike there.
+  double signal_agreement = 0.0;
+  std::size_t predicted_overlap = 0;
   bool refined = false;  ///< the grid refinement accepted and moved the pose
   std::string reason;    ///< when not aligned: what was missing ("no common ground: ...")
 };
@@ -69,11 +89,18 @@ struct MapTransform
   bool aligned() const { return !parent.empty(); }
 };
 
+/// A pose of one map's frame in another's found on their occupancy grids.
+struct GridMatch
+{
+  Pose2D pose;
+  double score = 0.0;  ///< in [0, 1]: the share of the map's occupied cells that matched
+};
+
 /// Moves an estimate of `map` in `parent` onto the occupancy grids (for example MRPT's ICP);
-/// returns nothing when the grids are missing or do not confirm it.
-using GridRefinement =
-    std::function<std::optional<Pose2D>(const std::string& parent, const std::string& map,
-                                        const Pose2D& initial)>;
+/// returns nothing when the grids are missing or do not confirm it. Called from several
+/// threads at once.
+using GridRefinement = std::function<std::optional<GridMatch>(
+    const std::string& parent, const std::string& map, const Pose2D& initial)>;
 
 /// The confidence of a fitted pair: how likely its transform is right, from how many of the
 /// map's scans (of `map_scans`) agree with it.

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <optional>
 
+#include "wifi_map_merge/core/grid_alignment.h"
 #include "wifi_map_merge/core/occupancy_grid.h"
 #include "wifi_map_merge/core/pose2.h"
 
@@ -24,11 +25,12 @@ struct GridRefinementOptions
   std::size_t min_points = 30;   ///< occupied cells each grid needs
 };
 
-/// The pose of `map`'s frame in `parent`'s, refined from `initial`; nothing when either grid
-/// has too few occupied cells, ICP does not converge, or it moves further than allowed.
-std::optional<Pose2D> refineOnGrids(const OccupancyGrid& parent, const OccupancyGrid& map,
-                                    const Pose2D& initial,
-                                    const GridRefinementOptions& options = {});
+/// The pose of `map`'s frame in `parent`'s, refined from `initial`, scored by how well the
+/// walls agree where both grids know the ground; nothing when either grid has too few walls,
+/// too little common ground, agrees less than min_goodness, or ICP moved too far.
+std::optional<GridMatch> refineOnGrids(const OccupancyGrid& parent, const OccupancyGrid& map,
+                                       const Pose2D& initial,
+                                       const GridRefinementOptions& options = {});
 
 }  // namespace grid_mapper
 }  // namespace wifi_map_merge

@@ -1,0 +1,60 @@
+// Private to the grid alignment (src/core/grid_alignment*.cpp): the correspondence, the
+// same-place calibration and the search for a heading on the grids at a small shared place.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <random>
+#include <vector>
+
+#include "wifi_map_merge/core/grid_alignment.h"
+#include "wifi_map_merge/core/signal_index.h"
+
+namespace wifi_map_merge
+{
+namespace detail
+{
+/// A scan of `map` at `from` whose signal resembles a scan of `parent` at `to`.
+struct Correspondence
+{
+  Eigen::Vector2d from;  ///< map's frame
+  Eigen::Vector2d to;    ///< parent's frame
+  std::size_t scan = 0;  ///< the map scan it came from (one vote per scan)
+  double weight = 1.0;
+};
+
+/// Squared signal distances between scans of one map taken within `radius` of each other:
+/// what "the same place" looks like in signal space, in this map's own log.
+std::vector<float> samePlaceDistances(const GridWifiMap& map, const SignalIndex& index,
+                                      double radius, std::size_t max_anchors, std::mt19937_64& rng);
+
+float quantile(std::vector<float> values, double q);
+
+/// Whether a pose keeps the two WiFi logs consistent: the map's scans that it puts next to a
+/// parent scan should hear alike there. A self-similar building folded onto itself by the
+/// grids puts scans next to parent scans that hear differently.
+class SignalConsistency
+{
+ public:
+  SignalConsistency(const GridWifiMap& parent, const GridWifiMap& map, std::mt19937_64& rng);
+  /// The share of the sampled map scans put within `near` metres of a parent scan whose signal
+  /// is within the parent's same-place distance of one of those; `predicted` receives how
+  /// many were put next to one.
+  double agreement(const Pose2D& pose, double near, std::size_t& predicted) const;
+
+ private:
+  const GridWifiMap& parent_;
+  std::vector<Eigen::Vector2d> positions_;     ///< the sampled map scans, map's frame
+  std::vector<std::vector<float>> distances_;  ///< per sampled scan: to every parent scan
+  float threshold_ = 0.0f;
+};
+
+/// A pair whose shared ground is too small for RANSAC's heading: the heading from the grids
+/// (`refine`) at the shared place, kept when the WiFi logs agree with it and no other pose
+/// scores nearly as well. Fills `result` when it succeeds.
+void alignOnSharedPlace(PairAlignment& result, const GridWifiMap& parent, const GridWifiMap& map,
+                        const std::vector<Correspondence>& all, double radius,
+                        const GridAlignmentOptions& options, const GridRefinement& refine);
+
+}  // namespace detail
+}  // namespace wifi_map_merge
