@@ -5,14 +5,28 @@ find_package(mrpt-maps REQUIRED)
 find_package(mrpt-obs REQUIRED)
 find_package(mrpt-ros1bridge REQUIRED)
 
-# ROS-free: the WiFi log and the scan checks (no MRPT either), and the SLAM core (MRPT).
-add_library(wmm_grid_mapper_core
+# ROS-free and MRPT-free: the scan checks and the WiFi log (also wifi_logger's, see
+# cmake/wifi_logger.cmake).
+add_library(wmm_wifi_log
   src/grid_mapper/scan_checks.cpp
-  src/grid_mapper/wifi_log.cpp
-  src/grid_mapper/grid_mapper.cpp)
+  src/grid_mapper/wifi_log.cpp)
+target_include_directories(wmm_wifi_log PUBLIC include)
+target_link_libraries(wmm_wifi_log PUBLIC wmm_core)
+set_target_properties(wmm_wifi_log PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# ROS-free: the SLAM core (MRPT).
+add_library(wmm_grid_mapper_core src/grid_mapper/grid_mapper.cpp)
 target_include_directories(wmm_grid_mapper_core PUBLIC include)
-target_link_libraries(wmm_grid_mapper_core PUBLIC wmm_core mrpt::slam mrpt::maps mrpt::obs)
+target_link_libraries(wmm_grid_mapper_core PUBLIC wmm_wifi_log mrpt::slam mrpt::maps mrpt::obs)
 set_target_properties(wmm_grid_mapper_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# ROS messages, no MRPT: WiFi maps and occupancy grids to and from the ROS-free types.
+add_library(wmm_wifi_msgs src/grid_mapper/wifi_msgs.cpp)
+target_include_directories(wmm_wifi_msgs PUBLIC include)
+target_include_directories(wmm_wifi_msgs SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_link_libraries(wmm_wifi_msgs PUBLIC wmm_wifi_log ${catkin_LIBRARIES})
+add_dependencies(wmm_wifi_msgs ${PROJECT_NAME}_generate_messages_cpp)
+set_target_properties(wmm_wifi_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # ROS-aware: conversions, map files, the message pipeline shared by the node and `wmm slam`,
 # and the glue class.
@@ -23,7 +37,7 @@ add_library(wmm_grid_mapper
   src/grid_mapper/grid_mapper_ros.cpp)
 target_include_directories(wmm_grid_mapper PUBLIC include)
 target_include_directories(wmm_grid_mapper SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
-target_link_libraries(wmm_grid_mapper PUBLIC wmm_grid_mapper_core mrpt::ros1bridge ${catkin_LIBRARIES})
+target_link_libraries(wmm_grid_mapper PUBLIC wmm_grid_mapper_core wmm_wifi_msgs mrpt::ros1bridge ${catkin_LIBRARIES})
 add_dependencies(wmm_grid_mapper ${PROJECT_NAME}_generate_messages_cpp)
 set_target_properties(wmm_grid_mapper PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -37,7 +51,7 @@ target_link_libraries(wmm_grid_mapper_nodelet wmm_grid_mapper)
 target_link_libraries(wmm wmm_grid_mapper)
 add_dependencies(wmm ${PROJECT_NAME}_generate_messages_cpp)
 
-install(TARGETS wmm_grid_mapper_core wmm_grid_mapper wmm_grid_mapper_nodelet grid_mapper
+install(TARGETS wmm_wifi_log wmm_grid_mapper_core wmm_wifi_msgs wmm_grid_mapper wmm_grid_mapper_nodelet grid_mapper
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -53,6 +67,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(wmm_grid_mapper_test test/test_main.cpp
     test/grid_mapper/test_pose_interpolation.cpp
     test/grid_mapper/test_scan_checks.cpp
+    test/grid_mapper/test_map_files.cpp
     test/grid_mapper/test_pipeline.cpp
     test/grid_mapper/test_slam_command.cpp
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})

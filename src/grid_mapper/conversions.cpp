@@ -69,31 +69,6 @@ std::shared_ptr<mrpt::obs::CObservation2DRangeScan> toMrptScan(
   return obs;
 }
 
-std::vector<AccessPointReading> toReadings(const WifiScan& scan)
-{
-  std::vector<AccessPointReading> readings;
-  readings.reserve(scan.access_points.size());
-  for (const auto& ap : scan.access_points)
-    readings.push_back({ap.bssid, ap.ssid, ap.frequency, static_cast<double>(ap.rssi)});
-  return readings;
-}
-
-std::vector<WifiAccessPoint> toAccessPointMsgs(const std::vector<AccessPointReading>& readings)
-{
-  std::vector<WifiAccessPoint> msgs;
-  msgs.reserve(readings.size());
-  for (const AccessPointReading& reading : readings)
-  {
-    WifiAccessPoint msg;
-    msg.bssid = reading.bssid;
-    msg.ssid = reading.ssid;
-    msg.frequency = reading.frequency;
-    msg.rssi = static_cast<float>(reading.rssi);
-    msgs.push_back(std::move(msg));
-  }
-  return msgs;
-}
-
 nav_msgs::OccupancyGrid toOccupancyGridMsg(const mrpt::maps::COccupancyGridMap2D& grid,
                                            const std::string& frame_id, const ros::Time& stamp)
 {
@@ -102,35 +77,6 @@ nav_msgs::OccupancyGrid toOccupancyGridMsg(const mrpt::maps::COccupancyGridMap2D
   header.stamp = stamp;
   nav_msgs::OccupancyGrid msg;
   mrpt::ros1bridge::toROS(grid, msg, header);
-  return msg;
-}
-
-WifiMap toWifiMapMsg(const WifiLog::Snapshot& snapshot, const WifiLog& log,
-                     const std::string& frame_id, const ros::Time& stamp)
-{
-  WifiMap msg;
-  msg.header.frame_id = frame_id;
-  msg.header.stamp = stamp;
-  msg.map_name = snapshot.map.name;
-  for (std::size_t i = 0; i < snapshot.map.scans.size(); ++i)
-  {
-    const GridScan& placed = snapshot.map.scans[i];
-    const WifiScanRecord& record = log.scans()[snapshot.scan_index[i]];
-    LocatedWifiScan located;
-    located.stamp.fromSec(placed.stamp);
-    located.x = placed.position.x();
-    located.y = placed.position.y();
-    located.cluster = static_cast<std::uint32_t>(snapshot.cluster_of[i]);
-    located.access_points = toAccessPointMsgs(record.access_points);
-    msg.scans.push_back(std::move(located));
-  }
-  for (const auto& cluster : snapshot.clusters)
-  {
-    geometry_msgs::Point centroid;
-    centroid.x = cluster.centroid.x();
-    centroid.y = cluster.centroid.y();
-    msg.cluster_centroids.push_back(centroid);
-  }
   return msg;
 }
 

@@ -21,17 +21,6 @@ std::string defaultOutputDirectory(const std::string& map_name)
   return (base / "wifi_map_merge" / ("grid_" + map_name)).string();
 }
 
-/// Same scans at the same positions and the same clusters: nothing new for the merger.
-bool sameContent(const WifiMap& a, const WifiMap& b)
-{
-  if (a.scans.size() != b.scans.size() || a.cluster_centroids != b.cluster_centroids) return false;
-  for (std::size_t i = 0; i < a.scans.size(); ++i)
-    if (a.scans[i].stamp != b.scans[i].stamp || a.scans[i].x != b.scans[i].x ||
-        a.scans[i].y != b.scans[i].y || a.scans[i].cluster != b.scans[i].cluster)
-      return false;
-  return true;
-}
-
 void requirePositive(double value, const std::string& name)
 {
   if (!(value > 0.0)) throw std::invalid_argument("parameter ~" + name + " must be > 0");
@@ -169,7 +158,7 @@ void GridMapperRos::onWifiMapTimer(const ros::TimerEvent&)
   pipeline_->refreshKeyframes();
   // Republished whenever a scan was added or a SLAM correction moved one, not otherwise.
   WifiMap msg = pipeline_->wifiMapMsg(ros::Time::now(), false);
-  if (published_wifi_map_ && sameContent(msg, *published_wifi_map_)) return;
+  if (published_wifi_map_ && sameWifiMapContent(msg, *published_wifi_map_)) return;
   wifi_map_pub_.publish(msg);
   published_wifi_map_ = std::move(msg);
 }

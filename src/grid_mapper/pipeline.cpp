@@ -383,7 +383,7 @@ void GridMapperPipeline::save(const std::string& directory)
   namespace fs = std::filesystem;
   refreshKeyframes();
   fs::create_directories(directory);
-  writeMapFiles(occupancyGrid(ros::Time(latest_stamp_)), directory);
+  writeMapFiles(occupancyGrid(ros::Time(latest_stamp_)), directory, params_.map_name);
   const WifiLog::Snapshot snapshot = wifiSnapshot(true);
   for (const auto& why : snapshot.unplaced)
     log_.report(Severity::kWarning, "wifi.unplaced", latest_stamp_,

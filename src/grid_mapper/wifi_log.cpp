@@ -131,15 +131,16 @@ ScanPlacement WifiLog::poseAt(double stamp, bool final_pose) const
   return placement;
 }
 
-WifiLog::Snapshot WifiLog::snapshot(const std::string& name, bool final_pose) const
+WifiSnapshot placeScans(const std::vector<WifiScanRecord>& scans, const std::string& name,
+                        const std::function<ScanPlacement(std::size_t)>& place,
+                        const ClusteringParams& clustering)
 {
-  Snapshot snap;
+  WifiSnapshot snap;
   snap.map.name = name;
-  std::vector<Eigen::Vector2d> positions;
-  for (std::size_t i = 0; i < scans_.size(); ++i)
+  for (std::size_t i = 0; i < scans.size(); ++i)
   {
-    const WifiScanRecord& scan = scans_[i];
-    const ScanPlacement placement = poseAt(scan.stamp, final_pose);
+    const WifiScanRecord& scan = scans[i];
+    const ScanPlacement placement = place(i);
     if (placement.state == ScanPlacement::State::kPending)
     {
       ++snap.pending;
@@ -154,18 +155,31 @@ WifiLog::Snapshot WifiLog::snapshot(const std::string& name, bool final_pose) co
     grid_scan.stamp = scan.stamp;
     grid_scan.position = Eigen::Vector2d(placement.pose.x, placement.pose.y);
     for (const auto& ap : scan.access_points) grid_scan.readings.push_back({ap.bssid, ap.rssi});
-    positions.push_back(grid_scan.position);
     snap.map.scans.push_back(std::move(grid_scan));
     snap.scan_index.push_back(i);
   }
-  snap.cluster_of.assign(positions.size(), 0);
-  if (!positions.empty())
-  {
-    snap.clusters = binarySplitClustering(positions, params_.clustering);
-    for (std::size_t c = 0; c < snap.clusters.size(); ++c)
-      for (const std::size_t member : snap.clusters[c].members) snap.cluster_of[member] = c;
-  }
+  clusterPositions(snap, clustering);
   return snap;
+}
+
+void clusterPositions(WifiSnapshot& snap, const ClusteringParams& clustering)
+{
+  std::vector<Eigen::Vector2d> positions;
+  positions.reserve(snap.map.scans.size());
+  for (const GridScan& scan : snap.map.scans) positions.push_back(scan.position);
+  snap.clusters.clear();
+  snap.cluster_of.assign(positions.size(), 0);
+  if (positions.empty()) return;
+  snap.clusters = binarySplitClustering(positions, clustering);
+  for (std::size_t c = 0; c < snap.clusters.size(); ++c)
+    for (const std::size_t member : snap.clusters[c].members) snap.cluster_of[member] = c;
+}
+
+WifiLog::Snapshot WifiLog::snapshot(const std::string& name, bool final_pose) const
+{
+  return placeScans(
+      scans_, name, [&](std::size_t i) { return poseAt(scans_[i].stamp, final_pose); },
+      params_.clustering);
 }
 
 void WifiLog::writeCsv(const std::string& path, const std::string& name, bool final_pose) const

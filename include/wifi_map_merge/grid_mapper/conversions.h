@@ -1,4 +1,5 @@
-// Free conversion functions between ROS messages and the grid mapper's types.
+// Free conversion functions between ROS messages and the grid mapper's MRPT types; the WiFi
+// and grid messages' own conversions (no MRPT) are in wifi_msgs.h.
 #pragma once
 
 #include <geometry_msgs/Transform.h>
@@ -9,11 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "wifi_map_merge/WifiMap.h"
-#include "wifi_map_merge/WifiScan.h"
 #include "wifi_map_merge/grid_mapper/pose2d.h"
 #include "wifi_map_merge/grid_mapper/scan_checks.h"
-#include "wifi_map_merge/grid_mapper/wifi_log.h"
+#include "wifi_map_merge/grid_mapper/wifi_msgs.h"
 
 namespace mrpt::maps
 {
@@ -35,17 +34,9 @@ LaserScanGeometry geometryOf(const sensor_msgs::LaserScan& scan);
 std::shared_ptr<mrpt::obs::CObservation2DRangeScan> toMrptScan(
     const sensor_msgs::LaserScan& scan, const geometry_msgs::Transform& sensor_pose);
 
-std::vector<AccessPointReading> toReadings(const WifiScan& scan);
-/// The inverse of toReadings.
-std::vector<WifiAccessPoint> toAccessPointMsgs(const std::vector<AccessPointReading>& readings);
-
 /// The occupancy grid through mrpt::ros1bridge::toROS.
 nav_msgs::OccupancyGrid toOccupancyGridMsg(const mrpt::maps::COccupancyGridMap2D& grid,
                                            const std::string& frame_id, const ros::Time& stamp);
-
-/// The WiFi map for the merger: every placed scan with its cluster, and the cluster centroids.
-WifiMap toWifiMapMsg(const WifiLog::Snapshot& snapshot, const WifiLog& log,
-                     const std::string& frame_id, const ros::Time& stamp);
 
 }  // namespace grid_mapper
 }  // namespace wifi_map_merge

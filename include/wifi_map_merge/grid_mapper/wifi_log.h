@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,27 @@ struct ScanPlacement
   std::string why;
 };
 
+/// The WiFi map of a robot at one moment: the placed scans and their position clusters.
+struct WifiSnapshot
+{
+  GridWifiMap map;                        ///< placed scans, in stamp order
+  std::vector<std::size_t> scan_index;    ///< index into the log's scans of each placed scan
+  std::vector<std::size_t> cluster_of;    ///< cluster of each placed scan
+  std::vector<PositionCluster> clusters;  ///< binarySplitClustering of the positions
+  std::size_t pending = 0;
+  std::vector<std::string> unplaced;  ///< one line per scan that cannot be placed
+};
+
+/// Places every scan with `place` (its index in `scans`) and clusters the placed positions:
+/// the one way every WiFi log of the package (grid_mapper's, wifi_logger's) builds its map.
+WifiSnapshot placeScans(const std::vector<WifiScanRecord>& scans, const std::string& name,
+                        const std::function<ScanPlacement(std::size_t)>& place,
+                        const ClusteringParams& clustering);
+
+/// Clusters the positions of snapshot.map.scans (binarySplitClustering) into
+/// snapshot.clusters and snapshot.cluster_of.
+void clusterPositions(WifiSnapshot& snapshot, const ClusteringParams& clustering);
+
 class WifiLog
 {
  public:
@@ -78,15 +100,7 @@ class WifiLog
   const std::vector<WifiScanRecord>& scans() const { return scans_; }
   const WifiLogParams& params() const { return params_; }
 
-  struct Snapshot
-  {
-    GridWifiMap map;                        ///< placed scans, in stamp order
-    std::vector<std::size_t> scan_index;    ///< index into scans() of each placed scan
-    std::vector<std::size_t> cluster_of;    ///< cluster of each placed scan
-    std::vector<PositionCluster> clusters;  ///< binarySplitClustering of the positions
-    std::size_t pending = 0;
-    std::vector<std::string> unplaced;  ///< one line per scan that cannot be placed
-  };
+  using Snapshot = WifiSnapshot;
   /// Places every scan with the current keyframe poses and clusters the placed positions.
   Snapshot snapshot(const std::string& name, bool final_pose = false) const;
 
