@@ -6,11 +6,13 @@
 int main(int argc, char** argv)
 {
   ros::init(argc, argv, "grid_mapper");
+  // Kept alive here: when the last NodeHandle goes, roscpp shuts the node down, and the error
+  // message of a failed start would be lost with rosconsole.
+  ros::NodeHandle nh, private_nh("~");
   std::unique_ptr<wifi_map_merge::grid_mapper::GridMapperRos> mapper;
   try
   {
-    mapper = std::make_unique<wifi_map_merge::grid_mapper::GridMapperRos>(ros::NodeHandle(),
-                                                                          ros::NodeHandle("~"));
+    mapper = std::make_unique<wifi_map_merge::grid_mapper::GridMapperRos>(nh, private_nh);
   }
   catch (const std::exception& error)
   {
