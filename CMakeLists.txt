@@ -58,7 +58,7 @@ target_link_libraries(wmm_engine wmm_core)
 
 # ---------------------------------------------------------------------------
 # Components around the engine; each owns one fragment under cmake/.
-set(WMM_COMPONENTS "sim;lcm;grid_mapper;appearance;merger" CACHE STRING
+set(WMM_COMPONENTS "sim;lcm;grid_mapper;wifi_logger;appearance;merger" CACHE STRING
   "components around the engine to build (cmake/<component>.cmake)")
 set(WMM_TOOLS_sim cmd_gen.cpp cmd_realdata.cpp cmd_simulate.cpp cmd_fig3.cpp)
 set(WMM_TOOLS_grid_mapper cmd_slam.cpp)

@@ -8,6 +8,15 @@
       </description>
     </class>
   </library>
+  <library path="lib/libwmm_wifi_logger_nodelet">
+    <class name="wifi_map_merge/WifiLoggerNodelet"
+           type="wifi_map_merge::wifi_logger::WifiLoggerNodelet" base_class_type="nodelet::Nodelet">
+      <description>
+        WiFi log of a robot running any SLAM: subscribes wifi and tf (map -> odom -> base_link of
+        whatever SLAM runs); publishes wifi_map (latched); serves save_map (wifi.csv).
+      </description>
+    </class>
+  </library>
   <library path="lib/libwmm_appearance_nodelet">
     <class name="wifi_map_merge/AppearanceMapperNodelet"
            type="wifi_map_merge::appearance::AppearanceMapperNodelet" base_class_type="nodelet::Nodelet">
