@@ -59,3 +59,17 @@ if(TARGET grid_mapper AND TARGET appearance_mapper AND TARGET merger_node)
     CASES "sim_dir:=/tmp/sim" "sim_dir:=/tmp/sim|headless:=true"
     DEPENDENCIES grid_mapper appearance_mapper merger_node)
 endif()
+
+if(TARGET wifi_logger AND TARGET wmm_wifi_logger_nodelet)
+  wmm_launch_checks(wifi_logger.launch
+    CASES defaults "nodelet:=true" "nodelet:=true|nodelet_manager:=robot_manager"
+          "wifi_scanner:=true" "use_sim_time:=true|ROS_NAMESPACE=robot1"
+          "nodelet:=true|ROS_NAMESPACE=robot1"
+    DEPENDENCIES wifi_logger wmm_wifi_logger_nodelet)
+endif()
+
+if(TARGET wifi_map_server)
+  wmm_launch_checks(wifi_map_server.launch
+    CASES "directory:=/tmp/grid_a" "directory:=/tmp/grid_a|map_name:=a|ROS_NAMESPACE=robot3"
+    DEPENDENCIES wifi_map_server)
+endif()

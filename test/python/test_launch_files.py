@@ -12,7 +12,7 @@ ROOT = os.path.realpath(os.path.join(os.path.dirname(os.path.abspath(__file__)),
 LAUNCH = os.path.join(ROOT, "launch_xml")
 roslaunch_config = pytest.importorskip("roslaunch.config")
 
-INCLUDABLE = ["grid_robot.launch", "camera_robot.launch", "merger.launch"]
+INCLUDABLE = ["grid_robot.launch", "wifi_logger.launch", "camera_robot.launch", "merger.launch"]
 
 
 @pytest.fixture(autouse=True)
@@ -49,6 +49,15 @@ def included(launch_file, namespace, args=()):
 def test_use_sim_time_is_global_when_included_in_a_namespace(launch_file, sim_time):
     config = included(launch_file, "robot1", [("use_sim_time", sim_time)])
     assert config.params["/use_sim_time"].value == (sim_time == "true")
+    assert [p for p in config.params if p.endswith("/use_sim_time") and p != "/use_sim_time"] == []
+
+
+@pytest.mark.parametrize("sim_time", ["true", "false"])
+def test_wifi_map_server_keeps_the_clock_global_in_a_namespace(sim_time):
+    config = included("wifi_map_server.launch", "robot3",
+                      [("use_sim_time", sim_time), ("directory", "/tmp/grid_a")])
+    assert config.params["/use_sim_time"].value == (sim_time == "true")
+    assert config.params["/robot3/wifi_map_server/directory"].value == "/tmp/grid_a"
     assert [p for p in config.params if p.endswith("/use_sim_time") and p != "/use_sim_time"] == []
 
 
