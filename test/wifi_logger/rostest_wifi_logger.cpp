@@ -45,14 +45,15 @@ fs::path tempDir(const std::string& tag)
   return dir;
 }
 
-/// The office team with a short grid robot run (150 WiFi scans, 100 s), no camera images.
+/// The office team with a short grid robot run (~grid_scans WiFi scans, 150 by default: 100 s),
+/// no camera images.
 std::string simulateBag(const fs::path& dir)
 {
-  const std::string command = std::string(WMM_TOOL_PATH) +
-                              " simulate --world office --seed 1 --grid-scans 150 --vertices 20 "
-                              "--no-images --out " +
-                              (dir / "sim").string() + " > " + (dir / "simulate.log").string() +
-                              " 2>&1";
+  const int scans = ros::param::param("~grid_scans", 150);
+  const std::string command = std::string(WMM_TOOL_PATH) + " simulate --world office --seed 1 " +
+                              "--grid-scans " + std::to_string(scans) +
+                              " --vertices 20 --no-images --out " + (dir / "sim").string() + " > " +
+                              (dir / "simulate.log").string() + " 2>&1";
   EXPECT_EQ(std::system(command.c_str()), 0) << command;
   return (dir / "sim" / "bags" / "grid_robot.bag").string();
 }
@@ -193,10 +194,11 @@ void initRos()
   if (!ros::isInitialized()) ros::init(ros::M_string(), "wifi_logger_rostest");
 }
 
-double median(std::vector<double> values)
+/// The q-quantile (0..1) of `values` (nearest rank).
+double quantile(std::vector<double> values, double q)
 {
   std::sort(values.begin(), values.end());
-  return values.empty() ? 0.0 : values[values.size() / 2];
+  return values.empty() ? 0.0 : values[static_cast<std::size_t>(q * (values.size() - 1) + 0.5)];
 }
 
 TEST(WifiLoggerRostest, MatchesGridMapper)
@@ -229,8 +231,11 @@ TEST(WifiLoggerRostest, MatchesGridMapper)
   std::ostringstream summary;
   summary << differences.size() << " common scans of " << grid.scans.size() << " (grid_mapper) / "
           << logged.scans.size() << " (wifi_logger), of " << player.wifi_stamps.size()
-          << " in the bag; difference median " << median(differences) << " m, max "
-          << *std::max_element(differences.begin(), differences.end()) << " m";
+          << " in the bag; difference median " << quantile(differences, 0.5) << " m, p90 "
+          << quantile(differences, 0.9) << " m, max " << quantile(differences, 1.0) << " m, "
+          << std::count_if(differences.begin(), differences.end(),
+                           [](double d) { return d > 0.0015; })
+          << " scans more than 1.5 mm apart (wifi.csv keeps mm)";
   std::cout << "wifi_logger vs grid_mapper: " << summary.str() << "\n";
   RecordProperty("summary", summary.str());
   // Every scan grid_mapper placed is in wifi_logger's log too.

@@ -2,7 +2,8 @@
 """rostest of wifi_map_server (test/wifi_logger/wifi_map_server.test): the launch file serves
 test/data/wifi_map_server/grid_small in namespace `saved`; the test checks the latched map and
 wifi_map against the folder's files, and starts the node itself on malformed folders, which it
-must refuse with a message naming the file and the field."""
+must refuse with a message naming the file and the field. It also starts wifi_logger with bad
+parameters, which must be refused naming the parameter."""
 
 import csv
 import pathlib
@@ -108,6 +109,17 @@ class WifiMapServerTest(unittest.TestCase):
                              capture_output=True, text=True, timeout=120)
         self.assertNotEqual(run.returncode, 0)
         self.assertIn("~directory", run.stdout + run.stderr)
+
+    def test_wifi_logger_refuses_bad_parameters_naming_them(self):
+        # A node name of its own per run: private parameters stay on the master after a node.
+        for run_number, (setting, named) in enumerate([("_jump_distance:=-1", "~jump_distance"), ("_map_frame:=/map", "~map_frame"),
+                               ("_tf_cache_time:=abc", "~tf_cache_time"), ("_map_name:=Lab", "~map_name"),
+                               ("_odom_frame:=base_link", "three different frames")]):
+            run = subprocess.run([executable("wifi_logger"), "__name:=wifi_logger_refusal_%d" % run_number,
+                                  setting],
+                                 capture_output=True, text=True, timeout=120)
+            self.assertNotEqual(run.returncode, 0, setting)
+            self.assertIn(named, run.stdout + run.stderr, setting)
 
 
 if __name__ == "__main__":
