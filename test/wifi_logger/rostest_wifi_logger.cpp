@@ -45,13 +45,14 @@ fs::path tempDir(const std::string& tag)
   return dir;
 }
 
-/// The office team with a short grid robot run (~grid_scans WiFi scans, 150 by default: 100 s),
-/// no camera images.
+/// The office team (~world) with a short grid robot run (~grid_scans WiFi scans, 150 by
+/// default: 100 s), no camera images.
 std::string simulateBag(const fs::path& dir)
 {
   const int scans = ros::param::param("~grid_scans", 150);
-  const std::string command = std::string(WMM_TOOL_PATH) + " simulate --world office --seed 1 " +
-                              "--grid-scans " + std::to_string(scans) +
+  const std::string world = ros::param::param<std::string>("~world", "office");
+  const std::string command = std::string(WMM_TOOL_PATH) + " simulate --world " + world +
+                              " --seed 1 " + "--grid-scans " + std::to_string(scans) +
                               " --vertices 20 --no-images --out " + (dir / "sim").string() + " > " +
                               (dir / "simulate.log").string() + " 2>&1";
   EXPECT_EQ(std::system(command.c_str()), 0) << command;
