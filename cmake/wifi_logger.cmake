@@ -48,9 +48,9 @@ if(CATKIN_ENABLE_TESTING)
     WMM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 endif()
 
-if(CATKIN_ENABLE_TESTING)
-  # On the simulated team's bag (made at test time by `wmm simulate`): against grid_mapper, and
-  # a map -> odom jump.
+if(CATKIN_ENABLE_TESTING AND TARGET wmm_sim_ros)
+  # On the simulated team's bag (made at test time by `wmm simulate`, so only with the sim
+  # component): against grid_mapper, and a map -> odom jump.
   find_package(rostest REQUIRED)
   add_executable(wmm_wifi_logger_rostest test/test_main.cpp test/wifi_logger/rostest_wifi_logger.cpp)
   target_link_libraries(wmm_wifi_logger_rostest wmm_wifi_msgs ${GTEST_LIBRARIES})
