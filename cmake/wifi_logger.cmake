@@ -66,5 +66,8 @@ endif()
 if(CATKIN_ENABLE_TESTING)
   # A saved folder of test/data/wifi_map_server served; malformed ones refused.
   add_rostest(test/wifi_logger/wifi_map_server.test
-    DEPENDENCIES wifi_map_server ${PROJECT_NAME}_generate_messages_py)
+    DEPENDENCIES wifi_map_server wifi_logger ${PROJECT_NAME}_generate_messages_py)
+  # wifi_logger.launch as a nodelet in a namespace, fed tf and WiFi scans by the test.
+  add_rostest(test/wifi_logger/wifi_logger_launch_nodelet.test
+    DEPENDENCIES wmm_wifi_logger_nodelet ${PROJECT_NAME}_generate_messages_py)
 endif()

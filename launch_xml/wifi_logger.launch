@@ -10,6 +10,8 @@
   <arg name="map_name" default="a"/>
   <!-- Folder for save_map's default and the save on shutdown; empty = $ROS_HOME/wifi_map_merge/grid_<map_name>. -->
   <arg name="output_directory" default=""/>
+  <!-- Save wifi.csv to output_directory on shutdown. -->
+  <arg name="save_on_shutdown" default="true"/>
   <!-- The running SLAM's REP-105 frames. -->
   <arg name="map_frame" default="map"/>
   <arg name="odom_frame" default="odom"/>
@@ -35,6 +37,7 @@
     <rosparam command="load" file="$(arg params)"/>
     <param name="map_name" value="$(arg map_name)"/>
     <param name="output_directory" value="$(arg output_directory)"/>
+    <param name="save_on_shutdown" value="$(arg save_on_shutdown)"/>
     <param name="map_frame" value="$(arg map_frame)"/>
     <param name="odom_frame" value="$(arg odom_frame)"/>
     <param name="base_frame" value="$(arg base_frame)"/>
@@ -52,6 +55,8 @@
       <rosparam command="load" file="$(arg params)"/>
       <param name="map_name" value="$(arg map_name)"/>
       <param name="output_directory" value="$(arg output_directory)"/>
+      <param name="save_on_shutdown" value="$(arg save_on_shutdown)"/>
+    <param name="save_on_shutdown" value="$(arg save_on_shutdown)"/>
       <param name="map_frame" value="$(arg map_frame)"/>
       <param name="odom_frame" value="$(arg odom_frame)"/>
       <param name="base_frame" value="$(arg base_frame)"/>
