@@ -320,28 +320,38 @@ PairAlignment alignPair(const GridWifiMap& parent, const GridWifiMap& map,
     return result;
   }
   const auto [pose, covariance] =
-      robustFit(inliersOf(all, consensus.pose, radius), consensus.pose, 0.5 * radius);
+      robustFit(inliersOf(all, consensus.pose, radius), consensus.pose, options.fit_scale * radius);
   result.pose = pose;
   result.covariance = covariance;
   result.inliers = countInliers(all, pose, radius);
   const std::vector<Correspondence> inliers = inliersOf(all, pose, radius);
-  if (refine && narrowestSpread(inliers) < options.min_spread)
+  const std::optional<GridMatch> refined =
+      refine ? refine(parent.name, map.name, result.pose) : std::nullopt;
+  const bool grids_confirm = refined && refined->score >= options.min_grid_agreement;
+  // Matches along one corridor fix the heading poorly, and grids that contradict the estimate
+  // may know better: ask them, as for a pair sharing one place.
+  if (refined && (!grids_confirm || narrowestSpread(inliers) < options.min_spread))
   {
-    // Matches along one corridor fix the heading poorly: ask the grids, as for one place.
     PairAlignment on_grids = result;
     detail::alignOnSharedPlace(on_grids, parent, map, inliers, radius, options, refine);
     if (on_grids.aligned) return on_grids;
   }
-  if (refine)
-    if (const std::optional<GridMatch> refined = refine(parent.name, map.name, result.pose))
-    {
-      result.pose = refined->pose;
-      result.refined = true;
-    }
+  if (refined && !grids_confirm)
+  {
+    result.reason = "no common ground: the occupancy grids contradict the WiFi estimate (" +
+                    std::to_string(static_cast<int>(100.0 * refined->score)) +
+                    " % of the walls on common ground meet)";
+    return result;
+  }
+  if (grids_confirm)
+  {
+    result.pose = refined->pose;
+    result.refined = true;
+  }
   const detail::SignalConsistency consistency(parent, map, rng);
   result.signal_agreement =
       consistency.agreement(result.pose, options.consistency_distance, result.predicted_overlap);
-  result.confidence = alignmentConfidence(result, map.scans.size(), options);
+  result.confidence = alignmentConfidence(result, options);
   if (result.confidence < options.min_confidence)
   {
     result.reason = "no common ground: confidence " + std::to_string(result.confidence) +

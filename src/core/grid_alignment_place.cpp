@@ -97,10 +97,13 @@ std::optional<GridMatch> headingOnGrids(const std::string& parent, const std::st
     // The grids may fold a self-similar building onto itself far from where the WiFi logs
     // meet: only poses that keep the shared place where the WiFi put it count.
     std::optional<GridMatch> m = refine(parent, map, {t.x(), t.y(), yaw});
-    if (!m || (m->pose.apply(place.first) - place.second).norm() > radius) continue;
+    if (!m || m->score < options.min_grid_agreement ||
+        (m->pose.apply(place.first) - place.second).norm() > radius)
+      continue;
     std::size_t predicted = 0;
     const double agreement =
         consistency.agreement(m->pose, options.consistency_distance, predicted);
+    if (agreement < options.min_agreement) continue;
     m->score *= agreement;
     matches.push_back(*m);
   }
@@ -117,7 +120,6 @@ std::optional<GridMatch> headingOnGrids(const std::string& parent, const std::st
   return *best;
 }
 
-/// A pair with too little spread for RANSAC: its heading from the grids, when they exist.
 }  // namespace
 
 void alignOnSharedPlace(PairAlignment& result, const GridWifiMap& parent, const GridWifiMap& map,
@@ -135,6 +137,13 @@ void alignOnSharedPlace(PairAlignment& result, const GridWifiMap& parent, const 
     result.reason =
         "no common ground: the grids do not tell the heading at the one place the "
         "WiFi logs share";
+    return;
+  }
+  if (match->score < options.min_confidence)
+  {
+    result.reason = "no common ground: the best heading on the grids scores " +
+                    std::to_string(match->score) + ", below " +
+                    std::to_string(options.min_confidence);
     return;
   }
   result.aligned = true;

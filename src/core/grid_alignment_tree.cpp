@@ -43,14 +43,16 @@ std::string formatFixed(double value, int decimals)
 }
 }  // namespace
 
-double alignmentConfidence(const PairAlignment& pair, std::size_t map_scans,
-                           const GridAlignmentOptions& options)
+double alignmentConfidence(const PairAlignment& pair, const GridAlignmentOptions& options)
 {
-  if (pair.inliers == 0 || map_scans == 0) return 0.0;
-  const double share = static_cast<double>(pair.inliers) / static_cast<double>(map_scans);
-  const double z = options.confidence_bias +
-                   options.confidence_log_inliers * std::log(static_cast<double>(pair.inliers)) +
-                   options.confidence_share * share;
+  if (pair.inliers == 0 || pair.correspondences == 0) return 0.0;
+  const double share =
+      static_cast<double>(pair.inliers) / static_cast<double>(pair.correspondences);
+  const double z =
+      options.confidence_bias +
+      options.confidence_log_inliers * std::log1p(static_cast<double>(pair.inliers)) +
+      options.confidence_inlier_share * share + options.confidence_agreement * pair.signal_agreement +
+      options.confidence_log_together * std::log1p(static_cast<double>(pair.predicted_overlap));
   return 1.0 / (1.0 + std::exp(-z));
 }
 

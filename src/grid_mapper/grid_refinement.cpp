@@ -30,50 +30,55 @@ mrpt::maps::CSimplePointsMap occupiedPoints(const OccupancyGrid& grid)
 }
 
 /// Where both grids know the ground, how much they agree: the share of the map's occupied
-/// cells, put into the parent's frame by `pose`, that land on a known cell of the parent and
+/// cells, put into the parent's frame by a pose, that land on a known cell of the parent and
 /// within two cells of one of its walls. MRPT's ICP goodness counts every cell of the map, so
 /// a map that covers ground the parent never saw scores low even when placed right, and a
 /// self-similar building (a row of equal rooms) scores high when folded onto itself.
-struct Agreement
+class WallAgreement
 {
-  std::size_t known = 0;
-  double share = 0.0;
-};
-
-Agreement agreementOnKnownGround(const OccupancyGrid& parent,
-                                 const mrpt::maps::CSimplePointsMap& map, const Pose2D& pose)
-{
-  // The parent's walls dilated by two cells, and its known cells, by cell index.
-  std::vector<std::uint8_t> near_wall(parent.cells.size(), 0);
-  for (int row = 0; row < parent.height; ++row)
-    for (int col = 0; col < parent.width; ++col)
-      if (parent.at(col, row) >= 100.0 * kOccupiedThresh)
-        for (int dr = -2; dr <= 2; ++dr)
-          for (int dc = -2; dc <= 2; ++dc)
-          {
-            const int r = row + dr, c = col + dc;
-            if (r >= 0 && c >= 0 && r < parent.height && c < parent.width)
-              near_wall[static_cast<std::size_t>(r) * parent.width + c] = 1;
-          }
-  const Pose2D to_cells =
-      compose(inverse(Pose2D{parent.origin.x(), parent.origin.y(), parent.origin_yaw}), pose);
-  Agreement agreement;
-  std::size_t matched = 0;
-  for (std::size_t i = 0; i < map.size(); ++i)
+public:
+  explicit WallAgreement(const OccupancyGrid& parent)
+    : parent_(parent), near_wall_(parent.cells.size(), 0),
+      to_cells_(inverse(Pose2D{parent.origin.x(), parent.origin.y(), parent.origin_yaw}))
   {
-    float x = 0.0f, y = 0.0f, z = 0.0f;
-    map.getPoint(i, x, y, z);
-    const Eigen::Vector2d p = to_cells.apply({x, y}) / parent.resolution;
-    const int col = static_cast<int>(std::floor(p.x())), row = static_cast<int>(std::floor(p.y()));
-    if (col < 0 || row < 0 || col >= parent.width || row >= parent.height) continue;
-    const std::size_t cell = static_cast<std::size_t>(row) * parent.width + col;
-    if (parent.cells[cell] < 0 && !near_wall[cell]) continue;
-    ++agreement.known;
-    matched += near_wall[cell];
+    for (int row = 0; row < parent.height; ++row)
+      for (int col = 0; col < parent.width; ++col)
+        if (parent.at(col, row) >= 100.0 * kOccupiedThresh)
+          for (int dr = -2; dr <= 2; ++dr)
+            for (int dc = -2; dc <= 2; ++dc)
+            {
+              const int r = row + dr, c = col + dc;
+              if (r >= 0 && c >= 0 && r < parent.height && c < parent.width)
+                near_wall_[static_cast<std::size_t>(r) * parent.width + c] = 1;
+            }
   }
-  agreement.share = agreement.known ? static_cast<double>(matched) / agreement.known : 0.0;
-  return agreement;
-}
+
+  /// The share, and how many of the map's walls fell on known ground.
+  std::pair<double, std::size_t> operator()(const mrpt::maps::CSimplePointsMap& map,
+                                            const Pose2D& pose) const
+  {
+    const Pose2D to_cells = compose(to_cells_, pose);
+    std::size_t known = 0, matched = 0;
+    for (std::size_t i = 0; i < map.size(); ++i)
+    {
+      float x = 0.0f, y = 0.0f, z = 0.0f;
+      map.getPoint(i, x, y, z);
+      const Eigen::Vector2d p = to_cells.apply({x, y}) / parent_.resolution;
+      const int col = static_cast<int>(std::floor(p.x())), row = static_cast<int>(std::floor(p.y()));
+      if (col < 0 || row < 0 || col >= parent_.width || row >= parent_.height) continue;
+      const std::size_t cell = static_cast<std::size_t>(row) * parent_.width + col;
+      if (parent_.cells[cell] < 0 && !near_wall_[cell]) continue;
+      ++known;
+      matched += near_wall_[cell];
+    }
+    return {known ? static_cast<double>(matched) / static_cast<double>(known) : 0.0, known};
+  }
+
+private:
+  const OccupancyGrid& parent_;
+  std::vector<std::uint8_t> near_wall_;
+  Pose2D to_cells_;
+};
 
 struct IcpResult
 {
@@ -112,27 +117,28 @@ std::optional<GridMatch> refineOnGrids(const OccupancyGrid& parent, const Occupa
   if (parent_points.size() < options.min_points || map_points.size() < options.min_points)
     return std::nullopt;
   const double resolution = std::max(parent.resolution, map.resolution);
-  // A few starts around the WiFi estimate: ICP from one start falls into the nearest wall's
-  // minimum; the best-matched of them is kept.
-  IcpResult best;
-  best.goodness = -1.0;
+  const WallAgreement agreement(parent);
+  // A few starts around the estimate: ICP from one start falls into the nearest wall's
+  // minimum. Each result within the allowed correction is scored by the walls' agreement.
+  std::optional<GridMatch> best;
   for (const double yaw_step : {0.0, -1.0, 1.0})
     for (const auto& [dx, dy] :
          {std::pair{0.0, 0.0}, {1.0, 0.0}, {-1.0, 0.0}, {0.0, 1.0}, {0.0, -1.0}})
     {
       const Pose2D start{initial.x + dx * options.start_step, initial.y + dy * options.start_step,
                          wrapAngle(initial.yaw + yaw_step * options.start_yaw_step)};
-      const IcpResult r = runIcp(parent_points, map_points, start, options, resolution);
-      if (r.goodness > best.goodness) best = r;
+      const Pose2D pose = runIcp(parent_points, map_points, start, options, resolution).pose;
+      if (std::hypot(pose.x - initial.x, pose.y - initial.y) > options.max_correction ||
+          std::abs(wrapAngle(pose.yaw - initial.yaw)) > options.max_rotation)
+        continue;
+      const auto [share, known] = agreement(map_points, pose);
+      if (known >= options.min_points && (!best || share > best->score)) best = GridMatch{pose, share};
     }
-  const double moved = std::hypot(best.pose.x - initial.x, best.pose.y - initial.y);
-  if (moved > options.max_correction ||
-      std::abs(wrapAngle(best.pose.yaw - initial.yaw)) > options.max_rotation)
-    return std::nullopt;
-  const Agreement agreement = agreementOnKnownGround(parent, map_points, best.pose);
-  if (agreement.known < options.min_points || agreement.share < options.min_goodness)
-    return std::nullopt;
-  return GridMatch{best.pose, agreement.share};
+  if (best) return best;
+  // No start stayed within the allowed correction on common ground: the grids do not confirm
+  // the estimate where it is (score 0), unless they share no ground at all there (nothing).
+  if (agreement(map_points, initial).second < options.min_points) return std::nullopt;
+  return GridMatch{initial, 0.0};
 }
 
 }  // namespace grid_mapper

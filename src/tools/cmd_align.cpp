@@ -21,6 +21,8 @@ GridAlignmentOptions alignmentOptionsFrom(const OptionParser& options)
   o.neighbours = static_cast<int>(options.getInt("align-neighbours", o.neighbours));
   o.inlier_distance = options.getDouble("align-inlier", o.inlier_distance);
   o.inlier_scale = options.getDouble("align-inlier-scale", o.inlier_scale);
+  o.fit_scale = options.getDouble("align-fit-scale", o.fit_scale);
+  if (!(o.fit_scale > 0.0)) throw std::invalid_argument("option --align-fit-scale must be > 0");
   o.min_sample_span = options.getDouble("align-min-span", o.min_sample_span);
   o.min_inliers = static_cast<std::size_t>(
       options.getInt("align-min-inliers", static_cast<long>(o.min_inliers)));

@@ -38,23 +38,33 @@ struct GridAlignmentOptions
   double inlier_scale = 2.5;
   double min_inlier_distance = 3.0;
   double max_inlier_distance = 10.0;
+  double fit_scale = 0.5;  ///< the Cauchy loss's scale, as a share of the inlier distance
   double min_sample_span = 4.0;  ///< metres between a RANSAC sample's two scans (for a heading)
   std::size_t min_inliers = 12;  ///< fewer consistent correspondences: no common ground
   double min_confidence = 0.5;   ///< below: no common ground, never published
-  /// Logistic of log(inliers) and the share of the map's scans that are inliers.
-  double confidence_bias = -6.0;
-  double confidence_log_inliers = 1.5;
-  double confidence_share = 4.0;
+  /// The confidence: a logistic of log(1 + inliers), the inliers' share of the matches, the
+  /// signal agreement and log(1 + scans put together), fit on the alignment bench's tuning
+  /// part (bench/fit_alignment_confidence.py) as the probability that the WiFi estimate is
+  /// within 3 m and 5 degrees of the truth.
+  double confidence_bias = -9.933;
+  double confidence_log_inliers = 4.057;
+  double confidence_inlier_share = 2.514;
+  double confidence_agreement = -0.916;
+  double confidence_log_together = -1.747;
   /// Where the shared ground is too small for a heading (RANSAC finds no pair of matches far
   /// enough apart) and grids exist: this many headings tried on the grids around the shared
   /// place, the best kept when its score is this many times any other pose's.
   int heading_candidates = 12;
+  /// The grid score (GridMatch::score) that confirms a pose; below it the grids contradict it.
+  double min_grid_agreement = 0.5;
   /// Metres: matches whose spread across their main direction is smaller (one corridor) take
   /// their heading from the grids too, when they exist.
   double min_spread = 1.5;
   double heading_score_ratio = 1.3;
-  /// Metres: a map scan this close to a parent scan under a candidate pose should hear alike.
+  /// Metres: a map scan this close to a parent scan under a candidate pose should hear alike;
+  /// a heading whose scans put together agree less often than min_agreement is dropped.
   double consistency_distance = 1.5;
+  double min_agreement = 0.5;
   std::uint64_t seed = 1;
 };
 
@@ -102,10 +112,8 @@ struct GridMatch
 using GridRefinement = std::function<std::optional<GridMatch>(
     const std::string& parent, const std::string& map, const Pose2D& initial)>;
 
-/// The confidence of a fitted pair: how likely its transform is right, from how many of the
-/// map's scans (of `map_scans`) agree with it.
-double alignmentConfidence(const PairAlignment& pair, std::size_t map_scans,
-                           const GridAlignmentOptions& options);
+/// The confidence of a pair fitted by RANSAC (GridAlignmentOptions::confidence_*).
+double alignmentConfidence(const PairAlignment& pair, const GridAlignmentOptions& options);
 
 PairAlignment alignPair(const GridWifiMap& parent, const GridWifiMap& map,
                         const GridAlignmentOptions& options,

@@ -25,9 +25,10 @@ struct GridRefinementOptions
   std::size_t min_points = 30;   ///< occupied cells each grid needs
 };
 
-/// The pose of `map`'s frame in `parent`'s, refined from `initial`, scored by how well the
-/// walls agree where both grids know the ground; nothing when either grid has too few walls,
-/// too little common ground, agrees less than min_goodness, or ICP moved too far.
+/// The pose of `map`'s frame in `parent`'s, refined from `initial`, scored by the share of the
+/// map's walls on ground both grids know that meet the parent's walls (the engine decides what
+/// score confirms an estimate); score 0 when ICP cannot stay within the allowed correction;
+/// nothing when either grid has too few walls or they share too little known ground.
 std::optional<GridMatch> refineOnGrids(const OccupancyGrid& parent, const OccupancyGrid& map,
                                        const Pose2D& initial,
                                        const GridRefinementOptions& options = {});
