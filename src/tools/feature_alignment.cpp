@@ -1,9 +1,11 @@
 #include "wifi_map_merge/tools/feature_alignment.h"
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
+#include <set>
 #include <stdexcept>
 #include <vector>
 
@@ -56,11 +58,29 @@ struct Keypoints
   int rows = 0;
 };
 
-Keypoints detect(const cv::Mat& image, int features)
+/// ORB finds one corner again at several pyramid levels; many keypoints on one spot let
+/// RANSAC prefer a fit that shrinks a map onto that spot. One keypoint (the strongest) per
+/// `bucket` pixels.
+std::vector<cv::KeyPoint> oncePerSpot(std::vector<cv::KeyPoint> points, int bucket)
+{
+  std::sort(points.begin(), points.end(),
+            [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; });
+  std::set<std::pair<int, int>> taken;
+  std::vector<cv::KeyPoint> kept;
+  for (const cv::KeyPoint& k : points)
+    if (taken.insert({static_cast<int>(k.pt.x) / bucket, static_cast<int>(k.pt.y) / bucket}).second)
+      kept.push_back(k);
+  return kept;
+}
+
+Keypoints detect(const cv::Mat& image, int features, int bucket)
 {
   Keypoints k;
   k.rows = image.rows;
-  cv::ORB::create(features)->detectAndCompute(image, cv::noArray(), k.points, k.descriptors);
+  const cv::Ptr<cv::ORB> orb = cv::ORB::create(features);
+  orb->detect(image, k.points);
+  k.points = oncePerSpot(std::move(k.points), bucket);
+  orb->compute(image, k.points, k.descriptors);
   return k;
 }
 }  // namespace
@@ -72,8 +92,9 @@ FeatureAlignment alignGridsByFeatures(const OccupancyGrid& first, const Occupanc
   checkGrid(second, "second");
   FeatureAlignment result;
   const double resolution = first.resolution;
-  const Keypoints a = detect(wallImage(first, 1.0), o.features);
-  const Keypoints b = detect(wallImage(second, second.resolution / resolution), o.features);
+  const Keypoints a = detect(wallImage(first, 1.0), o.features, o.spot_cells);
+  const Keypoints b =
+      detect(wallImage(second, second.resolution / resolution), o.features, o.spot_cells);
   result.keypoints_first = a.points.size();
   result.keypoints_second = b.points.size();
   if (a.points.size() < 2 || b.points.size() < 2)
@@ -83,9 +104,13 @@ FeatureAlignment alignGridsByFeatures(const OccupancyGrid& first, const Occupanc
   }
   std::vector<std::vector<cv::DMatch>> knn;
   cv::BFMatcher(cv::NORM_HAMMING).knnMatch(b.descriptors, a.descriptors, knn, 2);
+  // Mutual: the first grid's keypoint must also prefer this one (no spot matched twice).
+  std::vector<cv::DMatch> back;
+  cv::BFMatcher(cv::NORM_HAMMING).match(a.descriptors, b.descriptors, back);
   std::vector<cv::Point2f> from, to;
   for (const auto& pair : knn)
-    if (pair.size() == 2 && pair[0].distance < o.ratio * pair[1].distance)
+    if (pair.size() == 2 && pair[0].distance < o.ratio * pair[1].distance &&
+        back[pair[0].trainIdx].trainIdx == pair[0].queryIdx)
     {
       from.push_back(toFrame(second, resolution, b.rows, b.points[pair[0].queryIdx].pt));
       to.push_back(toFrame(first, resolution, a.rows, a.points[pair[0].trainIdx].pt));

@@ -17,6 +17,7 @@ namespace tools
 struct FeatureAlignmentOptions
 {
   int features = 3000;        ///< ORB keypoints per grid
+  int spot_cells = 4;         ///< one keypoint per spot of this many cells (see the .cpp)
   double ratio = 0.7;         ///< Lowe's ratio test (m-explore: match_conf 0.3 = 1 - 0.7)
   double ransac_cells = 3.0;  ///< RANSAC reprojection threshold, in cells
   /// m-explore's estimation_confidence: inliers / (8 + 0.3 matches), OpenCV stitching's own
