@@ -144,5 +144,53 @@ FeatureAlignment alignGridsByFeatures(const OccupancyGrid& first, const Occupanc
   return result;
 }
 
+std::vector<MapTransform> alignGridMapsByFeatures(std::vector<OccupancyGrid> grids,
+                                                  const std::string& root,
+                                                  const FeatureAlignmentOptions& options)
+{
+  std::sort(grids.begin(), grids.end(),
+            [](const OccupancyGrid& a, const OccupancyGrid& b) { return a.name < b.name; });
+  for (std::size_t i = 1; i < grids.size(); ++i)
+    if (grids[i].name == grids[i - 1].name)
+      throw std::invalid_argument("feature alignment: two grids are named '" + grids[i].name + "'");
+  if (grids.empty()) return {};
+  const auto root_it = root.empty()
+                           ? grids.begin()
+                           : std::find_if(grids.begin(), grids.end(),
+                                          [&](const OccupancyGrid& g) { return g.name == root; });
+  if (root_it == grids.end())
+    throw std::invalid_argument("feature alignment: root '" + root + "' is not a grid map");
+  std::iter_swap(grids.begin(), root_it);
+  std::vector<const OccupancyGrid*> attached = {&grids.front()};
+  std::vector<const OccupancyGrid*> waiting;
+  for (std::size_t i = 1; i < grids.size(); ++i) waiting.push_back(&grids[i]);
+  std::vector<MapTransform> rows;
+  // Each round attaches the waiting grid with the most confident pair to an attached one.
+  while (!waiting.empty())
+  {
+    std::size_t best_waiting = 0;
+    MapTransform best;
+    double best_confidence = -1.0;
+    for (std::size_t w = 0; w < waiting.size(); ++w)
+      for (const OccupancyGrid* parent : attached)
+      {
+        const FeatureAlignment pair = alignGridsByFeatures(*parent, *waiting[w], options);
+        if (!pair.pose || pair.confidence <= best_confidence) continue;
+        best_confidence = pair.confidence;
+        best_waiting = w;
+        best = MapTransform{waiting[w]->name, parent->name, *pair.pose,
+                            pair.confidence / (1.0 + pair.confidence)};
+      }
+    if (best_confidence < 0.0) break;
+    rows.push_back(best);
+    attached.push_back(waiting[best_waiting]);
+    waiting.erase(waiting.begin() + static_cast<std::ptrdiff_t>(best_waiting));
+  }
+  for (const OccupancyGrid* grid : waiting) rows.push_back(MapTransform{grid->name, "", {}, 0.0});
+  std::sort(rows.begin(), rows.end(),
+            [](const MapTransform& a, const MapTransform& b) { return a.map < b.map; });
+  return rows;
+}
+
 }  // namespace tools
 }  // namespace wifi_map_merge

@@ -120,3 +120,30 @@ TEST(FeatureAlignment, RefusesAMalformedGridNamingIt)
     EXPECT_NE(std::string(e.what()).find("second grid 'broken'"), std::string::npos) << e.what();
   }
 }
+
+TEST(FeatureAlignment, ATreeOfGridsWithAStrangerLeftUnaligned)
+{
+  const OccupancyGrid root = randomFloor(6);
+  OccupancyGrid near = seenFrom(root, {2.0, 1.0, 1.2});
+  near.name = "b";
+  // c saw only the east part of the floor; it may attach to b or to the root.
+  OccupancyGrid far = seenFrom(root, {-3.0, 4.0, -0.7}, 3.0, 1e9);
+  far.name = "c";
+  OccupancyGrid stranger = seenFrom(randomFloor(7), {0.5, 0.5, 0.1});
+  stranger.name = "d";
+  OccupancyGrid first = root;
+  first.name = "a";
+  const auto rows = tools::alignGridMapsByFeatures({stranger, far, near, first});
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].map, "b");
+  EXPECT_EQ(rows[1].map, "c");
+  EXPECT_EQ(rows[2].map, "d");
+  EXPECT_FALSE(rows[2].aligned());
+  ASSERT_TRUE(rows[0].aligned() && rows[1].aligned());
+  const Pose2D c = compose(rows[1].parent == "a" ? Pose2D{} : rows[0].pose, rows[1].pose);
+  EXPECT_NEAR(c.x, -3.0, 0.15);
+  EXPECT_NEAR(c.y, 4.0, 0.15);
+  EXPECT_NEAR(wrapAngle(c.yaw + 0.7), 0.0, 1.0 * M_PI / 180.0);
+  EXPECT_GT(rows[0].confidence, 0.5);
+  EXPECT_THROW(tools::alignGridMapsByFeatures({first, near}, "zz"), std::invalid_argument);
+}

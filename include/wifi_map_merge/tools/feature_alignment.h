@@ -6,7 +6,9 @@
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "wifi_map_merge/core/grid_alignment.h"
 #include "wifi_map_merge/core/occupancy_grid.h"
 #include "wifi_map_merge/core/pose2.h"
 
@@ -43,6 +45,16 @@ struct FeatureAlignment
 /// is malformed (OccupancyGrid::check).
 FeatureAlignment alignGridsByFeatures(const OccupancyGrid& first, const OccupancyGrid& second,
                                       const FeatureAlignmentOptions& options = {});
+
+/// The rows of transforms.csv for `grids` (root: `root`, or the first in name order): grids
+/// are attached one at a time to the tree, each to the already attached grid it aligns with at
+/// the highest confidence (m-explore keeps the largest confident component the same way); a
+/// grid that aligns with none gets an empty parent. The row's confidence is c / (1 + c) of
+/// the pair confidence c (0.5 at map_merge's threshold). Throws std::invalid_argument when
+/// `root` is not among the grids or two grids share a name.
+std::vector<MapTransform> alignGridMapsByFeatures(std::vector<OccupancyGrid> grids,
+                                                  const std::string& root = "",
+                                                  const FeatureAlignmentOptions& options = {});
 
 }  // namespace tools
 }  // namespace wifi_map_merge
