@@ -1,7 +1,6 @@
 // The grid part of a real database dealt between several grid robots (sim/realdata.h).
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <stdexcept>
 
 #include "wifi_map_merge/sim/realdata.h"
@@ -15,9 +14,9 @@ namespace
 {
 constexpr int kBisections = 40;
 
-/// The assignment for bands of half-width `w` (quantiles) around the boundaries k / robots.
+/// The assignment for bands of half-width `w[k - 1]` (quantiles) around the boundaries k / robots.
 RecordSplit deal(const std::vector<double>& coordinates, const std::vector<double>& sorted,
-                 const std::vector<double>& draws, int robots, double w)
+                 const std::vector<double>& draws, int robots, const std::vector<double>& w)
 {
   const auto at = [&](double q)
   {
@@ -33,10 +32,10 @@ RecordSplit deal(const std::vector<double>& coordinates, const std::vector<doubl
     const double c = coordinates[i];
     int robot = 0;
     for (int k = 1; k < robots; ++k) robot += c >= at(static_cast<double>(k) / robots);
-    for (int k = 1; k < robots && w > 0.0; ++k)
+    for (int k = 1; k < robots; ++k)
     {
       const double q = static_cast<double>(k) / robots;
-      if (c < at(q - w) || c > at(q + w)) continue;
+      if (w[k - 1] <= 0.0 || c < at(q - w[k - 1]) || c > at(q + w[k - 1])) continue;
       robot = draws[i] < 0.5 ? k - 1 : k;
       ++in_band[k - 1][robot];
       break;
@@ -53,10 +52,30 @@ RecordSplit deal(const std::vector<double>& coordinates, const std::vector<doubl
   return split;
 }
 
-double meanCommon(const RecordSplit& split)
+/// Bisects the band of boundary `b` to the common area nearest `common`, the others fixed.
+void solveBoundary(const std::vector<double>& coordinates, const std::vector<double>& sorted,
+                   const std::vector<double>& draws, int robots, double common, std::size_t b,
+                   std::vector<double>& w)
 {
-  return std::accumulate(split.common_area.begin(), split.common_area.end(), 0.0) /
-         static_cast<double>(split.common_area.size());
+  double lo = 0.0, hi = 0.5 / (robots - 1);
+  w[b] = hi;
+  const double reach = deal(coordinates, sorted, draws, robots, w).common_area[b];
+  if (reach < common)
+    throw std::invalid_argument("realdata: common area " + std::to_string(common) +
+                                " is beyond reach (at most " + std::to_string(reach) + ")");
+  double best = hi, best_error = reach - common;
+  for (int i = 0; i < kBisections; ++i)
+  {
+    w[b] = 0.5 * (lo + hi);
+    const double value = deal(coordinates, sorted, draws, robots, w).common_area[b];
+    if (std::abs(value - common) < best_error)
+    {
+      best = w[b];
+      best_error = std::abs(value - common);
+    }
+    (value > common ? hi : lo) = w[b];
+  }
+  w[b] = best;
 }
 }  // namespace
 
@@ -77,23 +96,14 @@ RecordSplit splitRecords(const std::vector<double>& coordinates, int robots, dou
   std::sort(sorted.begin(), sorted.end());
   std::vector<double> draws;  // one per record, fixed, so the bisection sees one deal
   for (std::size_t i = 0; i < coordinates.size(); ++i) draws.push_back(rng.uniform());
-  if (common == 0.0) return deal(coordinates, sorted, draws, robots, 0.0);
+  std::vector<double> w(static_cast<std::size_t>(robots - 1), 0.0);
+  if (common == 0.0) return deal(coordinates, sorted, draws, robots, w);
   // Bands may touch (3 robots) beyond 1 / (2 robots); a record then goes to the first band.
-  double lo = 0.0, hi = 0.5 / (robots - 1);
-  RecordSplit best = deal(coordinates, sorted, draws, robots, hi);
-  if (meanCommon(best) < common)
-    throw std::invalid_argument("realdata: common area " + std::to_string(common) +
-                                " is beyond reach (at most " + std::to_string(meanCommon(best)) +
-                                ")");
-  for (int i = 0; i < kBisections; ++i)
-  {
-    const double w = 0.5 * (lo + hi);
-    RecordSplit split = deal(coordinates, sorted, draws, robots, w);
-    const double value = meanCommon(split);
-    if (std::abs(value - common) < std::abs(meanCommon(best) - common)) best = split;
-    (value > common ? hi : lo) = w;
-  }
-  return best;
+  // A boundary's common area depends on its robots' other band: a few sweeps settle them.
+  for (int sweep = 0; sweep < (robots == 2 ? 1 : 3); ++sweep)
+    for (std::size_t b = 0; b < w.size(); ++b)
+      solveBoundary(coordinates, sorted, draws, robots, common, b, w);
+  return deal(coordinates, sorted, draws, robots, w);
 }
 
 }  // namespace sim

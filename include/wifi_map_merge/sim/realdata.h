@@ -52,9 +52,8 @@ struct RealDataOptions
 
 /// Records along one axis (`coordinates`) dealt between `robots` robots: robot k the k-th
 /// slab, the records of the band around each boundary dealt at random between its two robots.
-/// The bands' half-width (in quantiles of the records) is searched so that the mean over the
-/// boundaries of the common area, the larger of the two robots' shares of records in their
-/// band, is nearest `common`.
+/// Each band's half-width (in quantiles of the records) is searched so that its common area,
+/// the larger of its two robots' shares of records in it, is nearest `common`.
 struct RecordSplit
 {
   std::vector<int> robot_of;        ///< per record
