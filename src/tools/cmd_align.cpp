@@ -3,6 +3,8 @@
 #include <stdexcept>
 
 #include "wifi_map_merge/core/dataset_io.h"
+#include "wifi_map_merge/core/occupancy_grid.h"
+#include "wifi_map_merge/tools/feature_alignment.h"
 #include "wifi_map_merge/tools/grid_alignment_tool.h"
 
 namespace wifi_map_merge
@@ -82,13 +84,34 @@ void printTransforms(const std::vector<MapTransform>& transforms,
   }
 }
 
+/// --method features: the baseline on the maps' occupancy grids alone (m-explore's way).
+std::vector<MapTransform> alignByFeatures(const std::vector<GridWifiMap>& maps,
+                                          const std::string& dataset, const std::string& root)
+{
+  std::vector<OccupancyGrid> grids;
+  for (const GridWifiMap& map : maps)
+  {
+    const std::string yaml = dataset + "/grid_" + map.name + "/map.yaml";
+    try
+    {
+      grids.push_back(readMapServerFiles(yaml, map.name));
+    }
+    catch (const std::runtime_error& error)
+    {
+      throw std::runtime_error(std::string(error.what()) +
+                               " (--method features needs every grid map's map.yaml)");
+    }
+  }
+  return alignGridMapsByFeatures(grids, root);
+}
+
 int runAlign(const CommandArgs& args)
 {
   const OptionParser options(args);
   if (options.positional().size() != 1 || !options.has("out"))
   {
-    std::cerr << "usage: wmm align DATASET_DIR --out transforms.csv " << alignmentOptionsUsage()
-              << "\n";
+    std::cerr << "usage: wmm align DATASET_DIR --out transforms.csv [--method wifi|features] "
+              << alignmentOptionsUsage() << "\n";
     return 2;
   }
   std::vector<GridWifiMap> maps;
@@ -107,9 +130,13 @@ int runAlign(const CommandArgs& args)
               << " grid map(s); aligning needs at least two\n";
     return 1;
   }
+  const std::string method = options.get("method", "wifi");
+  if (method != "wifi" && method != "features")
+    throw std::invalid_argument("option --method must be wifi or features, got '" + method + "'");
   std::vector<PairAlignment> pairs;
   const std::vector<MapTransform> transforms =
-      alignDatasetGrids(maps, options.positional()[0], options, &pairs);
+      method == "features" ? alignByFeatures(maps, options.positional()[0], options.get("root", ""))
+                           : alignDatasetGrids(maps, options.positional()[0], options, &pairs);
   writeTransformsCsv(transforms, options.get("out", ""));
   printTransforms(transforms, pairs);
   return 0;
