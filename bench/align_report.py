@@ -4,8 +4,9 @@ often the pose of the second grid map in the first's frame was right, and its er
 
 usage: align_report.py ALIGN_DIR   (reads ALIGN_DIR/cases.csv, writes report.txt, errors.csv)
 
-Errors are computed here from each case's transforms_<method>.csv and truth/frames.csv (the
-error of map-in-parent against the truth's relative pose), and checked against `wmm eval
+Errors are computed here from each case's transforms_<method>.csv and truth/frames.csv (map-in-
+parent against the truth's relative pose: the rotation error, and the translation error at the
+centroid of the map's scans, as `wmm eval` measures it), and checked against `wmm eval
 --transforms-csv` (eval_<method>.csv) where it was written: two computations that must agree.
 """
 import csv
@@ -66,6 +67,23 @@ def frames_of(dataset):
     return frames
 
 
+def scan_centroid(dataset, name):
+    """The mean position of the map's scans (one per stamp) in its own frame."""
+    path = os.path.join(dataset, f"grid_{name}", "wifi.csv")
+    positions = {}
+    for line, row in enumerate(read_rows(path, ["stamp", "x", "y"]), start=2):
+        positions.setdefault(row["stamp"], (number(path, line, row, "x"),
+                                            number(path, line, row, "y")))
+    if not positions:
+        fail(path, 2, "no scan")
+    return tuple(np.mean(np.array(list(positions.values())), axis=0))
+
+
+def apply(pose, p):
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    return (pose[0] + c * p[0] - s * p[1], pose[1] + s * p[0] + c * p[1])
+
+
 def case_errors(dataset, transforms):
     """One dict per row of transforms.csv: map, parent, estimated, t_err, r_err_deg."""
     frames = frames_of(dataset)
@@ -80,8 +98,12 @@ def case_errors(dataset, transforms):
         estimate = tuple(number(transforms, line, row, k) for k in ("x", "y", "yaw"))
         # map in parent = (world -> parent) o (map -> world)
         truth = compose(frames[row["parent"]], inverse(frames[row["map"]]))
+        # Where the map's scans are, not its frame's origin: an origin far from them would
+        # turn a small rotation error into a large translation error.
+        centre = scan_centroid(dataset, row["map"])
+        moved, true = apply(estimate, centre), apply(truth, centre)
         rows.append({"map": row["map"], "parent": row["parent"], "estimated": True,
-                     "t_err": math.hypot(estimate[0] - truth[0], estimate[1] - truth[1]),
+                     "t_err": math.hypot(moved[0] - true[0], moved[1] - true[1]),
                      "r_err_deg": abs(math.degrees(wrap(estimate[2] - truth[2])))})
     return rows
 
