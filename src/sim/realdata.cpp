@@ -115,6 +115,54 @@ void addCamera(SimulatedDataset& data, const std::vector<FingerprintRecord>& tes
   data.dataset.appearance_maps.push_back(std::move(camera));
 }
 
+/// The grid robots' maps from the grid part's records: one robot (a), or the records dealt
+/// between o.grid_robots (splitRecords); each robot's frame drawn from `rng` when random.
+/// Returns the common area of each pair of neighbours (empty for one robot).
+std::vector<double> addGridRobots(SimulatedDataset& data,
+                                  const std::vector<const FingerprintRecord*>& part,
+                                  const RealDataOptions& o, int axis, Rng& rng)
+{
+  const int robots = std::max(1, o.grid_robots);
+  for (int m = 0; m < robots; ++m)
+  {
+    MapFrame frame;
+    frame.map = gridTeamMapName(static_cast<std::size_t>(m));
+    if (o.random_frames)
+    {
+      frame.theta = rng.uniform(-M_PI, M_PI);
+      frame.translation = {rng.uniform(-20.0, 20.0), rng.uniform(-20.0, 20.0)};
+    }
+    data.frames.push_back(frame);
+  }
+  std::vector<int> robot_of(part.size(), 0);
+  std::vector<double> common;
+  if (o.grid_robots > 0)
+  {
+    std::vector<double> along;
+    for (const FingerprintRecord* r : part) along.push_back(r->position[axis]);
+    Rng deal_rng = rng.fork(1);
+    RecordSplit dealt = splitRecords(along, o.grid_robots, o.common_area, deal_rng);
+    robot_of = std::move(dealt.robot_of);
+    common = std::move(dealt.common_area);
+  }
+  for (int m = 0; m < robots; ++m)
+  {
+    const MapFrame& frame = data.frames[m];
+    GridWifiMap grid;
+    grid.name = frame.map;
+    for (std::size_t i = 0; i < part.size(); ++i)
+    {
+      if (robot_of[i] != m) continue;
+      const double stamp = static_cast<double>(grid.scans.size());
+      grid.scans.push_back({stamp, frame.toMap(part[i]->position), part[i]->readings});
+      data.grid_truth[grid.name].push_back(
+          {stamp, frame.toMap(part[i]->position), part[i]->position});
+    }
+    data.dataset.grid_maps.push_back(std::move(grid));
+  }
+  return common;
+}
+
 /// A vertex not within the inside radius of a record but on the grid part of the floor lies in
 /// the first map that covered its stretch of the axis (the outermost robots' stretches open
 /// outwards) and has a record within `radius`: the records only sample the area covered.
@@ -261,44 +309,7 @@ SimulatedDataset convertRealData(const RealDataOptions& o)
   std::vector<const FingerprintRecord*> part;  // the grid part of the floor
   for (const FingerprintRecord& r : train)
     if (keep_low ? r.position[axis] <= split : r.position[axis] >= split) part.push_back(&r);
-  const int robots = std::max(1, o.grid_robots);
-  for (int m = 0; m < robots; ++m)
-  {
-    MapFrame frame;
-    frame.map = gridTeamMapName(static_cast<std::size_t>(m));
-    if (o.random_frames)
-    {
-      frame.theta = rng.uniform(-M_PI, M_PI);
-      frame.translation = {rng.uniform(-20.0, 20.0), rng.uniform(-20.0, 20.0)};
-    }
-    data.frames.push_back(frame);
-  }
-  std::vector<int> robot_of(part.size(), 0);
-  std::vector<double> common;
-  if (o.grid_robots > 0)
-  {
-    std::vector<double> along;
-    for (const FingerprintRecord* r : part) along.push_back(r->position[axis]);
-    Rng deal_rng = rng.fork(1);
-    RecordSplit dealt = splitRecords(along, o.grid_robots, o.common_area, deal_rng);
-    robot_of = std::move(dealt.robot_of);
-    common = std::move(dealt.common_area);
-  }
-  for (int m = 0; m < robots; ++m)
-  {
-    const MapFrame& frame = data.frames[m];
-    GridWifiMap grid;
-    grid.name = frame.map;
-    for (std::size_t i = 0; i < part.size(); ++i)
-    {
-      if (robot_of[i] != m) continue;
-      const double stamp = static_cast<double>(grid.scans.size());
-      grid.scans.push_back({stamp, frame.toMap(part[i]->position), part[i]->readings});
-      data.grid_truth[grid.name].push_back(
-          {stamp, frame.toMap(part[i]->position), part[i]->position});
-    }
-    data.dataset.grid_maps.push_back(std::move(grid));
-  }
+  const std::vector<double> common = addGridRobots(data, part, o, axis, rng);
 
   std::vector<VertexId> ids;
   std::vector<Eigen::Vector2d> positions;
