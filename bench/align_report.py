@@ -2,7 +2,8 @@
 """Summarises bench/align.sh: per overlap bucket, method and part (tuning / reporting), how
 often the pose of the second grid map in the first's frame was right, and its errors.
 
-usage: align_report.py ALIGN_DIR   (reads ALIGN_DIR/cases.csv, writes report.txt, errors.csv)
+usage: align_report.py ALIGN_DIR   (reads ALIGN_DIR/cases.csv; writes report.txt, errors.csv and
+                                   right_by_overlap.png)
 
 Errors are computed here from each case's transforms_<method>.csv and truth/frames.csv (map-in-
 parent against the truth's relative pose: the rotation error, and the translation error at the
@@ -169,7 +170,40 @@ def main():
     report = build_report(all_rows, warnings)
     with open(os.path.join(top, "report.txt"), "w") as f:
         f.write(report)
+    plot(all_rows, os.path.join(top, "right_by_overlap.png"))
     print(report, end="")
+
+
+def plot(rows, path):
+    """Share of simulated pairs right per overlap, one line per method and part."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    sim = [r for r in rows if r["kind"] == "sim"]
+    if not sim:
+        return
+    buckets = sorted({float(r["bucket"]) for r in sim})
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for method in sorted({r["method"] for r in sim}):
+        for part, style in (("tuning", "--"), ("reporting", "-")):
+            shares = []
+            for b in buckets:
+                group = [r for r in sim if r["method"] == method and r["part"] == part
+                         and float(r["bucket"]) == b]
+                shares.append(sum(right(r, b) for r in group) / len(group) if group else np.nan)
+            ax.plot([100 * b for b in buckets], shares, style, marker="o", label=f"{method}, {part}")
+    ax.set_xlabel("overlap of the two robots' scans (%)")
+    ax.set_ylabel("share right (0 %: no common ground)")
+    ax.set_ylim(-0.05, 1.05)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+
+
+def right(r, bucket):
+    if bucket == 0.0:
+        return r["status"] == "ok" and not r["estimated"]
+    return r["estimated"] and r["t_err"] <= CORRECT_T and r["r_err_deg"] <= CORRECT_R
 
 
 def write_errors(path, rows):
