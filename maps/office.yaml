@@ -1,6 +1,6 @@
 image: office.pgm
-resolution: 0.050
-origin: [-1.000, -1.000, 0.0]
+resolution: 0.05
+origin: [-1, -1, 0]
 negate: 0
 occupied_thresh: 0.65
 free_thresh: 0.196

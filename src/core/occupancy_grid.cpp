@@ -120,20 +120,22 @@ Eigen::Vector2d OccupancyGrid::cellCentre(int col, int row) const
   return origin + Eigen::Vector2d(c * local.x() - s * local.y(), s * local.x() + c * local.y());
 }
 
-void writeMapServerFiles(const OccupancyGrid& grid, const std::string& directory)
+void writeMapServerFiles(const OccupancyGrid& grid, const std::string& directory,
+                         const std::string& stem)
 {
   const std::string why = grid.check();
   if (!why.empty()) throw std::runtime_error("grid map '" + grid.name + "': " + why);
   std::vector<std::uint8_t> pgm;
   if (!cv::imencode(".pgm", trinary(grid), pgm, {cv::IMWRITE_PXM_BINARY, 1}))
-    throw std::runtime_error(directory + "/map.pgm: cannot encode");
-  writeAtomically(directory + "/map.pgm", std::string(pgm.begin(), pgm.end()));
+    throw std::runtime_error(directory + "/" + stem + ".pgm: cannot encode");
+  writeAtomically(directory + "/" + stem + ".pgm", std::string(pgm.begin(), pgm.end()));
   std::ostringstream yaml;
   yaml.precision(10);
-  yaml << "image: map.pgm\nresolution: " << grid.resolution << "\norigin: [" << grid.origin.x()
-       << ", " << grid.origin.y() << ", " << grid.origin_yaw << "]\nnegate: 0\noccupied_thresh: "
-       << kOccupiedThresh << "\nfree_thresh: " << kFreeThresh << "\n";
-  writeAtomically(directory + "/map.yaml", yaml.str());
+  yaml << "image: " << stem << ".pgm\nresolution: " << grid.resolution << "\norigin: ["
+       << grid.origin.x() << ", " << grid.origin.y() << ", " << grid.origin_yaw
+       << "]\nnegate: 0\noccupied_thresh: " << kOccupiedThresh << "\nfree_thresh: " << kFreeThresh
+       << "\n";
+  writeAtomically(directory + "/" + stem + ".yaml", yaml.str());
 }
 
 OccupancyGrid readMapServerFiles(const std::string& yaml_path, const std::string& name)

@@ -6,8 +6,6 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
-#include "wifi_map_merge/core/occupancy_grid.h"
-
 namespace wifi_map_merge
 {
 namespace sim
@@ -21,6 +19,26 @@ struct Beam
   bool hit = false;  ///< false: no wall within range, `to` is at the maximum range
 };
 }  // namespace
+
+OccupancyGrid gridFromTrinaryImage(const cv::Mat& image, double resolution,
+                                   const Eigen::Vector2d& origin, const std::string& name)
+{
+  OccupancyGrid grid;
+  grid.name = name;
+  grid.width = image.cols;
+  grid.height = image.rows;
+  grid.resolution = resolution;
+  grid.origin = (origin * 1000.0).array().round() / 1000.0;
+  grid.cells.resize(static_cast<std::size_t>(grid.width) * grid.height);
+  for (int row = 0; row < grid.height; ++row)
+    for (int col = 0; col < grid.width; ++col)
+    {
+      const std::uint8_t pixel = image.at<std::uint8_t>(grid.height - 1 - row, col);
+      grid.cells[static_cast<std::size_t>(row) * grid.width + col] =
+          pixel == 0 ? 100 : (pixel == 254 ? 0 : -1);
+    }
+  return grid;
+}
 
 void writeTrueGridMap(const World& world, const RobotRun& robot, const TrueGridOptions& o,
                       const std::string& folder)
@@ -68,22 +86,8 @@ void writeTrueGridMap(const World& world, const RobotRun& robot, const TrueGridO
   for (const Beam& b : beams)
     if (b.hit) image.at<std::uint8_t>(pixel(b.to)) = 0;
 
-  OccupancyGrid grid;
-  grid.name = robot.name;
+  OccupancyGrid grid = gridFromTrinaryImage(image, o.resolution, map_origin, robot.name);
   grid.frame = robot.name;
-  grid.width = cols;
-  grid.height = rows;
-  grid.resolution = o.resolution;
-  // Millimetres, as the yaml always carried it (the cells stay where they were drawn).
-  grid.origin = (map_origin * 1000.0).array().round() / 1000.0;
-  grid.cells.resize(static_cast<std::size_t>(cols) * rows);
-  for (int row = 0; row < rows; ++row)
-    for (int col = 0; col < cols; ++col)
-    {
-      const std::uint8_t pixel = image.at<std::uint8_t>(rows - 1 - row, col);
-      grid.cells[static_cast<std::size_t>(row) * cols + col] =
-          pixel == 0 ? 100 : (pixel == 254 ? 0 : -1);
-    }
   std::filesystem::create_directories(folder);
   writeMapServerFiles(grid, folder);
 }

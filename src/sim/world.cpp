@@ -7,11 +7,11 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
 #include "wifi_map_merge/sim/rng.h"
+#include "wifi_map_merge/sim/true_grid.h"
 
 namespace wifi_map_merge
 {
@@ -390,18 +390,11 @@ void writeMapFiles(const World& world, const std::string& directory, double reso
   const int thickness = std::max(1, static_cast<int>(std::lround(0.1 / resolution)));
   for (const Wall& wall : world.walls)
     cv::line(image, pixel(wall.a), pixel(wall.b), cv::Scalar(0), thickness);
+  writeMapServerFiles(gridFromTrinaryImage(image, resolution, origin, world.name), directory,
+                      world.name);
+
   const std::string stem = (fs::path(directory) / world.name).string();
-  if (!cv::imwrite(stem + ".pgm", image, {cv::IMWRITE_PXM_BINARY, 1}))
-    throw std::runtime_error(stem + ".pgm: cannot write");
-
   char line[256];
-  std::ofstream yaml(stem + ".yaml");
-  yaml << "image: " << world.name << ".pgm\n";
-  std::snprintf(line, sizeof line, "resolution: %.3f\norigin: [%.3f, %.3f, 0.0]\n", resolution,
-                origin.x(), origin.y());
-  yaml << line << "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
-  if (!yaml.flush()) throw std::runtime_error(stem + ".yaml: cannot write");
-
   std::ofstream walls(stem + "_walls.csv");
   walls << "x0,y0,x1,y1\n";
   for (const Wall& wall : world.walls)

@@ -36,9 +36,11 @@ constexpr double kFreeThresh = 0.196;
 /// The map_server trinary grey level of a cell value: 0 occupied, 254 free, 205 unknown.
 std::uint8_t mapServerPixel(int value);
 
-/// `directory`/map.pgm + map.yaml (map_server trinary); each written to a temporary name and
+/// `directory`/<stem>.pgm + <stem>.yaml (map_server trinary; `stem` "map" for a dataset's grid,
+/// the world's name for the floor plans of maps/); each written to a temporary name and
 /// renamed. Throws std::runtime_error naming the map and what is wrong, or the file.
-void writeMapServerFiles(const OccupancyGrid& grid, const std::string& directory);
+void writeMapServerFiles(const OccupancyGrid& grid, const std::string& directory,
+                         const std::string& stem = "map");
 
 /// Reads a map_server map.yaml and the image it names (PGM or PNG, `negate`, the two
 /// thresholds; trinary: occupied 100, free 0, unknown -1). Throws std::runtime_error naming

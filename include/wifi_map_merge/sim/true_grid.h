@@ -2,7 +2,11 @@
 // saw from the true poses, in the grid map's own frame. ROS-free.
 #pragma once
 
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
 #include <string>
+
+#include "wifi_map_merge/core/occupancy_grid.h"
 
 #include "wifi_map_merge/sim/sensors.h"
 #include "wifi_map_merge/sim/team.h"
@@ -18,6 +22,12 @@ struct TrueGridOptions
   double spacing = 0.25;     ///< metres of driving between two noise-free sweeps
   LaserParams laser;
 };
+
+/// A map_server trinary image (0 occupied, 254 free, else unknown; row 0 the top) as the
+/// grid written through writeMapServerFiles, its origin rounded to the millimetre (as the
+/// simulator's yaml files always carried it).
+OccupancyGrid gridFromTrinaryImage(const cv::Mat& image, double resolution,
+                                   const Eigen::Vector2d& origin, const std::string& name);
 
 /// Writes <folder>/map.pgm and map.yaml (map_server: 0 occupied, 254 free, 205 unknown; origin
 /// in the frame of robot.frame) from noise-free sweeps cast from robot's true poses along the
