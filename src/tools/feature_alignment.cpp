@@ -83,6 +83,30 @@ Keypoints detect(const cv::Mat& image, int features, int bucket)
   orb->compute(image, k.points, k.descriptors);
   return k;
 }
+/// sigma^2 (J'J)^-1 of the rigid pose over the inliers, sigma from their residuals but never
+/// below a cell's quantisation (identical images would claim certainty).
+Eigen::Matrix3d rigidCovariance(const Pose2D& pose, const std::vector<cv::Point2f>& from,
+                                const std::vector<cv::Point2f>& to,
+                                const std::vector<std::uint8_t>& inliers, double resolution)
+{
+  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+  double squared = 0.0;
+  std::size_t n = 0;
+  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+  for (std::size_t i = 0; i < from.size(); ++i)
+  {
+    if (!inliers[i]) continue;
+    const Eigen::Vector2d p(from[i].x, from[i].y);
+    squared += (pose.apply(p) - Eigen::Vector2d(to[i].x, to[i].y)).squaredNorm();
+    Eigen::Matrix<double, 2, 3> jacobian;
+    jacobian << 1.0, 0.0, -s * p.x() - c * p.y(), 0.0, 1.0, c * p.x() - s * p.y();
+    normal += jacobian.transpose() * jacobian;
+    ++n;
+  }
+  const double floor = resolution * resolution / 12.0;
+  const double variance = std::max(floor, n > 2 ? squared / (2.0 * n - 3.0) : floor);
+  return variance * normal.inverse();
+}
 }  // namespace
 
 FeatureAlignment alignGridsByFeatures(const OccupancyGrid& first, const OccupancyGrid& second,
@@ -139,8 +163,11 @@ FeatureAlignment alignGridsByFeatures(const OccupancyGrid& first, const Occupanc
   else if (std::abs(scale - 1.0) > o.max_scale_error)
     result.reason = "the fit scales the map by " + std::to_string(scale);
   else
+  {
     result.pose = Pose2D{fit.at<double>(0, 2), fit.at<double>(1, 2),
                          std::atan2(fit.at<double>(1, 0), fit.at<double>(0, 0))};
+    result.covariance = rigidCovariance(*result.pose, from, to, inlier_mask, resolution);
+  }
   return result;
 }
 
@@ -179,7 +206,7 @@ std::vector<MapTransform> alignGridMapsByFeatures(std::vector<OccupancyGrid> gri
         best_confidence = pair.confidence;
         best_waiting = w;
         best = MapTransform{waiting[w]->name, parent->name, *pair.pose,
-                            pair.confidence / (1.0 + pair.confidence)};
+                            pair.confidence / (1.0 + pair.confidence), pair.covariance};
       }
     if (best_confidence < 0.0) break;
     rows.push_back(best);

@@ -84,6 +84,11 @@ TEST(FeatureAlignment, RecoversAKnownRotationAndTranslation)
   EXPECT_NEAR(result.pose->yaw, truth.yaw, 0.5 * M_PI / 180.0);
   EXPECT_GE(result.inliers, 12u);
   EXPECT_GE(result.confidence, 1.0);
+  // The covariance is a small, positive, honest one: the error is within 4 sigma of it.
+  const Eigen::Vector3d sigma = result.covariance.diagonal().cwiseSqrt();
+  EXPECT_GT(sigma.minCoeff(), 0.0);
+  EXPECT_LT(sigma.head<2>().maxCoeff(), 0.1);
+  EXPECT_LT(std::abs(result.pose->x - truth.x), 4.0 * sigma.x() + 0.05);
 }
 
 TEST(FeatureAlignment, RecoversAPartialViewTurnedHalfway)

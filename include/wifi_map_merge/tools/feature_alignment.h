@@ -3,6 +3,8 @@
 // RANSAC similarity fit, refused below a confidence). ROS-free; OpenCV only.
 #pragma once
 
+#include <Eigen/Core>
+#include <Eigen/LU>
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -32,6 +34,8 @@ struct FeatureAlignmentOptions
 struct FeatureAlignment
 {
   std::optional<Pose2D> pose;  ///< second's frame in first's: p_first = pose.apply(p_second)
+  /// Of (x, y, yaw), from the inliers' residuals (rigid model, never below a cell's rounding).
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
   std::size_t keypoints_first = 0;
   std::size_t keypoints_second = 0;
   std::size_t matches = 0;  ///< after the ratio test
