@@ -2,10 +2,12 @@
 """Summarises bench/align.sh: per overlap bucket, method and part (tuning / reporting), how
 often the pose of the second grid map in the first's frame was right, and its errors.
 
-usage: align_report.py ALIGN_DIR   (reads ALIGN_DIR/cases.csv, writes report.txt, errors.csv)
+usage: align_report.py ALIGN_DIR   (reads ALIGN_DIR/cases.csv; writes report.txt, errors.csv and
+                                   right_by_overlap.png)
 
-Errors are computed here from each case's transforms_<method>.csv and truth/frames.csv (the
-error of map-in-parent against the truth's relative pose), and checked against `wmm eval
+Errors are computed here from each case's transforms_<method>.csv and truth/frames.csv (map-in-
+parent against the truth's relative pose: the rotation error, and the translation error at the
+centroid of the map's scans, as `wmm eval` measures it), and checked against `wmm eval
 --transforms-csv` (eval_<method>.csv) where it was written: two computations that must agree.
 """
 import csv
@@ -66,6 +68,23 @@ def frames_of(dataset):
     return frames
 
 
+def scan_centroid(dataset, name):
+    """The mean position of the map's scans (one per stamp) in its own frame."""
+    path = os.path.join(dataset, f"grid_{name}", "wifi.csv")
+    positions = {}
+    for line, row in enumerate(read_rows(path, ["stamp", "x", "y"]), start=2):
+        positions.setdefault(row["stamp"], (number(path, line, row, "x"),
+                                            number(path, line, row, "y")))
+    if not positions:
+        fail(path, 2, "no scan")
+    return tuple(np.mean(np.array(list(positions.values())), axis=0))
+
+
+def apply(pose, p):
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    return (pose[0] + c * p[0] - s * p[1], pose[1] + s * p[0] + c * p[1])
+
+
 def case_errors(dataset, transforms):
     """One dict per row of transforms.csv: map, parent, estimated, t_err, r_err_deg."""
     frames = frames_of(dataset)
@@ -80,8 +99,12 @@ def case_errors(dataset, transforms):
         estimate = tuple(number(transforms, line, row, k) for k in ("x", "y", "yaw"))
         # map in parent = (world -> parent) o (map -> world)
         truth = compose(frames[row["parent"]], inverse(frames[row["map"]]))
+        # Where the map's scans are, not its frame's origin: an origin far from them would
+        # turn a small rotation error into a large translation error.
+        centre = scan_centroid(dataset, row["map"])
+        moved, true = apply(estimate, centre), apply(truth, centre)
         rows.append({"map": row["map"], "parent": row["parent"], "estimated": True,
-                     "t_err": math.hypot(estimate[0] - truth[0], estimate[1] - truth[1]),
+                     "t_err": math.hypot(moved[0] - true[0], moved[1] - true[1]),
                      "r_err_deg": abs(math.degrees(wrap(estimate[2] - truth[2])))})
     return rows
 
@@ -147,7 +170,40 @@ def main():
     report = build_report(all_rows, warnings)
     with open(os.path.join(top, "report.txt"), "w") as f:
         f.write(report)
+    plot(all_rows, os.path.join(top, "right_by_overlap.png"))
     print(report, end="")
+
+
+def plot(rows, path):
+    """Share of simulated pairs right per overlap, one line per method and part."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    sim = [r for r in rows if r["kind"] == "sim"]
+    if not sim:
+        return
+    buckets = sorted({float(r["bucket"]) for r in sim})
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for method in sorted({r["method"] for r in sim}):
+        for part, style in (("tuning", "--"), ("reporting", "-")):
+            shares = []
+            for b in buckets:
+                group = [r for r in sim if r["method"] == method and r["part"] == part
+                         and float(r["bucket"]) == b]
+                shares.append(sum(right(r, b) for r in group) / len(group) if group else np.nan)
+            ax.plot([100 * b for b in buckets], shares, style, marker="o", label=f"{method}, {part}")
+    ax.set_xlabel("overlap of the two robots' scans (%)")
+    ax.set_ylabel("share right (0 %: no common ground)")
+    ax.set_ylim(-0.05, 1.05)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+
+
+def right(r, bucket):
+    if bucket == 0.0:
+        return r["status"] == "ok" and not r["estimated"]
+    return r["estimated"] and r["t_err"] <= CORRECT_T and r["r_err_deg"] <= CORRECT_R
 
 
 def write_errors(path, rows):

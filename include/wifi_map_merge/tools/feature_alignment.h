@@ -3,10 +3,14 @@
 // RANSAC similarity fit, refused below a confidence). ROS-free; OpenCV only.
 #pragma once
 
+#include <Eigen/Core>
+#include <Eigen/LU>
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "wifi_map_merge/core/grid_alignment.h"
 #include "wifi_map_merge/core/occupancy_grid.h"
 #include "wifi_map_merge/core/pose2.h"
 
@@ -17,6 +21,7 @@ namespace tools
 struct FeatureAlignmentOptions
 {
   int features = 3000;        ///< ORB keypoints per grid
+  int spot_cells = 4;         ///< one keypoint per spot of this many cells (see the .cpp)
   double ratio = 0.7;         ///< Lowe's ratio test (m-explore: match_conf 0.3 = 1 - 0.7)
   double ransac_cells = 3.0;  ///< RANSAC reprojection threshold, in cells
   /// m-explore's estimation_confidence: inliers / (8 + 0.3 matches), OpenCV stitching's own
@@ -29,6 +34,8 @@ struct FeatureAlignmentOptions
 struct FeatureAlignment
 {
   std::optional<Pose2D> pose;  ///< second's frame in first's: p_first = pose.apply(p_second)
+  /// Of (x, y, yaw), from the inliers' residuals (rigid model, never below a cell's rounding).
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
   std::size_t keypoints_first = 0;
   std::size_t keypoints_second = 0;
   std::size_t matches = 0;  ///< after the ratio test
@@ -42,6 +49,16 @@ struct FeatureAlignment
 /// is malformed (OccupancyGrid::check).
 FeatureAlignment alignGridsByFeatures(const OccupancyGrid& first, const OccupancyGrid& second,
                                       const FeatureAlignmentOptions& options = {});
+
+/// The rows of transforms.csv for `grids` (root: `root`, or the first in name order): grids
+/// are attached one at a time to the tree, each to the already attached grid it aligns with at
+/// the highest confidence (m-explore keeps the largest confident component the same way); a
+/// grid that aligns with none gets an empty parent. The row's confidence is c / (1 + c) of
+/// the pair confidence c (0.5 at map_merge's threshold). Throws std::invalid_argument when
+/// `root` is not among the grids or two grids share a name.
+std::vector<MapTransform> alignGridMapsByFeatures(std::vector<OccupancyGrid> grids,
+                                                  const std::string& root = "",
+                                                  const FeatureAlignmentOptions& options = {});
 
 }  // namespace tools
 }  // namespace wifi_map_merge
