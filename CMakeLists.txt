@@ -59,12 +59,20 @@ target_link_libraries(wmm_engine wmm_core)
 
 # ---------------------------------------------------------------------------
 # Components around the engine; each owns one fragment under cmake/.
-set(WMM_COMPONENTS "sim;lcm;grid_mapper;wifi_logger;appearance;merger" CACHE STRING
-  "components around the engine to build (cmake/<component>.cmake)")
+# Every component by default; the cache holds only a user's choice, so that components added to
+# the tree later are built by existing workspaces too.
+set(WMM_ALL_COMPONENTS "sim;lcm;grid_mapper;wifi_logger;appearance;merger")
+set(WMM_COMPONENTS "" CACHE STRING
+  "components around the engine to build (cmake/<component>.cmake); empty: all")
+if(WMM_COMPONENTS STREQUAL "" OR WMM_COMPONENTS STREQUAL "sim;lcm;grid_mapper;appearance;merger")
+  set(WMM_BUILT_COMPONENTS ${WMM_ALL_COMPONENTS})
+else()
+  set(WMM_BUILT_COMPONENTS ${WMM_COMPONENTS})
+endif()
 set(WMM_TOOLS_sim cmd_gen.cpp cmd_realdata.cpp cmd_simulate.cpp cmd_fig3.cpp)
 set(WMM_TOOLS_grid_mapper cmd_slam.cpp grid_refinement_tool.cpp)
 set(WMM_TOOLS_appearance cmd_appearance.cpp)
-foreach(component ${WMM_COMPONENTS})
+foreach(component ${WMM_BUILT_COMPONENTS})
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cmake/${component}.cmake)
     message(STATUS "wifi_map_merge: component ${component} is not in this tree")
     continue()

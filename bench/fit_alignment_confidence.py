@@ -4,10 +4,10 @@
 usage: bench/fit_alignment_confidence.py WMM CASE_DIR... [--out rows.csv]
 
 Each CASE_DIR is a dataset with truth/frames.csv (wmm gen --grid-robots 2 ..., wmm realdata
---grid-robots 2 ...). The script runs `wmm align --align-min-confidence 0 --no-grid-refine`
-(the WiFi estimate, which the confidence is about) and `wmm eval --transforms`, reads the pair's
-evidence from align's summary line, and fits a logistic regression of "within 3 m and 5 degrees
-of the truth" on log(1 + inliers), inliers / matches, the signal agreement and
+--grid-robots 2 ...). The script runs `wmm align --align-min-confidence 0` (every
+estimate, refined on the grids where the dataset has them) and `wmm eval --transforms`, reads
+the pair's evidence from align's summary line, and fits a logistic regression of "within 3 m and
+5 degrees of the truth" on log(1 + inliers), inliers / matches, the signal agreement and
 log(1 + scans put together). It prints the weights and the reliability table.
 
 The committed weights were fit on: real DSI1, TUT1, TUT3 at seeds 9-20 and common areas 0, 0.15,
@@ -29,8 +29,8 @@ PAIR = re.compile(r"(\d+) signal matches, (\d+) consistent within ([0-9.e+-]+) m
 
 def case_row(wmm, case, work):
     transforms, errors = f"{work}/t.csv", f"{work}/e.csv"
-    log = subprocess.run([wmm, "align", case, "--out", transforms, "--align-min-confidence", "0",
-                          "--no-grid-refine"], capture_output=True, text=True).stderr
+    log = subprocess.run([wmm, "align", case, "--out", transforms, "--align-min-confidence", "0"],
+                         capture_output=True, text=True).stderr
     match = PAIR.search(log)
     if not match:
         return None

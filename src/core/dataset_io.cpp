@@ -24,6 +24,14 @@ std::string describe(const std::string& file, std::size_t line, const std::strin
   return out.str();
 }
 
+void appendReadings(std::ostringstream& out, const std::string& prefix,
+                    const std::vector<WifiReading>& readings)
+{
+  for (const WifiReading& reading : readings)
+    out << prefix << reading.bssid << "," << formatNumber(reading.rssi, 1) << "\n";
+}
+}  // namespace
+
 std::string formatNumber(double value, int decimals)
 {
   std::ostringstream out;
@@ -32,14 +40,6 @@ std::string formatNumber(double value, int decimals)
   out << value;
   return out.str();
 }
-
-void appendReadings(std::ostringstream& out, const std::string& prefix,
-                    const std::vector<WifiReading>& readings)
-{
-  for (const WifiReading& reading : readings)
-    out << prefix << reading.bssid << "," << formatNumber(reading.rssi, 1) << "\n";
-}
-}  // namespace
 
 void writeAtomically(const std::string& path, const std::string& content)
 {

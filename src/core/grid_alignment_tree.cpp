@@ -33,14 +33,6 @@ PairAlignment reversed(const PairAlignment& pair)
   return out;
 }
 
-std::string formatFixed(double value, int decimals)
-{
-  std::ostringstream out;
-  out.setf(std::ios::fixed);
-  out.precision(decimals);
-  out << value;
-  return out.str();
-}
 }  // namespace
 
 double alignmentConfidence(const PairAlignment& pair, const GridAlignmentOptions& options)
@@ -157,8 +149,8 @@ void writeTransformsCsv(const std::vector<MapTransform>& transforms, const std::
       out << ",,,,,,,,,,\n";
       continue;
     }
-    out << "," << formatFixed(t.pose.x, 4) << "," << formatFixed(t.pose.y, 4) << ","
-        << formatFixed(t.pose.yaw, 6) << "," << formatFixed(t.confidence, 4);
+    out << "," << formatNumber(t.pose.x, 4) << "," << formatNumber(t.pose.y, 4) << ","
+        << formatNumber(t.pose.yaw, 6) << "," << formatNumber(t.confidence, 4);
     const Eigen::Matrix3d& c = t.covariance;
     for (const double v : {c(0, 0), c(0, 1), c(0, 2), c(1, 1), c(1, 2), c(2, 2)})
     {

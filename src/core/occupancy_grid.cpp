@@ -16,18 +16,6 @@ namespace fs = std::filesystem;
 
 namespace
 {
-/// map_server's trinary image of a grid: row 0 is the top (largest y).
-cv::Mat trinary(const OccupancyGrid& grid)
-{
-  cv::Mat image(grid.height, grid.width, CV_8UC1);
-  for (int row = 0; row < grid.height; ++row)
-    for (int col = 0; col < grid.width; ++col)
-    {
-      image.at<std::uint8_t>(grid.height - 1 - row, col) = mapServerPixel(grid.at(col, row));
-    }
-  return image;
-}
-
 /// The `key: value` lines of a map_server yaml (flat; the origin as "[x, y, yaw]"). A full
 /// YAML parser is not needed for map_server's fixed keys, and yaml-cpp is not a dependency.
 std::map<std::string, std::string> readYamlKeys(const std::string& path)
@@ -96,6 +84,16 @@ std::uint8_t mapServerPixel(int value)
   return 205;
 }
 
+std::vector<std::uint8_t> mapServerImage(const OccupancyGrid& grid)
+{
+  std::vector<std::uint8_t> image(static_cast<std::size_t>(grid.width) * grid.height);
+  for (int row = 0; row < grid.height; ++row)
+    for (int col = 0; col < grid.width; ++col)
+      image[static_cast<std::size_t>(grid.height - 1 - row) * grid.width + col] =
+          mapServerPixel(grid.at(col, row));
+  return image;
+}
+
 std::string OccupancyGrid::check() const
 {
   if (width <= 0 || height <= 0)
@@ -125,8 +123,9 @@ void writeMapServerFiles(const OccupancyGrid& grid, const std::string& directory
 {
   const std::string why = grid.check();
   if (!why.empty()) throw std::runtime_error("grid map '" + grid.name + "': " + why);
-  std::vector<std::uint8_t> pgm;
-  if (!cv::imencode(".pgm", trinary(grid), pgm, {cv::IMWRITE_PXM_BINARY, 1}))
+  std::vector<std::uint8_t> image = mapServerImage(grid), pgm;
+  if (!cv::imencode(".pgm", cv::Mat(grid.height, grid.width, CV_8UC1, image.data()), pgm,
+                    {cv::IMWRITE_PXM_BINARY, 1}))
     throw std::runtime_error(directory + "/" + stem + ".pgm: cannot encode");
   writeAtomically(directory + "/" + stem + ".pgm", std::string(pgm.begin(), pgm.end()));
   std::ostringstream yaml;

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "wifi_map_merge/grid_mapper/conversions.h"
+#include "wifi_map_merge/ros_save_service.h"
 
 namespace wifi_map_merge
 {
@@ -188,21 +189,8 @@ void GridMapperRos::publishMapToOdom()
 
 bool GridMapperRos::onSaveMap(SaveMap::Request& request, SaveMap::Response& response)
 {
-  const std::string directory =
-      request.directory.empty() ? params_.output_directory : request.directory;
-  try
-  {
-    save(directory);
-    response.success = true;
-    response.message = "saved to " + directory;
-  }
-  catch (const std::exception& error)
-  {
-    response.success = false;
-    response.message = "saving to " + directory + " failed: " + error.what();
-    ROS_ERROR_STREAM("grid_mapper: " << response.message);
-  }
-  return true;
+  return answerSaveMap("grid_mapper", request, params_.output_directory, response,
+                       [this](const std::string& directory) { save(directory); });
 }
 
 }  // namespace grid_mapper

@@ -44,14 +44,11 @@ std::string xmlEscape(const std::string& text)
   return out;
 }
 
-/// map_server's trinary image of a grid: row 0 is the top (largest y).
+/// map_server's trinary image of a grid (row 0 the top), as an OpenCV image of its own.
 cv::Mat trinary(const GridImage& grid)
 {
-  cv::Mat image(grid.height, grid.width, CV_8UC1);
-  for (int row = 0; row < grid.height; ++row)
-    for (int col = 0; col < grid.width; ++col)
-      image.at<std::uint8_t>(grid.height - 1 - row, col) = mapServerPixel(grid.at(col, row));
-  return image;
+  std::vector<std::uint8_t> pixels = mapServerImage(grid);
+  return cv::Mat(grid.height, grid.width, CV_8UC1, pixels.data()).clone();
 }
 
 std::string vertexKey(const std::string& map, VertexId id)

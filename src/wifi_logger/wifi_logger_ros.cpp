@@ -8,6 +8,7 @@
 #include "wifi_map_merge/core/dataset_io.h"
 #include "wifi_map_merge/grid_mapper/wifi_msgs.h"
 #include "wifi_map_merge/ros_parameter.h"
+#include "wifi_map_merge/ros_save_service.h"
 
 namespace wifi_map_merge
 {
@@ -234,21 +235,8 @@ void WifiLoggerRos::save(const std::string& directory)
 
 bool WifiLoggerRos::onSaveMap(SaveMap::Request& request, SaveMap::Response& response)
 {
-  const std::string directory =
-      request.directory.empty() ? params_.output_directory : request.directory;
-  try
-  {
-    save(directory);
-    response.success = true;
-    response.message = "saved to " + directory;
-  }
-  catch (const std::exception& error)
-  {
-    response.success = false;
-    response.message = "saving to " + directory + " failed: " + error.what();
-    ROS_ERROR_STREAM("wifi_logger: " << response.message);
-  }
-  return true;
+  return answerSaveMap("wifi_logger", request, params_.output_directory, response,
+                       [this](const std::string& directory) { save(directory); });
 }
 
 }  // namespace wifi_logger

@@ -54,6 +54,9 @@ struct TruthVertex
 std::vector<TruthVertex> readTruth(const std::string& dataset_directory);
 void writeTruth(const std::vector<TruthVertex>& truth, const std::string& dataset_directory);
 
+/// `value` with `decimals` digits after the point, as the contract's files write numbers.
+std::string formatNumber(double value, int decimals);
+
 /// Writes `content` to `path` (its parents created) through a temporary file and a rename,
 /// so a reader never sees half a file. Throws std::runtime_error naming the file.
 void writeAtomically(const std::string& path, const std::string& content);

@@ -41,16 +41,18 @@ struct GridAlignmentOptions
   double fit_scale = 0.5;  ///< the Cauchy loss's scale, as a share of the inlier distance
   double min_sample_span = 4.0;  ///< metres between a RANSAC sample's two scans (for a heading)
   std::size_t min_inliers = 12;  ///< fewer consistent correspondences: no common ground
-  double min_confidence = 0.5;   ///< below: no common ground, never published
+  /// Below: no common ground, never published. Chosen on the tuning set, where estimates at
+  /// 0.6-0.8 were right 85 % of the time and those at 0.4-0.6 only 36 %.
+  double min_confidence = 0.7;
   /// The confidence: a logistic of log(1 + inliers), the inliers' share of the matches, the
   /// signal agreement and log(1 + scans put together), fit on the alignment bench's tuning
   /// part (bench/fit_alignment_confidence.py) as the probability that the WiFi estimate is
   /// within 3 m and 5 degrees of the truth.
-  double confidence_bias = -9.933;
-  double confidence_log_inliers = 4.057;
-  double confidence_inlier_share = 2.514;
-  double confidence_agreement = -0.916;
-  double confidence_log_together = -1.747;
+  double confidence_bias = -10.115;
+  double confidence_log_inliers = -0.282;
+  double confidence_inlier_share = 0.699;
+  double confidence_agreement = 6.75;
+  double confidence_log_together = 1.273;
   /// Where the shared ground is too small for a heading (RANSAC finds no pair of matches far
   /// enough apart) and grids exist: this many headings tried on the grids around the shared
   /// place, the best kept when its score is this many times any other pose's.

@@ -36,6 +36,10 @@ constexpr double kFreeThresh = 0.196;
 /// The map_server trinary grey level of a cell value: 0 occupied, 254 free, 205 unknown.
 std::uint8_t mapServerPixel(int value);
 
+/// The trinary image of a grid as map_server draws it, row-major with the top row (largest y)
+/// first, one grey level (mapServerPixel) per cell.
+std::vector<std::uint8_t> mapServerImage(const OccupancyGrid& grid);
+
 /// `directory`/<stem>.pgm + <stem>.yaml (map_server trinary; `stem` "map" for a dataset's grid,
 /// the world's name for the floor plans of maps/); each written to a temporary name and
 /// renamed. Throws std::runtime_error naming the map and what is wrong, or the file.
