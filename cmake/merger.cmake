@@ -12,7 +12,9 @@ target_include_directories(wmm_merger PUBLIC include)
 target_link_libraries(wmm_merger PUBLIC wmm_core Threads::Threads)
 set_target_properties(wmm_merger PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_library(wmm_merger_ros src/merger/merger_ros.cpp src/merger/merger_params.cpp
+add_library(wmm_merger_ros src/merger/merger_ros.cpp src/merger/merger_conversions.cpp
+  src/merger/merger_markers.cpp src/merger/merger_publish.cpp src/merger/merger_services.cpp
+  src/merger/merger_params.cpp
   src/merger/merger_status.cpp)
 target_include_directories(wmm_merger_ros PUBLIC include)
 target_include_directories(wmm_merger_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})

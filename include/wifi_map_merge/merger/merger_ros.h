@@ -102,6 +102,8 @@ class MergerRos
 
  private:
   void start(lcm_link::Transport& transport);
+  void subscribeGridRobots();
+  void startReceiver(lcm_link::Transport& transport);
   void replayJournal();
   void giveJournalToReceiver();
   std::string appearanceMapName(const std::string& robot_id, std::int64_t session_id);
@@ -118,6 +120,10 @@ class MergerRos
   void publishMarkers(const MergeSnapshot& snapshot);
   void publishPoses(const MergeSnapshot& snapshot);
   void publishOverlap(const MergeSnapshot& snapshot);
+  /// Logs an appearance map's overlap decision when it changed.
+  void logDecision(const std::string& map, std::size_t count,
+                   const std::vector<std::string>& overlapping,
+                   const std::vector<std::string>& grid_maps, const std::string& message);
   void publishLayout();
   std::map<std::string, Pose2> layout() const;
   std::string gridFrame(const std::string& name) const;

@@ -1,0 +1,245 @@
+// What the merger publishes from a snapshot: markers, vertex poses, the overlap
+// diagnostics, the tf of the grid maps, the camera robots' results and the status.
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <tf2/LinearMath/Quaternion.h>
+
+#include <algorithm>
+#include <sstream>
+
+#include "merger_helpers.h"
+#include "wifi_map_merge/lcm/vertex_receiver.h"
+#include "wifi_map_merge/merger/merger_ros.h"
+#include "wifi_map_merge/merger/merger_status.h"
+
+namespace wifi_map_merge::merger
+{
+namespace ll = lcm_link;
+
+namespace
+{
+diagnostic_msgs::DiagnosticStatus undecidedStatus(const std::string& map, std::size_t count)
+{
+  diagnostic_msgs::DiagnosticStatus status;
+  status.name = "merger: appearance map " + map;
+  status.hardware_id = map;
+  status.values.push_back(keyValue("vertices", std::to_string(count)));
+  status.level = diagnostic_msgs::DiagnosticStatus::STALE;
+  status.message = "undecided: no grid map trained yet";
+  status.values.push_back(keyValue("decision", "undecided"));
+  return status;
+}
+
+/// The `~overlap` status of one appearance map (docs/merger.md); `overlapping` gets the grid
+/// maps it overlaps.
+diagnostic_msgs::DiagnosticStatus overlapStatus(const std::string& map, std::size_t count,
+                                                const OverlapSummary& summary,
+                                                const std::vector<std::string>& grid_maps,
+                                                std::vector<std::string>& overlapping)
+{
+  diagnostic_msgs::DiagnosticStatus status;
+  status.name = "merger: appearance map " + map;
+  status.hardware_id = map;
+  status.values.push_back(keyValue("vertices", std::to_string(count)));
+  std::vector<std::string> apart;
+  for (const auto& [grid, inside] : summary.vertices_in)
+  {
+    (inside > 0 ? overlapping : apart).push_back(grid);
+    status.values.push_back(keyValue("in " + grid, std::to_string(inside)));
+    const auto offset = summary.card_offset_db.find(grid);
+    if (offset != summary.card_offset_db.end())
+      status.values.push_back(keyValue("card offset dB " + grid, std::to_string(offset->second)));
+    const auto added = summary.new_access_points.find(grid);
+    if (added != summary.new_access_points.end())
+      status.values.push_back(
+          keyValue("new access points ignored " + grid, std::to_string(added->second)));
+  }
+  status.values.push_back(keyValue("outside", std::to_string(summary.vertices_outside)));
+  status.values.push_back(keyValue("mean confidence", std::to_string(summary.mean_confidence)));
+  status.values.push_back(keyValue("verdict", summary.verdict()));
+  status.values.push_back(keyValue("decision", overlapping.empty() ? "none" : joined(overlapping)));
+  std::ostringstream text;
+  if (overlapping.empty())
+  {
+    status.level = diagnostic_msgs::DiagnosticStatus::WARN;
+    text << "does not overlap any grid map (" << joined(grid_maps) << "): " << count
+         << " vertices outside every map";
+  }
+  else
+  {
+    // A shaky decision is a warning: the map it draws is plausible and may be wrong.
+    status.level = summary.uncertain() ? diagnostic_msgs::DiagnosticStatus::WARN
+                                       : diagnostic_msgs::DiagnosticStatus::OK;
+    text << "overlaps " << joined(overlapping) << " (" << (count - summary.vertices_outside)
+         << " of " << count << " vertices inside)";
+    if (!apart.empty()) text << "; does not overlap " << joined(apart);
+  }
+  text << ", mean confidence " << summary.mean_confidence << "; " << summary.verdict();
+  status.message = text.str();
+  return status;
+}
+}  // namespace
+
+void MergerRos::publishLayout()
+{
+  std::vector<geometry_msgs::TransformStamped> transforms;
+  for (const auto& [name, pose] : layout())
+  {
+    geometry_msgs::TransformStamped t;
+    t.header.stamp = ros::Time::now();
+    t.header.frame_id = params_.merged_frame;
+    t.child_frame_id = gridFrame(name);
+    t.transform.translation.x = pose.x;
+    t.transform.translation.y = pose.y;
+    tf2::Quaternion q;
+    q.setRPY(0.0, 0.0, pose.yaw);
+    t.transform.rotation.x = q.x();
+    t.transform.rotation.y = q.y();
+    t.transform.rotation.z = q.z();
+    t.transform.rotation.w = q.w();
+    transforms.push_back(t);
+  }
+  if (!transforms.empty()) tf_broadcaster_.sendTransform(transforms);
+}
+
+void MergerRos::publishMarkers(const MergeSnapshot& snapshot)
+{
+  const std::map<std::string, Pose2> poses = layout();
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  std::vector<GridImage> grids;
+  for (const auto& [name, grid] : grids_) grids.push_back(grid);
+  markers_pub_.publish(toMarkers(snapshot, grids, poses, params_.merged_frame, params_.vertex_scale,
+                                 ros::Time::now(), live_markers_));
+}
+
+void MergerRos::publishPoses(const MergeSnapshot& snapshot)
+{
+  for (const VertexPlacement& p : snapshot.placements)
+  {
+    if (!p.placed()) continue;
+    const std::string key = vertexKey(p.appearance_map, p.id);
+    const Eigen::Vector3d state(p.position.x(), p.position.y(), p.position_sigma);
+    {
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      const auto old = published_poses_.find(key);
+      if (old != published_poses_.end() && old->second.first == p.grid_map &&
+          old->second.second == state)
+        continue;
+      published_poses_[key] = {p.grid_map, state};
+    }
+    geometry_msgs::PoseWithCovarianceStamped pose;
+    pose.header.stamp = ros::Time::now();
+    pose.header.frame_id = gridFrame(p.grid_map);
+    pose.pose.pose.position = point(p.position);
+    pose.pose.pose.orientation.w = 1.0;
+    const double variance = p.position_sigma * p.position_sigma;
+    pose.pose.covariance[0] = pose.pose.covariance[7] = variance;
+    // z, roll, pitch and yaw are not estimated: a huge variance says so (REP 103 practice).
+    pose.pose.covariance[14] = pose.pose.covariance[21] = pose.pose.covariance[28] =
+        pose.pose.covariance[35] = 1e6;
+    poses_pub_.publish(pose);
+  }
+}
+
+void MergerRos::publishOverlap(const MergeSnapshot& snapshot)
+{
+  diagnostic_msgs::DiagnosticArray array;
+  array.header.stamp = ros::Time::now();
+  std::map<std::string, std::size_t> counts;
+  for (const VertexPlacement& p : snapshot.placements) ++counts[p.appearance_map];
+  for (const auto& [map, count] : counts)
+  {
+    if (snapshot.grid_maps.empty())
+    {
+      array.status.push_back(undecidedStatus(map, count));
+      continue;
+    }
+    const auto summary =
+        std::find_if(snapshot.summaries.begin(), snapshot.summaries.end(),
+                     [&](const OverlapSummary& s) { return s.appearance_map == map; });
+    if (summary == snapshot.summaries.end()) continue;
+    std::vector<std::string> overlapping;
+    array.status.push_back(overlapStatus(map, count, *summary, snapshot.grid_maps, overlapping));
+    logDecision(map, count, overlapping, snapshot.grid_maps, array.status.back().message);
+  }
+  overlap_pub_.publish(array);
+}
+
+void MergerRos::logDecision(const std::string& map, std::size_t count,
+                            const std::vector<std::string>& overlapping,
+                            const std::vector<std::string>& grid_maps, const std::string& message)
+{
+  const std::string decision = joined(overlapping) + "|" + joined(grid_maps);
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    if (overlap_decisions_[map] == decision) return;
+    overlap_decisions_[map] = decision;
+  }
+  if (overlapping.empty())
+    ROS_WARN(
+        "merger: appearance map '%s' does NOT overlap any grid map (%s): its %zu vertices are "
+        "left unplaced",
+        map.c_str(), joined(grid_maps).c_str(), count);
+  else
+    ROS_INFO("merger: appearance map '%s' %s", map.c_str(), message.c_str());
+}
+
+void MergerRos::onResultTimer(const ros::WallTimerEvent&)
+{
+  const auto snapshot = live_->latest();
+  if (!snapshot || snapshot->grid_maps.empty()) return;
+  // Only streams the receiver has heard in this run: a stream replayed from the journal gets
+  // its result once its robot speaks again.
+  std::set<std::pair<std::string, std::int64_t>> heard;
+  for (const ll::StreamStatus& status : receiver_->streams())
+    if (status.heard) heard.emplace(status.stream.robot_id, status.stream.session_id);
+  std::map<std::string, std::vector<VertexPlacement>> by_map;
+  for (const VertexPlacement& p : snapshot->placements) by_map[p.appearance_map].push_back(p);
+  for (auto& [map, placements] : by_map)
+  {
+    std::pair<std::string, std::int64_t> stream;
+    {
+      std::lock_guard<std::mutex> lock(vertex_mutex_);
+      const auto found = map_streams_.find(map);
+      if (found == map_streams_.end()) continue;
+      stream = found->second;
+    }
+    if (!heard.count(stream)) continue;
+    {
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      if (results_sent_[map] >= snapshot->revision) continue;
+    }
+    ll::StreamKey key;
+    key.robot_id = stream.first;
+    key.session_id = stream.second;
+    try
+    {
+      receiver_->publishResult(key, placements);
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      results_sent_[map] = snapshot->revision;
+    }
+    catch (const std::exception& error)
+    {
+      ROS_ERROR("merger: result for %s not sent: %s", key.str().c_str(), error.what());
+    }
+  }
+}
+
+void MergerRos::onDiagnosticsTimer(const ros::WallTimerEvent&)
+{
+  MergerStatusInputs in;
+  in.robot_id = params_.robot_id;
+  in.engine = live_->stats();
+  in.lcm = receiver_->counters();
+  in.streams = receiver_->streams();
+  in.ros_input_errors = ros_input_errors_;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    in.latencies = latencies_;
+  }
+  diagnostic_msgs::DiagnosticArray array;
+  array.header.stamp = ros::Time::now();
+  array.status.push_back(mergerStatus(in));
+  status_pub_.publish(array);
+}
+
+}  // namespace wifi_map_merge::merger
