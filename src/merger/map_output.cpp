@@ -65,31 +65,6 @@ cv::Scalar bgr(const Eigen::Vector3d& rgb)
 }
 }  // namespace
 
-std::map<std::string, Pose2> layoutGrids(const std::vector<GridImage>& grids,
-                                         const std::map<std::string, Pose2>& known, double gap)
-{
-  std::vector<const GridImage*> sorted;
-  for (const GridImage& g : grids) sorted.push_back(&g);
-  std::sort(sorted.begin(), sorted.end(),
-            [](const GridImage* a, const GridImage* b) { return a->name < b->name; });
-  std::map<std::string, Pose2> layout;
-  double cursor = 0.0;
-  for (const GridImage* g : sorted)
-  {
-    const auto given = known.find(g->name);
-    if (given != known.end())
-    {
-      layout[g->name] = given->second;
-      continue;
-    }
-    Pose2 pose;
-    pose.x = layout.empty() ? 0.0 : cursor - g->origin.x();
-    layout[g->name] = pose;
-    cursor = pose.x + g->origin.x() + g->width * g->resolution + gap;
-  }
-  return layout;
-}
-
 void writeGraphMl(const std::vector<VertexPlacement>& placements,
                   const std::map<std::string, std::vector<AppearanceEdge>>& edges,
                   const std::string& path)
@@ -157,6 +132,7 @@ void renderMergedPng(const std::vector<GridImage>& grids,
 {
   std::map<std::string, int> colour_index;
   for (const GridImage& g : grids) colour_index.emplace(g.name, 0);
+  for (const auto& [name, pose] : layout) colour_index.emplace(name, 0);
   int next = 0;
   for (auto& [name, index] : colour_index) index = next++;
   const auto poseOf = [&](const std::string& name)

@@ -1,5 +1,6 @@
 // Conversions between the grid robots' ROS messages and the engine's types (free functions,
 // tested alone in test/merger/test_conversions.cpp).
+#include <tf2/LinearMath/Quaternion.h>
 #include <tf2/utils.h>
 
 #include <cmath>
@@ -66,4 +67,25 @@ GridImage toGridImage(const nav_msgs::OccupancyGrid& message, const std::string&
   grid.cells = message.data;
   return grid;
 }
+nav_msgs::OccupancyGrid toOccupancyGridMessage(const GridImage& grid, const ros::Time& stamp)
+{
+  nav_msgs::OccupancyGrid message;
+  message.header.stamp = stamp;
+  message.header.frame_id = grid.frame;
+  message.info.map_load_time = stamp;
+  message.info.resolution = static_cast<float>(grid.resolution);
+  message.info.width = static_cast<std::uint32_t>(grid.width);
+  message.info.height = static_cast<std::uint32_t>(grid.height);
+  message.info.origin.position.x = grid.origin.x();
+  message.info.origin.position.y = grid.origin.y();
+  tf2::Quaternion q;
+  q.setRPY(0.0, 0.0, grid.origin_yaw);
+  message.info.origin.orientation.x = q.x();
+  message.info.origin.orientation.y = q.y();
+  message.info.origin.orientation.z = q.z();
+  message.info.origin.orientation.w = q.w();
+  message.data = grid.cells;
+  return message;
+}
+
 }  // namespace wifi_map_merge::merger

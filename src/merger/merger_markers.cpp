@@ -39,6 +39,13 @@ Pose2 poseOf(const std::map<std::string, Pose2>& poses, const std::string& name)
   return pose == poses.end() ? Pose2() : pose->second;
 }
 
+std::string frameOf(const std::vector<GridImage>& grids, const std::string& name)
+{
+  for (const GridImage& grid : grids)
+    if (grid.name == name && !grid.frame.empty()) return grid.frame;
+  return name + "/map";
+}
+
 /// The lowest x and y of the grid maps' origins in the merged frame: vertices outside every
 /// map go in rows below it (they have no position).
 Eigen::Vector2d lowerLeft(const std::vector<GridImage>& grids,
@@ -48,6 +55,7 @@ Eigen::Vector2d lowerLeft(const std::vector<GridImage>& grids,
   bool first = true;
   for (const GridImage& grid : grids)
   {
+    if (!poses.count(grid.name)) continue;  // not in the merged frame
     const Eigen::Vector2d c = poseOf(poses, grid.name).apply(grid.origin);
     corner = first ? c : Eigen::Vector2d(corner.cwiseMin(c));
     first = false;
@@ -139,11 +147,16 @@ visualization_msgs::MarkerArray toMarkers(const MergeSnapshot& snapshot,
                  .emplace(index, marker("vertices/" + p.grid_map, index,
                                         visualization_msgs::Marker::SPHERE_LIST))
                  .first;
-      const geometry_msgs::Point at = point(poseOf(poses, p.grid_map).apply(p.position));
+      // A grid map not aligned with the merged frame keeps its vertices in its own frame
+      // (shown where tf knows it), and its edges are not drawn across frames.
+      const bool aligned = poses.count(p.grid_map) > 0;
+      if (!aligned) it->second.header.frame_id = frameOf(grids, p.grid_map);
+      const geometry_msgs::Point at =
+          point(aligned ? poses.at(p.grid_map).apply(p.position) : p.position);
       const std_msgs::ColorRGBA c = colour(mapColour(index), p.overlap_confidence);
       it->second.points.push_back(at);
       it->second.colors.push_back(c);
-      drawn[vertexKey(p.appearance_map, p.id)] = {at, c};
+      if (aligned) drawn[vertexKey(p.appearance_map, p.id)] = {at, c};
     }
     else if (decided)
     {

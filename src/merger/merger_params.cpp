@@ -145,6 +145,36 @@ EngineOptions loadEngine(const ros::NodeHandle& pnh)
 }
 }  // namespace
 
+std::optional<Pose2> loadInitPose(const ros::NodeHandle& nh, const std::string& ns)
+{
+  const std::string base =
+      (ns.empty() || ns.back() != '/' ? ns + "/" : ns) + "map_merge/init_pose_";
+  const std::vector<std::string> keys = {base + "x", base + "y", base + "yaw"};
+  std::size_t present = 0;
+  for (const std::string& key : keys) present += nh.hasParam(key) ? 1 : 0;
+  if (present == 0) return std::nullopt;
+  double values[3] = {0.0, 0.0, 0.0};
+  for (std::size_t i = 0; i < keys.size(); ++i)
+  {
+    if (!nh.hasParam(keys[i]))
+      throw std::invalid_argument("parameter " + keys[i] +
+                                  ": missing (give x, y and yaw, or none)");
+    XmlRpc::XmlRpcValue value;
+    nh.getParam(keys[i], value);
+    try
+    {
+      values[i] = number(value);
+    }
+    catch (const std::invalid_argument&)
+    {
+      throw std::invalid_argument("parameter " + keys[i] + ": must be a number");
+    }
+    if (!std::isfinite(values[i]))
+      throw std::invalid_argument("parameter " + keys[i] + ": must be finite");
+  }
+  return Pose2{values[0], values[1], wrapAngle(values[2])};
+}
+
 MergerParams MergerParams::load(const ros::NodeHandle& pnh)
 {
   MergerParams p;
@@ -180,6 +210,17 @@ MergerParams MergerParams::load(const ros::NodeHandle& pnh)
       }
     }
   }
+  p.root_map = readParameter<std::string>(pnh, "root_map", "");
+  if (!p.root_map.empty() && !isValidMapName(p.root_map))
+    throw badParam("root_map", "must be a map name [a-z0-9_]+, got '" + p.root_map + "'");
+  if (!p.root_map.empty() && !p.grid_poses.empty() && !p.grid_poses.count(p.root_map))
+    throw badParam("root_map", "'" + p.root_map +
+                                   "' must have a pose in ~grid_poses when ~grid_poses is given "
+                                   "(the estimates hang off it)");
+  p.align_grid_maps = readParameter(pnh, "align_grid_maps", p.align_grid_maps);
+  p.map_publish_period = positiveParam(pnh, "map_publish_period", p.map_publish_period);
+  p.merged_map_resolution =
+      positiveParam(pnh, "merged_map_resolution", p.merged_map_resolution, true);
   pnh.param("lcm_url", p.lcm_url, p.lcm_url);
   pnh.param("lcm_channel_prefix", p.lcm_channel_prefix, p.lcm_channel_prefix);
   pnh.param("lcm_key_file", p.lcm_key_file, p.lcm_key_file);

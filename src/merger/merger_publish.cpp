@@ -1,7 +1,6 @@
 // What the merger publishes from a snapshot: markers, vertex poses, the overlap
-// diagnostics, the tf of the grid maps, the camera robots' results and the status.
+// diagnostics, the camera robots' results and the status.
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
-#include <tf2/LinearMath/Quaternion.h>
 
 #include <algorithm>
 #include <sstream>
@@ -79,31 +78,9 @@ diagnostic_msgs::DiagnosticStatus overlapStatus(const std::string& map, std::siz
 }
 }  // namespace
 
-void MergerRos::publishLayout()
-{
-  std::vector<geometry_msgs::TransformStamped> transforms;
-  for (const auto& [name, pose] : layout())
-  {
-    geometry_msgs::TransformStamped t;
-    t.header.stamp = ros::Time::now();
-    t.header.frame_id = params_.merged_frame;
-    t.child_frame_id = gridFrame(name);
-    t.transform.translation.x = pose.x;
-    t.transform.translation.y = pose.y;
-    tf2::Quaternion q;
-    q.setRPY(0.0, 0.0, pose.yaw);
-    t.transform.rotation.x = q.x();
-    t.transform.rotation.y = q.y();
-    t.transform.rotation.z = q.z();
-    t.transform.rotation.w = q.w();
-    transforms.push_back(t);
-  }
-  if (!transforms.empty()) tf_broadcaster_.sendTransform(transforms);
-}
-
 void MergerRos::publishMarkers(const MergeSnapshot& snapshot)
 {
-  const std::map<std::string, Pose2> poses = layout();
+  const std::map<std::string, Pose2> poses = alignedPoses();
   std::lock_guard<std::mutex> lock(state_mutex_);
   std::vector<GridImage> grids;
   for (const auto& [name, grid] : grids_) grids.push_back(grid);
@@ -239,6 +216,7 @@ void MergerRos::onDiagnosticsTimer(const ros::WallTimerEvent&)
   diagnostic_msgs::DiagnosticArray array;
   array.header.stamp = ros::Time::now();
   array.status.push_back(mergerStatus(in));
+  for (diagnostic_msgs::DiagnosticStatus& grid : gridStatuses()) array.status.push_back(grid);
   status_pub_.publish(array);
 }
 

@@ -53,8 +53,14 @@ void MergerRos::start(ll::Transport& transport)
   poses_pub_ = pnh_.advertise<geometry_msgs::PoseWithCovarianceStamped>("vertex_poses", 2000);
   overlap_pub_ = pnh_.advertise<diagnostic_msgs::DiagnosticArray>("overlap", 4, true);
   status_pub_ = pnh_.advertise<diagnostic_msgs::DiagnosticArray>("status", 4, true);
+  merged_map_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
   replayJournal();
+  alignment_ = FleetAlignment(params_.root_map);
+  for (const auto& [name, pose] : params_.grid_poses)
+    alignment_.setGiven(name, pose, "~grid_poses");
   subscribeGridRobots();
+  map_timer_ =
+      nh_.createTimer(ros::Duration(params_.map_publish_period), &MergerRos::onMapTimer, this);
   merge_now_srv_ = pnh_.advertiseService("merge_now", &MergerRos::onMergeNow, this);
   save_map_srv_ = pnh_.advertiseService("save_map", &MergerRos::onSaveMap, this);
   result_timer_ = nh_.createWallTimer(ros::WallDuration(params_.result_period),
@@ -68,6 +74,9 @@ void MergerRos::subscribeGridRobots()
 {
   for (const GridRobot& robot : params_.grid_robots)
   {
+    const std::optional<Pose2> init = loadInitPose(nh_, robot.ns);  // invalid_argument: stop
+    if (init && !params_.grid_poses.count(robot.name))
+      alignment_.setGiven(robot.name, *init, robot.ns + "/map_merge/init_pose_*");
     grid_pubs_[robot.name] = pnh_.advertise<nav_msgs::OccupancyGrid>(robot.name + "/map", 1, true);
     const std::string ns = robot.ns.back() == '/' ? robot.ns : robot.ns + "/";
     subscribers_.push_back(nh_.subscribe<nav_msgs::OccupancyGrid>(
@@ -189,29 +198,6 @@ void MergerRos::onVertex(const ll::ReceivedVertex& received)
   live_->addVertices(name, {received.vertex}, received.edges, receipt);
 }
 
-void MergerRos::onGridMap(const GridRobot& robot, const nav_msgs::OccupancyGrid::ConstPtr& message)
-{
-  GridImage grid = toGridImage(*message, robot.name);
-  const std::string why = grid.check();
-  if (!why.empty())
-  {
-    ++ros_input_errors_;
-    ROS_ERROR("merger: %s/map of grid map '%s' refused: %s", robot.ns.c_str(), robot.name.c_str(),
-              why.c_str());
-    return;
-  }
-  if (grid.frame.empty()) grid.frame = robot.name + "/map";
-  {
-    std::lock_guard<std::mutex> lock(state_mutex_);
-    grids_[robot.name] = grid;
-  }
-  nav_msgs::OccupancyGrid copy = *message;
-  copy.header.frame_id = grid.frame;
-  grid_pubs_[robot.name].publish(copy);
-  publishLayout();
-  if (const auto snapshot = live_->latest()) publishMarkers(*snapshot);
-}
-
 void MergerRos::onWifiMap(const GridRobot& robot, const WifiMap::ConstPtr& message)
 {
   if (message->scans.empty())
@@ -259,25 +245,6 @@ void MergerRos::onSnapshot(std::shared_ptr<const MergeSnapshot> snapshot)
     latencies_.push_back(std::chrono::duration<double>(now - receipt).count());
   if (latencies_.size() > kMaxLatencies)
     latencies_.erase(latencies_.begin(), latencies_.begin() + (latencies_.size() - kMaxLatencies));
-}
-
-std::map<std::string, Pose2> MergerRos::layout() const
-{
-  std::vector<GridImage> grids;
-  {
-    std::lock_guard<std::mutex> lock(state_mutex_);
-    for (const auto& [name, grid] : grids_) grids.push_back(grid);
-  }
-  std::map<std::string, Pose2> poses = layoutGrids(grids, params_.grid_poses);
-  for (const auto& [name, pose] : params_.grid_poses) poses.emplace(name, pose);
-  return poses;
-}
-
-std::string MergerRos::gridFrame(const std::string& name) const
-{
-  std::lock_guard<std::mutex> lock(state_mutex_);
-  const auto grid = grids_.find(name);
-  return grid != grids_.end() ? grid->second.frame : name + "/map";
 }
 
 }  // namespace wifi_map_merge::merger

@@ -1,7 +1,9 @@
 // The merger's services: merge_now waits for a full merge, save_map writes the merged map.
 #include <filesystem>
+#include <set>
 #include <sstream>
 
+#include "merger_helpers.h"
 #include "wifi_map_merge/core/dataset_io.h"
 #include "wifi_map_merge/merger/merger_ros.h"
 
@@ -61,21 +63,42 @@ std::string MergerRos::save(const std::string& directory)
   const auto snapshot = live_->latest();
   if (!snapshot) throw std::runtime_error("nothing merged yet");
   std::vector<GridImage> grids;
+  std::vector<MapTransform> transforms;
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
     for (const auto& [name, grid] : grids_) grids.push_back(grid);
+    transforms = alignment_.transforms(params_.merged_frame);
   }
+  const std::map<std::string, Pose2> poses = alignedPoses();
+  const GridImage merged = composedGrid();
   std::filesystem::create_directories(directory);
   for (const GridImage& grid : grids) writeMapServerFiles(grid, directory + "/grid_" + grid.name);
+  if (merged.width > 0) writeMapServerFiles(merged, directory + "/merged_map");
   writeMergedCsv(snapshot->placements, directory + "/merged.csv", snapshot->edges.size() > 1);
   writeGraphMl(snapshot->placements, snapshot->edges, directory + "/merged.graphml");
-  renderMergedPng(grids, layout(), snapshot->placements, snapshot->edges,
-                  directory + "/merged.png");
+  // The picture is the merged frame: the composed grid and the vertices of aligned maps.
+  std::vector<VertexPlacement> drawable;
+  std::set<std::string> unaligned;
+  for (const VertexPlacement& p : snapshot->placements)
+  {
+    if (p.placed() && !poses.count(p.grid_map))
+      unaligned.insert(p.grid_map);
+    else
+      drawable.push_back(p);
+  }
+  renderMergedPng(merged.width > 0 ? std::vector<GridImage>{merged} : std::vector<GridImage>{},
+                  poses, drawable, snapshot->edges, directory + "/merged.png");
   std::size_t placed = 0;
   for (const VertexPlacement& p : snapshot->placements) placed += p.placed() ? 1 : 0;
-  return "wrote " + directory + ": merged.csv (" + std::to_string(snapshot->placements.size()) +
-         " vertices, " + std::to_string(placed) + " placed), merged.graphml, merged.png, " +
-         std::to_string(grids.size()) + " grid maps (grid_<name>/map.yaml, map.pgm)";
+  std::string text = "wrote " + directory + ": merged.csv (" +
+                     std::to_string(snapshot->placements.size()) + " vertices, " +
+                     std::to_string(placed) + " placed), merged.graphml, merged.png, " +
+                     std::to_string(grids.size()) + " grid maps (grid_<name>/map.yaml, map.pgm)" +
+                     (merged.width > 0 ? ", merged_map/map.yaml, map.pgm" : "");
+  if (!unaligned.empty())
+    text += "; not in merged.png (their grid maps are not aligned): vertices of " +
+            joined(std::vector<std::string>(unaligned.begin(), unaligned.end()));
+  return text;
 }
 
 }  // namespace wifi_map_merge::merger

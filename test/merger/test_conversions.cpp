@@ -169,3 +169,46 @@ TEST(ConversionsTest, WifiMapLargerThanTheBoundIsRefusedNamingRobotAndSize)
   EXPECT_NE(why.find("11 scans"), std::string::npos) << why;
   EXPECT_NE(why.find("~max_wifi_map_scans (10)"), std::string::npos) << why;
 }
+
+TEST(MarkersTest, AGridMapNotAlignedKeepsItsVerticesInItsOwnFrameWithoutEdges)
+{
+  MergeSnapshot snapshot;
+  snapshot.grid_maps = {"a", "b"};
+  snapshot.placements = {placement(0, "b", 1.0, 2.0), placement(1, "b", 3.0, 2.0)};
+  snapshot.edges["cam"] = {{1, 0, 10.0}};
+  GridImage b;
+  b.name = "b";
+  b.frame = "robot_b/map";
+  const std::map<std::string, Pose2> aligned = {{"a", Pose2{10.0, 0.0, 0.0}}};  // b is not
+  std::set<std::pair<std::string, int>> live;
+  const auto array = toMarkers(snapshot, {b}, aligned, "merged_map", 0.25, ros::Time(1.0), live);
+  const auto* vertices = find(array, "vertices/b");
+  ASSERT_NE(vertices, nullptr);
+  EXPECT_EQ(vertices->header.frame_id, "robot_b/map");
+  ASSERT_EQ(vertices->points.size(), 2u);
+  EXPECT_DOUBLE_EQ(vertices->points[0].x, 1.0);  // as placed, no made-up pose
+  EXPECT_EQ(find(array, "edges"), nullptr);
+}
+
+TEST(ConversionsTest, OccupancyGridMessageRoundTrip)
+{
+  GridImage grid;
+  grid.name = "(merged)";
+  grid.frame = "merged_map";
+  grid.width = 3;
+  grid.height = 2;
+  grid.resolution = 0.1;
+  grid.origin = {-1.5, 2.0};
+  grid.origin_yaw = 0.3;
+  grid.cells = {-1, 0, 100, 50, 0, -1};
+  const nav_msgs::OccupancyGrid message = toOccupancyGridMessage(grid, ros::Time(5.0));
+  EXPECT_EQ(message.header.frame_id, "merged_map");
+  EXPECT_EQ(message.header.stamp, ros::Time(5.0));
+  EXPECT_EQ(message.info.width, 3u);
+  EXPECT_EQ(message.info.height, 2u);
+  const GridImage back = toGridImage(message, "(merged)");
+  EXPECT_EQ(back.cells, grid.cells);
+  EXPECT_NEAR(back.resolution, 0.1, 1e-7);
+  EXPECT_DOUBLE_EQ(back.origin.x(), -1.5);
+  EXPECT_NEAR(back.origin_yaw, 0.3, 1e-12);
+}

@@ -96,19 +96,8 @@ TEST_F(MapOutputTest, BadGridsAreRefusedNamingTheProblem)
   EXPECT_FALSE(fs::exists(dir_ / "bad" / "map.yaml"));
 }
 
-TEST(LayoutTest, GridsSideBySideUnlessTheirPoseIsKnown)
+TEST(PoseTest, AppliesRotationThenTranslation)
 {
-  GridImage a = grid3x2();  // x from -1 to 0.5
-  GridImage b = grid3x2();
-  b.name = "b";
-  b.origin = {10.0, 0.0};  // x from 10 to 11.5
-  const auto layout = layoutGrids({b, a}, {}, 2.0);
-  EXPECT_DOUBLE_EQ(layout.at("a").x, 0.0);
-  // b's left edge lands 2 m right of a's right edge (0.5): 2.5 = 10 + offset.
-  EXPECT_DOUBLE_EQ(layout.at("b").x, -7.5);
-  const auto known = layoutGrids({a, b}, {{"b", Pose2{1.0, 2.0, 0.5}}}, 2.0);
-  EXPECT_DOUBLE_EQ(known.at("b").y, 2.0);
-  EXPECT_DOUBLE_EQ(known.at("b").yaw, 0.5);
   const Eigen::Vector2d p = Pose2{1.0, 2.0, M_PI / 2}.apply({1.0, 0.0});
   EXPECT_NEAR(p.x(), 1.0, 1e-12);
   EXPECT_NEAR(p.y(), 3.0, 1e-12);
@@ -145,7 +134,7 @@ TEST_F(MapOutputTest, PngShowsGridAndVerticesInTheirColour)
   const std::vector<VertexPlacement> placements = {placed("cam", 1, "a", 2.0, 2.0),
                                                    placed("cam", 2, "", 0, 0)};
   const std::string path = (dir_ / "merged.png").string();
-  renderMergedPng({g}, layoutGrids({g}, {}), placements, {}, path, 20.0);
+  renderMergedPng({g}, {{g.name, Pose2{}}}, placements, {}, path, 20.0);
   const cv::Mat image = cv::imread(path);
   ASSERT_FALSE(image.empty());
   // 1 m margins: 6 m wide; 6 m high plus the row of the vertex outside every map.

@@ -318,6 +318,7 @@ class MergerLiveTest(unittest.TestCase):
         republished = Latest("/%s/a/map" % name, OccupancyGrid)
         poses = Latest("/%s/vertex_poses" % name, PoseWithCovarianceStamped, keep=True)
         tf_static = Latest("/tf_static", TFMessage, keep=True)
+        merged_map = Latest("/%s/map" % name, OccupancyGrid)
         merger = self.start_merger(name, self.prefix)
 
         camera = Camera(self.office / "appearance_cam", self.prefix)
@@ -336,6 +337,15 @@ class MergerLiveTest(unittest.TestCase):
             wait_for(same_as_saved, 20, "the saved merge as the result on the camera robot")
         finally:
             camera.stop()
+        # The one grid map is the root: on tf as the merged frame itself, and ~map is its grid.
+        wait_for(lambda: any(t.header.frame_id == "merged_map" and t.child_frame_id == "grid_robot/map"
+                             for m in tf_static.all for t in m.transforms), 10, "merged_map -> grid_robot/map")
+        wait_for(lambda: merged_map.message is not None, 10, "~map")
+        self.assertEqual(merged_map.message.header.frame_id, "merged_map")
+        self.assertEqual(list(merged_map.message.data), list(self.grid.data))
+        self.assertEqual((merged_map.message.info.width, merged_map.message.info.height),
+                         (self.grid.info.width, self.grid.info.height))
+        self.assertTrue((self.tmp / "save_live" / "merged_map" / "map.yaml").is_file())
 
     def test_2_camera_robot_that_never_overlaps(self):
         name = "live_merger"  # the merger of test 1, still running

@@ -17,14 +17,8 @@ namespace wifi_map_merge::merger
 /// An occupancy grid as nav_msgs/OccupancyGrid holds it (the package's one grid type).
 using GridImage = ::wifi_map_merge::OccupancyGrid;
 
-/// Where each grid map is drawn in the merged frame: x offset, y offset, yaw.
+/// A grid map's pose in the merged frame: x offset, y offset, yaw.
 using Pose2 = ::wifi_map_merge::Pose2D;
-
-/// Grid maps side by side along x (a display layout, not a measured transform), unless a
-/// pose is given for a map in `known`.
-std::map<std::string, Pose2> layoutGrids(const std::vector<GridImage>& grids,
-                                         const std::map<std::string, Pose2>& known,
-                                         double gap = 2.0);
 
 /// The placed graph: one node per vertex (map, grid map, x, y, confidence, sigma), one edge
 /// per appearance edge (weight). Throws std::runtime_error naming the file.
@@ -36,7 +30,8 @@ void writeGraphMl(const std::vector<VertexPlacement>& placements,
 Eigen::Vector3d mapColour(int index);
 Eigen::Vector3d outsideColour();
 
-/// PNG of every grid map at its layout pose with the placed vertices (colour by grid map,
+/// PNG of every grid map at its pose in `layout` (identity when it has none) with the placed
+/// vertices (colour by grid map,
 /// size by confidence), the edges between placed vertices, and the vertices outside every
 /// map in a grey row below. Throws std::runtime_error naming the file.
 void renderMergedPng(const std::vector<GridImage>& grids,

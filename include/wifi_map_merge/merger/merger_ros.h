@@ -14,6 +14,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -21,6 +22,7 @@
 #include "wifi_map_merge/SaveMap.h"
 #include "wifi_map_merge/WifiMap.h"
 #include "wifi_map_merge/lcm/options.h"
+#include "wifi_map_merge/merger/fleet_alignment.h"
 #include "wifi_map_merge/merger/journal.h"
 #include "wifi_map_merge/merger/live_merger.h"
 #include "wifi_map_merge/merger/map_output.h"
@@ -50,6 +52,12 @@ struct MergerParams
   std::vector<GridRobot> grid_robots;
   std::string merged_frame = "merged_map";
   std::map<std::string, Pose2> grid_poses;  ///< known poses of grid maps in merged_frame
+  /// The map the WiFi alignment estimates the others against; empty: the first of grid_poses,
+  /// else the first grid map received.
+  std::string root_map;
+  bool align_grid_maps = true;       ///< estimate unknown poses from the WiFi maps
+  double map_publish_period = 2.0;   ///< seconds, at least, between two ~map
+  double merged_map_resolution = 0;  ///< metres per cell of ~map; 0: the finest grid's
   std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0";
   std::string lcm_channel_prefix;
   std::string lcm_key_file;
@@ -79,11 +87,17 @@ GridImage toGridImage(const nav_msgs::OccupancyGrid& message, const std::string&
 /// Empty when `message` has at most `max_scans` scans; else why it is refused, naming the
 /// grid robot (its namespace and map name) and the size.
 std::string checkWifiMapSize(const WifiMap& message, const GridRobot& robot, std::size_t max_scans);
-/// The markers of a snapshot in `frame` (docs/merger.md); markers of `live` (ns, id) that are
-/// gone are sent with action DELETE, and `live` becomes the markers sent now.
+nav_msgs::OccupancyGrid toOccupancyGridMessage(const GridImage& grid, const ros::Time& stamp);
+/// m-explore's `<ns>/map_merge/init_pose_{x,y,yaw}` (all three, or none); throws
+/// std::invalid_argument naming the parameter that is partly given, not a number or infinite.
+std::optional<Pose2> loadInitPose(const ros::NodeHandle& nh, const std::string& ns);
+/// The markers of a snapshot in `frame` (docs/merger.md), through the `poses` of the aligned
+/// grid maps; a grid map without a pose has its vertices in its own frame and no edges drawn.
+/// Markers of `live` (ns, id) that are gone are sent with action DELETE, and `live` becomes
+/// the markers sent now.
 visualization_msgs::MarkerArray toMarkers(const MergeSnapshot& snapshot,
                                           const std::vector<GridImage>& grids,
-                                          const std::map<std::string, Pose2>& layout,
+                                          const std::map<std::string, Pose2>& poses,
                                           const std::string& frame, double scale,
                                           const ros::Time& stamp,
                                           std::set<std::pair<std::string, int>>& live);
@@ -124,8 +138,15 @@ class MergerRos
   void logDecision(const std::string& map, std::size_t count,
                    const std::vector<std::string>& overlapping,
                    const std::vector<std::string>& grid_maps, const std::string& message);
-  void publishLayout();
-  std::map<std::string, Pose2> layout() const;
+  /// merged_frame -> each aligned grid map's frame (static tf), when a pose changed.
+  void publishAlignedTf();
+  /// `~map`, at most every map_publish_period, when a grid or an alignment changed.
+  void onMapTimer(const ros::TimerEvent& event);
+  /// Every aligned grid composed in the merged frame (width 0 when none).
+  GridImage composedGrid() const;
+  std::map<std::string, Pose2> alignedPoses() const;
+  /// One `~status` entry per grid map: aligned (how) or not (why), its frame, its robot.
+  std::vector<diagnostic_msgs::DiagnosticStatus> gridStatuses() const;
   std::string gridFrame(const std::string& name) const;
 
   ros::NodeHandle nh_;
@@ -145,6 +166,10 @@ class MergerRos
 
   mutable std::mutex state_mutex_;  ///< grid images, publication bookkeeping
   std::map<std::string, GridImage> grids_;
+  FleetAlignment alignment_;
+  std::map<std::string, GridRobot> frame_robots_;  ///< grid map frame -> the robot that owns it
+  std::map<std::string, Pose2> tf_sent_;           ///< grid map -> pose last on tf
+  bool map_dirty_ = false;                         ///< ~map is behind the grids or poses
   std::map<std::string, ros::Publisher> grid_pubs_;
   std::set<std::pair<std::string, int>> live_markers_;
   std::map<std::string, std::string> overlap_decisions_;
@@ -158,10 +183,12 @@ class MergerRos
   ros::Publisher poses_pub_;
   ros::Publisher overlap_pub_;
   ros::Publisher status_pub_;
+  ros::Publisher merged_map_pub_;
   ros::ServiceServer merge_now_srv_;
   ros::ServiceServer save_map_srv_;
   ros::WallTimer result_timer_;
   ros::WallTimer diagnostics_timer_;
+  ros::Timer map_timer_;  ///< ROS time: ~map follows simulated time in a replay
   tf2_ros::StaticTransformBroadcaster tf_broadcaster_;
 };
 
