@@ -14,7 +14,8 @@ target_link_libraries(wmm_merger PUBLIC wmm_core Threads::Threads)
 set_target_properties(wmm_merger PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(wmm_merger_ros src/merger/merger_ros.cpp src/merger/merger_conversions.cpp
-  src/merger/merger_grids.cpp src/merger/merger_markers.cpp src/merger/merger_publish.cpp
+  src/merger/merger_discovery.cpp src/merger/merger_grids.cpp src/merger/merger_markers.cpp
+  src/merger/merger_publish.cpp
   src/merger/merger_services.cpp
   src/merger/merger_params.cpp
   src/merger/merger_status.cpp)
@@ -52,4 +53,5 @@ if(CATKIN_ENABLE_TESTING)
   endif()
   find_package(rostest REQUIRED)
   add_rostest(test/merger/merger.test DEPENDENCIES merger_node wmm ${PROJECT_NAME}_generate_messages_py)
+  add_rostest(test/merger/merger_fleet.test DEPENDENCIES merger_node ${PROJECT_NAME}_generate_messages_py)
 endif()

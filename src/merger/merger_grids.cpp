@@ -67,7 +67,12 @@ void MergerRos::onGridMap(const GridRobot& robot, const nav_msgs::OccupancyGrid:
   }
   nav_msgs::OccupancyGrid copy = *message;
   copy.header.frame_id = grid.frame;
-  grid_pubs_[robot.name].publish(copy);
+  ros::Publisher republisher;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    republisher = grid_pubs_[robot.name];
+  }
+  republisher.publish(copy);
   publishAlignedTf();
   if (const auto snapshot = live_->latest()) publishMarkers(*snapshot);
 }
@@ -151,6 +156,16 @@ std::vector<diagnostic_msgs::DiagnosticStatus> MergerRos::gridStatuses() const
     status.level =
         aligned ? diagnostic_msgs::DiagnosticStatus::OK : diagnostic_msgs::DiagnosticStatus::WARN;
     status.message = alignment_.describe(name) + (aligned ? "" : "; not on tf and not in ~map");
+    const auto robot = robots_.find(name);
+    const auto wifi = wifi_subs_.find(name);
+    if (robot != robots_.end()) status.values.push_back(keyValue("robot", robot->second.ns));
+    // A robot that went quiet stays in the merge with what it sent; the status says so.
+    if (grid != grids_.end() && wifi != wifi_subs_.end() && wifi->second.getNumPublishers() == 0)
+    {
+      status.level = diagnostic_msgs::DiagnosticStatus::STALE;
+      status.message = "stale: nobody publishes " + wifi->second.getTopic() +
+                       " any more (kept with what it sent); " + status.message;
+    }
     status.values.push_back(keyValue("aligned", aligned ? "true" : "false"));
     status.values.push_back(keyValue("frame", grid == grids_.end() ? "" : grid->second.frame));
     if (const auto pose = alignment_.pose(name))

@@ -58,7 +58,9 @@ lcm_link::Limits loadLcmLimits(const ros::NodeHandle& pnh)
   return l;
 }
 
-std::string defaultMapName(const std::string& ns)
+}  // namespace
+
+std::string mapNameOf(const std::string& ns)
 {
   std::string last = ns;
   while (!last.empty() && last.back() == '/') last.pop_back();
@@ -69,12 +71,14 @@ std::string defaultMapName(const std::string& ns)
   return last;
 }
 
+namespace
+{
 GridRobot parseGridRobot(const std::string& entry)
 {
   GridRobot robot;
   const std::size_t equals = entry.find('=');
   robot.ns = entry.substr(0, equals);
-  robot.name = equals == std::string::npos ? defaultMapName(robot.ns) : entry.substr(equals + 1);
+  robot.name = equals == std::string::npos ? mapNameOf(robot.ns) : entry.substr(equals + 1);
   if (robot.ns.empty())
     throw badParam("grid_robots", "entry '" + entry + "' has an empty namespace");
   if (!isValidMapName(robot.name))
@@ -221,6 +225,14 @@ MergerParams MergerParams::load(const ros::NodeHandle& pnh)
   p.map_publish_period = positiveParam(pnh, "map_publish_period", p.map_publish_period);
   p.merged_map_resolution =
       positiveParam(pnh, "merged_map_resolution", p.merged_map_resolution, true);
+  p.discovery_period = positiveParam(pnh, "discovery_period", p.discovery_period, true);
+  p.robot_namespace = readParameter(pnh, "robot_namespace", p.robot_namespace);
+  p.wifi_map_topic = readParameter(pnh, "wifi_map_topic", p.wifi_map_topic);
+  p.map_topic = readParameter(pnh, "map_topic", p.map_topic);
+  for (const auto& [name, topic] : {std::make_pair("wifi_map_topic", p.wifi_map_topic),
+                                    std::make_pair("map_topic", p.map_topic)})
+    if (topic.empty() || topic.front() == '/' || topic.back() == '/')
+      throw badParam(name, "must be a relative topic name like 'wifi_map', got '" + topic + "'");
   pnh.param("lcm_url", p.lcm_url, p.lcm_url);
   pnh.param("lcm_channel_prefix", p.lcm_channel_prefix, p.lcm_channel_prefix);
   pnh.param("lcm_key_file", p.lcm_key_file, p.lcm_key_file);

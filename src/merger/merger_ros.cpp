@@ -38,7 +38,13 @@ MergerRos::~MergerRos()
   loop_.reset();
   result_timer_.stop();
   diagnostics_timer_.stop();
-  for (ros::Subscriber& s : subscribers_) s.shutdown();
+  discovery_timer_.stop();
+  std::vector<ros::Subscriber> subscribers;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    subscribers.swap(subscribers_);
+  }
+  for (ros::Subscriber& s : subscribers) s.shutdown();
   live_.reset();
 }
 
@@ -77,19 +83,21 @@ void MergerRos::subscribeGridRobots()
     const std::optional<Pose2> init = loadInitPose(nh_, robot.ns);  // invalid_argument: stop
     if (init && !params_.grid_poses.count(robot.name))
       alignment_.setGiven(robot.name, *init, robot.ns + "/map_merge/init_pose_*");
-    grid_pubs_[robot.name] = pnh_.advertise<nav_msgs::OccupancyGrid>(robot.name + "/map", 1, true);
-    const std::string ns = robot.ns.back() == '/' ? robot.ns : robot.ns + "/";
-    subscribers_.push_back(nh_.subscribe<nav_msgs::OccupancyGrid>(
-        ns + "map", 1,
-        [this, robot](const nav_msgs::OccupancyGrid::ConstPtr& m) { onGridMap(robot, m); }));
-    subscribers_.push_back(nh_.subscribe<WifiMap>(
-        ns + "wifi_map", 1, [this, robot](const WifiMap::ConstPtr& m) { onWifiMap(robot, m); }));
-    ROS_INFO("merger: grid robot '%s' (map '%s'): %smap, %swifi_map", robot.ns.c_str(),
-             robot.name.c_str(), ns.c_str(), ns.c_str());
+    addGridRobot(robot);
   }
-  if (params_.grid_robots.empty())
+  if (params_.grid_robots.empty() && params_.discovery_period == 0.0)
     ROS_WARN(
-        "merger: no grid robot (parameter ~grid_robots is empty): camera vertices stay undecided");
+        "merger: no grid robot (parameter ~grid_robots is empty, ~discovery_period 0): camera "
+        "vertices stay undecided");
+  if (params_.discovery_period > 0.0)
+  {
+    ROS_INFO("merger: discovering grid robots every %g s: topics %s*/%s with their %s",
+             params_.discovery_period, params_.robot_namespace.c_str(),
+             params_.wifi_map_topic.c_str(), params_.map_topic.c_str());
+    discovery_timer_ = nh_.createTimer(ros::Duration(params_.discovery_period),
+                                       &MergerRos::onDiscoveryTimer, this);
+    discover();
+  }
 }
 
 void MergerRos::startReceiver(ll::Transport& transport)
@@ -225,6 +233,10 @@ void MergerRos::onWifiMap(const GridRobot& robot, const WifiMap::ConstPtr& messa
     ROS_ERROR("merger: %s/wifi_map of grid map '%s' has no usable scan; ignored", robot.ns.c_str(),
               robot.name.c_str());
     return;
+  }
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    alignment_.addMap(robot.name);
   }
   live_->setGridMap(map);  // trains on the engine's thread, only when the scans changed
 }

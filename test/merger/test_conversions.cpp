@@ -212,3 +212,22 @@ TEST(ConversionsTest, OccupancyGridMessageRoundTrip)
   EXPECT_DOUBLE_EQ(back.origin.x(), -1.5);
   EXPECT_NEAR(back.origin_yaw, 0.3, 1e-12);
 }
+
+TEST(DiscoveryTest, GridRobotsAreTheWifiMapTopicsUnderThePrefix)
+{
+  const std::vector<std::pair<std::string, std::string>> topics = {
+      {"/robots/scout_1/wifi_map", "wifi_map_merge/WifiMap"},
+      {"/robots/scout_1/map", "nav_msgs/OccupancyGrid"},
+      {"/robots/scout_2/wifi_map", "wifi_map_merge/WifiMap"},
+      {"/robots/scout_3/wifi_map", "std_msgs/String"},  // the wrong type: not a grid robot
+      {"/other/wifi_map", "wifi_map_merge/WifiMap"},
+      {"/robots/scout_2/wifi_map_old", "wifi_map_merge/WifiMap"},
+      {"/wifi_map", "wifi_map_merge/WifiMap"}};
+  EXPECT_EQ(matchGridRobotTopics(topics, "/robots", "wifi_map"),
+            (std::vector<std::string>{"/robots/scout_1", "/robots/scout_2"}));
+  EXPECT_EQ(matchGridRobotTopics(topics, "", "wifi_map"),
+            (std::vector<std::string>{"/other", "/robots/scout_1", "/robots/scout_2"}));
+  EXPECT_EQ(matchGridRobotTopics(topics, "robots/scout_2", "wifi_map_old"),
+            (std::vector<std::string>{"/robots/scout_2"}));
+  EXPECT_EQ(mapNameOf("/robots/Scout-2/"), "scout_2");
+}

@@ -58,6 +58,13 @@ struct MergerParams
   bool align_grid_maps = true;       ///< estimate unknown poses from the WiFi maps
   double map_publish_period = 2.0;   ///< seconds, at least, between two ~map
   double merged_map_resolution = 0;  ///< metres per cell of ~map; 0: the finest grid's
+  /// Discovery (m-explore's map_merge): every `discovery_period` s (0: off), each topic
+  /// `<ns>/<wifi_map_topic>` of type WifiMap whose ns starts with `robot_namespace` is a grid
+  /// robot, its map on `<ns>/<map_topic>`.
+  double discovery_period = 5.0;
+  std::string robot_namespace;
+  std::string wifi_map_topic = "wifi_map";
+  std::string map_topic = "map";
   std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0";
   std::string lcm_channel_prefix;
   std::string lcm_key_file;
@@ -87,6 +94,14 @@ GridImage toGridImage(const nav_msgs::OccupancyGrid& message, const std::string&
 /// Empty when `message` has at most `max_scans` scans; else why it is refused, naming the
 /// grid robot (its namespace and map name) and the size.
 std::string checkWifiMapSize(const WifiMap& message, const GridRobot& robot, std::size_t max_scans);
+/// The namespaces of the grid robots among `topics` (name, datatype): WifiMap topics named
+/// `<ns>/<wifi_map_topic>` whose ns starts with `prefix` (both with a leading '/'), sorted.
+std::vector<std::string> matchGridRobotTopics(
+    const std::vector<std::pair<std::string, std::string>>& topics, const std::string& prefix,
+    const std::string& wifi_map_topic);
+/// The map name of a grid robot's namespace: its last component, lower-case, other characters
+/// as '_' ("/robots/Scout-2/" -> "scout_2").
+std::string mapNameOf(const std::string& ns);
 nav_msgs::OccupancyGrid toOccupancyGridMessage(const GridImage& grid, const ros::Time& stamp);
 /// m-explore's `<ns>/map_merge/init_pose_{x,y,yaw}` (all three, or none); throws
 /// std::invalid_argument naming the parameter that is partly given, not a number or infinite.
@@ -117,6 +132,11 @@ class MergerRos
  private:
   void start(lcm_link::Transport& transport);
   void subscribeGridRobots();
+  /// Republisher and subscriptions of one grid robot (listed or discovered).
+  void addGridRobot(const GridRobot& robot);
+  /// Grid robots found by topic (docs/merger.md, "Discovery"), added once each.
+  void discover();
+  void onDiscoveryTimer(const ros::TimerEvent& event);
   void startReceiver(lcm_link::Transport& transport);
   void replayJournal();
   void giveJournalToReceiver();
@@ -178,7 +198,10 @@ class MergerRos
   std::vector<double> latencies_;  ///< seconds, receipt -> publication, newest last
   std::atomic<std::uint64_t> ros_input_errors_{0};  ///< grid and WiFi maps refused or cut
 
-  std::vector<ros::Subscriber> subscribers_;
+  std::vector<ros::Subscriber> subscribers_;          ///< under state_mutex_
+  std::map<std::string, GridRobot> robots_;           ///< map name -> robot, under state_mutex_
+  std::map<std::string, ros::Subscriber> wifi_subs_;  ///< map name -> its wifi_map, ditto
+  std::set<std::string> refused_namespaces_;          ///< discovered robots refused (said once)
   ros::Publisher markers_pub_;
   ros::Publisher poses_pub_;
   ros::Publisher overlap_pub_;
@@ -188,7 +211,8 @@ class MergerRos
   ros::ServiceServer save_map_srv_;
   ros::WallTimer result_timer_;
   ros::WallTimer diagnostics_timer_;
-  ros::Timer map_timer_;  ///< ROS time: ~map follows simulated time in a replay
+  ros::Timer discovery_timer_;  ///< ROS time, like map_timer_
+  ros::Timer map_timer_;        ///< ROS time: ~map follows simulated time in a replay
   tf2_ros::StaticTransformBroadcaster tf_broadcaster_;
 };
 
