@@ -8,7 +8,7 @@ endif()
 
 find_package(Threads REQUIRED)
 add_library(wmm_merger src/merger/journal.cpp src/merger/live_merger.cpp src/merger/map_output.cpp
-  src/merger/fleet_alignment.cpp)
+  src/merger/fleet_alignment.cpp src/merger/grid_pose_estimator.cpp)
 target_include_directories(wmm_merger PUBLIC include)
 target_link_libraries(wmm_merger PUBLIC wmm_core Threads::Threads)
 set_target_properties(wmm_merger PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -24,6 +24,12 @@ target_include_directories(wmm_merger_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(wmm_merger_ros PUBLIC wmm_merger wmm_lcm ${catkin_LIBRARIES})
 target_compile_definitions(wmm_merger_ros PRIVATE WMM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 add_dependencies(wmm_merger_ros ${PROJECT_NAME}_generate_messages_cpp)
+# The WiFi alignment of grid maps is refined by MRPT's ICP on the grids when the grid mapper
+# component is built (grid_mapper/grid_refinement.h); without it, the WiFi estimate alone.
+if(TARGET wmm_grid_mapper_core)
+  target_link_libraries(wmm_merger_ros PUBLIC wmm_grid_mapper_core)
+  target_compile_definitions(wmm_merger_ros PRIVATE WMM_HAVE_GRID_REFINEMENT)
+endif()
 set_target_properties(wmm_merger_ros PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_executable(merger_node src/merger/merger_node.cpp)

@@ -3,11 +3,28 @@
 # Grid robots: "namespace" (map name = its last component) or "namespace=map_name". The
 # merger subscribes <namespace>/map (nav_msgs/OccupancyGrid) and <namespace>/wifi_map.
 grid_robots: ["grid_robot=a"]
-# Fixed frame of the merged view; merged_frame -> each grid map's frame is published on tf.
+# Fixed frame of the merged view; merged_frame -> each aligned grid map's frame is on tf.
 merged_frame: merged_map
-# Known poses of grid maps in merged_frame, map_name: [x, y, yaw]; maps without one are laid
-# out side by side along x (a display layout, not a measurement).
+# Known poses of grid maps in merged_frame, map_name: [x, y, yaw] (a robot's m-explore
+# <ns>/map_merge/init_pose_{x,y,yaw} parameters also give one). Maps without one are aligned
+# through WiFi against the root, or not at all: an unaligned map is not on tf (docs/merger.md).
 grid_poses: {}
+# The map the estimates are in the frame of; empty: the first map given a pose, else the first
+# grid map received.
+root_map: ""
+# Estimate the poses not given from the grid robots' WiFi maps (on a thread of its own).
+align_grid_maps: true
+# ~map, the aligned grid maps composed in merged_frame: at most every this many seconds (ROS
+# time), when something changed; metres per cell (0: the finest grid's).
+map_publish_period: 2.0
+merged_map_resolution: 0.0
+# Discovery of grid robots, as m-explore's map_merge: every discovery_period s (0: off), each
+# <ns>/<wifi_map_topic> of type wifi_map_merge/WifiMap with <ns> under robot_namespace (empty:
+# any) is a grid robot, its map on <ns>/<map_topic>.
+discovery_period: 5.0
+robot_namespace: ""
+wifi_map_topic: wifi_map
+map_topic: map
 
 # Camera robots over LCM (docs/lcm.md). merger.launch replaces lcm_url with its argument (default
 # udpm://239.255.76.67:7667?ttl=1, shared with camera_robot.launch); this one is for a bare merger_node.

@@ -1,12 +1,17 @@
 <launch>
   <!-- The merger (docs/merger.md): grid robots over ROS (<ns>/map, <ns>/wifi_map), camera
        robots over LCM (WMM_VERTEX, results on WMM_RESULT). Publishes in ~ (the node's
-       namespace, /merger by default): <map_name>/map, markers, vertex_poses, overlap, status,
-       tf merged_frame -> each grid map's frame. Services ~merge_now, ~save_map.
+       namespace, /merger by default): map (the aligned grid maps composed in merged_frame),
+       <map_name>/map, markers, vertex_poses, overlap, status, tf merged_frame -> each aligned
+       grid map's frame only. Services ~merge_now, ~save_map.
        Parameters: config/merger.yaml. -->
 
   <!-- Grid robots, a YAML list of "namespace" or "namespace=map_name". -->
   <arg name="grid_robots" default="['grid_robot=a']"/>
+  <!-- Grid robots are also discovered by topic (<ns>/wifi_map with <ns> under this prefix;
+       empty: any namespace), as m-explore's map_merge does; discovery_period 0 turns it off. -->
+  <arg name="robot_namespace" default=""/>
+  <arg name="discovery_period" default="5.0"/>
   <!-- LCM between camera robots and the merger: the same default on both sides (docs/lcm.md),
        multicast with ttl=1, which reaches the other hosts of this subnet. WMM_LCM_URL set in
        the environment replaces the default on every host at once; "" turns LCM off;
@@ -48,6 +53,8 @@
       <param if="$(eval journal != '')" name="journal" value="$(arg journal)"/>
       <param name="save_directory" value="$(arg save_directory)"/>
       <param name="merged_frame" value="$(arg merged_frame)"/>
+      <param name="robot_namespace" value="$(arg robot_namespace)"/>
+      <param name="discovery_period" value="$(arg discovery_period)"/>
     </node>
   </group>
 
@@ -67,6 +74,8 @@
       <param if="$(eval journal != '')" name="journal" value="$(arg journal)"/>
       <param name="save_directory" value="$(arg save_directory)"/>
       <param name="merged_frame" value="$(arg merged_frame)"/>
+      <param name="robot_namespace" value="$(arg robot_namespace)"/>
+      <param name="discovery_period" value="$(arg discovery_period)"/>
     </node>
   </group>
 

@@ -7,19 +7,19 @@ namespace wifi_map_merge::merger
 void FleetAlignment::setGiven(const std::string& map, const Pose2D& pose, const std::string& source)
 {
   given_[map] = Given{pose, source};
+  // Given poses are in the merged frame already: the estimates hang off the first of them.
+  if (root_.empty()) root_ = map;
 }
 
 void FleetAlignment::addMap(const std::string& map)
 {
-  if (maps_.emplace(map, true).second && first_added_.empty()) first_added_ = map;
+  maps_.emplace(map, true);
+  if (root_.empty()) root_ = map;
 }
 
 std::string FleetAlignment::root() const
 {
-  if (!root_param_.empty()) return root_param_;
-  // Given poses are in the merged frame already: the estimates hang off one of them.
-  if (!given_.empty()) return given_.begin()->first;
-  return first_added_;
+  return root_param_.empty() ? root_ : root_param_;
 }
 
 Pose2D FleetAlignment::rootPose() const
@@ -30,7 +30,8 @@ Pose2D FleetAlignment::rootPose() const
 
 bool FleetAlignment::offerEstimates(const std::vector<MapTransform>& transforms,
                                     const std::map<std::string, Pose2D>& in_root,
-                                    const std::string& root)
+                                    const std::string& root,
+                                    const std::map<std::string, std::string>& reasons)
 {
   if (root.empty() || root != this->root()) return false;  // estimated against an old root
   bool changed = false;
@@ -39,8 +40,10 @@ bool FleetAlignment::offerEstimates(const std::vector<MapTransform>& transforms,
     const auto placed = in_root.find(t.map);
     if (!t.aligned() || placed == in_root.end())
     {
+      const auto why = reasons.find(t.map);
       if (!estimates_.count(t.map))
-        reasons_[t.map] = "no WiFi common ground found that links it to '" + root + "'";
+        reasons_[t.map] = "no WiFi common ground found that links it to '" + root + "'" +
+                          (why == reasons.end() ? "" : " (" + why->second + ")");
       continue;
     }
     const auto old = estimates_.find(t.map);
@@ -98,18 +101,22 @@ std::string FleetAlignment::describe(const std::string& map) const
                         : "not aligned: not estimated yet (needs its wifi_map and the root's)";
 }
 
-std::vector<MapTransform> FleetAlignment::transforms(const std::string& merged_frame) const
+std::vector<MapTransform> FleetAlignment::transforms() const
 {
   std::vector<MapTransform> rows;
+  const std::string root = this->root();
   for (const std::string& map : maps())
   {
+    if (map == root) continue;
     MapTransform row;
     row.map = map;
     const auto estimate = estimates_.find(map);
-    if (given_.count(map) || map == root())
+    const std::optional<Pose2D> in_merged = pose(map);
+    if (given_.count(map) && !root.empty())
     {
-      row.parent = merged_frame;
-      row.pose = *pose(map);
+      // Given in the merged frame: the same pose seen from the root.
+      row.parent = root;
+      row.pose = relative(rootPose(), *in_merged);
       row.confidence = 1.0;
     }
     else if (estimate != estimates_.end())

@@ -73,6 +73,7 @@ void MergerRos::onGridMap(const GridRobot& robot, const nav_msgs::OccupancyGrid:
     republisher = grid_pubs_[robot.name];
   }
   republisher.publish(copy);
+  if (estimator_) estimator_->setGrid(grid);
   publishAlignedTf();
   if (const auto snapshot = live_->latest()) publishMarkers(*snapshot);
 }
@@ -108,7 +109,33 @@ void MergerRos::publishAlignedTf()
     }
   }
   // The static broadcaster keeps one transform per child frame: a better estimate replaces it.
-  if (!transforms.empty()) tf_broadcaster_.sendTransform(transforms);
+  if (transforms.empty()) return;
+  std::lock_guard<std::mutex> lock(tf_mutex_);  // called from ROS callbacks and the estimator
+  tf_broadcaster_.sendTransform(transforms);
+}
+
+void MergerRos::onEstimate(const GridEstimate& estimate)
+{
+  if (!estimate.error.empty())
+  {
+    ROS_ERROR("merger: the WiFi alignment of the grid maps failed: %s", estimate.error.c_str());
+    return;
+  }
+  std::vector<std::string> news;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    std::map<std::string, std::string> before;
+    for (const std::string& map : alignment_.maps()) before[map] = alignment_.describe(map);
+    if (!alignment_.offerEstimates(estimate.transforms, estimate.in_root, estimate.root,
+                                   estimate.reasons))
+      return;
+    map_dirty_ = true;
+    for (const auto& [map, text] : before)
+      if (alignment_.describe(map) != text) news.push_back(map + " " + alignment_.describe(map));
+  }
+  for (const std::string& line : news) ROS_INFO("merger: grid map %s", line.c_str());
+  publishAlignedTf();
+  if (const auto snapshot = live_->latest()) publishMarkers(*snapshot);
 }
 
 GridImage MergerRos::composedGrid() const

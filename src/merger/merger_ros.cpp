@@ -5,6 +5,9 @@
 
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 
+#ifdef WMM_HAVE_GRID_REFINEMENT
+#include "wifi_map_merge/grid_mapper/grid_refinement.h"
+#endif
 #include "wifi_map_merge/lcm/auth.h"
 #include "wifi_map_merge/lcm/lcm_transport.h"
 #include "wifi_map_merge/lcm/vertex_receiver.h"
@@ -16,6 +19,17 @@ namespace ll = lcm_link;
 namespace
 {
 constexpr std::size_t kMaxLatencies = 2000;
+
+/// MRPT's ICP on the two occupancy grids when the grid mapper is built, else none.
+GridRefiner gridRefiner()
+{
+#ifdef WMM_HAVE_GRID_REFINEMENT
+  return [](const OccupancyGrid& parent, const OccupancyGrid& map, const Pose2D& initial)
+  { return grid_mapper::refineOnGrids(parent, map, initial); };
+#else
+  return nullptr;
+#endif
+}
 }  // namespace
 
 MergerRos::MergerRos(ros::NodeHandle nh, ros::NodeHandle pnh)
@@ -36,6 +50,7 @@ MergerRos::~MergerRos()
 {
   // Stop the inputs first: the LCM thread and the timers call into the engine.
   loop_.reset();
+  estimator_.reset();  // its callback publishes
   result_timer_.stop();
   diagnostics_timer_.stop();
   discovery_timer_.stop();
@@ -62,6 +77,9 @@ void MergerRos::start(ll::Transport& transport)
   merged_map_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
   replayJournal();
   alignment_ = FleetAlignment(params_.root_map);
+  if (params_.align_grid_maps)
+    estimator_ = std::make_unique<GridPoseEstimator>(
+        GridAlignmentOptions(), gridRefiner(), [this](const GridEstimate& e) { onEstimate(e); });
   for (const auto& [name, pose] : params_.grid_poses)
     alignment_.setGiven(name, pose, "~grid_poses");
   subscribeGridRobots();
@@ -234,10 +252,13 @@ void MergerRos::onWifiMap(const GridRobot& robot, const WifiMap::ConstPtr& messa
               robot.name.c_str());
     return;
   }
+  std::string root;
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
     alignment_.addMap(robot.name);
+    root = alignment_.root();
   }
+  if (estimator_) estimator_->setWifiMap(map, root);  // aligns on its own thread
   live_->setGridMap(map);  // trains on the engine's thread, only when the scans changed
 }
 

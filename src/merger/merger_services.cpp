@@ -67,7 +67,7 @@ std::string MergerRos::save(const std::string& directory)
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
     for (const auto& [name, grid] : grids_) grids.push_back(grid);
-    transforms = alignment_.transforms(params_.merged_frame);
+    transforms = alignment_.transforms();
   }
   const std::map<std::string, Pose2> poses = alignedPoses();
   const GridImage merged = composedGrid();
@@ -76,6 +76,7 @@ std::string MergerRos::save(const std::string& directory)
   if (merged.width > 0) writeMapServerFiles(merged, directory + "/merged_map");
   writeMergedCsv(snapshot->placements, directory + "/merged.csv", snapshot->edges.size() > 1);
   writeGraphMl(snapshot->placements, snapshot->edges, directory + "/merged.graphml");
+  writeTransformsCsv(transforms, directory + "/transforms.csv");
   // The picture is the merged frame: the composed grid and the vertices of aligned maps.
   std::vector<VertexPlacement> drawable;
   std::set<std::string> unaligned;
@@ -92,7 +93,8 @@ std::string MergerRos::save(const std::string& directory)
   for (const VertexPlacement& p : snapshot->placements) placed += p.placed() ? 1 : 0;
   std::string text = "wrote " + directory + ": merged.csv (" +
                      std::to_string(snapshot->placements.size()) + " vertices, " +
-                     std::to_string(placed) + " placed), merged.graphml, merged.png, " +
+                     std::to_string(placed) +
+                     " placed), merged.graphml, transforms.csv, merged.png, " +
                      std::to_string(grids.size()) + " grid maps (grid_<name>/map.yaml, map.pgm)" +
                      (merged.width > 0 ? ", merged_map/map.yaml, map.pgm" : "");
   if (!unaligned.empty())

@@ -60,8 +60,10 @@ TEST(FleetAlignmentTest, APairWithoutCommonGroundNeverGetsAPose)
   EXPECT_NE(fleet.describe("b").find("no WiFi common ground"), std::string::npos)
       << fleet.describe("b");
   // Its transforms.csv row has no parent.
-  for (const MapTransform& t : fleet.transforms("merged_map"))
-    if (t.map == "b") EXPECT_FALSE(t.aligned());
+  const std::vector<MapTransform> rows = fleet.transforms();
+  ASSERT_EQ(rows.size(), 1u);  // not the root
+  EXPECT_EQ(rows[0].map, "b");
+  EXPECT_FALSE(rows[0].aligned());
 }
 
 TEST(FleetAlignmentTest, EstimatesChainFromAGivenRootAndOnlyImprove)
@@ -100,6 +102,15 @@ TEST(FleetAlignmentTest, GivenPosesWinAndEstimatesAgainstAnOldRootAreIgnored)
   EXPECT_FALSE(fleet.pose("a").has_value());
   expectPose(fleet.pose("b"), Pose2D{5.0, 5.0, 0.0});
   EXPECT_EQ(fleet.describe("b"), "aligned: given by b/map_merge/init_pose_*");
+  fleet.setGiven("a", Pose2D{5.0, 6.0, M_PI / 2}, "~grid_poses");
+  const std::vector<MapTransform> rows = fleet.transforms();
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(fleet.root(), "b");  // the root stays: the estimates are in its frame
+  EXPECT_EQ(rows[0].map, "a");
+  EXPECT_EQ(rows[0].parent, "b");
+  EXPECT_NEAR(rows[0].pose.x, 0.0, 1e-9);  // a at (5, 6) seen from b at (5, 5)
+  EXPECT_NEAR(rows[0].pose.y, 1.0, 1e-9);
+  EXPECT_NEAR(rows[0].pose.yaw, M_PI / 2, 1e-9);
 }
 
 TEST(FleetAlignmentTest, ARootParameterIsKeptBeforeItsMapArrives)

@@ -21,11 +21,13 @@ namespace wifi_map_merge::merger
 class FleetAlignment
 {
  public:
-  /// `root`: the map whose frame the estimates are in; empty: the first given map in name
-  /// order, else the first map added.
+  /// `root`: the map whose frame the estimates are in; empty: the first map given a pose,
+  /// else the first map added. Once chosen the root never changes (the estimates are in its
+  /// frame).
   explicit FleetAlignment(std::string root = "") : root_param_(std::move(root)) {}
 
-  /// A map's pose in the merged frame, known in advance; `source` says where from.
+  /// A map's pose in the merged frame, known in advance (given in name order at start-up);
+  /// `source` says where from.
   void setGiven(const std::string& map, const Pose2D& pose, const std::string& source);
   /// A grid map now takes part (the first one becomes the root when none is chosen).
   void addMap(const std::string& map);
@@ -38,8 +40,10 @@ class FleetAlignment
   /// is still the root: a map whose chain reaches the root is (re)placed when it had no
   /// estimate or the new one is more confident; a map left unaligned gets the reason. True
   /// when the pose of a map without a given one changed.
+  /// `reasons`: why a map is not aligned (the alignment's own words), by map.
   bool offerEstimates(const std::vector<MapTransform>& transforms,
-                      const std::map<std::string, Pose2D>& in_root, const std::string& root);
+                      const std::map<std::string, Pose2D>& in_root, const std::string& root,
+                      const std::map<std::string, std::string>& reasons = {});
 
   /// Every aligned map's pose in the merged frame.
   std::map<std::string, Pose2D> alignedPoses() const;
@@ -48,9 +52,10 @@ class FleetAlignment
   /// WiFi (confidence 0.83)", "not aligned: <reason>".
   std::string describe(const std::string& map) const;
   std::vector<std::string> maps() const;
-  /// The rows of transforms.csv: every map with its parent in the merged frame's tree
-  /// (estimated: as estimated; given: the merged frame; unaligned: no parent).
-  std::vector<MapTransform> transforms(const std::string& merged_frame) const;
+  /// The rows of transforms.csv (docs/formats.md): every map but the root, with its parent
+  /// in the root's tree (estimated: as estimated; given: the root, at the given poses'
+  /// difference, confidence 1; unaligned: no parent).
+  std::vector<MapTransform> transforms() const;
 
  private:
   struct Given
@@ -66,7 +71,7 @@ class FleetAlignment
   Pose2D rootPose() const;
 
   std::string root_param_;
-  std::string first_added_;
+  std::string root_;  ///< chosen once
   std::map<std::string, bool> maps_;
   std::map<std::string, Given> given_;
   std::map<std::string, Estimate> estimates_;

@@ -23,6 +23,7 @@
 #include "wifi_map_merge/WifiMap.h"
 #include "wifi_map_merge/lcm/options.h"
 #include "wifi_map_merge/merger/fleet_alignment.h"
+#include "wifi_map_merge/merger/grid_pose_estimator.h"
 #include "wifi_map_merge/merger/journal.h"
 #include "wifi_map_merge/merger/live_merger.h"
 #include "wifi_map_merge/merger/map_output.h"
@@ -162,6 +163,8 @@ class MergerRos
   void publishAlignedTf();
   /// `~map`, at most every map_publish_period, when a grid or an alignment changed.
   void onMapTimer(const ros::TimerEvent& event);
+  /// A WiFi alignment finished (on the estimator's thread): better poses go on tf and ~map.
+  void onEstimate(const GridEstimate& estimate);
   /// Every aligned grid composed in the merged frame (width 0 when none).
   GridImage composedGrid() const;
   std::map<std::string, Pose2> alignedPoses() const;
@@ -178,6 +181,7 @@ class MergerRos
   std::unique_ptr<lcm_link::LcmLoop> loop_;
   std::unique_ptr<VertexJournal> journal_;
   std::unique_ptr<LiveMerger> live_;
+  std::unique_ptr<GridPoseEstimator> estimator_;  ///< null when ~align_grid_maps is false
 
   std::mutex vertex_mutex_;  ///< journal, stream names, received ids
   std::map<std::pair<std::string, std::int64_t>, std::string> stream_maps_;
@@ -213,6 +217,7 @@ class MergerRos
   ros::WallTimer diagnostics_timer_;
   ros::Timer discovery_timer_;  ///< ROS time, like map_timer_
   ros::Timer map_timer_;        ///< ROS time: ~map follows simulated time in a replay
+  std::mutex tf_mutex_;
   tf2_ros::StaticTransformBroadcaster tf_broadcaster_;
 };
 

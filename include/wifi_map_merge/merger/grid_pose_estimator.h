@@ -1,0 +1,70 @@
+// The live merger's WiFi alignment of grid maps (core/grid_alignment.h) on a thread of its
+// own: the newest WiFi map of each grid robot is handed over without waiting, the thread
+// re-aligns every map against the root whenever something changed (the newest input wins
+// over a pending one) and reports the result. ROS-free; the optional grid refinement (MRPT's
+// ICP, grid_mapper/grid_refinement.h) is injected by the caller.
+#pragma once
+
+#include <condition_variable>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "wifi_map_merge/core/grid_alignment.h"
+#include "wifi_map_merge/core/occupancy_grid.h"
+
+namespace wifi_map_merge::merger
+{
+/// Refines `map`'s pose in `parent`'s frame on the two occupancy grids, or returns nothing.
+using GridRefiner = std::function<std::optional<Pose2D>(
+    const OccupancyGrid& parent, const OccupancyGrid& map, const Pose2D& initial)>;
+
+struct GridEstimate
+{
+  std::string root;
+  std::vector<MapTransform> transforms;        ///< alignGridMaps' rows
+  std::map<std::string, Pose2D> in_root;       ///< posesInRoot of them
+  std::map<std::string, std::string> reasons;  ///< unaligned map -> why, against the root
+  std::string error;                           ///< the alignment threw: what it said
+};
+
+class GridPoseEstimator
+{
+ public:
+  using Callback = std::function<void(const GridEstimate&)>;
+
+  /// `refiner` may be empty (no refinement). `on_estimate` runs on the estimator's thread.
+  GridPoseEstimator(GridAlignmentOptions options, GridRefiner refiner, Callback on_estimate);
+  ~GridPoseEstimator();
+  GridPoseEstimator(const GridPoseEstimator&) = delete;
+  GridPoseEstimator& operator=(const GridPoseEstimator&) = delete;
+
+  /// The newest WiFi map of a grid robot, the root to align against (empty: not yet).
+  void setWifiMap(const GridWifiMap& map, const std::string& root);
+  /// The newest occupancy grid of a grid robot (used by the refinement only).
+  void setGrid(const OccupancyGrid& grid);
+  /// How many alignments have finished (for tests and the status).
+  std::size_t runs() const;
+
+ private:
+  void loop();
+
+  GridAlignmentOptions options_;
+  GridRefiner refiner_;
+  Callback on_estimate_;
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  std::map<std::string, GridWifiMap> wifi_maps_;
+  std::map<std::string, OccupancyGrid> grids_;
+  std::string root_;
+  bool pending_ = false;
+  bool stop_ = false;
+  std::size_t runs_ = 0;
+  std::thread thread_;
+};
+
+}  // namespace wifi_map_merge::merger
