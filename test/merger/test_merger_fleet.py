@@ -1,11 +1,15 @@
 #!/usr/bin/python3
-"""rostest of merger_node with a fleet of grid robots found by topic (docs/merger.md,
-"Discovery"), on simulated time that this test drives (/clock, four times slower than the wall
-clock so that a loaded machine keeps up): robots under /fleet are discovered, aligned by their
-m-explore init_pose parameters and composed into ~map; a third robot appearing mid-run is in ~map
-within 10 s of simulated time of its first wifi_map; a robot sending malformed maps is refused
-by name and does not stop the others."""
+"""rostest of merger_node with fleets of grid robots found by topic (docs/merger.md,
+"Discovery"), on simulated time that this test drives (/clock, several times slower than the
+wall clock so that a loaded machine keeps up), one merger per fleet:
+- /fleet: robots aligned by their m-explore init_pose parameters; a third robot appearing mid-run
+  is on tf and in ~map within 10 s of simulated time of its first wifi_map; a robot sending
+  malformed maps is refused by name and does not stop the others;
+- /team: `wmm gen --grid-robots 3` robots without poses, aligned through WiFi; the third,
+  appearing mid-run, is estimated, on tf and composed into ~map within 10 simulated s;
+- /apart: two robots with no common ground (`--grid-overlap 0`) never get a tf for the second."""
 
+import csv
 import math
 import os
 import pathlib
@@ -27,9 +31,8 @@ from tf2_msgs.msg import TFMessage
 from wifi_map_merge.msg import LocatedWifiScan, WifiAccessPoint, WifiMap
 
 PKG = "wifi_map_merge"
-NAME = "fleet_merger"
 SIM_START = 100.0
-SIM_STEP = 0.025  # simulated seconds per 0.1 s of wall time
+SIM_STEP = 0.0125  # simulated seconds per 0.1 s of wall time: 8x slower than the wall clock
 
 
 def executable(name):
@@ -90,6 +93,97 @@ def wifi_map_message(frame, name, bssid_base, bad_position=False):
     return message
 
 
+def dataset_grid_message(folder, frame):
+    """grid_<name>/map.yaml + map.pgm of `wmm gen` as an OccupancyGrid (trinary)."""
+    meta = {}
+    for line in (folder / "map.yaml").read_text().splitlines():
+        key, _, value = line.partition(":")
+        meta[key.strip()] = value.strip()
+    data = (folder / "map.pgm").read_bytes()
+    fields, pos = [], 0
+    while len(fields) < 4:  # P5, width, height, maxval, skipping comments
+        while data[pos:pos + 1].isspace():
+            pos += 1
+        if data[pos:pos + 1] == b"#":
+            pos = data.index(b"\n", pos) + 1
+            continue
+        end = pos
+        while not data[end:end + 1].isspace():
+            end += 1
+        fields.append(data[pos:end])
+        pos = end
+    pixels = data[pos + 1:]
+    width, height = int(fields[1]), int(fields[2])
+    grid = OccupancyGrid()
+    grid.header.frame_id = frame
+    grid.info.resolution = float(meta["resolution"])
+    grid.info.width, grid.info.height = width, height
+    origin = [float(v) for v in meta["origin"].strip("[]").split(",")]
+    grid.info.origin.position.x, grid.info.origin.position.y = origin[0], origin[1]
+    grid.info.origin.orientation = Quaternion(0, 0, 0, 1)
+    grid.data = [100 if p < 50 else 0 if p > 250 else -1
+                 for row in range(height - 1, -1, -1) for p in pixels[row * width:(row + 1) * width]]
+    return grid
+
+
+def dataset_wifi_message(path, frame):
+    scans = {}
+    with open(path, newline="") as f:
+        for r in csv.DictReader(f):
+            scans.setdefault((r["stamp"], r["x"], r["y"]), []).append(
+                WifiAccessPoint(bssid=r["bssid"], rssi=float(r["rssi"])))
+    message = WifiMap()
+    message.header.frame_id = frame
+    for (stamp, x, y), aps in scans.items():
+        message.scans.append(LocatedWifiScan(stamp=rospy.Time.from_sec(float(stamp)), x=float(x), y=float(y),
+                                             access_points=aps))
+    return message
+
+
+class DatasetRobot:
+    """A `wmm gen` grid robot (grid_<name>/) as latched <ns>/map and <ns>/wifi_map; no pose."""
+
+    def __init__(self, ns, folder):
+        self.ns, self.frame = ns, ns.strip("/") + "/map"
+        self.grid = dataset_grid_message(folder, self.frame)
+        self.map_pub = rospy.Publisher(ns + "/map", OccupancyGrid, queue_size=1, latch=True)
+        self.wifi_pub = rospy.Publisher(ns + "/wifi_map", WifiMap, queue_size=1, latch=True)
+        self.map_pub.publish(self.grid)
+        self.wifi_pub.publish(dataset_wifi_message(folder / "wifi.csv", self.frame))
+
+
+def transform_of(tf_static, child):
+    """(x, y, yaw) of the newest merged_map -> child on /tf_static, or None."""
+    found = None
+    for m in tf_static.all:
+        for t in m.transforms:
+            if t.child_frame_id == child and t.header.frame_id == "merged_map":
+                q = t.transform.rotation
+                found = (t.transform.translation.x, t.transform.translation.y,
+                         math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z)))
+    return found
+
+
+def covers(merged, grid, pose, share):
+    """Whether ~map knows at least `share` of `grid`'s known cells put at `pose` (every 7th)."""
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    known = hit = 0
+    for i in range(0, len(grid.data), 7):
+        if grid.data[i] < 0:
+            continue
+        col, row = i % grid.info.width, i // grid.info.width
+        x = grid.info.origin.position.x + (col + 0.5) * grid.info.resolution
+        y = grid.info.origin.position.y + (row + 0.5) * grid.info.resolution
+        known += 1
+        value = cell(merged, pose[0] + c * x - s * y, pose[1] + s * x + c * y)
+        hit += value is not None and value >= 0
+    return known > 0 and hit >= share * known
+
+
+def wmm(*args):
+    subprocess.run([executable("wmm")] + [str(a) for a in args], check=True, stdout=subprocess.DEVNULL)
+
+
 class GridRobot:
     """Latched <ns>/map and <ns>/wifi_map of one robot, its init pose parameters."""
 
@@ -147,42 +241,60 @@ def on_tf(tf_static, child):
                for m in tf_static.all for t in m.transforms)
 
 
+class Merger:
+    """merger_node as a child process discovering the robots under `prefix`."""
+
+    def __init__(self, name, prefix, tmp):
+        self.name, self.log = name, tmp / (name + ".log")
+        ns = "/" + name
+        rospy.set_param(ns + "/grid_robots", [])
+        rospy.set_param(ns + "/robot_namespace", prefix)
+        rospy.set_param(ns + "/discovery_period", 1.0)
+        rospy.set_param(ns + "/map_publish_period", 0.5)
+        rospy.set_param(ns + "/lcm_url", "udpm://239.255.76.67:7667?ttl=0")
+        rospy.set_param(ns + "/lcm_channel_prefix", "%s%d_" % (name.upper(), os.getpid()))
+        rospy.set_param(ns + "/journal", str(tmp / (name + ".journal")))
+        self.log_file = open(self.log, "w")
+        self.process = subprocess.Popen(["stdbuf", "-oL", executable("merger_node"), "__name:=" + name],
+                                        stdout=self.log_file, stderr=subprocess.STDOUT)
+        rospy.wait_for_service(ns + "/save_map", timeout=60)
+        self.merged = Latest(ns + "/map", OccupancyGrid)
+        self.status = Latest(ns + "/status", DiagnosticArray)
+
+    def stop(self):
+        self.process.send_signal(signal.SIGINT)
+        try:
+            self.process.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            self.process.kill()
+            self.process.wait()
+        self.log_file.close()
+
+
 class MergerFleetTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("merger_fleet_test")
         cls.clock = SimClock()
         cls.tmp = pathlib.Path(tempfile.mkdtemp(prefix="wmm_merger_fleet_"))
-        ns = "/" + NAME
-        rospy.set_param(ns + "/grid_robots", [])
-        rospy.set_param(ns + "/robot_namespace", "/fleet")
-        rospy.set_param(ns + "/discovery_period", 1.0)
-        rospy.set_param(ns + "/map_publish_period", 0.5)
-        rospy.set_param(ns + "/lcm_url", "udpm://239.255.76.67:7667?ttl=0")
-        rospy.set_param(ns + "/lcm_channel_prefix", "FLEET%d_" % os.getpid())
-        rospy.set_param(ns + "/journal", str(cls.tmp / "fleet.journal"))
-        cls.log = cls.tmp / "merger.log"
-        cls.log_file = open(cls.log, "w")
-        cls.process = subprocess.Popen(["stdbuf", "-oL", executable("merger_node"), "__name:=" + NAME],
-                                       stdout=cls.log_file, stderr=subprocess.STDOUT)
-        rospy.wait_for_service(ns + "/save_map", timeout=60)
+        cls.tf_static = Latest("/tf_static", TFMessage, keep=True)
+        cls.mergers = []
 
     @classmethod
     def tearDownClass(cls):
-        cls.process.send_signal(signal.SIGINT)
-        try:
-            cls.process.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            cls.process.kill()
-            cls.process.wait()
+        for merger in cls.mergers:
+            merger.stop()
         cls.clock.running = False
-        cls.log_file.close()
         shutil.rmtree(cls.tmp, ignore_errors=True)
 
-    def test_1_a_third_robot_mid_run_is_in_the_map_within_10_s(self):
-        merged = Latest("/%s/map" % NAME, OccupancyGrid)
-        status = Latest("/%s/status" % NAME, DiagnosticArray)
-        tf_static = Latest("/tf_static", TFMessage, keep=True)
+    def start_merger(self, name, prefix):
+        merger = Merger(name, prefix, self.tmp)
+        self.mergers.append(merger)
+        return merger
+
+    def test_1_a_third_robot_mid_run_given_its_pose_is_in_the_map_within_10_s(self):
+        merger = self.start_merger("fleet_merger", "/fleet")
+        merged, status, tf_static = merger.merged, merger.status, self.tf_static
         robots = [GridRobot("/fleet/r1", (0.0, 0.0, 0.0), {(10, 10)}, "02:00:00:00:01"),
                   GridRobot("/fleet/r2", (6.0, 0.0, 0.0), {(20, 10)}, "02:00:00:00:02")]
         # r2's mark at (20, 10) of its grid is at (8.05, 1.05) in the merged frame.
@@ -212,9 +324,61 @@ class MergerFleetTest(unittest.TestCase):
         refusals = ["/fleet/broken/map of grid map 'broken' refused: 1193 cells for a 40x30 grid",
                     "wifi_map of 'broken', scan 0: position is not finite",
                     "/fleet/broken/wifi_map of grid map 'broken' has no usable scan"]
-        wait_for(lambda: all(r in self.log.read_text() for r in refusals), 30,
+        wait_for(lambda: all(r in merger.log.read_text() for r in refusals), 30,
                  "the broken robot's refusals in the log: %s" % refusals)
         self.assertFalse(on_tf(tf_static, "fleet/broken/map"))
+
+    def test_2_a_third_robot_mid_run_is_estimated_and_in_the_map_within_10_s(self):
+        team = self.tmp / "team"
+        wmm("gen", "--world", "office", "--seed", "1", "--grid-robots", "3", "--grid-overlap", "0.4",
+            "--out", team)
+        merger = self.start_merger("team_merger", "/team")
+        a = DatasetRobot("/team/a", team / "grid_a")
+        b = DatasetRobot("/team/b", team / "grid_b")
+        wait_for(lambda: transform_of(self.tf_static, "team/a/map") and transform_of(self.tf_static, "team/b/map"),
+                 240, "team a and b both on tf (one the root, the other estimated)")
+        first_wifi_map = self.clock.seconds()
+        c = DatasetRobot("/team/c", team / "grid_c")
+
+        first_with_c = []
+
+        def c_composed():
+            pose, message = transform_of(self.tf_static, "team/c/map"), merger.merged.message
+            if pose is not None and message is not None and covers(message, c.grid, pose, 0.95):
+                first_with_c.append(message.header.stamp.to_sec())
+            return bool(first_with_c)
+        wait_for(c_composed, 400, "team c estimated, on tf and composed in ~map")
+        self.assertLessEqual(first_with_c[0] - first_wifi_map, 10.0,
+                             "simulated seconds from c's wifi_map to the first ~map with it")
+        status = grid_status(merger.status.message, "c")
+        self.assertIsNotNone(status)
+        self.assertIn("estimated from WiFi", status.message)
+        for robot, name in ((a, "a"), (b, "b")):
+            self.assertTrue(covers(merger.merged.message, robot.grid, transform_of(self.tf_static, robot.frame), 0.95),
+                            "grid map %s in ~map" % name)
+
+    def test_3_a_pair_without_common_ground_never_gets_a_tf(self):
+        apart = self.tmp / "apart"
+        wmm("gen", "--world", "office", "--seed", "2", "--grid-robots", "2", "--grid-overlap", "0", "--out", apart)
+        merger = self.start_merger("apart_merger", "/apart")
+        robots = [DatasetRobot("/apart/a", apart / "grid_a"), DatasetRobot("/apart/b", apart / "grid_b")]
+
+        def judged():
+            statuses = [grid_status(merger.status.message, n) for n in ("a", "b")]
+            return all(statuses) and any("no WiFi common ground" in st.message for st in statuses)
+        wait_for(judged, 300, "the alignment's verdict on the apart pair")
+        statuses = {n: grid_status(merger.status.message, n) for n in ("a", "b")}
+        root, other = ("a", "b") if "root" in statuses["a"].message else ("b", "a")
+        self.assertIn("root of the merged frame", statuses[root].message)
+        self.assertEqual(statuses[other].level, DiagnosticStatus.WARN)
+        self.assertIn("not on tf", statuses[other].message)
+        self.assertIsNotNone(transform_of(self.tf_static, "apart/%s/map" % root))
+        self.assertIsNone(transform_of(self.tf_static, "apart/%s/map" % other))
+        # Nor in ~map: only the root's cells.
+        wait_for(lambda: merger.merged.message is not None, 30, "~map of the apart merger")
+        root_grid = next(r.grid for r in robots if r.frame == "apart/%s/map" % root)
+        self.assertEqual((merger.merged.message.info.width, merger.merged.message.info.height),
+                         (root_grid.info.width, root_grid.info.height))
 
 
 if __name__ == "__main__":
