@@ -147,6 +147,56 @@ EngineOptions loadEngine(const ros::NodeHandle& pnh)
   }
   return e;
 }
+/// ~grid_poses: {map_name: [x, y, yaw]}, each a pose in merged_frame.
+std::map<std::string, Pose2> loadGridPoses(const ros::NodeHandle& pnh)
+{
+  std::map<std::string, Pose2> known;
+  XmlRpc::XmlRpcValue poses;
+  if (pnh.getParam("grid_poses", poses))
+  {
+    if (poses.getType() != XmlRpc::XmlRpcValue::TypeStruct)
+      throw badParam("grid_poses", "must be a dictionary map_name: [x, y, yaw]");
+    for (auto& [name, value] : poses)
+    {
+      if (value.getType() != XmlRpc::XmlRpcValue::TypeArray || value.size() != 3)
+        throw badParam("grid_poses/" + name, "must be [x, y, yaw]");
+      try
+      {
+        known[name] = Pose2{number(value[0]), number(value[1]), number(value[2])};
+      }
+      catch (const std::invalid_argument&)
+      {
+        throw badParam("grid_poses/" + name, "must be three numbers [x, y, yaw]");
+      }
+    }
+  }
+  return known;
+}
+
+/// The alignment, ~map and discovery parameters (docs/merger.md).
+void loadFleetParams(const ros::NodeHandle& pnh, MergerParams& p)
+{
+  p.root_map = readParameter<std::string>(pnh, "root_map", "");
+  if (!p.root_map.empty() && !isValidMapName(p.root_map))
+    throw badParam("root_map", "must be a map name [a-z0-9_]+, got '" + p.root_map + "'");
+  if (!p.root_map.empty() && !p.grid_poses.empty() && !p.grid_poses.count(p.root_map))
+    throw badParam("root_map", "'" + p.root_map +
+                                   "' must have a pose in ~grid_poses when ~grid_poses is given "
+                                   "(the estimates hang off it)");
+  p.align_grid_maps = readParameter(pnh, "align_grid_maps", p.align_grid_maps);
+  p.map_publish_period = positiveParam(pnh, "map_publish_period", p.map_publish_period);
+  p.merged_map_resolution =
+      positiveParam(pnh, "merged_map_resolution", p.merged_map_resolution, true);
+  p.discovery_period = positiveParam(pnh, "discovery_period", p.discovery_period, true);
+  p.robot_namespace = readParameter(pnh, "robot_namespace", p.robot_namespace);
+  p.wifi_map_topic = readParameter(pnh, "wifi_map_topic", p.wifi_map_topic);
+  p.map_topic = readParameter(pnh, "map_topic", p.map_topic);
+  for (const auto& [name, topic] : {std::make_pair("wifi_map_topic", p.wifi_map_topic),
+                                    std::make_pair("map_topic", p.map_topic)})
+    if (topic.empty() || topic.front() == '/' || topic.back() == '/')
+      throw badParam(name, "must be a relative topic name like 'wifi_map', got '" + topic + "'");
+}
+
 }  // namespace
 
 std::optional<Pose2> loadInitPose(const ros::NodeHandle& nh, const std::string& ns)
@@ -195,44 +245,8 @@ MergerParams MergerParams::load(const ros::NodeHandle& pnh)
   }
   pnh.param("merged_frame", p.merged_frame, p.merged_frame);
   if (p.merged_frame.empty()) throw badParam("merged_frame", "must not be empty");
-  XmlRpc::XmlRpcValue poses;
-  if (pnh.getParam("grid_poses", poses))
-  {
-    if (poses.getType() != XmlRpc::XmlRpcValue::TypeStruct)
-      throw badParam("grid_poses", "must be a dictionary map_name: [x, y, yaw]");
-    for (auto& [name, value] : poses)
-    {
-      if (value.getType() != XmlRpc::XmlRpcValue::TypeArray || value.size() != 3)
-        throw badParam("grid_poses/" + name, "must be [x, y, yaw]");
-      try
-      {
-        p.grid_poses[name] = Pose2{number(value[0]), number(value[1]), number(value[2])};
-      }
-      catch (const std::invalid_argument&)
-      {
-        throw badParam("grid_poses/" + name, "must be three numbers [x, y, yaw]");
-      }
-    }
-  }
-  p.root_map = readParameter<std::string>(pnh, "root_map", "");
-  if (!p.root_map.empty() && !isValidMapName(p.root_map))
-    throw badParam("root_map", "must be a map name [a-z0-9_]+, got '" + p.root_map + "'");
-  if (!p.root_map.empty() && !p.grid_poses.empty() && !p.grid_poses.count(p.root_map))
-    throw badParam("root_map", "'" + p.root_map +
-                                   "' must have a pose in ~grid_poses when ~grid_poses is given "
-                                   "(the estimates hang off it)");
-  p.align_grid_maps = readParameter(pnh, "align_grid_maps", p.align_grid_maps);
-  p.map_publish_period = positiveParam(pnh, "map_publish_period", p.map_publish_period);
-  p.merged_map_resolution =
-      positiveParam(pnh, "merged_map_resolution", p.merged_map_resolution, true);
-  p.discovery_period = positiveParam(pnh, "discovery_period", p.discovery_period, true);
-  p.robot_namespace = readParameter(pnh, "robot_namespace", p.robot_namespace);
-  p.wifi_map_topic = readParameter(pnh, "wifi_map_topic", p.wifi_map_topic);
-  p.map_topic = readParameter(pnh, "map_topic", p.map_topic);
-  for (const auto& [name, topic] : {std::make_pair("wifi_map_topic", p.wifi_map_topic),
-                                    std::make_pair("map_topic", p.map_topic)})
-    if (topic.empty() || topic.front() == '/' || topic.back() == '/')
-      throw badParam(name, "must be a relative topic name like 'wifi_map', got '" + topic + "'");
+  p.grid_poses = loadGridPoses(pnh);
+  loadFleetParams(pnh, p);
   pnh.param("lcm_url", p.lcm_url, p.lcm_url);
   pnh.param("lcm_channel_prefix", p.lcm_channel_prefix, p.lcm_channel_prefix);
   pnh.param("lcm_key_file", p.lcm_key_file, p.lcm_key_file);

@@ -305,8 +305,11 @@ class MergerFleetTest(unittest.TestCase):
         self.assertEqual(cell(merged.message, 5.0, 1.5), -1)     # between the rooms: nobody saw it
         self.assertTrue(on_tf(tf_static, "fleet/r1/map") and on_tf(tf_static, "fleet/r2/map"))
 
-        # A malformed robot and the third robot appear.
+        # A malformed robot, one whose map is in r1's frame, and the third robot appear.
         robots.append(GridRobot("/fleet/broken", None, set(), "02:00:00:00:09", bad=True))
+        twin = GridRobot("/fleet/twin", None, {(5, 5)}, "02:00:00:00:08")
+        twin.map_pub.publish(grid_message("fleet/r1/map", {(5, 5)}))
+        robots.append(twin)
         first_wifi_map = self.clock.seconds()
         robots.append(GridRobot("/fleet/r3", (0.0, 5.0, math.pi / 2), {(30, 5)}, "02:00:00:00:03"))
         # r3's (30, 5) centre (3.05, 0.55) turned a quarter: (-0.55, 3.05) + (0, 5).
@@ -323,10 +326,23 @@ class MergerFleetTest(unittest.TestCase):
         # The broken robot is refused by name and field, and is on no tf.
         refusals = ["/fleet/broken/map of grid map 'broken' refused: 1193 cells for a 40x30 grid",
                     "wifi_map of 'broken', scan 0: position is not finite",
-                    "/fleet/broken/wifi_map of grid map 'broken' has no usable scan"]
+                    "/fleet/broken/wifi_map of grid map 'broken' has no usable scan",
+                    "grid robots '/fleet/r1' (map 'r1') and '/fleet/twin' (map 'twin') both publish their map "
+                    "in frame 'fleet/r1/map'"]
         wait_for(lambda: all(r in merger.log.read_text() for r in refusals), 30,
                  "the broken robot's refusals in the log: %s" % refusals)
         self.assertFalse(on_tf(tf_static, "fleet/broken/map"))
+
+    def test_0_a_bad_parameter_stops_the_node_naming_it(self):
+        for name, value, why in (("map_publish_period", -1.0, "must be a number > 0"),
+                                 ("wifi_map_topic", "/abs", "must be a relative topic name")):
+            node = "bad_%s" % name
+            rospy.set_param("/%s/%s" % (node, name), value)
+            rospy.set_param("/%s/journal" % node, str(self.tmp / (node + ".journal")))
+            run = subprocess.run([executable("merger_node"), "__name:=" + node], capture_output=True, text=True,
+                                 timeout=60)
+            self.assertNotEqual(run.returncode, 0)
+            self.assertIn("parameter ~%s: %s" % (name, why), run.stdout + run.stderr)
 
     def test_2_a_third_robot_mid_run_is_estimated_and_in_the_map_within_10_s(self):
         team = self.tmp / "team"
