@@ -64,10 +64,10 @@ void GridPoseEstimator::loop()
     GridRefinement refine;
     if (refiner_)
       refine = [this, &grids](const std::string& parent, const std::string& map,
-                              const Pose2D& initial) -> std::optional<Pose2D>
+                              const Pose2D& initial) -> GridRefinementResult
       {
         const auto p = grids.find(parent), m = grids.find(map);
-        if (p == grids.end() || m == grids.end()) return std::nullopt;
+        if (p == grids.end() || m == grids.end()) return GridRefinementResult();
         return refiner_(p->second, m->second, initial);
       };
     try

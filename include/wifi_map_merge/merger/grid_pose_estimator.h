@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "wifi_map_merge/core/grid_alignment.h"
@@ -19,8 +20,11 @@
 
 namespace wifi_map_merge::merger
 {
+/// What the engine's GridRefinement returns (its result type is followed, not restated).
+using GridRefinementResult =
+    std::invoke_result_t<GridRefinement, const std::string&, const std::string&, const Pose2D&>;
 /// Refines `map`'s pose in `parent`'s frame on the two occupancy grids, or returns nothing.
-using GridRefiner = std::function<std::optional<Pose2D>(
+using GridRefiner = std::function<GridRefinementResult(
     const OccupancyGrid& parent, const OccupancyGrid& map, const Pose2D& initial)>;
 
 struct GridEstimate

@@ -1,0 +1,85 @@
+// GridPoseEstimator: the WiFi alignment of the live merger on its own thread, on the engine's
+// synthetic radio (true frames known), fed into FleetAlignment as the merger does.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+
+#include "../core/synthetic_radio.h"
+#include "wifi_map_merge/merger/fleet_alignment.h"
+#include "wifi_map_merge/merger/grid_pose_estimator.h"
+
+using namespace wifi_map_merge;
+using namespace wifi_map_merge::merger;
+
+namespace
+{
+GridWifiMap inFrame(GridWifiMap map, const Pose2D& pose)
+{
+  const Pose2D to_map = inverse(pose);
+  for (GridScan& scan : map.scans) scan.position = to_map.apply(scan.position);
+  return map;
+}
+
+/// Collects the estimates; waits (without a time limit of its own: the run count decides)
+/// until `runs` have arrived.
+class Collector
+{
+ public:
+  void add(const GridEstimate& e)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    estimates_.push_back(e);
+    changed_.notify_all();
+  }
+  GridEstimate waitFor(std::size_t runs)
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait(lock, [&] { return estimates_.size() >= runs; });
+    return estimates_.back();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::vector<GridEstimate> estimates_;
+};
+}  // namespace
+
+TEST(GridPoseEstimatorTest, AnOverlappingMapIsPlacedAndADisjointOneIsNot)
+{
+  test::SyntheticRadio radio(0.0, 90.0, 0.0, 16.0, 8.0, 7);
+  const Pose2D truth{12.0, -5.0, 2.1};
+  const GridWifiMap a = radio.gridMap("a", 0.0, 26.0, 0.0, 16.0);
+  const GridWifiMap b = inFrame(radio.gridMap("b", 14.0, 40.0, 0.0, 16.0), truth);
+  const GridWifiMap far = inFrame(radio.gridMap("far", 70.0, 90.0, 0.0, 16.0), {3.0, 4.0, 1.0});
+  Collector collector;
+  FleetAlignment fleet;
+  fleet.addMap("a");
+  fleet.addMap("b");
+  fleet.addMap("far");
+  {
+    GridPoseEstimator estimator(GridAlignmentOptions(), nullptr,
+                                [&](const GridEstimate& e) { collector.add(e); });
+    // One map alone is nothing to align: no run reports until a second one arrives.
+    estimator.setWifiMap(a, "a");
+    estimator.setWifiMap(b, "a");
+    estimator.setWifiMap(far, "a");
+    // Inputs handed over while a run works make one more run, which sees all three maps.
+    std::size_t reports = 1;
+    GridEstimate last = collector.waitFor(reports);
+    while (last.transforms.size() < 2) last = collector.waitFor(++reports);
+    ASSERT_TRUE(last.error.empty()) << last.error;
+    EXPECT_EQ(last.root, "a");
+    EXPECT_TRUE(fleet.offerEstimates(last.transforms, last.in_root, last.root, last.reasons));
+  }
+  const std::optional<Pose2D> b_pose = fleet.pose("b");
+  ASSERT_TRUE(b_pose.has_value()) << fleet.describe("b");
+  EXPECT_NEAR(b_pose->x, truth.x, 1.0);
+  EXPECT_NEAR(b_pose->y, truth.y, 1.0);
+  EXPECT_NEAR(wrapAngle(b_pose->yaw - truth.yaw), 0.0, 0.05);
+  EXPECT_FALSE(fleet.pose("far").has_value());
+  EXPECT_NE(fleet.describe("far").find("no common ground"), std::string::npos)
+      << fleet.describe("far");
+}
