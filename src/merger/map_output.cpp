@@ -124,21 +124,20 @@ Eigen::Vector3d outsideColour()
   return {0.5, 0.5, 0.5};
 }
 
-void renderMergedPng(const std::vector<GridImage>& grids,
-                     const std::map<std::string, Pose2>& layout,
+void renderMergedPng(const std::vector<GridImage>& grids, const std::map<std::string, Pose2>& poses,
                      const std::vector<VertexPlacement>& placements,
                      const std::map<std::string, std::vector<AppearanceEdge>>& edges,
                      const std::string& path, double pixels_per_metre)
 {
   std::map<std::string, int> colour_index;
   for (const GridImage& g : grids) colour_index.emplace(g.name, 0);
-  for (const auto& [name, pose] : layout) colour_index.emplace(name, 0);
+  for (const auto& [name, pose] : poses) colour_index.emplace(name, 0);
   int next = 0;
   for (auto& [name, index] : colour_index) index = next++;
   const auto poseOf = [&](const std::string& name)
   {
-    const auto it = layout.find(name);
-    return it == layout.end() ? Pose2() : it->second;
+    const auto it = poses.find(name);
+    return it == poses.end() ? Pose2() : it->second;
   };
 
   // The merged-frame bounding box of every grid and every placed vertex.

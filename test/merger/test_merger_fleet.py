@@ -29,6 +29,7 @@ from nav_msgs.msg import OccupancyGrid
 from rosgraph_msgs.msg import Clock
 from tf2_msgs.msg import TFMessage
 from wifi_map_merge.msg import LocatedWifiScan, WifiAccessPoint, WifiMap
+from wifi_map_merge.srv import SaveMap
 
 PKG = "wifi_map_merge"
 SIM_START = 100.0
@@ -333,6 +334,13 @@ class MergerFleetTest(unittest.TestCase):
                  "the broken robot's refusals in the log: %s" % refusals)
         self.assertFalse(on_tf(tf_static, "fleet/broken/map"))
 
+        # r2 goes quiet: marked stale, kept in the merge.
+        robots[1].wifi_pub.unregister()
+        wait_for(lambda: grid_status(status.message, "r2") is not None and
+                 grid_status(status.message, "r2").level == DiagnosticStatus.STALE, 60, "r2 stale")
+        self.assertIn("kept with what it sent", grid_status(status.message, "r2").message)
+        self.assertEqual(cell(merged.message, 8.05, 1.05), 100)
+
     def test_0_a_bad_parameter_stops_the_node_naming_it(self):
         for name, value, why in (("map_publish_period", -1.0, "must be a number > 0"),
                                  ("wifi_map_topic", "/abs", "must be a relative topic name")):
@@ -372,6 +380,14 @@ class MergerFleetTest(unittest.TestCase):
         for robot, name in ((a, "a"), (b, "b")):
             self.assertTrue(covers(merger.merged.message, robot.grid, transform_of(self.tf_static, robot.frame), 0.95),
                             "grid map %s in ~map" % name)
+        # save_map: the merged grid and transforms.csv, every map but the root with a parent.
+        reply = rospy.ServiceProxy("/team_merger/save_map", SaveMap)(str(self.tmp / "team_save"))
+        self.assertTrue(reply.success, reply.message)
+        self.assertTrue((self.tmp / "team_save" / "merged_map" / "map.yaml").is_file())
+        with open(self.tmp / "team_save" / "transforms.csv", newline="") as f:
+            rows = list(csv.DictReader(f))
+        self.assertEqual(len(rows), 2)
+        self.assertTrue(all(r["parent"] in ("a", "b", "c") and r["parent"] != r["map"] for r in rows), rows)
 
     def test_3_a_pair_without_common_ground_never_gets_a_tf(self):
         apart = self.tmp / "apart"

@@ -30,12 +30,11 @@ void writeGraphMl(const std::vector<VertexPlacement>& placements,
 Eigen::Vector3d mapColour(int index);
 Eigen::Vector3d outsideColour();
 
-/// PNG of every grid map at its pose in `layout` (identity when it has none) with the placed
+/// PNG of every grid map at its pose in `poses` (identity when it has none) with the placed
 /// vertices (colour by grid map,
 /// size by confidence), the edges between placed vertices, and the vertices outside every
 /// map in a grey row below. Throws std::runtime_error naming the file.
-void renderMergedPng(const std::vector<GridImage>& grids,
-                     const std::map<std::string, Pose2>& layout,
+void renderMergedPng(const std::vector<GridImage>& grids, const std::map<std::string, Pose2>& poses,
                      const std::vector<VertexPlacement>& placements,
                      const std::map<std::string, std::vector<AppearanceEdge>>& edges,
                      const std::string& path, double pixels_per_metre = 20.0);
