@@ -374,9 +374,10 @@ class MergerFleetTest(unittest.TestCase):
         wait_for(c_composed, 400, "team c estimated, on tf and composed in ~map")
         self.assertLessEqual(first_with_c[0] - first_wifi_map, 10.0,
                              "simulated seconds from c's wifi_map to the first ~map with it")
-        status = grid_status(merger.status.message, "c")
-        self.assertIsNotNone(status)
-        self.assertIn("estimated from WiFi", status.message)
+        # ~status comes every diagnostics_period (wall clock): the next one says how c is placed.
+        wait_for(lambda: grid_status(merger.status.message, "c") is not None and
+                 "estimated from WiFi" in grid_status(merger.status.message, "c").message, 30,
+                 "c's status: estimated from WiFi")
         for robot, name in ((a, "a"), (b, "b")):
             self.assertTrue(covers(merger.merged.message, robot.grid, transform_of(self.tf_static, robot.frame), 0.95),
                             "grid map %s in ~map" % name)
