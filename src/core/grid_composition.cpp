@@ -141,10 +141,15 @@ OccupancyGrid composeGrids(const std::vector<PlacedGrid>& grids, const Compositi
   }
   out.origin = box.low;
   // A hair below a whole number of cells is that number (corners computed through sin/cos).
-  out.width = std::max(
-      1, static_cast<int>(std::ceil((box.high.x() - box.low.x()) / out.resolution - 1e-6)));
-  out.height = std::max(
-      1, static_cast<int>(std::ceil((box.high.y() - box.low.y()) / out.resolution - 1e-6)));
+  const double width = std::ceil((box.high.x() - box.low.x()) / out.resolution - 1e-6);
+  const double height = std::ceil((box.high.y() - box.low.y()) / out.resolution - 1e-6);
+  if (width * height > static_cast<double>(options.max_cells))
+    throw std::invalid_argument("the merged grid would be " +
+                                std::to_string(static_cast<long long>(width)) + " x " +
+                                std::to_string(static_cast<long long>(height)) +
+                                " cells, more than " + std::to_string(options.max_cells));
+  out.width = std::max(1, static_cast<int>(width));
+  out.height = std::max(1, static_cast<int>(height));
   std::vector<double> log_odds(static_cast<std::size_t>(out.width) * out.height, 0.0);
   std::vector<char> known(log_odds.size(), 0);
   for (const PlacedGrid& placed : grids) addGrid(placed, options.clamp, out, log_odds, known);

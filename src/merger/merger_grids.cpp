@@ -164,9 +164,15 @@ void MergerRos::onMapTimer(const ros::TimerEvent&)
     if (!map_dirty_) return;
     map_dirty_ = false;
   }
-  const GridImage merged = composedGrid();
-  if (merged.width == 0) return;
-  merged_map_pub_.publish(toOccupancyGridMessage(merged, ros::Time::now()));
+  try
+  {
+    const GridImage merged = composedGrid();
+    if (merged.width > 0) merged_map_pub_.publish(toOccupancyGridMessage(merged, ros::Time::now()));
+  }
+  catch (const std::exception& error)  // poses far apart: more cells than the bound
+  {
+    ROS_ERROR_THROTTLE(60.0, "merger: ~map not published: %s", error.what());
+  }
 }
 
 std::vector<diagnostic_msgs::DiagnosticStatus> MergerRos::gridStatuses() const

@@ -163,10 +163,13 @@ std::map<std::string, Pose2> loadGridPoses(const ros::NodeHandle& pnh)
       try
       {
         known[name] = Pose2{number(value[0]), number(value[1]), number(value[2])};
+        if (!std::isfinite(known[name].x) || !std::isfinite(known[name].y) ||
+            !std::isfinite(known[name].yaw))
+          throw std::invalid_argument("not finite");
       }
       catch (const std::invalid_argument&)
       {
-        throw badParam("grid_poses/" + name, "must be three numbers [x, y, yaw]");
+        throw badParam("grid_poses/" + name, "must be three finite numbers [x, y, yaw]");
       }
     }
   }

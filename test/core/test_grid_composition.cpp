@@ -160,5 +160,7 @@ TEST(GridCompositionTest, BadInputIsRefusedNamingTheGrid)
   negative.resolution = -1.0;
   EXPECT_THROW(composeGrids({{&good, {}}}, negative), std::invalid_argument);
   EXPECT_THROW(composeGrids({{nullptr, {}}}), std::invalid_argument);
+  EXPECT_THROW(composeGrids({{&good, {}}, {&good, Pose2D{1e6, 1e6, 0.0}}}), std::invalid_argument);
+  EXPECT_THROW(composeGrids({{&good, Pose2D{NAN, 0.0, 0.0}}}), std::invalid_argument);
   EXPECT_EQ(composeGrids({}).width, 0);
 }

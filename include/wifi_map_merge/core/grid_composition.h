@@ -33,6 +33,8 @@ struct CompositionOptions
   /// Cell values are clamped to [clamp, 100 - clamp] before their log-odds are taken, so that
   /// one grid's 0 or 100 is strong but finite evidence that another grid can still answer.
   double clamp = 2.0;
+  /// A larger output (grids placed far apart) is refused rather than allocated.
+  std::size_t max_cells = 100'000'000;
   std::string name = "merged";
   std::string frame = "merged_map";
 };
@@ -42,7 +44,8 @@ struct CompositionOptions
 /// ceil(output resolution / input resolution)), averages the log-odds of the known samples of
 /// that grid (the cells of one grid inside one output cell are one observation, not several),
 /// then sums the grids' averages. Throws std::invalid_argument naming the grid that is wrong
-/// (check() fails, null) or the option; no input gives an empty grid (width 0).
+/// (check() fails, null, pose not finite), the option, or the size beyond max_cells; no input
+/// gives an empty grid (width 0).
 OccupancyGrid composeGrids(const std::vector<PlacedGrid>& grids,
                            const CompositionOptions& options = {});
 
