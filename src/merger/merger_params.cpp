@@ -58,7 +58,9 @@ lcm_link::Limits loadLcmLimits(const ros::NodeHandle& pnh)
   return l;
 }
 
-std::string defaultMapName(const std::string& ns)
+}  // namespace
+
+std::string mapNameOf(const std::string& ns)
 {
   std::string last = ns;
   while (!last.empty() && last.back() == '/') last.pop_back();
@@ -69,12 +71,14 @@ std::string defaultMapName(const std::string& ns)
   return last;
 }
 
+namespace
+{
 GridRobot parseGridRobot(const std::string& entry)
 {
   GridRobot robot;
   const std::size_t equals = entry.find('=');
   robot.ns = entry.substr(0, equals);
-  robot.name = equals == std::string::npos ? defaultMapName(robot.ns) : entry.substr(equals + 1);
+  robot.name = equals == std::string::npos ? mapNameOf(robot.ns) : entry.substr(equals + 1);
   if (robot.ns.empty())
     throw badParam("grid_robots", "entry '" + entry + "' has an empty namespace");
   if (!isValidMapName(robot.name))
@@ -143,7 +147,90 @@ EngineOptions loadEngine(const ros::NodeHandle& pnh)
   }
   return e;
 }
+/// ~grid_poses: {map_name: [x, y, yaw]}, each a pose in merged_frame.
+std::map<std::string, Pose2> loadGridPoses(const ros::NodeHandle& pnh)
+{
+  std::map<std::string, Pose2> known;
+  XmlRpc::XmlRpcValue poses;
+  if (pnh.getParam("grid_poses", poses))
+  {
+    if (poses.getType() != XmlRpc::XmlRpcValue::TypeStruct)
+      throw badParam("grid_poses", "must be a dictionary map_name: [x, y, yaw]");
+    for (auto& [name, value] : poses)
+    {
+      if (value.getType() != XmlRpc::XmlRpcValue::TypeArray || value.size() != 3)
+        throw badParam("grid_poses/" + name, "must be [x, y, yaw]");
+      try
+      {
+        known[name] = Pose2{number(value[0]), number(value[1]), number(value[2])};
+        if (!std::isfinite(known[name].x) || !std::isfinite(known[name].y) ||
+            !std::isfinite(known[name].yaw))
+          throw std::invalid_argument("not finite");
+      }
+      catch (const std::invalid_argument&)
+      {
+        throw badParam("grid_poses/" + name, "must be three finite numbers [x, y, yaw]");
+      }
+    }
+  }
+  return known;
+}
+
+/// The alignment, ~map and discovery parameters (docs/merger.md).
+void loadFleetParams(const ros::NodeHandle& pnh, MergerParams& p)
+{
+  p.root_map = readParameter<std::string>(pnh, "root_map", "");
+  if (!p.root_map.empty() && !isValidMapName(p.root_map))
+    throw badParam("root_map", "must be a map name [a-z0-9_]+, got '" + p.root_map + "'");
+  if (!p.root_map.empty() && !p.grid_poses.empty() && !p.grid_poses.count(p.root_map))
+    throw badParam("root_map", "'" + p.root_map +
+                                   "' must have a pose in ~grid_poses when ~grid_poses is given "
+                                   "(the estimates hang off it)");
+  p.align_grid_maps = readParameter(pnh, "align_grid_maps", p.align_grid_maps);
+  p.map_publish_period = positiveParam(pnh, "map_publish_period", p.map_publish_period);
+  p.merged_map_resolution =
+      positiveParam(pnh, "merged_map_resolution", p.merged_map_resolution, true);
+  p.discovery_period = positiveParam(pnh, "discovery_period", p.discovery_period, true);
+  p.robot_namespace = readParameter(pnh, "robot_namespace", p.robot_namespace);
+  p.wifi_map_topic = readParameter(pnh, "wifi_map_topic", p.wifi_map_topic);
+  p.map_topic = readParameter(pnh, "map_topic", p.map_topic);
+  for (const auto& [name, topic] : {std::make_pair("wifi_map_topic", p.wifi_map_topic),
+                                    std::make_pair("map_topic", p.map_topic)})
+    if (topic.empty() || topic.front() == '/' || topic.back() == '/')
+      throw badParam(name, "must be a relative topic name like 'wifi_map', got '" + topic + "'");
+}
+
 }  // namespace
+
+std::optional<Pose2> loadInitPose(const ros::NodeHandle& nh, const std::string& ns)
+{
+  const std::string base =
+      (ns.empty() || ns.back() != '/' ? ns + "/" : ns) + "map_merge/init_pose_";
+  const std::vector<std::string> keys = {base + "x", base + "y", base + "yaw"};
+  std::size_t present = 0;
+  for (const std::string& key : keys) present += nh.hasParam(key) ? 1 : 0;
+  if (present == 0) return std::nullopt;
+  double values[3] = {0.0, 0.0, 0.0};
+  for (std::size_t i = 0; i < keys.size(); ++i)
+  {
+    if (!nh.hasParam(keys[i]))
+      throw std::invalid_argument("parameter " + keys[i] +
+                                  ": missing (give x, y and yaw, or none)");
+    XmlRpc::XmlRpcValue value;
+    nh.getParam(keys[i], value);
+    try
+    {
+      values[i] = number(value);
+    }
+    catch (const std::invalid_argument&)
+    {
+      throw std::invalid_argument("parameter " + keys[i] + ": must be a number");
+    }
+    if (!std::isfinite(values[i]))
+      throw std::invalid_argument("parameter " + keys[i] + ": must be finite");
+  }
+  return Pose2{values[0], values[1], wrapAngle(values[2])};
+}
 
 MergerParams MergerParams::load(const ros::NodeHandle& pnh)
 {
@@ -161,25 +248,8 @@ MergerParams MergerParams::load(const ros::NodeHandle& pnh)
   }
   pnh.param("merged_frame", p.merged_frame, p.merged_frame);
   if (p.merged_frame.empty()) throw badParam("merged_frame", "must not be empty");
-  XmlRpc::XmlRpcValue poses;
-  if (pnh.getParam("grid_poses", poses))
-  {
-    if (poses.getType() != XmlRpc::XmlRpcValue::TypeStruct)
-      throw badParam("grid_poses", "must be a dictionary map_name: [x, y, yaw]");
-    for (auto& [name, value] : poses)
-    {
-      if (value.getType() != XmlRpc::XmlRpcValue::TypeArray || value.size() != 3)
-        throw badParam("grid_poses/" + name, "must be [x, y, yaw]");
-      try
-      {
-        p.grid_poses[name] = Pose2{number(value[0]), number(value[1]), number(value[2])};
-      }
-      catch (const std::invalid_argument&)
-      {
-        throw badParam("grid_poses/" + name, "must be three numbers [x, y, yaw]");
-      }
-    }
-  }
+  p.grid_poses = loadGridPoses(pnh);
+  loadFleetParams(pnh, p);
   pnh.param("lcm_url", p.lcm_url, p.lcm_url);
   pnh.param("lcm_channel_prefix", p.lcm_channel_prefix, p.lcm_channel_prefix);
   pnh.param("lcm_key_file", p.lcm_key_file, p.lcm_key_file);

@@ -14,6 +14,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -21,6 +22,8 @@
 #include "wifi_map_merge/SaveMap.h"
 #include "wifi_map_merge/WifiMap.h"
 #include "wifi_map_merge/lcm/options.h"
+#include "wifi_map_merge/merger/fleet_alignment.h"
+#include "wifi_map_merge/merger/grid_pose_estimator.h"
 #include "wifi_map_merge/merger/journal.h"
 #include "wifi_map_merge/merger/live_merger.h"
 #include "wifi_map_merge/merger/map_output.h"
@@ -50,6 +53,19 @@ struct MergerParams
   std::vector<GridRobot> grid_robots;
   std::string merged_frame = "merged_map";
   std::map<std::string, Pose2> grid_poses;  ///< known poses of grid maps in merged_frame
+  /// The map the WiFi alignment estimates the others against; empty: the first of grid_poses,
+  /// else the first grid map received.
+  std::string root_map;
+  bool align_grid_maps = true;       ///< estimate unknown poses from the WiFi maps
+  double map_publish_period = 2.0;   ///< seconds, at least, between two ~map
+  double merged_map_resolution = 0;  ///< metres per cell of ~map; 0: the finest grid's
+  /// Discovery (m-explore's map_merge): every `discovery_period` s (0: off), each topic
+  /// `<ns>/<wifi_map_topic>` of type WifiMap whose ns starts with `robot_namespace` is a grid
+  /// robot, its map on `<ns>/<map_topic>`.
+  double discovery_period = 5.0;
+  std::string robot_namespace;
+  std::string wifi_map_topic = "wifi_map";
+  std::string map_topic = "map";
   std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0";
   std::string lcm_channel_prefix;
   std::string lcm_key_file;
@@ -79,11 +95,25 @@ GridImage toGridImage(const nav_msgs::OccupancyGrid& message, const std::string&
 /// Empty when `message` has at most `max_scans` scans; else why it is refused, naming the
 /// grid robot (its namespace and map name) and the size.
 std::string checkWifiMapSize(const WifiMap& message, const GridRobot& robot, std::size_t max_scans);
-/// The markers of a snapshot in `frame` (docs/merger.md); markers of `live` (ns, id) that are
-/// gone are sent with action DELETE, and `live` becomes the markers sent now.
+/// The namespaces of the grid robots among `topics` (name, datatype): WifiMap topics named
+/// `<ns>/<wifi_map_topic>` whose ns starts with `prefix` (both with a leading '/'), sorted.
+std::vector<std::string> matchGridRobotTopics(
+    const std::vector<std::pair<std::string, std::string>>& topics, const std::string& prefix,
+    const std::string& wifi_map_topic);
+/// The map name of a grid robot's namespace: its last component, lower-case, other characters
+/// as '_' ("/robots/Scout-2/" -> "scout_2").
+std::string mapNameOf(const std::string& ns);
+nav_msgs::OccupancyGrid toOccupancyGridMessage(const GridImage& grid, const ros::Time& stamp);
+/// m-explore's `<ns>/map_merge/init_pose_{x,y,yaw}` (all three, or none); throws
+/// std::invalid_argument naming the parameter that is partly given, not a number or infinite.
+std::optional<Pose2> loadInitPose(const ros::NodeHandle& nh, const std::string& ns);
+/// The markers of a snapshot in `frame` (docs/merger.md), through the `poses` of the aligned
+/// grid maps; a grid map without a pose has its vertices in its own frame and no edges drawn.
+/// Markers of `live` (ns, id) that are gone are sent with action DELETE, and `live` becomes
+/// the markers sent now.
 visualization_msgs::MarkerArray toMarkers(const MergeSnapshot& snapshot,
                                           const std::vector<GridImage>& grids,
-                                          const std::map<std::string, Pose2>& layout,
+                                          const std::map<std::string, Pose2>& poses,
                                           const std::string& frame, double scale,
                                           const ros::Time& stamp,
                                           std::set<std::pair<std::string, int>>& live);
@@ -102,6 +132,13 @@ class MergerRos
 
  private:
   void start(lcm_link::Transport& transport);
+  void subscribeGridRobots();
+  /// Republisher and subscriptions of one grid robot (listed or discovered).
+  void addGridRobot(const GridRobot& robot);
+  /// Grid robots found by topic (docs/merger.md, "Discovery"), added once each.
+  void discover();
+  void onDiscoveryTimer(const ros::TimerEvent& event);
+  void startReceiver(lcm_link::Transport& transport);
   void replayJournal();
   void giveJournalToReceiver();
   std::string appearanceMapName(const std::string& robot_id, std::int64_t session_id);
@@ -118,8 +155,21 @@ class MergerRos
   void publishMarkers(const MergeSnapshot& snapshot);
   void publishPoses(const MergeSnapshot& snapshot);
   void publishOverlap(const MergeSnapshot& snapshot);
-  void publishLayout();
-  std::map<std::string, Pose2> layout() const;
+  /// Logs an appearance map's overlap decision when it changed.
+  void logDecision(const std::string& map, std::size_t count,
+                   const std::vector<std::string>& overlapping,
+                   const std::vector<std::string>& grid_maps, const std::string& message);
+  /// merged_frame -> each aligned grid map's frame (static tf), when a pose changed.
+  void publishAlignedTf();
+  /// `~map`, at most every map_publish_period, when a grid or an alignment changed.
+  void onMapTimer(const ros::TimerEvent& event);
+  /// A WiFi alignment finished (on the estimator's thread): better poses go on tf and ~map.
+  void onEstimate(const GridEstimate& estimate);
+  /// Every aligned grid composed in the merged frame (width 0 when none).
+  GridImage composedGrid() const;
+  std::map<std::string, Pose2> alignedPoses() const;
+  /// One `~status` entry per grid map: aligned (how) or not (why), its frame, its robot.
+  std::vector<diagnostic_msgs::DiagnosticStatus> gridStatuses() const;
   std::string gridFrame(const std::string& name) const;
 
   ros::NodeHandle nh_;
@@ -131,6 +181,7 @@ class MergerRos
   std::unique_ptr<lcm_link::LcmLoop> loop_;
   std::unique_ptr<VertexJournal> journal_;
   std::unique_ptr<LiveMerger> live_;
+  std::unique_ptr<GridPoseEstimator> estimator_;  ///< null when ~align_grid_maps is false
 
   std::mutex vertex_mutex_;  ///< journal, stream names, received ids
   std::map<std::pair<std::string, std::int64_t>, std::string> stream_maps_;
@@ -139,6 +190,10 @@ class MergerRos
 
   mutable std::mutex state_mutex_;  ///< grid images, publication bookkeeping
   std::map<std::string, GridImage> grids_;
+  FleetAlignment alignment_;
+  std::map<std::string, GridRobot> frame_robots_;  ///< grid map frame -> the robot that owns it
+  std::map<std::string, Pose2> tf_sent_;           ///< grid map -> pose last on tf
+  bool map_dirty_ = false;                         ///< ~map is behind the grids or poses
   std::map<std::string, ros::Publisher> grid_pubs_;
   std::set<std::pair<std::string, int>> live_markers_;
   std::map<std::string, std::string> overlap_decisions_;
@@ -147,15 +202,22 @@ class MergerRos
   std::vector<double> latencies_;  ///< seconds, receipt -> publication, newest last
   std::atomic<std::uint64_t> ros_input_errors_{0};  ///< grid and WiFi maps refused or cut
 
-  std::vector<ros::Subscriber> subscribers_;
+  std::vector<ros::Subscriber> subscribers_;          ///< under state_mutex_
+  std::map<std::string, GridRobot> robots_;           ///< map name -> robot, under state_mutex_
+  std::map<std::string, ros::Subscriber> wifi_subs_;  ///< map name -> its wifi_map, ditto
+  std::set<std::string> refused_namespaces_;          ///< discovered robots refused (said once)
   ros::Publisher markers_pub_;
   ros::Publisher poses_pub_;
   ros::Publisher overlap_pub_;
   ros::Publisher status_pub_;
+  ros::Publisher merged_map_pub_;
   ros::ServiceServer merge_now_srv_;
   ros::ServiceServer save_map_srv_;
   ros::WallTimer result_timer_;
   ros::WallTimer diagnostics_timer_;
+  ros::Timer discovery_timer_;  ///< ROS time, like map_timer_
+  ros::Timer map_timer_;        ///< ROS time: ~map follows simulated time in a replay
+  std::mutex tf_mutex_;
   tf2_ros::StaticTransformBroadcaster tf_broadcaster_;
 };
 
