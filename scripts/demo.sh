@@ -1,12 +1,16 @@
 #!/usr/bin/env bash
 # `make demo` (docs/merger.md): the live merger end to end, headless, on the built-in office
-# team, then its overlap accuracy and placement error against ground truth (`wmm eval`).
+# team, then its overlap accuracy and placement error against ground truth (`wmm eval`), and
+# (dataset chain) the alignment of its two laser robots' maps (`wmm eval --transforms`).
 #   [WMM_DEMO=bags|dataset] [WMM_DEMO_RATE=4] scripts/demo.sh OUT_DIR   (devel/setup.bash sourced)
-# Dataset chain: `wmm gen` writes the team's dataset; a grid robot publishes its latched `map` and
-# `wifi_map` from that dataset; the camera robot sends its vertices over LCM with the camera
-# helper's sender (scripts/wmm_lcm_send_dataset); merger_node merges live; save_map writes
-# OUT_DIR/{merged.csv,merged.graphml,merged.png,grid_a/}. With the sensor front ends built
-# (grid_mapper, appearance_mapper), the bag chain of launch_xml/demo.launch runs instead.
+# Dataset chain: `wmm gen --grid-robots 2` writes a team of two laser robots (each in its own
+# frame, 30 % of their ground shared) and a camera robot; each laser robot publishes its latched
+# `map` and `wifi_map` from that dataset; the merger aligns the second map to the first through
+# WiFi and composes both into `~map`; the camera robot sends its vertices over LCM with the
+# camera helper's sender (scripts/wmm_lcm_send_dataset); save_map writes
+# OUT_DIR/{merged.csv,merged.graphml,merged.png,merged_map.yaml,merged_map.pgm,transforms.csv,grid_a/,grid_b/}.
+# With the sensor front ends built (grid_mapper, appearance_mapper), the bag chain of
+# launch_xml/demo.launch (one laser robot through SLAM) runs instead.
 set -euo pipefail
 out=${1:?usage: scripts/demo.sh OUT_DIR}
 root=$(cd "$(dirname "$(readlink -f "$0")")/.." && pwd)
@@ -73,58 +77,65 @@ if [ "$chain" = bags ]; then
   exit 0
 fi
 
-echo "== 1. the simulated team's data (wmm gen --world office --seed 1)"
-"$wmm" gen --world office --seed 1 --out "$work/office"
+echo "== 1. the simulated team's data (wmm gen --world office --seed 1 --grid-robots 2)"
+"$wmm" gen --world office --seed 1 --grid-robots 2 --grid-overlap 0.3 --out "$work/office"
 
-echo "== 2. a ROS master of our own, the grid robot, the merger"
+echo "== 2. a ROS master of our own, the two laser robots, the merger"
 port=$((20000 + RANDOM % 20000))
 export ROS_MASTER_URI=http://localhost:$port
 roscore -p "$port" >"$work/roscore.log" 2>&1 &
 pids+=($!)
 for _ in $(seq 100); do rostopic list >/dev/null 2>&1 && break; sleep 0.2; done
 
-# The grid robot's front end, replayed from its dataset folder: latched map + wifi_map, as
-# the grid mapper publishes them (docs/grid_mapper.md).
-/usr/bin/python3 - "$work/office/grid_a" "$root/python" >"$work/grid_robot.log" 2>&1 <<'EOF' &
+# The laser robots' front ends, replayed from their dataset folders: latched map + wifi_map in
+# each robot's own frame, as the grid mapper publishes them (docs/grid_mapper.md).
+/usr/bin/python3 - "$root/python" "$work/office"/grid_* >"$work/grid_robots.log" 2>&1 <<'EOF' &
 import csv, math, pathlib, sys
 import rospy
 from geometry_msgs.msg import Quaternion
 from nav_msgs.msg import OccupancyGrid
 from wifi_map_merge.msg import LocatedWifiScan, WifiAccessPoint, WifiMap
 
-folder = pathlib.Path(sys.argv[1])
-sys.path.insert(0, sys.argv[2])
+sys.path.insert(0, sys.argv[1])
 from wmm_maps import load_map  # map_server's YAML + PGM (comment lines and all)
 
-rospy.init_node("grid_robot_replay")
-grid_map = load_map(folder / "map.yaml")
-width, height = grid_map.width, grid_map.height
-grid = OccupancyGrid()
-grid.header.frame_id = "grid_robot/map"
-grid.info.resolution = grid_map.resolution
-grid.info.width, grid.info.height = width, height
-x, y, yaw = grid_map.origin
-grid.info.origin.position.x, grid.info.origin.position.y = x, y
-grid.info.origin.orientation = Quaternion(0, 0, math.sin(yaw / 2), math.cos(yaw / 2))
-grid.data = grid_map.data
-scans = {}
-with open(folder / "wifi.csv", newline="") as f:
-    for r in csv.DictReader(f):
-        scans.setdefault((r["stamp"], r["x"], r["y"]), []).append(
-            WifiAccessPoint(bssid=r["bssid"], rssi=float(r["rssi"])))
-wifi = WifiMap(map_name="a")
-wifi.header.frame_id = "grid_robot/map"
-wifi.scans = [LocatedWifiScan(stamp=rospy.Time.from_sec(float(s)), x=float(x), y=float(y), access_points=a)
-              for (s, x, y), a in scans.items()]
-rospy.Publisher("/grid_robot/map", OccupancyGrid, queue_size=1, latch=True).publish(grid)
-rospy.Publisher("/grid_robot/wifi_map", WifiMap, queue_size=1, latch=True).publish(wifi)
-print("grid robot: map %dx%d, %d WiFi scans" % (width, height, len(wifi.scans)), flush=True)
+rospy.init_node("grid_robots_replay")
+publishers = []
+for folder in map(pathlib.Path, sys.argv[2:]):
+    name = folder.name[len("grid_"):]
+    frame = "grid_robot_%s/map" % name
+    grid_map = load_map(folder / "map.yaml")
+    grid = OccupancyGrid()
+    grid.header.frame_id = frame
+    grid.info.resolution = grid_map.resolution
+    grid.info.width, grid.info.height = grid_map.width, grid_map.height
+    x, y, yaw = grid_map.origin
+    grid.info.origin.position.x, grid.info.origin.position.y = x, y
+    grid.info.origin.orientation = Quaternion(0, 0, math.sin(yaw / 2), math.cos(yaw / 2))
+    grid.data = grid_map.data
+    scans = {}
+    with open(folder / "wifi.csv", newline="") as f:
+        for r in csv.DictReader(f):
+            scans.setdefault((r["stamp"], r["x"], r["y"]), []).append(
+                WifiAccessPoint(bssid=r["bssid"], rssi=float(r["rssi"])))
+    wifi = WifiMap(map_name=name)
+    wifi.header.frame_id = frame
+    wifi.scans = [LocatedWifiScan(stamp=rospy.Time.from_sec(float(s)), x=float(x), y=float(y),
+                                  access_points=a) for (s, x, y), a in scans.items()]
+    for topic, message, kind in (("map", grid, OccupancyGrid), ("wifi_map", wifi, WifiMap)):
+        publisher = rospy.Publisher("/grid_robot_%s/%s" % (name, topic), kind, queue_size=1,
+                                    latch=True)
+        publisher.publish(message)
+        publishers.append(publisher)
+    print("laser robot %s: map %dx%d, %d WiFi scans" % (name, grid.info.width, grid.info.height,
+                                                        len(wifi.scans)), flush=True)
 rospy.spin()
 EOF
 pids+=($!)
 
 prefix="DEMO$$_"
-rosparam set /merger/grid_robots "['grid_robot=a']"
+rosparam set /merger/grid_robots "['grid_robot_a=a', 'grid_robot_b=b']"
+rosparam set /merger/root_map a
 rosparam set /merger/lcm_channel_prefix "$prefix"
 rosparam set /merger/journal "$work/merger.journal"
 rosparam set /merger/save_directory "$out"
@@ -160,12 +171,23 @@ EOF
 status=$(rostopic echo -n1 /merger/status 2>/dev/null | grep -A1 -E 'key: "latency (mean|max) ms"' | grep value | tr -d ' "' | cut -d: -f2 | paste -sd/ || true)
 echo "merger: receipt -> publication latency mean/max ms: ${status:-n/a}"
 
+# The second laser robot's map: aligned through WiFi on the merger's own thread, or refused.
+for _ in $(seq 60); do
+  alignment=$(rostopic echo -n1 /merger/status 2>/dev/null | grep -o '"\(aligned\|not aligned\): [^"]*' | grep -v 'not estimated yet\|root of' | head -1 || true)
+  [ -n "$alignment" ] && break
+  sleep 1
+done
+echo "merger: grid map b ${alignment:-not estimated within 60 s}" | tr -d '"'
+
 echo "== 4. save_map to $out"
 rosservice call /merger/save_map "directory: '$out'" | sed 's/^/merger: /'
 kill "$sender" 2>/dev/null || true
 
 echo "== 5. against ground truth (wmm eval)"
 "$wmm" eval "$work/office" "$out/merged.csv" | tee "$out/eval.txt"
+if [ -f "$out/transforms.csv" ]; then
+  "$wmm" eval "$work/office" --transforms "$out/transforms.csv" | tee -a "$out/eval.txt"
+fi
 "$wmm" merge "$work/office" --out "$work/offline.csv" 2>/dev/null
 if cmp -s "$work/offline.csv" "$out/merged.csv"; then
   echo "live merged.csv is identical to the offline \`wmm merge\` of the same data"
@@ -173,7 +195,8 @@ else
   echo "note: live merged.csv differs from the offline \`wmm merge\` ($work/offline.csv)"
 fi
 echo
-echo "merged map: $out/merged.csv, $out/merged.graphml, $out/merged.png, $out/grid_a/map.yaml"
-echo "not run here: SLAM on the laser robot's bag and the appearance graph from the camera"
+echo "merged map: $out/merged.csv, $out/merged.graphml, $out/merged.png, $out/merged_map.yaml,"
+echo "  $out/transforms.csv"
+echo "not run here: SLAM on the laser robots' bags and the appearance graph from the camera"
 echo "images; the grid map and the appearance graph come from the simulated team's dataset"
 echo "(wmm gen). WMM_DEMO=bags scripts/demo.sh OUT runs that chain (launch_xml/demo.launch)."

@@ -73,7 +73,7 @@ std::string MergerRos::save(const std::string& directory)
   const GridImage merged = composedGrid();
   std::filesystem::create_directories(directory);
   for (const GridImage& grid : grids) writeMapServerFiles(grid, directory + "/grid_" + grid.name);
-  if (merged.width > 0) writeMapServerFiles(merged, directory + "/merged_map");
+  if (merged.width > 0) writeMapServerFiles(merged, directory, "merged_map");
   writeMergedCsv(snapshot->placements, directory + "/merged.csv", snapshot->edges.size() > 1);
   writeGraphMl(snapshot->placements, snapshot->edges, directory + "/merged.graphml");
   writeTransformsCsv(transforms, directory + "/transforms.csv");
@@ -96,7 +96,7 @@ std::string MergerRos::save(const std::string& directory)
                      std::to_string(placed) +
                      " placed), merged.graphml, transforms.csv, merged.png, " +
                      std::to_string(grids.size()) + " grid maps (grid_<name>/map.yaml, map.pgm)" +
-                     (merged.width > 0 ? ", merged_map/map.yaml, map.pgm" : "");
+                     (merged.width > 0 ? ", merged_map.yaml, merged_map.pgm" : "");
   if (!unaligned.empty())
     text += "; not in merged.png (their grid maps are not aligned): vertices of " +
             joined(std::vector<std::string>(unaligned.begin(), unaligned.end()));

@@ -384,7 +384,7 @@ class MergerFleetTest(unittest.TestCase):
         # save_map: the merged grid and transforms.csv, every map but the root with a parent.
         reply = rospy.ServiceProxy("/team_merger/save_map", SaveMap)(str(self.tmp / "team_save"))
         self.assertTrue(reply.success, reply.message)
-        self.assertTrue((self.tmp / "team_save" / "merged_map" / "map.yaml").is_file())
+        self.assertTrue((self.tmp / "team_save" / "merged_map.yaml").is_file())
         with open(self.tmp / "team_save" / "transforms.csv", newline="") as f:
             rows = list(csv.DictReader(f))
         self.assertEqual(len(rows), 2)

@@ -345,7 +345,7 @@ class MergerLiveTest(unittest.TestCase):
         self.assertEqual(list(merged_map.message.data), list(self.grid.data))
         self.assertEqual((merged_map.message.info.width, merged_map.message.info.height),
                          (self.grid.info.width, self.grid.info.height))
-        self.assertTrue((self.tmp / "save_live" / "merged_map" / "map.yaml").is_file())
+        self.assertTrue((self.tmp / "save_live" / "merged_map.yaml").is_file())
 
     def test_2_camera_robot_that_never_overlaps(self):
         name = "live_merger"  # the merger of test 1, still running
