@@ -277,8 +277,11 @@ double narrowestSpread(const std::vector<Correspondence>& pairs)
   Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
   for (const Correspondence& c : pairs) scatter += (c.from - mean) * (c.from - mean).transpose();
   scatter /= static_cast<double>(pairs.size());
-  return std::sqrt(
-      std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(scatter).eigenvalues()(0)));
+  // The smaller eigenvalue of the symmetric 2x2 scatter, in closed form.
+  const double half_trace = 0.5 * (scatter(0, 0) + scatter(1, 1));
+  const double half_gap = 0.5 * (scatter(0, 0) - scatter(1, 1));
+  const double smaller = half_trace - std::hypot(half_gap, scatter(0, 1));
+  return std::sqrt(std::max(0.0, smaller));
 }
 
 /// The pairs that vote for a pose, one per map scan.

@@ -77,38 +77,5 @@ bool sameWifiMapContent(const WifiMap& a, const WifiMap& b)
   return true;
 }
 
-OccupancyGrid toOccupancyGrid(const nav_msgs::OccupancyGrid& msg, const std::string& name)
-{
-  OccupancyGrid grid;
-  grid.name = name;
-  grid.frame = msg.header.frame_id;
-  grid.width = static_cast<int>(msg.info.width);
-  grid.height = static_cast<int>(msg.info.height);
-  grid.resolution = msg.info.resolution;
-  grid.origin = Eigen::Vector2d(msg.info.origin.position.x, msg.info.origin.position.y);
-  grid.origin_yaw = tf2::getYaw(msg.info.origin.orientation);
-  grid.cells.assign(msg.data.begin(), msg.data.end());
-  return grid;
-}
-
-nav_msgs::OccupancyGrid toOccupancyGridMsg(const OccupancyGrid& grid, const std::string& frame_id,
-                                           const ros::Time& stamp)
-{
-  nav_msgs::OccupancyGrid msg;
-  msg.header.frame_id = frame_id;
-  msg.header.stamp = stamp;
-  msg.info.map_load_time = stamp;
-  msg.info.resolution = static_cast<float>(grid.resolution);
-  msg.info.width = static_cast<std::uint32_t>(grid.width);
-  msg.info.height = static_cast<std::uint32_t>(grid.height);
-  msg.info.origin.position.x = grid.origin.x();
-  msg.info.origin.position.y = grid.origin.y();
-  tf2::Quaternion rotation;
-  rotation.setRPY(0.0, 0.0, grid.origin_yaw);
-  msg.info.origin.orientation = tf2::toMsg(rotation);
-  msg.data.assign(grid.cells.begin(), grid.cells.end());
-  return msg;
-}
-
 }  // namespace grid_mapper
 }  // namespace wifi_map_merge

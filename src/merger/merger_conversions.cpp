@@ -1,7 +1,5 @@
 // Conversions between the grid robots' ROS messages and the engine's types (free functions,
 // tested alone in test/merger/test_conversions.cpp).
-#include <tf2/LinearMath/Quaternion.h>
-#include <tf2/utils.h>
 
 #include <cmath>
 
@@ -52,40 +50,6 @@ std::string checkWifiMapSize(const WifiMap& message, const GridRobot& robot, std
   return robot.ns + "/wifi_map of grid map '" + robot.name +
          "' refused: " + std::to_string(message.scans.size()) +
          " scans, more than ~max_wifi_map_scans (" + std::to_string(max_scans) + ")";
-}
-
-GridImage toGridImage(const nav_msgs::OccupancyGrid& message, const std::string& name)
-{
-  GridImage grid;
-  grid.name = name;
-  grid.frame = message.header.frame_id;
-  grid.width = static_cast<int>(message.info.width);
-  grid.height = static_cast<int>(message.info.height);
-  grid.resolution = message.info.resolution;
-  grid.origin = {message.info.origin.position.x, message.info.origin.position.y};
-  grid.origin_yaw = tf2::getYaw(message.info.origin.orientation);
-  grid.cells = message.data;
-  return grid;
-}
-nav_msgs::OccupancyGrid toOccupancyGridMessage(const GridImage& grid, const ros::Time& stamp)
-{
-  nav_msgs::OccupancyGrid message;
-  message.header.stamp = stamp;
-  message.header.frame_id = grid.frame;
-  message.info.map_load_time = stamp;
-  message.info.resolution = static_cast<float>(grid.resolution);
-  message.info.width = static_cast<std::uint32_t>(grid.width);
-  message.info.height = static_cast<std::uint32_t>(grid.height);
-  message.info.origin.position.x = grid.origin.x();
-  message.info.origin.position.y = grid.origin.y();
-  tf2::Quaternion q;
-  q.setRPY(0.0, 0.0, grid.origin_yaw);
-  message.info.origin.orientation.x = q.x();
-  message.info.origin.orientation.y = q.y();
-  message.info.origin.orientation.z = q.z();
-  message.info.origin.orientation.w = q.w();
-  message.data = grid.cells;
-  return message;
 }
 
 }  // namespace wifi_map_merge::merger

@@ -37,7 +37,7 @@ std::string robotName(const GridRobot& robot)
 
 void MergerRos::onGridMap(const GridRobot& robot, const nav_msgs::OccupancyGrid::ConstPtr& message)
 {
-  GridImage grid = toGridImage(*message, robot.name);
+  GridImage grid = toOccupancyGrid(*message, robot.name);
   const std::string why = grid.check();
   if (!why.empty())
   {
@@ -167,7 +167,8 @@ void MergerRos::onMapTimer(const ros::TimerEvent&)
   try
   {
     const GridImage merged = composedGrid();
-    if (merged.width > 0) merged_map_pub_.publish(toOccupancyGridMessage(merged, ros::Time::now()));
+    if (merged.width > 0)
+      merged_map_pub_.publish(toOccupancyGridMsg(merged, merged.frame, ros::Time::now()));
   }
   catch (const std::exception& error)  // poses far apart: more cells than the bound
   {

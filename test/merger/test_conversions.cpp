@@ -68,7 +68,7 @@ TEST(ConversionsTest, OccupancyGridBecomesAGridImageWithItsYaw)
   message.info.origin.orientation.z = std::sin(0.25);  // yaw 0.5
   message.info.origin.orientation.w = std::cos(0.25);
   message.data = {-1, 100};
-  const GridImage grid = toGridImage(message, "a");
+  const GridImage grid = toOccupancyGrid(message, "a");
   EXPECT_EQ(grid.check(), "");
   EXPECT_EQ(grid.frame, "grid_robot/map");
   EXPECT_EQ(grid.width, 2);
@@ -77,7 +77,7 @@ TEST(ConversionsTest, OccupancyGridBecomesAGridImageWithItsYaw)
   EXPECT_NEAR(grid.origin_yaw, 0.5, 1e-12);
   EXPECT_EQ(grid.cells, (std::vector<std::int8_t>{-1, 100}));
   message.data.pop_back();
-  EXPECT_NE(toGridImage(message, "a").check(), "");
+  EXPECT_NE(toOccupancyGrid(message, "a").check(), "");
 }
 
 namespace
@@ -201,12 +201,12 @@ TEST(ConversionsTest, OccupancyGridMessageRoundTrip)
   grid.origin = {-1.5, 2.0};
   grid.origin_yaw = 0.3;
   grid.cells = {-1, 0, 100, 50, 0, -1};
-  const nav_msgs::OccupancyGrid message = toOccupancyGridMessage(grid, ros::Time(5.0));
+  const nav_msgs::OccupancyGrid message = toOccupancyGridMsg(grid, grid.frame, ros::Time(5.0));
   EXPECT_EQ(message.header.frame_id, "merged_map");
   EXPECT_EQ(message.header.stamp, ros::Time(5.0));
   EXPECT_EQ(message.info.width, 3u);
   EXPECT_EQ(message.info.height, 2u);
-  const GridImage back = toGridImage(message, "(merged)");
+  const GridImage back = toOccupancyGrid(message, "(merged)");
   EXPECT_EQ(back.cells, grid.cells);
   EXPECT_NEAR(back.resolution, 0.1, 1e-7);
   EXPECT_DOUBLE_EQ(back.origin.x(), -1.5);

@@ -13,6 +13,7 @@
 #include "wifi_map_merge/core/occupancy_grid.h"
 #include "wifi_map_merge/grid_mapper/scan_checks.h"
 #include "wifi_map_merge/grid_mapper/wifi_log.h"
+#include "wifi_map_merge/ros_occupancy_grid.h"
 
 namespace wifi_map_merge
 {
@@ -32,10 +33,9 @@ WifiMap toWifiMapMsg(const WifiSnapshot& snapshot, const WifiLog& log, const std
 /// Same scans at the same positions and the same clusters: nothing new for the merger.
 bool sameWifiMapContent(const WifiMap& a, const WifiMap& b);
 
-/// nav_msgs/OccupancyGrid and the engine's grid (same cells, origin's yaw from the quaternion).
-OccupancyGrid toOccupancyGrid(const nav_msgs::OccupancyGrid& msg, const std::string& name);
-nav_msgs::OccupancyGrid toOccupancyGridMsg(const OccupancyGrid& grid, const std::string& frame_id,
-                                           const ros::Time& stamp);
+/// nav_msgs/OccupancyGrid and the engine's grid: the package's one pair (ros_occupancy_grid.h).
+using ::wifi_map_merge::toOccupancyGrid;
+using ::wifi_map_merge::toOccupancyGridMsg;
 
 }  // namespace grid_mapper
 }  // namespace wifi_map_merge

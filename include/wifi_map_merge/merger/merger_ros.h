@@ -27,6 +27,7 @@
 #include "wifi_map_merge/merger/journal.h"
 #include "wifi_map_merge/merger/live_merger.h"
 #include "wifi_map_merge/merger/map_output.h"
+#include "wifi_map_merge/ros_occupancy_grid.h"
 
 namespace wifi_map_merge::lcm_link
 {
@@ -91,7 +92,6 @@ struct MergerParams
 /// `problems` (naming the map, the scan and the reason); good ones are kept.
 GridWifiMap toGridWifiMap(const WifiMap& message, const std::string& name,
                           std::vector<std::string>& problems);
-GridImage toGridImage(const nav_msgs::OccupancyGrid& message, const std::string& name);
 /// Empty when `message` has at most `max_scans` scans; else why it is refused, naming the
 /// grid robot (its namespace and map name) and the size.
 std::string checkWifiMapSize(const WifiMap& message, const GridRobot& robot, std::size_t max_scans);
@@ -103,7 +103,6 @@ std::vector<std::string> matchGridRobotTopics(
 /// The map name of a grid robot's namespace: its last component, lower-case, other characters
 /// as '_' ("/robots/Scout-2/" -> "scout_2").
 std::string mapNameOf(const std::string& ns);
-nav_msgs::OccupancyGrid toOccupancyGridMessage(const GridImage& grid, const ros::Time& stamp);
 /// m-explore's `<ns>/map_merge/init_pose_{x,y,yaw}` (all three, or none); throws
 /// std::invalid_argument naming the parameter that is partly given, not a number or infinite.
 std::optional<Pose2> loadInitPose(const ros::NodeHandle& nh, const std::string& ns);
