@@ -24,7 +24,7 @@ import tempfile
 import numpy as np
 
 PAIR = re.compile(r"(\d+) signal matches, (\d+) consistent within ([0-9.e+-]+) m, "
-                  r"signals agree on ([0-9.e+-]+) of (\d+) scans")
+                  r"signals alike on (\d+) % of (\d+) scans")
 
 
 def case_row(wmm, case, work):
@@ -42,7 +42,7 @@ def case_row(wmm, case, work):
     right = (error["estimated"] == "1" and float(error["translation_error"]) <= 3.0
              and float(error["rotation_error_deg"]) <= 5.0)
     return {"case": case, "matches": int(matches), "inliers": int(inliers),
-            "agreement": float(agreement), "together": int(together),
+            "agreement": float(agreement) / 100.0, "together": int(together),
             "estimated": error["estimated"] == "1", "right": right}
 
 

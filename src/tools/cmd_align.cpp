@@ -1,4 +1,5 @@
 // `wmm align DATASET_DIR --out transforms.csv`: the grid maps of a dataset in one frame.
+#include <cmath>
 #include <iostream>
 #include <stdexcept>
 
@@ -81,8 +82,8 @@ void printTransforms(const std::vector<MapTransform>& transforms,
   for (const PairAlignment& p : pairs)
     std::cerr << "pair '" << p.parent << "' <- '" << p.map << "': " << p.correspondences
               << " signal matches, " << p.inliers << " consistent within " << p.inlier_distance
-              << " m, signals agree on " << p.signal_agreement << " of " << p.predicted_overlap
-              << " scans put together"
+              << " m, signals alike on " << std::lround(100.0 * p.signal_agreement) << " % of "
+              << p.predicted_overlap << " scans put together"
               << (p.aligned ? ", confidence " + std::to_string(p.confidence) : "; " + p.reason)
               << "\n";
   for (const MapTransform& t : transforms)
