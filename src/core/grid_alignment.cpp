@@ -36,6 +36,13 @@ std::vector<float> samePlaceDistances(const GridWifiMap& map, const SignalIndex&
   return distances;
 }
 
+ParentSignals::ParentSignals(const GridWifiMap& parent)
+    : map(parent),
+      access_points(indexAccessPoints(parent.scans)),
+      index(featureMatrix(parent.scans, access_points, features), unheardFeatureValue(features))
+{
+}
+
 float quantile(std::vector<float> values, double q)
 {
   if (values.empty()) return 0.0f;
@@ -49,19 +56,19 @@ float quantile(std::vector<float> values, double q)
 namespace
 {
 using detail::Correspondence;
+using detail::ParentSignals;
 using detail::quantile;
 using detail::samePlaceDistances;
 
 /// For each scan of `map`, its `neighbours` nearest scans of `parent` in signal space that lie
 /// within the parent's own same-place distance.
-std::vector<Correspondence> findCorrespondences(const GridWifiMap& parent, const GridWifiMap& map,
+std::vector<Correspondence> findCorrespondences(const ParentSignals& signals,
+                                                const GridWifiMap& map,
                                                 const GridAlignmentOptions& options,
                                                 std::mt19937_64& rng)
 {
-  FeatureOptions features;
-  const AccessPointIndex access_points = indexAccessPoints(parent.scans);
-  const SignalIndex index(featureMatrix(parent.scans, access_points, features),
-                          unheardFeatureValue(features));
+  const GridWifiMap& parent = signals.map;
+  const SignalIndex& index = signals.index;
   const float threshold =
       quantile(samePlaceDistances(parent, index, options.same_place_radius, 400, rng),
                options.same_place_quantile);
@@ -69,7 +76,8 @@ std::vector<Correspondence> findCorrespondences(const GridWifiMap& parent, const
   for (std::size_t i = 0; i < map.scans.size(); ++i)
   {
     float outside = 0.0f;
-    const FeatureVector row = featureRow(map.scans[i].readings, access_points, features, &outside);
+    const FeatureVector row =
+        featureRow(map.scans[i].readings, signals.access_points, signals.features, &outside);
     const Neighbours near = index.nearest(index.query(row), outside, options.neighbours);
     for (std::size_t k = 0; k < near.scans.size(); ++k)
       if (near.distances[k] * near.distances[k] <= threshold)  // nearest() gives distances
@@ -111,12 +119,10 @@ std::vector<Correspondence> correspondencesFromEngine(const GridWifiMap& parent,
 /// put them (the median over a sample): the map's WiFi positioning error, which sets how far
 /// a right correspondence may lie from the transform (sub-metre on a dense survey, metres on a
 /// sparse crowdsourced one).
-double selfPositioningError(const GridWifiMap& parent, std::mt19937_64& rng)
+double selfPositioningError(const ParentSignals& signals, std::mt19937_64& rng)
 {
-  FeatureOptions features;
-  const AccessPointIndex access_points = indexAccessPoints(parent.scans);
-  const SignalIndex index(featureMatrix(parent.scans, access_points, features),
-                          unheardFeatureValue(features));
+  const GridWifiMap& parent = signals.map;
+  const SignalIndex& index = signals.index;
   std::vector<std::size_t> sample(parent.scans.size());
   std::iota(sample.begin(), sample.end(), 0);
   std::shuffle(sample.begin(), sample.end(), rng);
@@ -303,13 +309,14 @@ PairAlignment alignPair(const GridWifiMap& parent, const GridWifiMap& map,
   result.parent = parent.name;
   result.map = map.name;
   std::mt19937_64 rng(options.seed);
+  const detail::ParentSignals signals(parent);
   const std::vector<Correspondence> all = options.engine_correspondences
                                               ? correspondencesFromEngine(parent, map)
-                                              : findCorrespondences(parent, map, options, rng);
+                                              : findCorrespondences(signals, map, options, rng);
   result.correspondences = all.size();
   const double radius = options.inlier_distance > 0.0
                             ? options.inlier_distance
-                            : std::clamp(options.inlier_scale * selfPositioningError(parent, rng),
+                            : std::clamp(options.inlier_scale * selfPositioningError(signals, rng),
                                          options.min_inlier_distance, options.max_inlier_distance);
   result.inlier_distance = radius;
   const RansacResult consensus = ransac(all, options, radius, rng);
@@ -319,15 +326,15 @@ PairAlignment alignPair(const GridWifiMap& parent, const GridWifiMap& map,
     result.reason = "no common ground: " + std::to_string(consensus.inliers) +
                     " consistent scan matches (at least " + std::to_string(options.min_inliers) +
                     " needed) of " + std::to_string(all.size());
-    detail::alignOnSharedPlace(result, parent, map, all, radius, options, refine);
+    detail::alignOnSharedPlace(result, signals, map, all, radius, options, refine);
     return result;
   }
   const auto [pose, covariance] =
       robustFit(inliersOf(all, consensus.pose, radius), consensus.pose, options.fit_scale * radius);
   result.pose = pose;
   result.covariance = covariance;
-  result.inliers = countInliers(all, pose, radius);
   const std::vector<Correspondence> inliers = inliersOf(all, pose, radius);
+  result.inliers = inliers.size();
   const std::optional<GridMatch> refined =
       refine ? refine(parent.name, map.name, result.pose) : std::nullopt;
   const bool grids_confirm = refined && refined->score >= options.min_grid_agreement;
@@ -336,7 +343,7 @@ PairAlignment alignPair(const GridWifiMap& parent, const GridWifiMap& map,
   if (refined && (!grids_confirm || narrowestSpread(inliers) < options.min_spread))
   {
     PairAlignment on_grids = result;
-    detail::alignOnSharedPlace(on_grids, parent, map, inliers, radius, options, refine);
+    detail::alignOnSharedPlace(on_grids, signals, map, inliers, radius, options, refine);
     if (on_grids.aligned) return on_grids;
   }
   if (refined && !grids_confirm)
@@ -351,7 +358,7 @@ PairAlignment alignPair(const GridWifiMap& parent, const GridWifiMap& map,
     result.pose = refined->pose;
     result.refined = true;
   }
-  const detail::SignalConsistency consistency(parent, map, rng);
+  const detail::SignalConsistency consistency(signals, map, rng);
   result.signal_agreement =
       consistency.agreement(result.pose, options.consistency_distance, result.predicted_overlap);
   result.confidence = alignmentConfidence(result, options);

@@ -7,6 +7,7 @@
 #include <random>
 #include <vector>
 
+#include "wifi_map_merge/core/features.h"
 #include "wifi_map_merge/core/grid_alignment.h"
 #include "wifi_map_merge/core/signal_index.h"
 
@@ -30,13 +31,24 @@ std::vector<float> samePlaceDistances(const GridWifiMap& map, const SignalIndex&
 
 float quantile(std::vector<float> values, double q);
 
+/// The parent map's scans in signal space, built once per pair and shared by the matching, the
+/// positioning error and the consistency checks.
+struct ParentSignals
+{
+  explicit ParentSignals(const GridWifiMap& parent);
+  const GridWifiMap& map;
+  FeatureOptions features;
+  AccessPointIndex access_points;
+  SignalIndex index;
+};
+
 /// Whether a pose keeps the two WiFi logs consistent: the map's scans that it puts next to a
 /// parent scan should hear alike there. A self-similar building folded onto itself by the
 /// grids puts scans next to parent scans that hear differently.
 class SignalConsistency
 {
  public:
-  SignalConsistency(const GridWifiMap& parent, const GridWifiMap& map, std::mt19937_64& rng);
+  SignalConsistency(const ParentSignals& parent, const GridWifiMap& map, std::mt19937_64& rng);
   /// The share of the sampled map scans put within `near` metres of a parent scan whose signal
   /// is within the parent's same-place distance of one of those; `predicted` receives how
   /// many were put next to one.
@@ -52,7 +64,7 @@ class SignalConsistency
 /// A pair whose shared ground is too small for RANSAC's heading: the heading from the grids
 /// (`refine`) at the shared place, kept when the WiFi logs agree with it and no other pose
 /// scores nearly as well. Fills `result` when it succeeds.
-void alignOnSharedPlace(PairAlignment& result, const GridWifiMap& parent, const GridWifiMap& map,
+void alignOnSharedPlace(PairAlignment& result, const ParentSignals& parent, const GridWifiMap& map,
                         const std::vector<Correspondence>& all, double radius,
                         const GridAlignmentOptions& options, const GridRefinement& refine);
 

@@ -12,15 +12,11 @@ namespace wifi_map_merge
 {
 namespace detail
 {
-SignalConsistency::SignalConsistency(const GridWifiMap& parent, const GridWifiMap& map,
+SignalConsistency::SignalConsistency(const ParentSignals& parent, const GridWifiMap& map,
                                      std::mt19937_64& rng)
-    : parent_(parent)
+    : parent_(parent.map)
 {
-  FeatureOptions features;
-  const AccessPointIndex access_points = indexAccessPoints(parent.scans);
-  const SignalIndex index(featureMatrix(parent.scans, access_points, features),
-                          unheardFeatureValue(features));
-  threshold_ = quantile(samePlaceDistances(parent, index, 2.0, 300, rng), 0.95);
+  threshold_ = quantile(samePlaceDistances(parent.map, parent.index, 2.0, 300, rng), 0.95);
   std::vector<std::size_t> sample(map.scans.size());
   std::iota(sample.begin(), sample.end(), 0);
   std::shuffle(sample.begin(), sample.end(), rng);
@@ -28,10 +24,11 @@ SignalConsistency::SignalConsistency(const GridWifiMap& parent, const GridWifiMa
   for (std::size_t i : sample)
   {
     float outside = 0.0f;
-    const FeatureVector row = featureRow(map.scans[i].readings, access_points, features, &outside);
+    const FeatureVector row =
+        featureRow(map.scans[i].readings, parent.access_points, parent.features, &outside);
     positions_.push_back(map.scans[i].position);
     distances_.emplace_back();
-    index.squaredDistances(index.query(row), outside, distances_.back());
+    parent.index.squaredDistances(parent.index.query(row), outside, distances_.back());
   }
 }
 
@@ -122,7 +119,7 @@ std::optional<GridMatch> headingOnGrids(const std::string& parent, const std::st
 
 }  // namespace
 
-void alignOnSharedPlace(PairAlignment& result, const GridWifiMap& parent, const GridWifiMap& map,
+void alignOnSharedPlace(PairAlignment& result, const ParentSignals& parent, const GridWifiMap& map,
                         const std::vector<Correspondence>& all, double radius,
                         const GridAlignmentOptions& options, const GridRefinement& refine)
 {

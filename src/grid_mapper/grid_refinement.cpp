@@ -80,17 +80,10 @@ private:
   Pose2D to_cells_;
 };
 
-struct IcpResult
-{
-  Pose2D pose;
-  double goodness = 0.0;
-};
-
 /// Coarse to fine: the matching distance starts at the WiFi estimate's error scale and shrinks
 /// by ALFA each time ICP settles, down to about a cell.
-IcpResult runIcp(const mrpt::maps::CSimplePointsMap& parent,
-                 const mrpt::maps::CSimplePointsMap& map, const Pose2D& start,
-                 const GridRefinementOptions& options, double resolution)
+Pose2D runIcp(const mrpt::maps::CSimplePointsMap& parent, const mrpt::maps::CSimplePointsMap& map,
+              const Pose2D& start, const GridRefinementOptions& options, double resolution)
 {
   mrpt::slam::CICP icp;
   icp.options.ICP_algorithm = mrpt::slam::icpClassic;
@@ -100,11 +93,9 @@ IcpResult runIcp(const mrpt::maps::CSimplePointsMap& parent,
   icp.options.ALFA = 0.5;
   icp.options.smallestThresholdDist = 2.0 * resolution;
   icp.options.doRANSAC = false;
-  mrpt::slam::CICP::TReturnInfo info;
-  const auto pdf =
-      icp.Align(&parent, &map, mrpt::poses::CPose2D(start.x, start.y, start.yaw), info);
-  const mrpt::poses::CPose2D mean = pdf->getMeanVal();
-  return {{mean.x(), mean.y(), wrapAngle(mean.phi())}, info.goodness};
+  const mrpt::poses::CPose2D mean =
+      icp.Align(&parent, &map, mrpt::poses::CPose2D(start.x, start.y, start.yaw))->getMeanVal();
+  return {mean.x(), mean.y(), wrapAngle(mean.phi())};
 }
 }  // namespace
 
@@ -127,7 +118,7 @@ std::optional<GridMatch> refineOnGrids(const OccupancyGrid& parent, const Occupa
     {
       const Pose2D start{initial.x + dx * options.start_step, initial.y + dy * options.start_step,
                          wrapAngle(initial.yaw + yaw_step * options.start_yaw_step)};
-      const Pose2D pose = runIcp(parent_points, map_points, start, options, resolution).pose;
+      const Pose2D pose = runIcp(parent_points, map_points, start, options, resolution);
       if (std::hypot(pose.x - initial.x, pose.y - initial.y) > options.max_correction ||
           std::abs(wrapAngle(pose.yaw - initial.yaw)) > options.max_rotation)
         continue;
