@@ -72,3 +72,5 @@ for world in $worlds; do
 done
 /usr/bin/python3 "$root/bench/sweep_report.py" "$out" --parts "$root/bench/sweep_parts.txt" \
   --modes "$modes"
+# How much of the error is the threshold and how much the evidence (AUC and oracle threshold).
+/usr/bin/python3 "$root/bench/sweep_separability.py" "$out" --parts "$root/bench/sweep_parts.txt"
