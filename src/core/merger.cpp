@@ -59,6 +59,35 @@ void Merger::removeGridMap(const std::string& name)
   }
 }
 
+namespace
+{
+/// Throws std::invalid_argument naming the map and the edge: an end that is neither among
+/// `vertices` nor already known, a weight that is not positive, or a loop.
+void checkEdges(const std::string& appearance_map, const std::vector<AppearanceVertex>& vertices,
+                const std::vector<AppearanceEdge>& edges,
+                const std::unordered_map<VertexId, int>& index_of)
+{
+  std::set<VertexId> known;
+  for (const auto& v : vertices) known.insert(v.id);
+  for (const AppearanceEdge& e : edges)
+  {
+    for (const VertexId end : {e.source, e.target})
+      if (!known.count(end) && !index_of.count(end))
+        throw std::invalid_argument("appearance map '" + appearance_map + "': edge " +
+                                    std::to_string(e.source) + "-" + std::to_string(e.target) +
+                                    " names unknown vertex " + std::to_string(end));
+    if (!(e.weight > 0.0) || !std::isfinite(e.weight))
+      throw std::invalid_argument("appearance map '" + appearance_map + "': edge " +
+                                  std::to_string(e.source) + "-" + std::to_string(e.target) +
+                                  " has weight <= 0");
+    if (e.source == e.target)
+      throw std::invalid_argument("appearance map '" + appearance_map + "': edge joins vertex " +
+                                  std::to_string(e.source) + " to itself");
+  }
+}
+
+}  // namespace
+
 void Merger::addVertices(const std::string& appearance_map,
                          const std::vector<AppearanceVertex>& vertices,
                          const std::vector<AppearanceEdge>& edges)
@@ -71,23 +100,7 @@ void Merger::addVertices(const std::string& appearance_map,
   }
   AppearanceState& state = *slot;
   // Validate the whole call first so a bad edge adds nothing.
-  std::set<VertexId> known;
-  for (const auto& v : vertices) known.insert(v.id);
-  for (const AppearanceEdge& e : edges)
-  {
-    for (const VertexId end : {e.source, e.target})
-      if (!known.count(end) && !state.index_of.count(end))
-        throw std::invalid_argument("appearance map '" + appearance_map + "': edge " +
-                                    std::to_string(e.source) + "-" + std::to_string(e.target) +
-                                    " names unknown vertex " + std::to_string(end));
-    if (!(e.weight > 0.0) || !std::isfinite(e.weight))
-      throw std::invalid_argument("appearance map '" + appearance_map + "': edge " +
-                                  std::to_string(e.source) + "-" + std::to_string(e.target) +
-                                  " has weight <= 0");
-    if (e.source == e.target)
-      throw std::invalid_argument("appearance map '" + appearance_map + "': edge joins vertex " +
-                                  std::to_string(e.source) + " to itself");
-  }
+  checkEdges(appearance_map, vertices, edges, state.index_of);
   for (const AppearanceVertex& vertex : vertices)
   {
     const auto found = state.index_of.find(vertex.id);

@@ -231,6 +231,16 @@ class GridModel
  private:
   GridModel() = default;
   void calibrate();
+  /// One of the map's scans scored as a vertex just outside it would be, against the scans
+  /// farther than boundary_radius; all -1 when fewer than k are that far.
+  struct BoundarySample
+  {
+    double score = -1.0, deficit = -1.0, dispersion = -1.0;
+  };
+  BoundarySample boundarySample(std::size_t scan) const;
+  /// The signal indexes of the map's scans, the loudest reading per access point, positions.
+  void indexScans(const GridWifiMap& map);
+  void trainOverlapClassifier(const GridWifiMap& map);
   void calibrateExcess(const std::vector<std::size_t>& samples);
   /// deficitStrength for readings given as (column, dBm shifted by 100), sorted by column.
   double deficitOf(const std::vector<std::pair<int, float>>& heard,
