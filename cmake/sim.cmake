@@ -27,7 +27,8 @@ install(TARGETS wmm_sim wmm_sim_ros
 
 if(CATKIN_ENABLE_TESTING)
   # Physics and files of the ROS-free simulation.
-  catkin_add_gtest(wmm_sim_test test/test_main.cpp test/sim/test_sim_core.cpp
+  catkin_add_gtest(wmm_sim_test test/test_main.cpp test/sim/test_sim_world.cpp test/sim/test_sim_radio.cpp
+    test/sim/test_sim_team.cpp test/sim/test_sim_realdata.cpp
     test/sim/test_sim_sensors.cpp test/sim/test_sim_true_grid.cpp
     test/sim/test_sim_relabel.cpp test/sim/test_sim_grid_team.cpp
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
