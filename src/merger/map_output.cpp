@@ -121,6 +121,122 @@ Eigen::Vector3d outsideColour()
   return {0.5, 0.5, 0.5};
 }
 
+namespace
+{
+/// The merged frame's canvas of renderMergedPng: the bounding box of every grid and placed
+/// vertex, one metre of margin, and rows below it for the vertices outside every map.
+class MergedCanvas
+{
+ public:
+  MergedCanvas(const std::vector<GridImage>& grids, const std::map<std::string, Pose2>& poses,
+               const std::vector<VertexPlacement>& placements, const std::string& path,
+               double pixels_per_metre)
+      : poses_(poses), k_(pixels_per_metre)
+  {
+    low_ = Eigen::Vector2d::Constant(std::numeric_limits<double>::max());
+    high_ = -low_;
+    for (const GridImage& g : grids)
+      for (double cx : {0.0, g.width * g.resolution})
+        for (double cy : {0.0, g.height * g.resolution})
+          extend(poseOf(g.name).apply(localFrame(g).apply({cx, cy})));
+    for (const VertexPlacement& p : placements)
+    {
+      if (p.placed())
+        extend(poseOf(p.grid_map).apply(p.position));
+      else
+        ++outside_;
+    }
+    if (low_.x() > high_.x()) low_ = high_ = Eigen::Vector2d::Zero();
+    low_ -= Eigen::Vector2d::Constant(1.0);
+    high_ += Eigen::Vector2d::Constant(1.0);
+    per_row_ =
+        std::max<std::size_t>(1, static_cast<std::size_t>((high_.x() - low_.x()) / kSpacing));
+    const double rows_height =
+        outside_ ? 1.0 + kSpacing * static_cast<double>((outside_ + per_row_ - 1) / per_row_) : 0.0;
+    const int width = static_cast<int>(std::ceil((high_.x() - low_.x()) * k_));
+    const int height = static_cast<int>(std::ceil((high_.y() - low_.y() + rows_height) * k_));
+    if (static_cast<double>(width) * height > 64e6)
+      throw std::runtime_error("image of " + path + " would be too large");
+    canvas_ = cv::Mat(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  }
+
+  Pose2 poseOf(const std::string& name) const
+  {
+    const auto it = poses_.find(name);
+    return it == poses_.end() ? Pose2() : it->second;
+  }
+
+  cv::Point pixel(const Eigen::Vector2d& p) const
+  {
+    return cv::Point(static_cast<int>(std::lround((p.x() - low_.x()) * k_)),
+                     static_cast<int>(std::lround((high_.y() - p.y()) * k_)));
+  }
+
+  void drawGrid(const GridImage& g)
+  {
+    if (!g.check().empty()) return;
+    cv::Mat image;
+    cv::cvtColor(trinary(g), image, cv::COLOR_GRAY2BGR);
+    // Image pixel (c, r) -> map point -> merged point -> canvas pixel, as one affine map.
+    const Pose2 pose = poseOf(g.name);
+    const Pose2 local = localFrame(g);
+    const Eigen::Vector2d p0 = pose.apply(local.apply({0.0, g.height * g.resolution}));
+    const Eigen::Vector2d px =
+        pose.apply(local.apply({g.resolution, g.height * g.resolution})) - p0;
+    const Eigen::Vector2d py = pose.apply(local.apply({0.0, (g.height - 1) * g.resolution})) - p0;
+    cv::Mat affine = (cv::Mat_<double>(2, 3) << px.x() * k_, py.x() * k_, (p0.x() - low_.x()) * k_,
+                      -px.y() * k_, -py.y() * k_, (high_.y() - p0.y()) * k_);
+    cv::warpAffine(image, canvas_, affine, canvas_.size(), cv::INTER_NEAREST,
+                   cv::BORDER_TRANSPARENT);
+  }
+
+  void drawLine(const Eigen::Vector2d& a, const Eigen::Vector2d& b)
+  {
+    cv::line(canvas_, pixel(a), pixel(b), cv::Scalar(160, 160, 160), 1, cv::LINE_AA);
+  }
+
+  void drawVertex(const Eigen::Vector2d& at, int radius, const cv::Scalar& colour)
+  {
+    cv::circle(canvas_, pixel(at), radius, colour, cv::FILLED, cv::LINE_AA);
+  }
+
+  /// The next free place in the rows of outside vertices.
+  Eigen::Vector2d nextOutsidePlace()
+  {
+    const std::size_t row = outside_drawn_ / per_row_, col = outside_drawn_ % per_row_;
+    ++outside_drawn_;
+    return {low_.x() + kSpacing * (static_cast<double>(col) + 0.5),
+            low_.y() - 1.0 - kSpacing * static_cast<double>(row)};
+  }
+
+  void write(const std::string& path)
+  {
+    if (outside_)
+      cv::putText(canvas_, "outside every grid map: " + std::to_string(outside_),
+                  pixel({low_.x() + 0.1, low_.y() - 0.3}), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                  cv::Scalar(80, 80, 80));
+    std::vector<std::uint8_t> png;
+    if (!cv::imencode(".png", canvas_, png)) throw std::runtime_error(path + ": cannot encode");
+    writeAtomically(path, std::string(png.begin(), png.end()));
+  }
+
+ private:
+  static constexpr double kSpacing = 0.5;  // metres between two outside vertices in their row
+  static Pose2 localFrame(const GridImage& g) { return {g.origin.x(), g.origin.y(), g.origin_yaw}; }
+  void extend(const Eigen::Vector2d& p)
+  {
+    low_ = low_.cwiseMin(p);
+    high_ = high_.cwiseMax(p);
+  }
+
+  const std::map<std::string, Pose2>& poses_;
+  const double k_;
+  Eigen::Vector2d low_, high_;
+  std::size_t outside_ = 0, outside_drawn_ = 0, per_row_ = 1;
+  cv::Mat canvas_;
+};
+}  // namespace
+
 void renderMergedPng(const std::vector<GridImage>& grids, const std::map<std::string, Pose2>& poses,
                      const std::vector<VertexPlacement>& placements,
                      const std::map<std::string, std::vector<AppearanceEdge>>& edges,
@@ -131,109 +247,33 @@ void renderMergedPng(const std::vector<GridImage>& grids, const std::map<std::st
   for (const auto& [name, pose] : poses) colour_index.emplace(name, 0);
   int next = 0;
   for (auto& [name, index] : colour_index) index = next++;
-  const auto poseOf = [&](const std::string& name)
-  {
-    const auto it = poses.find(name);
-    return it == poses.end() ? Pose2() : it->second;
-  };
 
-  // The merged-frame bounding box of every grid and every placed vertex.
-  Eigen::Vector2d low = Eigen::Vector2d::Constant(std::numeric_limits<double>::max());
-  Eigen::Vector2d high = -low;
-  const auto extend = [&](const Eigen::Vector2d& p)
-  {
-    low = low.cwiseMin(p);
-    high = high.cwiseMax(p);
-  };
-  for (const GridImage& g : grids)
-  {
-    const Pose2 local{g.origin.x(), g.origin.y(), g.origin_yaw};
-    for (double cx : {0.0, g.width * g.resolution})
-      for (double cy : {0.0, g.height * g.resolution})
-        extend(poseOf(g.name).apply(local.apply({cx, cy})));
-  }
-  std::size_t outside = 0;
-  for (const VertexPlacement& p : placements)
-  {
-    if (p.placed())
-      extend(poseOf(p.grid_map).apply(p.position));
-    else
-      ++outside;
-  }
-  if (low.x() > high.x()) low = high = Eigen::Vector2d::Zero();
-  low -= Eigen::Vector2d::Constant(1.0);
-  high += Eigen::Vector2d::Constant(1.0);
-  const double spacing = 0.5;  // metres between two outside vertices in their row
-  const std::size_t per_row =
-      std::max<std::size_t>(1, static_cast<std::size_t>((high.x() - low.x()) / spacing));
-  const double rows_height = outside ? 1.0 + spacing * ((outside + per_row - 1) / per_row) : 0.0;
-  const int width = static_cast<int>(std::ceil((high.x() - low.x()) * pixels_per_metre));
-  const int height =
-      static_cast<int>(std::ceil((high.y() - low.y() + rows_height) * pixels_per_metre));
-  if (static_cast<double>(width) * height > 64e6)
-    throw std::runtime_error("image of " + path + " would be too large");
-  cv::Mat canvas(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
-  const auto pixel = [&](const Eigen::Vector2d& p)
-  {
-    return cv::Point(static_cast<int>(std::lround((p.x() - low.x()) * pixels_per_metre)),
-                     static_cast<int>(std::lround((high.y() - p.y()) * pixels_per_metre)));
-  };
-
-  for (const GridImage& g : grids)
-  {
-    if (!g.check().empty()) continue;
-    cv::Mat image;
-    cv::cvtColor(trinary(g), image, cv::COLOR_GRAY2BGR);
-    // Image pixel (c, r) -> map point -> merged point -> canvas pixel, as one affine map.
-    const Pose2 pose = poseOf(g.name);
-    const Pose2 local{g.origin.x(), g.origin.y(), g.origin_yaw};
-    const Eigen::Vector2d p0 = pose.apply(local.apply({0.0, g.height * g.resolution}));
-    const Eigen::Vector2d px =
-        pose.apply(local.apply({g.resolution, g.height * g.resolution})) - p0;
-    const Eigen::Vector2d py = pose.apply(local.apply({0.0, (g.height - 1) * g.resolution})) - p0;
-    const double k = pixels_per_metre;
-    cv::Mat affine = (cv::Mat_<double>(2, 3) << px.x() * k, py.x() * k, (p0.x() - low.x()) * k,
-                      -px.y() * k, -py.y() * k, (high.y() - p0.y()) * k);
-    cv::warpAffine(image, canvas, affine, canvas.size(), cv::INTER_NEAREST, cv::BORDER_TRANSPARENT);
-  }
-
+  MergedCanvas canvas(grids, poses, placements, path, pixels_per_metre);
+  for (const GridImage& g : grids) canvas.drawGrid(g);
   std::map<std::string, Eigen::Vector2d> drawn;
   for (const VertexPlacement& p : placements)
-    if (p.placed()) drawn[vertexKey(p.appearance_map, p.id)] = poseOf(p.grid_map).apply(p.position);
+    if (p.placed())
+      drawn[vertexKey(p.appearance_map, p.id)] = canvas.poseOf(p.grid_map).apply(p.position);
   for (const auto& [map, list] : edges)
     for (const AppearanceEdge& e : list)
     {
       const auto a = drawn.find(vertexKey(map, e.source)), b = drawn.find(vertexKey(map, e.target));
-      if (a != drawn.end() && b != drawn.end())
-        cv::line(canvas, pixel(a->second), pixel(b->second), cv::Scalar(160, 160, 160), 1,
-                 cv::LINE_AA);
+      if (a != drawn.end() && b != drawn.end()) canvas.drawLine(a->second, b->second);
     }
-  std::size_t outside_index = 0;
   for (const VertexPlacement& p : placements)
   {
     const int radius =
         2 + static_cast<int>(std::lround(3.0 * std::clamp(p.overlap_confidence, 0.0, 1.0)));
-    if (p.placed())
+    if (!p.placed())
     {
-      const auto it = colour_index.find(p.grid_map);
-      const Eigen::Vector3d colour = mapColour(it == colour_index.end() ? 0 : it->second);
-      cv::circle(canvas, pixel(drawn[vertexKey(p.appearance_map, p.id)]), radius, bgr(colour),
-                 cv::FILLED, cv::LINE_AA);
+      canvas.drawVertex(canvas.nextOutsidePlace(), radius, bgr(outsideColour()));
       continue;
     }
-    const std::size_t row = outside_index / per_row, col = outside_index % per_row;
-    ++outside_index;
-    const Eigen::Vector2d at(low.x() + spacing * (col + 0.5), low.y() - 1.0 - spacing * row);
-    cv::circle(canvas, pixel(at), radius, bgr(outsideColour()), cv::FILLED, cv::LINE_AA);
+    const auto it = colour_index.find(p.grid_map);
+    const Eigen::Vector3d colour = mapColour(it == colour_index.end() ? 0 : it->second);
+    canvas.drawVertex(drawn[vertexKey(p.appearance_map, p.id)], radius, bgr(colour));
   }
-  if (outside)
-    cv::putText(canvas, "outside every grid map: " + std::to_string(outside),
-                pixel({low.x() + 0.1, low.y() - 0.3}), cv::FONT_HERSHEY_SIMPLEX, 0.4,
-                cv::Scalar(80, 80, 80));
-
-  std::vector<std::uint8_t> png;
-  if (!cv::imencode(".png", canvas, png)) throw std::runtime_error(path + ": cannot encode");
-  writeAtomically(path, std::string(png.begin(), png.end()));
+  canvas.write(path);
 }
 
 }  // namespace wifi_map_merge::merger
