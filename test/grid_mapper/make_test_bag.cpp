@@ -102,6 +102,45 @@ struct Writer
     return aps;
   }
 };
+/// The scan whose frame tf does not know: refused.
+constexpr int kUnknownFrameTick = 25;
+
+/// Spoils the WiFi scans of a few ticks the way real drivers do; returns whether the grid
+/// mapper must keep the scan (a refused one is left out of the truth).
+bool spoilScan(int wifi_tick, std::vector<wifi_map_merge::WifiAccessPoint>& aps)
+{
+  switch (wifi_tick)
+  {
+    case 5:  // NaN RSSI everywhere: refused
+      for (auto& ap : aps) ap.rssi = std::numeric_limits<float>::quiet_NaN();
+      return false;
+    case 9:  // one RSSI out of range: that access point left out, the scan kept
+      aps.front().rssi = 7.0f;
+      return true;
+    case 13:  // empty: refused
+      aps.clear();
+      return false;
+    case 17:  // malformed BSSIDs: refused
+      for (auto& ap : aps) ap.bssid = "a4:2b:8c:00:00";
+      return false;
+    case 21:  // upper-case BSSIDs are normalised, the scan kept
+      for (auto& ap : aps)
+        for (auto& c : ap.bssid) c = static_cast<char>(std::toupper(c));
+      return true;
+    case kUnknownFrameTick:  // unknown frame: refused
+      return false;
+    default:
+      return true;
+  }
+}
+
+/// The floor plan, for test/grid_mapper/evaluate_quality.py (same columns as maps/*_walls.csv).
+void writeFloorPlan(const std::string& path, const std::vector<syn::Segment>& walls)
+{
+  std::ofstream plan(path);
+  plan << "x0,y0,x1,y1\n" << std::fixed << std::setprecision(3);
+  for (const auto& s : walls) plan << s.x0 << "," << s.y0 << "," << s.x1 << "," << s.y1 << "\n";
+}
 }  // namespace
 
 int main(int argc, char** argv)
@@ -121,10 +160,7 @@ int main(int argc, char** argv)
   trajectory_truth << "stamp,x,y,yaw\n" << std::fixed << std::setprecision(4);
 
   const auto walls = syn::segments();
-  // The floor plan, for test/grid_mapper/evaluate_quality.py (same columns as maps/*_walls.csv).
-  std::ofstream plan(dir + "/loop_walls.csv");
-  plan << "x0,y0,x1,y1\n" << std::fixed << std::setprecision(3);
-  for (const auto& s : walls) plan << s.x0 << "," << s.y0 << "," << s.x1 << "," << s.y1 << "\n";
+  writeFloorPlan(dir + "/loop_walls.csv", walls);
   tf2_msgs::TFMessage static_tf;
   static_tf.transforms.push_back(transform(kT0, "base_link", "laser", kLaserX, 0.0, 0.0));
   w.bag.write("/tf_static", ros::Time(kT0), static_tf);
@@ -162,36 +198,9 @@ int main(int argc, char** argv)
     {
       const auto p = syn::truthAt(wifi_stamp);
       auto aps = w.heard(p);
-      bool kept = true;
-      switch (wifi_tick)
-      {
-        case 5:  // NaN RSSI everywhere: refused
-          for (auto& ap : aps) ap.rssi = std::numeric_limits<float>::quiet_NaN();
-          kept = false;
-          break;
-        case 9:  // one RSSI out of range: that access point left out, the scan kept
-          aps.front().rssi = 7.0f;
-          break;
-        case 13:  // empty: refused
-          aps.clear();
-          kept = false;
-          break;
-        case 17:  // malformed BSSIDs: refused
-          for (auto& ap : aps) ap.bssid = "a4:2b:8c:00:00";
-          kept = false;
-          break;
-        case 21:  // upper-case BSSIDs are normalised, the scan kept
-          for (auto& ap : aps)
-            for (auto& c : ap.bssid) c = static_cast<char>(std::toupper(c));
-          break;
-        case 25:  // unknown frame: refused
-          w.wifi(t, wifi_stamp, "wifi_antenna_unknown", aps);
-          kept = false;
-          break;
-        default:
-          break;
-      }
-      if (wifi_tick != 25) w.wifi(t, wifi_stamp, "base_link", aps);
+      const bool kept = spoilScan(wifi_tick, aps);
+      w.wifi(t, wifi_stamp, wifi_tick == kUnknownFrameTick ? "wifi_antenna_unknown" : "base_link",
+             aps);
       if (kept) w.wifi_truth << kT0 + wifi_stamp << "," << p.x << "," << p.y << "\n";
       if (wifi_tick == 30)  // time going backwards: a stale copy of an old scan, refused
         w.wifi(t + 0.05, wifi_stamp - 2.5, "base_link", w.heard(syn::truthAt(wifi_stamp - 2.5)));

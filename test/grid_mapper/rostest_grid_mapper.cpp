@@ -100,40 +100,24 @@ std::vector<std::pair<double, double>> visibleWallPoints()
   return points;
 }
 
-TEST(GridMapperNode, MapsTheLoopPublishesMapToOdomAndTheWifiMap)
+/// What the node published while the bag played and after.
+struct LoopOutputs
 {
-  ros::init(ros::M_string(), "grid_mapper_rostest");
-  ros::NodeHandle nh;
-  std::string bag_path;
-  ASSERT_TRUE(nh.getParam("grid_mapper_rostest/bag", bag_path));
-  const std::string data_dir = std::filesystem::path(bag_path).parent_path().string();
-  const auto truth = readTruth(data_dir + "/loop_wifi_truth.csv");
-  ASSERT_GT(truth.size(), 20u);
-
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
   std::mutex mutex;
   nav_msgs::OccupancyGrid::ConstPtr map;
   WifiMap::ConstPtr wifi_map;
-  auto map_sub =
-      nh.subscribe<nav_msgs::OccupancyGrid>("map", 1,
-                                            [&](const nav_msgs::OccupancyGrid::ConstPtr& m)
-                                            {
-                                              std::lock_guard<std::mutex> l(mutex);
-                                              map = m;
-                                            });
-  auto wifi_sub = nh.subscribe<WifiMap>("wifi_map", 1,
-                                        [&](const WifiMap::ConstPtr& m)
-                                        {
-                                          std::lock_guard<std::mutex> l(mutex);
-                                          wifi_map = m;
-                                        });
-  auto clock_pub = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
+  geometry_msgs::Transform last_odom;  ///< odom -> base_link at the end of the loop
+  ros::Time last_stamp;                ///< of the bag's last message
+};
+
+/// Plays the bag to the node as fast as replay_speed allows, with /clock, once it subscribed.
+void playBag(ros::NodeHandle& nh, const std::string& bag_path, ros::Publisher& clock_pub,
+             LoopOutputs& outputs)
+{
   auto scan_pub = nh.advertise<sensor_msgs::LaserScan>("scan", 100);
   auto wifi_pub = nh.advertise<wifi_map_merge::WifiScan>("wifi", 100);
   auto tf_pub = nh.advertise<tf2_msgs::TFMessage>("/tf", 100);
   auto tf_static_pub = nh.advertise<tf2_msgs::TFMessage>("/tf_static", 10, true);
-
   // Liveness bound only (the node loading), not a performance threshold.
   for (int i = 0;
        i < 1200 && (scan_pub.getNumSubscribers() == 0 || wifi_pub.getNumSubscribers() == 0 ||
@@ -148,7 +132,6 @@ TEST(GridMapperNode, MapsTheLoopPublishesMapToOdomAndTheWifiMap)
   const double replay_speed = 2.0;
   ros::Time last = view.getBeginTime();
   rosgraph_msgs::Clock clock;
-  geometry_msgs::Transform last_odom;  // odom -> base_link at the end of the loop
   for (const rosbag::MessageInstance& message : view)
   {
     ros::WallDuration((message.getTime() - last).toSec() / replay_speed).sleep();
@@ -163,37 +146,20 @@ TEST(GridMapperNode, MapsTheLoopPublishesMapToOdomAndTheWifiMap)
     else if (topic == "/tf")
     {
       const auto odom = message.instantiate<tf2_msgs::TFMessage>();
-      last_odom = odom->transforms.at(0).transform;
+      outputs.last_odom = odom->transforms.at(0).transform;
       tf_pub.publish(odom);
     }
     else if (topic == "/tf_static")
       tf_static_pub.publish(message.instantiate<tf2_msgs::TFMessage>());
   }
+  outputs.last_stamp = last;
+}
 
-  // Keep the clock going so the node's timers publish the final map and WiFi map.
-  tf2_ros::Buffer tf_buffer;
-  tf2_ros::TransformListener tf_listener(tf_buffer);
-  bool map_to_odom = false;
-  WifiMap::ConstPtr final_wifi;
-  nav_msgs::OccupancyGrid::ConstPtr final_map;
-  for (int i = 0; i < 2400; ++i)
-  {
-    clock.clock += ros::Duration(0.1);
-    clock_pub.publish(clock);
-    ros::WallDuration(0.05).sleep();
-    map_to_odom = map_to_odom || tf_buffer.canTransform("map", "odom", ros::Time(0));
-    std::lock_guard<std::mutex> lock(mutex);
-    if (wifi_map && wifi_map->scans.size() >= truth.size() && map &&
-        map->header.stamp > last + ros::Duration(2.0) && map_to_odom)
-    {
-      final_wifi = wifi_map;
-      final_map = map;
-      break;
-    }
-  }
-  ASSERT_TRUE(map_to_odom) << "no map -> odom on tf";
-  // Its value: map -> odom (+) the last odometry is the robot's pose in the map at the end of
-  // the loop, which is the start pose (the origin, facing +x), despite the odometry's drift.
+/// Map -> odom composed with the last odometry is the robot's pose in the map at the end of
+/// the loop, which is the start pose (the origin, facing +x), despite the odometry's drift.
+void expectEndPoseAtStart(const tf2_ros::Buffer& tf_buffer,
+                          const geometry_msgs::Transform& last_odom)
+{
   tf2::Transform map_from_odom, odom_from_base;
   tf2::fromMsg(tf_buffer.lookupTransform("map", "odom", ros::Time(0)).transform, map_from_odom);
   tf2::fromMsg(last_odom, odom_from_base);
@@ -207,25 +173,24 @@ TEST(GridMapperNode, MapsTheLoopPublishesMapToOdomAndTheWifiMap)
   EXPECT_NEAR(tf2::getYaw(end_pose.getRotation()), 0.0, 0.05);
   EXPECT_GT(std::hypot(last_odom.translation.x, last_odom.translation.y), 0.2)
       << "the bag's odometry should have drifted (otherwise this checks nothing)";
-  ASSERT_TRUE(final_map) << "no map published after the bag";
-  ASSERT_TRUE(final_wifi) << "the WiFi map never had all " << truth.size() << " good scans"
-                          << (wifi_map ? ", last had " + std::to_string(wifi_map->scans.size())
-                                       : "");
+}
 
-  // The WiFi map: exactly the good scans (bad ones refused), each near the true position.
-  EXPECT_EQ(final_wifi->map_name, "loop");
-  EXPECT_EQ(final_wifi->header.frame_id, "map");
-  ASSERT_EQ(final_wifi->scans.size(), truth.size());
+/// The WiFi map: exactly the good scans (bad ones refused), each near the true position.
+void expectWifiMapMatchesTruth(const WifiMap& wifi, const std::vector<TruthRow>& truth)
+{
+  EXPECT_EQ(wifi.map_name, "loop");
+  EXPECT_EQ(wifi.header.frame_id, "map");
+  ASSERT_EQ(wifi.scans.size(), truth.size());
   double sum_squared = 0.0, worst = 0.0;
   for (std::size_t i = 0; i < truth.size(); ++i)
   {
-    const auto& scan = final_wifi->scans[i];
+    const auto& scan = wifi.scans[i];
     EXPECT_NEAR(scan.stamp.toSec(), truth[i].stamp, 1e-3);
     const double error = std::hypot(scan.x - truth[i].x, scan.y - truth[i].y);
     sum_squared += error * error;
     worst = std::max(worst, error);
     EXPECT_LT(error, 0.3) << "scan " << i << " at " << truth[i].stamp;
-    EXPECT_LT(scan.cluster, final_wifi->cluster_centroids.size());
+    EXPECT_LT(scan.cluster, wifi.cluster_centroids.size());
     ASSERT_FALSE(scan.access_points.empty());
     for (const auto& ap : scan.access_points)
     {
@@ -236,26 +201,33 @@ TEST(GridMapperNode, MapsTheLoopPublishesMapToOdomAndTheWifiMap)
   const double rmse = std::sqrt(sum_squared / truth.size());
   std::cout << "WiFi positions vs truth: RMSE " << rmse << " m, worst " << worst << " m\n";
   EXPECT_LT(rmse, 0.2);
+}
 
-  // The map: occupied cells on the walls the laser saw, free cells along the path.
+/// The map: occupied cells on the walls the laser saw, free cells along the path.
+void expectMapMatchesWalls(const nav_msgs::OccupancyGrid& map)
+{
   const auto wall_points = visibleWallPoints();
   ASSERT_GT(wall_points.size(), 200u);
   std::size_t on_wall = 0;
-  for (const auto& [x, y] : wall_points) on_wall += occupiedNear(*final_map, x, y, 0.1);
+  for (const auto& [x, y] : wall_points) on_wall += occupiedNear(map, x, y, 0.1);
   const double wall_fraction = double(on_wall) / wall_points.size();
   std::size_t path_occupied = 0, path_points = 0;
   for (double t = 0; t < syn::loopDuration(); t += 0.2, ++path_points)
   {
     const auto p = syn::truthAt(t);
-    path_occupied += cellValue(*final_map, p.x, p.y) >= 65;
+    path_occupied += cellValue(map, p.x, p.y) >= 65;
   }
   std::cout << "map: " << 100 * wall_fraction << " % of " << wall_points.size()
             << " visible wall points have an occupied cell within 0.1 m; " << path_occupied
             << " of " << path_points << " path points occupied\n";
   EXPECT_GT(wall_fraction, 0.9);
   EXPECT_EQ(path_occupied, 0u);
+}
 
-  // save_map writes the contract files.
+/// save_map writes the contract files, and offline `wmm slam` on the same bag gives the live
+/// result: same scans at the same places.
+void expectSavedFilesMatchOfflineSlam(const std::string& bag_path, std::size_t good_scans)
+{
   const auto out =
       std::filesystem::temp_directory_path() / ("wmm_grid_rostest_" + std::to_string(::getpid()));
   wifi_map_merge::SaveMap save;
@@ -266,9 +238,8 @@ TEST(GridMapperNode, MapsTheLoopPublishesMapToOdomAndTheWifiMap)
   EXPECT_TRUE(std::filesystem::is_regular_file(out / "grid_loop" / "map.yaml"));
   const auto saved =
       wifi_map_merge::readGridWifiCsv((out / "grid_loop" / "wifi.csv").string(), "loop");
-  EXPECT_EQ(saved.scans.size(), truth.size());
+  EXPECT_EQ(saved.scans.size(), good_scans);
 
-  // Offline `wmm slam` on the same bag gives the live result: same scans at the same places.
   const std::string command = std::string(WMM_TOOL_PATH) + " slam " + bag_path +
                               " --name loop --out " + (out / "offline").string() + " > " +
                               (out / "offline.log").string() + " 2>&1";
@@ -284,6 +255,70 @@ TEST(GridMapperNode, MapsTheLoopPublishesMapToOdomAndTheWifiMap)
     EXPECT_EQ(offline.scans[i].readings.size(), saved.scans[i].readings.size());
   }
   std::filesystem::remove_all(out);
+}
+
+TEST(GridMapperNode, MapsTheLoopPublishesMapToOdomAndTheWifiMap)
+{
+  ros::init(ros::M_string(), "grid_mapper_rostest");
+  ros::NodeHandle nh;
+  std::string bag_path;
+  ASSERT_TRUE(nh.getParam("grid_mapper_rostest/bag", bag_path));
+  const std::string data_dir = std::filesystem::path(bag_path).parent_path().string();
+  const auto truth = readTruth(data_dir + "/loop_wifi_truth.csv");
+  ASSERT_GT(truth.size(), 20u);
+
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  LoopOutputs outputs;
+  auto map_sub =
+      nh.subscribe<nav_msgs::OccupancyGrid>("map", 1,
+                                            [&](const nav_msgs::OccupancyGrid::ConstPtr& m)
+                                            {
+                                              std::lock_guard<std::mutex> l(outputs.mutex);
+                                              outputs.map = m;
+                                            });
+  auto wifi_sub = nh.subscribe<WifiMap>("wifi_map", 1,
+                                        [&](const WifiMap::ConstPtr& m)
+                                        {
+                                          std::lock_guard<std::mutex> l(outputs.mutex);
+                                          outputs.wifi_map = m;
+                                        });
+  auto clock_pub = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
+  ASSERT_NO_FATAL_FAILURE(playBag(nh, bag_path, clock_pub, outputs));
+
+  // Keep the clock going so the node's timers publish the final map and WiFi map.
+  tf2_ros::Buffer tf_buffer;
+  tf2_ros::TransformListener tf_listener(tf_buffer);
+  bool map_to_odom = false;
+  WifiMap::ConstPtr final_wifi;
+  nav_msgs::OccupancyGrid::ConstPtr final_map;
+  rosgraph_msgs::Clock clock;
+  clock.clock = outputs.last_stamp;
+  for (int i = 0; i < 2400; ++i)
+  {
+    clock.clock += ros::Duration(0.1);
+    clock_pub.publish(clock);
+    ros::WallDuration(0.05).sleep();
+    map_to_odom = map_to_odom || tf_buffer.canTransform("map", "odom", ros::Time(0));
+    std::lock_guard<std::mutex> lock(outputs.mutex);
+    if (outputs.wifi_map && outputs.wifi_map->scans.size() >= truth.size() && outputs.map &&
+        outputs.map->header.stamp > outputs.last_stamp + ros::Duration(2.0) && map_to_odom)
+    {
+      final_wifi = outputs.wifi_map;
+      final_map = outputs.map;
+      break;
+    }
+  }
+  ASSERT_TRUE(map_to_odom) << "no map -> odom on tf";
+  expectEndPoseAtStart(tf_buffer, outputs.last_odom);
+  ASSERT_TRUE(final_map) << "no map published after the bag";
+  ASSERT_TRUE(final_wifi) << "the WiFi map never had all " << truth.size() << " good scans"
+                          << (outputs.wifi_map
+                                  ? ", last had " + std::to_string(outputs.wifi_map->scans.size())
+                                  : "");
+  expectWifiMapMatchesTruth(*final_wifi, truth);
+  expectMapMatchesWalls(*final_map);
+  expectSavedFilesMatchOfflineSlam(bag_path, truth.size());
 }
 
 }  // namespace
