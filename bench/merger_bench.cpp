@@ -16,6 +16,34 @@ namespace mm = wifi_map_merge::merger;
 using wifi_map_merge::AppearanceEdge;
 using wifi_map_merge::AppearanceVertex;
 
+namespace
+{
+/// Edges travel with their larger end, as over LCM.
+std::vector<AppearanceEdge> edgesArrivingWith(const wifi_map_merge::AppearanceMap& map,
+                                              wifi_map_merge::VertexId id)
+{
+  std::vector<AppearanceEdge> edges;
+  for (const AppearanceEdge& e : map.edges)
+  {
+    const auto larger = std::max(e.source, e.target);
+    if (larger == id) edges.push_back({larger, std::min(e.source, e.target), e.weight});
+  }
+  return edges;
+}
+
+void printLatencies(std::vector<double> latencies, std::size_t preload)
+{
+  std::sort(latencies.begin(), latencies.end());
+  double mean = 0.0;
+  for (double l : latencies) mean += l / latencies.size();
+  std::cout << "merger_bench: one new vertex on a " << preload << "-vertex graph, "
+            << latencies.size() << " samples: latency ms mean " << mean << " p50 "
+            << latencies[latencies.size() / 2] << " p95 "
+            << latencies[std::min(latencies.size() - 1, latencies.size() * 95 / 100)] << " max "
+            << latencies.back() << " (target <= 100)\n";
+}
+}  // namespace
+
 int main(int argc, char** argv)
 {
   if (argc < 2)
@@ -66,17 +94,7 @@ int main(int argc, char** argv)
   preload = std::min(preload, vertices.size());
   count = std::min(count, vertices.size() - preload);
   const auto edgesOf = [&](std::size_t index)
-  {
-    // Edges travel with their larger end, as over LCM.
-    std::vector<AppearanceEdge> edges;
-    for (const AppearanceEdge& e : map.edges)
-    {
-      const auto larger = std::max(e.source, e.target);
-      if (larger == vertices[index].id)
-        edges.push_back({larger, std::min(e.source, e.target), e.weight});
-    }
-    return edges;
-  };
+  { return edgesArrivingWith(map, vertices[index].id); };
 
   const auto start = std::chrono::steady_clock::now();
   for (const auto& grid : dataset.grid_maps) live.setGridMap(grid);
@@ -98,16 +116,8 @@ int main(int argc, char** argv)
     latencies.push_back(
         1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - receipt).count());
   }
-  std::sort(latencies.begin(), latencies.end());
-  double mean = 0.0;
-  for (double l : latencies) mean += l / latencies.size();
   std::cout << "merger_bench: " << dataset.grid_maps.size() << " grid map(s), train + first "
             << preload << " vertices " << setup << " s\n";
-  if (latencies.empty()) return 0;
-  std::cout << "merger_bench: one new vertex on a " << preload << "-vertex graph, "
-            << latencies.size() << " samples: latency ms mean " << mean << " p50 "
-            << latencies[latencies.size() / 2] << " p95 "
-            << latencies[std::min(latencies.size() - 1, latencies.size() * 95 / 100)] << " max "
-            << latencies.back() << " (target <= 100)\n";
+  if (!latencies.empty()) printLatencies(latencies, preload);
   return 0;
 }
