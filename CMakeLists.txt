@@ -38,7 +38,9 @@ file(GLOB WMM_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
 add_library(wmm_core ${WMM_CORE_SOURCES})
 target_include_directories(wmm_core PUBLIC include ${EIGEN3_INCLUDE_DIR})
 target_include_directories(wmm_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(wmm_core PUBLIC ${OpenCV_LIBS})
+# Only the OpenCV modules the engine uses: imgcodecs alone would load ~120 more shared
+# libraries (GDAL, GDCM, ...) into every engine process, costing more than a merge.
+target_link_libraries(wmm_core PUBLIC opencv_core opencv_imgproc opencv_ml)
 set_target_properties(wmm_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The offline command behind scripts/wmm: the engine's commands here, each component's
@@ -47,15 +49,17 @@ add_library(wmm_engine_commands OBJECT src/tools/wmm_main.cpp src/tools/engine_o
   src/tools/cmd_merge.cpp src/tools/cmd_align.cpp src/tools/cmd_tune.cpp src/tools/cmd_bench.cpp
   src/tools/feature_alignment.cpp)
 target_link_libraries(wmm_engine_commands PUBLIC wmm_core)
+# The image-feature baseline of `wmm align --method features` (feature_alignment.cpp).
+set(WMM_ENGINE_COMMAND_LIBS wmm_core opencv_features2d opencv_calib3d)
 target_compile_definitions(wmm_engine_commands PRIVATE WMM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 add_executable(wmm $<TARGET_OBJECTS:wmm_engine_commands>)
-target_link_libraries(wmm wmm_core)
+target_link_libraries(wmm ${WMM_ENGINE_COMMAND_LIBS})
 target_compile_definitions(wmm PRIVATE WMM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 # The engine's commands alone (merge, eval, tune, tile, incremental), which scripts/wmm runs:
 # without the components' libraries (MRPT, ROS, rosbag, LCM) the process starts in
 # milliseconds instead of ~0.3 s.
 add_executable(wmm_engine $<TARGET_OBJECTS:wmm_engine_commands>)
-target_link_libraries(wmm_engine wmm_core)
+target_link_libraries(wmm_engine ${WMM_ENGINE_COMMAND_LIBS})
 
 # ---------------------------------------------------------------------------
 # Components around the engine; each owns one fragment under cmake/.
@@ -93,7 +97,7 @@ if(CATKIN_ENABLE_TESTING)
   file(GLOB WMM_CORE_TESTS CONFIGURE_DEPENDS test/core/*.cpp)
   catkin_add_gtest(wmm_core_test test/test_main.cpp ${WMM_CORE_TESTS}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(wmm_core_test wmm_core)
+  target_link_libraries(wmm_core_test ${WMM_ENGINE_COMMAND_LIBS})
   # The grid-image baseline of the alignment benchmark lives with the tools.
   target_sources(wmm_core_test PRIVATE src/tools/feature_alignment.cpp)
   target_compile_definitions(wmm_core_test PRIVATE

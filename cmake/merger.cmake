@@ -10,7 +10,7 @@ find_package(Threads REQUIRED)
 add_library(wmm_merger src/merger/journal.cpp src/merger/live_merger.cpp src/merger/map_output.cpp
   src/merger/fleet_alignment.cpp src/merger/grid_pose_estimator.cpp)
 target_include_directories(wmm_merger PUBLIC include)
-target_link_libraries(wmm_merger PUBLIC wmm_core Threads::Threads)
+target_link_libraries(wmm_merger PUBLIC wmm_core opencv_imgcodecs Threads::Threads)
 set_target_properties(wmm_merger PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(wmm_merger_ros src/merger/merger_ros.cpp src/merger/merger_conversions.cpp

@@ -12,7 +12,7 @@ set_target_properties(wmm_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # at compile time.
 add_library(wmm_sim_ros src/sim_ros/conversions.cpp src/sim_ros/team_bags.cpp)
 target_include_directories(wmm_sim_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
-target_link_libraries(wmm_sim_ros PUBLIC wmm_sim ${catkin_LIBRARIES})
+target_link_libraries(wmm_sim_ros PUBLIC wmm_sim opencv_imgcodecs ${catkin_LIBRARIES})
 add_dependencies(wmm_sim_ros ${PROJECT_NAME}_generate_messages_cpp)
 set_target_properties(wmm_sim_ros PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -32,7 +32,7 @@ if(CATKIN_ENABLE_TESTING)
     test/sim/test_sim_sensors.cpp test/sim/test_sim_true_grid.cpp
     test/sim/test_sim_relabel.cpp test/sim/test_sim_grid_team.cpp
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(wmm_sim_test wmm_sim)
+  target_link_libraries(wmm_sim_test wmm_sim opencv_imgcodecs opencv_features2d)
   target_compile_definitions(wmm_sim_test PRIVATE
     WMM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     WMM_TOOL_PATH="$<TARGET_FILE:wmm>")

@@ -1,10 +1,11 @@
 #include "wifi_map_merge/core/occupancy_grid.h"
 
+#include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <stdexcept>
 
@@ -75,6 +76,87 @@ Eigen::Vector3d yamlOrigin(const std::map<std::string, std::string>& keys, const
     throw std::runtime_error(path + ": key 'origin' needs [x, y, yaw], got '" + it->second + "'");
   return origin;
 }
+
+// PGM by hand: OpenCV's imgcodecs would bring GDAL, GDCM, OpenEXR and about 120 more shared
+// libraries into every process of the engine, whose start-up then costs more CPU than a
+// paper-sized merge; netpbm's library ends the process on a malformed file. PGM is a short
+// text header and the grey levels, and map_server's map_saver writes nothing else.
+
+/// The next header token of a PGM, skipping whitespace and '#' comments to the end of line.
+std::string pgmToken(std::istream& in, const std::string& path)
+{
+  std::string token;
+  for (int c = in.get(); c != EOF; c = in.get())
+  {
+    if (c == '#' && token.empty())
+    {
+      std::string comment;
+      std::getline(in, comment);
+      continue;
+    }
+    if (std::isspace(c))
+    {
+      if (token.empty()) continue;
+      return token;  // the one whitespace after the last header token is consumed here
+    }
+    token.push_back(static_cast<char>(c));
+  }
+  if (!token.empty()) return token;  // a plain PGM's last value may end the file
+  throw std::runtime_error(path + ": the PGM file ends early");
+}
+
+int pgmNumber(std::istream& in, const std::string& path, const char* what, int low, int high)
+{
+  const std::string token = pgmToken(in, path);
+  std::size_t used = 0;
+  int value = 0;
+  try
+  {
+    value = std::stoi(token, &used);
+  }
+  catch (const std::exception&)
+  {
+    used = 0;
+  }
+  if (used != token.size() || value < low || value > high)
+    throw std::runtime_error(path + ": PGM " + what + " '" + token + "' is not in " +
+                             std::to_string(low) + ".." + std::to_string(high));
+  return value;
+}
+
+/// A grey image (P5 binary or P2 plain, 8 or 16 bits), rows top first, scaled to 0..255.
+std::vector<std::uint8_t> readPgm(const std::string& path, int& width, int& height)
+{
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot read the image");
+  const std::string magic = pgmToken(in, path);
+  if (magic != "P5" && magic != "P2")
+    throw std::runtime_error(path + ": not a PGM image (starts with '" + magic.substr(0, 8) +
+                             "'); only PGM maps are read, as map_server's map_saver writes them");
+  width = pgmNumber(in, path, "width", 1, 1 << 16);
+  height = pgmNumber(in, path, "height", 1, 1 << 16);
+  const int maxval = pgmNumber(in, path, "maxval", 1, 65535);
+  std::vector<std::uint8_t> grey(static_cast<std::size_t>(width) * height);
+  const auto scaled = [&](int value)
+  {
+    if (value > maxval) throw std::runtime_error(path + ": a PGM value exceeds maxval");
+    return static_cast<std::uint8_t>(std::lround(255.0 * value / maxval));
+  };
+  for (std::uint8_t& pixel : grey)
+  {
+    int value = 0;
+    if (magic == "P2")
+      value = pgmNumber(in, path, "value", 0, maxval);  // throws at the end of the file
+    else
+    {
+      value = in.get();
+      if (maxval > 255) value = value * 256 + in.get();  // big-endian
+      if (!in) throw std::runtime_error(path + ": the PGM data end early");
+    }
+    pixel = scaled(value);
+  }
+  return grey;
+}
 }  // namespace
 
 std::uint8_t mapServerPixel(int value)
@@ -123,11 +205,11 @@ void writeMapServerFiles(const OccupancyGrid& grid, const std::string& directory
 {
   const std::string why = grid.check();
   if (!why.empty()) throw std::runtime_error("grid map '" + grid.name + "': " + why);
-  std::vector<std::uint8_t> image = mapServerImage(grid), pgm;
-  if (!cv::imencode(".pgm", cv::Mat(grid.height, grid.width, CV_8UC1, image.data()), pgm,
-                    {cv::IMWRITE_PXM_BINARY, 1}))
-    throw std::runtime_error(directory + "/" + stem + ".pgm: cannot encode");
-  writeAtomically(directory + "/" + stem + ".pgm", std::string(pgm.begin(), pgm.end()));
+  const std::vector<std::uint8_t> image = mapServerImage(grid);
+  const std::string header =
+      "P5\n" + std::to_string(grid.width) + " " + std::to_string(grid.height) + "\n255\n";
+  writeAtomically(directory + "/" + stem + ".pgm",
+                  header + std::string(image.begin(), image.end()));
   std::ostringstream yaml;
   yaml.precision(10);
   yaml << "image: " << stem << ".pgm\nresolution: " << grid.resolution << "\norigin: ["
@@ -145,9 +227,8 @@ OccupancyGrid readMapServerFiles(const std::string& yaml_path, const std::string
     throw std::runtime_error(yaml_path + ": key 'image' is missing");
   fs::path image_path = image_key->second;
   if (image_path.is_relative()) image_path = fs::path(yaml_path).parent_path() / image_path;
-  const cv::Mat image = cv::imread(image_path.string(), cv::IMREAD_GRAYSCALE);
-  if (image.empty()) throw std::runtime_error(image_path.string() + ": cannot read the image");
   OccupancyGrid grid;
+  const std::vector<std::uint8_t> image = readPgm(image_path.string(), grid.width, grid.height);
   grid.name = name;
   grid.resolution = yamlNumber(keys, "resolution", yaml_path, 0.0, true);
   const Eigen::Vector3d origin = yamlOrigin(keys, yaml_path);
@@ -156,13 +237,12 @@ OccupancyGrid readMapServerFiles(const std::string& yaml_path, const std::string
   const bool negate = yamlNumber(keys, "negate", yaml_path, 0.0, false) != 0.0;
   const double occupied = yamlNumber(keys, "occupied_thresh", yaml_path, kOccupiedThresh, false);
   const double free = yamlNumber(keys, "free_thresh", yaml_path, kFreeThresh, false);
-  grid.width = image.cols;
-  grid.height = image.rows;
   grid.cells.resize(static_cast<std::size_t>(grid.width) * grid.height);
   for (int row = 0; row < grid.height; ++row)
     for (int col = 0; col < grid.width; ++col)
     {
-      const double pixel = image.at<std::uint8_t>(grid.height - 1 - row, col);
+      const double pixel =
+          image[static_cast<std::size_t>(grid.height - 1 - row) * grid.width + col];
       const double p = negate ? pixel / 255.0 : (255.0 - pixel) / 255.0;
       grid.cells[static_cast<std::size_t>(row) * grid.width + col] =
           p > occupied ? 100 : (p < free ? 0 : -1);

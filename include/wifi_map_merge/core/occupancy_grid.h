@@ -46,7 +46,7 @@ std::vector<std::uint8_t> mapServerImage(const OccupancyGrid& grid);
 void writeMapServerFiles(const OccupancyGrid& grid, const std::string& directory,
                          const std::string& stem = "map");
 
-/// Reads a map_server map.yaml and the image it names (PGM or PNG, `negate`, the two
+/// Reads a map_server map.yaml and the image it names (PGM, binary or plain, 8 or 16 bits; `negate`, the two
 /// thresholds; trinary: occupied 100, free 0, unknown -1). Throws std::runtime_error naming
 /// the file and the key or value that is wrong.
 OccupancyGrid readMapServerFiles(const std::string& yaml_path, const std::string& name = "");
