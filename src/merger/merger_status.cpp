@@ -51,6 +51,7 @@ diagnostic_msgs::DiagnosticStatus mergerStatus(const MergerStatusInputs& in)
       entry("latency samples", latencies.size()),
       entry("latency mean ms", ms(mean)),
       entry("latency p50 ms", ms(latencies.empty() ? 0.0 : latencies[latencies.size() / 2])),
+      entry("latency p95 ms", ms(latencies.empty() ? 0.0 : latencies[latencies.size() * 95 / 100])),
       entry("latency max ms", ms(latencies.empty() ? 0.0 : latencies.back())),
       entry("lcm streams", in.streams.size()),
       entry("lcm delivered", lcm.delivered),

@@ -49,6 +49,7 @@ TEST(MergerStatusTest, ShowsReplayedHeldAndRejectedCountsApart)
   EXPECT_EQ(v.at("ros input errors"), "0");
   EXPECT_EQ(v.at("latency samples"), "3");
   EXPECT_EQ(std::stod(v.at("latency p50 ms")), 2.0);
+  EXPECT_EQ(std::stod(v.at("latency p95 ms")), 3.0);  // of 3 samples: the largest
   EXPECT_EQ(status.level, diagnostic_msgs::DiagnosticStatus::OK);
 }
 
