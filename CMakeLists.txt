@@ -19,6 +19,7 @@ set(WMM_CATKIN_COMPONENTS
 find_package(catkin REQUIRED COMPONENTS ${WMM_CATKIN_COMPONENTS} message_generation)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs ml features2d flann calib3d)
 find_package(Eigen3 REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)  # Debian libcli11-dev, header-only
 
 # python/: wifi_scanner, wmm_lcm, wmm_maps (setup.py), before the messages' Python module.
 catkin_python_setup()
@@ -41,21 +42,26 @@ target_include_directories(wmm_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(wmm_core PUBLIC ${OpenCV_LIBS})
 set_target_properties(wmm_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# The command line of the offline tool (tools/command.h over CLI11, which only
+# command_line.cpp includes) and the engine's options on it.
+add_library(wmm_cli STATIC src/tools/command_line.cpp src/tools/engine_options.cpp)
+target_link_libraries(wmm_cli PUBLIC wmm_core PRIVATE CLI11::CLI11)
+set_target_properties(wmm_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 # The offline command behind scripts/wmm: the engine's commands here, each component's
 # commands (src/tools/cmd_*.cpp, listed below) only when that component is built.
-add_library(wmm_engine_commands OBJECT src/tools/wmm_main.cpp src/tools/engine_options.cpp
+add_library(wmm_engine_commands OBJECT src/tools/wmm_main.cpp src/tools/cmd_options.cpp
   src/tools/cmd_merge.cpp src/tools/cmd_align.cpp src/tools/cmd_tune.cpp src/tools/cmd_bench.cpp
   src/tools/feature_alignment.cpp)
-target_link_libraries(wmm_engine_commands PUBLIC wmm_core)
-target_compile_definitions(wmm_engine_commands PRIVATE WMM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(wmm_engine_commands PUBLIC wmm_cli)
 add_executable(wmm $<TARGET_OBJECTS:wmm_engine_commands>)
-target_link_libraries(wmm wmm_core)
+target_link_libraries(wmm wmm_cli)
 target_compile_definitions(wmm PRIVATE WMM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 # The engine's commands alone (merge, eval, tune, tile, incremental), which scripts/wmm runs:
 # without the components' libraries (MRPT, ROS, rosbag, LCM) the process starts in
 # milliseconds instead of ~0.3 s.
 add_executable(wmm_engine $<TARGET_OBJECTS:wmm_engine_commands>)
-target_link_libraries(wmm_engine wmm_core)
+target_link_libraries(wmm_engine wmm_cli)
 
 # ---------------------------------------------------------------------------
 # Components around the engine; each owns one fragment under cmake/.
@@ -100,6 +106,11 @@ if(CATKIN_ENABLE_TESTING)
     WMM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     WMM_TOOL_PATH="$<TARGET_FILE:wmm>")
   add_dependencies(wmm_core_test wmm)
+  # The command line (CLI11 behind tools/command.h) and the engine options' one schema.
+  catkin_add_gtest(wmm_tools_test test/test_main.cpp test/tools/test_command_line.cpp
+    test/tools/test_engine_option_schema.cpp WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(wmm_tools_test wmm_cli)
+  target_compile_definitions(wmm_tools_test PRIVATE WMM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   # End to end on the world generator's worlds, when the simulated team is built.
   if(TARGET wmm_sim)
     target_sources(wmm_core_test PRIVATE test/core/end_to_end/test_generated_world.cpp)

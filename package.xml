@@ -34,6 +34,7 @@
   <depend>rosbag</depend>
   <depend>cv_bridge</depend>
   <depend>eigen</depend>
+  <build_depend>cli11</build_depend>
   <depend>mrpt2</depend>
   <depend>lcm</depend>
   <depend>libssl-dev</depend>

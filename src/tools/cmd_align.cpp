@@ -18,60 +18,67 @@ GridRefinementFactory& gridRefinementFactory()
   return factory;
 }
 
-GridAlignmentOptions alignmentOptionsFrom(const OptionParser& options)
+AlignmentArguments::AlignmentArguments(CommandLine& cli)
+    : neighbours_(options_.neighbours),
+      iterations_(options_.ransac_iterations),
+      min_inliers_(static_cast<long>(options_.min_inliers)),
+      seed_(static_cast<long>(options_.seed))
 {
-  GridAlignmentOptions o;
-  o.neighbours = static_cast<int>(options.getInt("align-neighbours", o.neighbours));
-  o.inlier_distance = options.getDouble("align-inlier", o.inlier_distance);
-  o.inlier_scale = options.getDouble("align-inlier-scale", o.inlier_scale);
-  o.fit_scale = options.getDouble("align-fit-scale", o.fit_scale);
-  if (!(o.fit_scale > 0.0)) throw std::invalid_argument("option --align-fit-scale must be > 0");
-  o.min_sample_span = options.getDouble("align-min-span", o.min_sample_span);
-  o.min_inliers = static_cast<std::size_t>(
-      options.getInt("align-min-inliers", static_cast<long>(o.min_inliers)));
-  o.min_confidence = options.getDouble("align-min-confidence", o.min_confidence);
-  o.engine_correspondences = !options.has("align-signal-matches");
-  o.same_place_radius = options.getDouble("align-same-radius", o.same_place_radius);
-  o.same_place_quantile = options.getDouble("align-same-quantile", o.same_place_quantile);
-  o.ransac_iterations = static_cast<int>(options.getInt("align-iterations", o.ransac_iterations));
-  o.seed = static_cast<std::uint64_t>(options.getInt("seed", static_cast<long>(o.seed)));
-  if (o.neighbours < 1) throw std::invalid_argument("option --align-neighbours must be >= 1");
+  GridAlignmentOptions& o = options_;
+  cli.option("--root", root_, "the map the others are put in (default: the best connected)");
+  cli.flag("--no-grid-refine", no_grid_refine_, "keep the WiFi estimate (no ICP on the grids)");
+  cli.option("--align-neighbours", neighbours_, "signal-space nearest scans per scan (>= 1)");
+  cli.option("--align-inlier", o.inlier_distance, "metres: inlier distance; 0: from the data");
+  cli.option("--align-inlier-scale", o.inlier_scale, "inlier distance from the data, scale (> 0)");
+  cli.option("--align-fit-scale", o.fit_scale, "Cauchy loss scale, share of the inlier distance");
+  cli.option("--align-min-span", o.min_sample_span, "metres between a sample's two scans (>= 0)");
+  cli.option("--align-min-inliers", min_inliers_, "fewer: no common ground (>= 3)");
+  cli.option("--align-min-confidence", o.min_confidence, "least confidence to align, in [0, 1]");
+  cli.flag("--align-signal-matches", signal_matches_,
+           "plain signal matches instead of the engine's correspondences");
+  cli.option("--align-same-radius", o.same_place_radius, "metres: one place (> 0)");
+  cli.option("--align-same-quantile", o.same_place_quantile, "quantile, in (0, 1]");
+  cli.option("--align-iterations", iterations_, "RANSAC iterations (>= 1)");
+  if (!cli.declared("--seed")) cli.option("--seed", seed_, "seed of the RANSAC");
+}
+
+GridAlignmentOptions AlignmentArguments::options() const
+{
+  GridAlignmentOptions o = options_;
+  if (neighbours_ < 1) throw std::invalid_argument("option --align-neighbours must be >= 1");
   if (!(o.inlier_distance >= 0.0))
     throw std::invalid_argument("option --align-inlier must be >= 0");
   if (!(o.inlier_scale > 0.0))
     throw std::invalid_argument("option --align-inlier-scale must be > 0");
+  if (!(o.fit_scale > 0.0)) throw std::invalid_argument("option --align-fit-scale must be > 0");
   if (!(o.min_sample_span >= 0.0)) throw std::invalid_argument("option --align-min-span must be >= 0");
-  if (o.min_inliers < 3) throw std::invalid_argument("option --align-min-inliers must be >= 3");
-  if (o.min_confidence < 0.0 || o.min_confidence > 1.0)
+  if (min_inliers_ < 3) throw std::invalid_argument("option --align-min-inliers must be >= 3");
+  if (!(o.min_confidence >= 0.0 && o.min_confidence <= 1.0))
     throw std::invalid_argument("option --align-min-confidence must be in [0, 1]");
   if (!(o.same_place_radius > 0.0))
     throw std::invalid_argument("option --align-same-radius must be > 0");
   if (!(o.same_place_quantile > 0.0) || o.same_place_quantile > 1.0)
     throw std::invalid_argument("option --align-same-quantile must be in (0, 1]");
-  if (o.ransac_iterations < 1)
-    throw std::invalid_argument("option --align-iterations must be >= 1");
+  if (iterations_ < 1) throw std::invalid_argument("option --align-iterations must be >= 1");
+  if (seed_ < 0) throw std::invalid_argument("option --seed must not be negative");
+  o.neighbours = static_cast<int>(neighbours_);
+  o.ransac_iterations = static_cast<int>(iterations_);
+  o.min_inliers = static_cast<std::size_t>(min_inliers_);
+  o.engine_correspondences = !signal_matches_;
+  o.seed = static_cast<std::uint64_t>(seed_);
   return o;
-}
-
-std::string alignmentOptionsUsage()
-{
-  return "[--root NAME] [--no-grid-refine] [--align-neighbours N] [--align-inlier M] "
-         "[--align-inlier-scale F] "
-         "[--align-min-span M] "
-         "[--align-min-inliers N] [--align-min-confidence C] [--align-same-radius M] "
-         "[--align-same-quantile Q] [--align-signal-matches] [--align-iterations N] [--seed N]";
 }
 
 std::vector<MapTransform> alignDatasetGrids(const std::vector<GridWifiMap>& maps,
                                             const std::string& dataset_directory,
-                                            const OptionParser& options,
+                                            const AlignmentArguments& arguments,
                                             std::vector<PairAlignment>* pairs)
 {
-  const GridAlignmentOptions alignment = alignmentOptionsFrom(options);
+  const GridAlignmentOptions alignment = arguments.options();
   GridRefinement refine;
-  if (!options.has("no-grid-refine") && gridRefinementFactory())
+  if (arguments.refineOnGrids() && gridRefinementFactory())
     refine = gridRefinementFactory()(dataset_directory);
-  return alignGridMaps(maps, alignment, options.get("root", ""), refine, pairs);
+  return alignGridMaps(maps, alignment, arguments.root(), refine, pairs);
 }
 
 namespace
@@ -120,17 +127,20 @@ std::vector<MapTransform> alignByFeatures(const std::vector<GridWifiMap>& maps,
 
 int runAlign(const CommandArgs& args)
 {
-  const OptionParser options(args);
-  if (options.positional().size() != 1 || !options.has("out"))
-  {
-    std::cerr << "usage: wmm align DATASET_DIR --out transforms.csv [--method wifi|features] "
-              << alignmentOptionsUsage() << "\n";
-    return 2;
-  }
+  CommandLine cli("align", "The grid maps of a dataset in one frame, through their WiFi.");
+  std::string dataset, out, method = "wifi";
+  cli.positional("DATASET_DIR", dataset, "the dataset (docs/formats.md)");
+  cli.option("--out", out, "transforms.csv to write", true);
+  cli.option("--method", method,
+             "wifi (the engine's signal correspondences) or features (the grids' images alone)");
+  const AlignmentArguments alignment(cli);
+  if (!cli.parse(args)) return 0;
+  if (method != "wifi" && method != "features")
+    throw std::invalid_argument("option --method must be wifi or features, got '" + method + "'");
   std::vector<GridWifiMap> maps;
   try
   {
-    maps = readGridMaps(options.positional()[0]);
+    maps = readGridMaps(dataset);
   }
   catch (const InputError& error)
   {
@@ -139,18 +149,15 @@ int runAlign(const CommandArgs& args)
   }
   if (maps.size() < 2)
   {
-    std::cerr << "wmm align: " << options.positional()[0] << " has " << maps.size()
+    std::cerr << "wmm align: " << dataset << " has " << maps.size()
               << " grid map(s); aligning needs at least two\n";
     return 1;
   }
-  const std::string method = options.get("method", "wifi");
-  if (method != "wifi" && method != "features")
-    throw std::invalid_argument("option --method must be wifi or features, got '" + method + "'");
   std::vector<PairAlignment> pairs;
   const std::vector<MapTransform> transforms =
-      method == "features" ? alignByFeatures(maps, options.positional()[0], options.get("root", ""))
-                           : alignDatasetGrids(maps, options.positional()[0], options, &pairs);
-  writeTransformsCsv(transforms, options.get("out", ""));
+      method == "features" ? alignByFeatures(maps, dataset, alignment.root())
+                           : alignDatasetGrids(maps, dataset, alignment, &pairs);
+  writeTransformsCsv(transforms, out);
   printTransforms(transforms, pairs);
   return 0;
 }

@@ -15,15 +15,6 @@ namespace
 namespace app = wifi_map_merge::appearance;
 namespace fs = std::filesystem;
 
-const char* const kUsage =
-    "usage: wmm appearance --images DIR --wifi WIFI.csv --out appearance_<name>/\n"
-    "         [--threshold N] [--candidates K] [--max-candidates M] [--recent N]\n"
-    "         [--max-gap SECONDS]\n"
-    "         [--max-features N] [--model fundamental|homography]\n"
-    "         [--selection vocabulary|brute_force] [--image-format png|jpg|none]\n"
-    "  DIR holds <stamp>.png|jpg images, or any names listed in DIR/stamps.csv (file,stamp).\n"
-    "  WIFI.csv has the columns stamp,bssid,rssi (one row per access point heard).\n";
-
 /// The map's name from `appearance_<name>`, as the file contract spells the folder.
 std::string mapNameOf(const std::string& out)
 {
@@ -40,19 +31,34 @@ std::string mapNameOf(const std::string& out)
   return folder.substr(prefix.size());
 }
 
-app::AppearanceParameters parametersFrom(const wifi_map_merge::tools::OptionParser& options)
+/// The graph builder's options; `model` and `selection` are read by name after parsing.
+struct AppearanceArguments
 {
   app::AppearanceParameters p;
-  p.similarity_threshold = static_cast<int>(options.getInt("threshold", p.similarity_threshold));
-  p.candidates = static_cast<int>(options.getInt("candidates", p.candidates));
-  p.max_candidates = static_cast<int>(options.getInt("max-candidates", p.max_candidates));
-  p.recent_candidates = static_cast<int>(options.getInt("recent", p.recent_candidates));
-  p.max_wifi_gap = options.getDouble("max-gap", p.max_wifi_gap);
-  p.features.max_features =
-      static_cast<int>(options.getInt("max-features", p.features.max_features));
-  p.features.model = app::parseGeometricModel(options.get("model", "fundamental"), "--model");
-  p.selection = app::parseCandidateSelection(options.get("selection", "vocabulary"), "--selection");
-  p.image_format = options.get("image-format", "png");
+  std::string model = "fundamental", selection = "vocabulary";
+
+  explicit AppearanceArguments(wifi_map_merge::tools::CommandLine& cli)
+  {
+    p.image_format = "png";
+    cli.option("--threshold", p.similarity_threshold, "shared features for an edge (>= 1)");
+    cli.option("--candidates", p.candidates, "top-K of the inverted index verified per image");
+    cli.option("--max-candidates", p.max_candidates, "at most this many while candidates match");
+    cli.option("--recent", p.recent_candidates, "last images always verified");
+    cli.option("--max-gap", p.max_wifi_gap, "seconds between an image and its WiFi scan");
+    cli.option("--max-features", p.features.max_features, "SIFT features per image");
+    cli.option("--model", model, "fundamental or homography: the geometric check");
+    cli.option("--selection", selection, "vocabulary or brute_force: the candidates");
+    cli.option("--image-format", p.image_format, "png, jpg or none: the images kept");
+  }
+
+  app::AppearanceParameters parameters() const;
+};
+
+app::AppearanceParameters AppearanceArguments::parameters() const
+{
+  app::AppearanceParameters p = this->p;
+  p.features.model = app::parseGeometricModel(model, "--model");
+  p.selection = app::parseCandidateSelection(selection, "--selection");
   try
   {
     app::validate(p, "--");
@@ -79,31 +85,27 @@ app::AppearanceParameters parametersFrom(const wifi_map_merge::tools::OptionPars
 
 int runAppearance(const wifi_map_merge::tools::CommandArgs& args)
 {
-  const wifi_map_merge::tools::OptionParser options(args);
-  if (options.has("help"))
-  {
-    std::cout << kUsage;
-    return 0;
-  }
-  if (options.has("bag"))
-  {
-    std::cerr << "wmm appearance: --bag is not supported yet; extract the images and the WiFi "
-                 "log to files first\n";
-    return 2;
-  }
-  for (const char* required : {"images", "wifi", "out"})
-    if (options.get(required, "").empty())
-    {
-      std::cerr << "wmm appearance: missing --" << required << "\n" << kUsage;
-      return 2;
-    }
-  const std::string out = options.get("out", "");
+  wifi_map_merge::tools::CommandLine cli(
+      "appearance",
+      "A camera robot's appearance_<name>/ folder (vertices.csv, edges.csv, "
+      "images/) from stamped images and a WiFi log, offline.");
+  std::string images_directory, wifi, out, bag;
+  cli.option("--images", images_directory,
+             "<stamp>.png|jpg images, or any names listed in DIR/stamps.csv (file,stamp)", true);
+  cli.option("--wifi", wifi, "WIFI.csv: stamp,bssid,rssi (one row per access point heard)", true);
+  cli.option("--out", out, "the folder appearance_<name>/ to write", true);
+  cli.option("--bag", bag, "a rosbag (not supported yet)");
+  const AppearanceArguments parameters(cli);
+  if (!cli.parse(args)) return 0;
+  if (!bag.empty())
+    throw wifi_map_merge::tools::UsageError(
+        "--bag is not supported yet; extract the images and the WiFi log to files first");
   const std::string name = mapNameOf(out);
-  app::AppearanceGraphBuilder builder(parametersFrom(options));
+  app::AppearanceGraphBuilder builder(parameters.parameters());
 
   // Everything is read and built before anything is written: a bad input leaves no folder.
-  const auto images = app::listStampedImages(options.get("images", ""));
-  const auto scans = app::readWifiScanCsv(options.get("wifi", ""));
+  const auto images = app::listStampedImages(images_directory);
+  const auto scans = app::readWifiScanCsv(wifi);
   app::buildFromFiles(images, scans, builder);
   const wifi_map_merge::AppearanceMap map = builder.map(name);
   app::saveAppearanceFolder(builder, map, out);

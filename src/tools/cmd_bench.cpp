@@ -32,14 +32,17 @@ std::vector<WifiReading> renamed(std::vector<WifiReading> readings, long copy)
 
 int runTile(const CommandArgs& args)
 {
-  const OptionParser options(args);
-  const long times = options.getInt("times", 0);
-  if (options.positional().size() != 1 || !options.has("out") || times < 1)
-  {
-    std::cerr << "usage: wmm tile DATASET_DIR --times N --out DIR\n";
-    return 2;
-  }
-  const Dataset source = readDataset(options.positional()[0]);
+  CommandLine cli("tile",
+                  "Benchmark: a building N times the size, copies of the dataset side "
+                  "by side, 200 m apart, each with its own access points and vertex ids.");
+  std::string dataset, out;
+  long times = 0;
+  cli.positional("DATASET_DIR", dataset, "the dataset to copy");
+  cli.option("--times", times, "copies (>= 1)");
+  cli.option("--out", out, "the dataset to write", true);
+  if (!cli.parse(args)) return 0;
+  if (times < 1) throw UsageError("--times needs a count >= 1");
+  const Dataset source = readDataset(dataset);
   Dataset tiled;
   VertexId id_stride = 1;
   for (const AppearanceMap& map : source.appearance_maps)
@@ -77,7 +80,7 @@ int runTile(const CommandArgs& args)
     }
     tiled.appearance_maps.push_back(big);
   }
-  writeDataset(tiled, options.get("out", ""));
+  writeDataset(tiled, out);
   return 0;
 }
 
@@ -88,20 +91,23 @@ double millisecondsSince(std::chrono::steady_clock::time_point start)
 
 int runIncremental(const CommandArgs& args)
 {
-  const OptionParser options(args);
-  const long add = options.getInt("add", 20);
-  if (options.positional().size() != 1 || add < 1)
-  {
-    std::cerr << "usage: wmm incremental DATASET_DIR [--add N] " << engineOptionsUsage() << "\n";
-    return 2;
-  }
-  const Dataset dataset = readDataset(options.positional()[0]);
+  CommandLine cli("incremental",
+                  "Benchmark: merges all but the last N vertices of the first "
+                  "appearance map, then adds them one at a time, timing each.");
+  std::string directory;
+  long add = 20;
+  cli.positional("DATASET_DIR", directory, "the dataset");
+  cli.option("--add", add, "vertices added one at a time (>= 1)");
+  const EngineArguments engine(cli);
+  if (!cli.parse(args)) return 0;
+  if (add < 1) throw UsageError("--add needs a count >= 1");
+  const Dataset dataset = readDataset(directory);
   if (dataset.appearance_maps.empty() || dataset.appearance_maps[0].vertices.size() <= static_cast<std::size_t>(add))
   {
     std::cerr << "wmm incremental: the first appearance map needs more than " << add << " vertices\n";
     return 1;
   }
-  Merger merger(engineOptionsFrom(options));
+  Merger merger(engine.options());
   for (const GridWifiMap& map : dataset.grid_maps) merger.setGridMap(map);
   const AppearanceMap& map = dataset.appearance_maps[0];
   const std::size_t first = map.vertices.size() - static_cast<std::size_t>(add);

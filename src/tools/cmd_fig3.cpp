@@ -52,16 +52,19 @@ std::vector<GridScan> drawScans(const std::vector<Location>& locations, int n, s
 
 int runFig3(const CommandArgs& args)
 {
-  const OptionParser options(args);
-  const std::string data = options.get("data", WMM_SOURCE_DIR "/../shared/data/torres-sospedra-collection");
-  const std::string name = options.get("set", "LIB1");
-  const int max_n = options.getInt("max-n", 20);
-  const int repetitions = options.getInt("repetitions", 50);
-  if (max_n < 1 || repetitions < 1)
-  {
-    std::cerr << "usage: wmm fig3 [--data DIR] [--set LIB1] [--max-n 20] [--repetitions 50] [--out table.csv]\n";
-    return 2;
-  }
+  CommandLine cli("fig3",
+                  "The paper's Fig. 3 on real fingerprints: overlap accuracy of the "
+                  "five one-class classifiers against observations per location.");
+  std::string data = WMM_SOURCE_DIR "/../shared/data/torres-sospedra-collection";
+  std::string name = "LIB1", out;
+  int max_n = 20, repetitions = 50;
+  cli.option("--data", data, "the folder of the fingerprint databases");
+  cli.option("--set", name, "the database (NAME_train.csv.gz, NAME_test.csv.gz)");
+  cli.option("--max-n", max_n, "most observations per location (>= 1)");
+  cli.option("--repetitions", repetitions, "randomised repetitions (>= 1)");
+  cli.option("--out", out, "table.csv to write (default: stdout)");
+  if (!cli.parse(args)) return 0;
+  if (max_n < 1 || repetitions < 1) throw UsageError("--max-n and --repetitions need counts >= 1");
   std::vector<sim::FingerprintRecord> records = sim::readFingerprintCsvGz(data + "/" + name + "_train.csv.gz");
   const auto test = sim::readFingerprintCsvGz(data + "/" + name + "_test.csv.gz");
   records.insert(records.end(), test.begin(), test.end());
@@ -77,8 +80,8 @@ int runFig3(const CommandArgs& args)
   FeatureOptions features;
   features.representation = Representation::kDbm;  // the paper's features
   std::ofstream table_file;
-  if (options.has("out")) table_file.open(options.get("out", ""));
-  std::ostream& table = options.has("out") ? table_file : std::cout;
+  if (!out.empty()) table_file.open(out);
+  std::ostream& table = !out.empty() ? table_file : std::cout;
   table << "observations,classifier,mean_accuracy,std_accuracy\n";
   for (int n = 1; n <= max_n; ++n)
     for (const std::string& classifier_name : oneClassClassifierNames())

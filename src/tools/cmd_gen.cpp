@@ -2,8 +2,8 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "team_cli.h"
 #include "wifi_map_merge/sim/team.h"
-#include "wifi_map_merge/sim/team_cli.h"
 #include "wifi_map_merge/sim/true_grid.h"
 #include "wifi_map_merge/sim/world.h"
 #include "wifi_map_merge/tools/command.h"
@@ -12,37 +12,28 @@ namespace
 {
 namespace sim = wifi_map_merge::sim;
 
-const char* const kUsage =
-    "usage: wmm gen --out DIR [team options]\n"
-    "       wmm gen --write-maps DIR   (writes <world>.pgm/.yaml/_walls.csv of every world)\n"
-    "team options:\n";
-
 int runGen(const wifi_map_merge::tools::CommandArgs& args)
 {
-  const wifi_map_merge::tools::OptionParser options(args);
-  if (options.has("help"))
+  wifi_map_merge::tools::CommandLine cli(
+      "gen",
+      "A simulated team's dataset (docs/sim.md), or with --write-maps the built-in floor "
+      "plans (<world>.pgm/.yaml/_walls.csv of every world).");
+  std::string out, maps_directory;
+  cli.option("--out", out, "the dataset to write");
+  cli.option("--write-maps", maps_directory, "write the floor plans of every world here instead");
+  const wifi_map_merge::tools::TeamArguments team_arguments(cli);
+  if (!cli.parse(args)) return 0;
+  if (!maps_directory.empty())
   {
-    std::cout << kUsage << sim::kTeamOptionsUsage;
-    return 0;
-  }
-  if (options.has("write-maps"))
-  {
-    const std::string directory = options.get("write-maps", "");
-    if (directory.empty()) throw std::invalid_argument("option --write-maps needs a directory");
     for (const std::string& name : sim::worldNames())
-      sim::writeMapFiles(sim::makeWorld(name), directory);
+      sim::writeMapFiles(sim::makeWorld(name), maps_directory);
     std::cout << "wrote the floor plans of " << sim::worldNames().size() << " worlds to "
-              << directory << "\n";
+              << maps_directory << "\n";
     return 0;
   }
-  if (!options.has("out") || !options.positional().empty())
-  {
-    std::cerr << kUsage << sim::kTeamOptionsUsage;
-    return 2;
-  }
-  const sim::TeamOptions team = sim::teamOptionsFrom(options);
+  if (out.empty()) throw wifi_map_merge::tools::UsageError("--out (or --write-maps) is required");
+  const sim::TeamOptions team = team_arguments.options();
   const sim::SimulatedTeam simulated = sim::simulateTeam(team);
-  const std::string out = options.get("out", "");
   sim::writeSimulatedDataset(simulated.data, out);
   // The true grids are of the whole runs; a cut log has none to match it.
   if (team.grid_coverage >= 1.0) sim::writeTrueGridMaps(simulated, out);

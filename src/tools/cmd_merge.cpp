@@ -21,7 +21,6 @@ namespace
 /// Each vertex's overlap evidence per grid map (the parts of the calibrated score).
 void writeEvidenceCsv(const std::vector<EvidenceRow>& rows, const std::string& path)
 {
-  if (path.empty()) throw std::invalid_argument("option --evidence needs a file");
   std::ofstream out(path, std::ios::trunc);
   out << "appearance,id,map,distance,excess,deficit,dispersion,known_share,margin,offset_db,label,"
          "gap\n";
@@ -35,20 +34,28 @@ void writeEvidenceCsv(const std::vector<EvidenceRow>& rows, const std::string& p
 
 int runMerge(const CommandArgs& args)
 {
-  const OptionParser options(args);
-  if (options.positional().size() != 1 || !options.has("out"))
-  {
-    std::cerr << "usage: wmm merge DATASET_DIR --out merged.csv " << engineOptionsUsage()
-              << " [--times] [--evidence FILE] [--transforms FILE " << alignmentOptionsUsage()
-              << "]\n";
-    return 2;
-  }
+  CommandLine cli("merge",
+                  "The whole engine on a dataset: grid maps + appearance maps -> "
+                  "merged.csv (docs/formats.md). Engine options: docs/merger.md.");
+  std::string dataset, out, evidence, transforms;
+  bool times = false;
+  cli.positional("DATASET_DIR", dataset, "the dataset (docs/formats.md)");
+  cli.option("--out", out, "merged.csv to write", true);
+  cli.flag("--times", times, "print the time of each stage");
+  cli.option("--evidence", evidence, "also write each vertex's overlap evidence per grid map");
+  cli.option("--transforms", transforms,
+             "also align the grid maps (options --align-*, --root, --no-grid-refine) and write "
+             "transforms.csv");
+  const EngineArguments engine_arguments(cli);
+  AlignmentArguments alignment(cli);
+  if (!cli.parse(args)) return 0;
   const auto start = std::chrono::steady_clock::now();
-  const EngineOptions engine = engineOptionsFrom(options);
-  Dataset dataset;
+  const EngineOptions engine = engine_arguments.options();
+  if (cli.given("--seed")) alignment.useSeed(engine.forest.seed);
+  Dataset loaded;
   try
   {
-    dataset = readDataset(options.positional()[0]);
+    loaded = readDataset(dataset);
   }
   catch (const InputError& error)
   {
@@ -57,18 +64,13 @@ int runMerge(const CommandArgs& args)
   }
   const auto read = std::chrono::steady_clock::now();
   Merger merger(engine);
-  for (const GridWifiMap& map : dataset.grid_maps) merger.setGridMap(map);
-  for (const AppearanceMap& map : dataset.appearance_maps) merger.addAppearanceMap(map);
+  for (const GridWifiMap& map : loaded.grid_maps) merger.setGridMap(map);
+  for (const AppearanceMap& map : loaded.appearance_maps) merger.addAppearanceMap(map);
   merger.merge();
-  writeMergedCsv(merger.placements(), options.get("out", ""), dataset.appearance_maps.size() > 1);
-  if (options.has("evidence")) writeEvidenceCsv(merger.evidenceRows(), options.get("evidence", ""));
-  if (options.has("transforms"))
-  {
-    if (options.get("transforms", "").empty())
-      throw std::invalid_argument("option --transforms needs a file");
-    writeTransformsCsv(alignDatasetGrids(dataset.grid_maps, options.positional()[0], options),
-                       options.get("transforms", ""));
-  }
+  writeMergedCsv(merger.placements(), out, loaded.appearance_maps.size() > 1);
+  if (cli.given("--evidence")) writeEvidenceCsv(merger.evidenceRows(), evidence);
+  if (cli.given("--transforms"))
+    writeTransformsCsv(alignDatasetGrids(loaded.grid_maps, dataset, alignment), transforms);
 
   for (const OverlapSummary& s : merger.overlapSummaries())
   {
@@ -86,7 +88,7 @@ int runMerge(const CommandArgs& args)
     for (const auto& [grid, count] : s.vertices_in)
       if (count == 0) std::cerr << "  note: appearance map '" << s.appearance_map << "' does not overlap grid map '" << grid << "'\n";
   }
-  if (options.has("times"))
+  if (times)
   {
     const StageTimes& t = merger.stageTimes();
     const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -99,18 +101,18 @@ int runMerge(const CommandArgs& args)
   return 0;
 }
 
-/// Each transform against truth/frames.csv: printed, and written with --transforms-csv OUT.
-int evaluateTransformsFile(const OptionParser& options)
+/// Each transform against truth/frames.csv: printed, and written to `errors_csv` if not empty.
+int evaluateTransformsFile(const std::string& dataset, const std::string& transforms,
+                           const std::string& errors_csv)
 {
-  const std::string dataset = options.positional()[0];
   const auto frames = readTrueFrames(dataset);
   if (frames.empty())
   {
     std::cerr << "wmm eval: " << dataset << "/truth has no frames.csv\n";
     return 1;
   }
-  const auto rows = evaluateTransforms(readTransformsCsv(options.get("transforms", "")), frames,
-                                       readGridMaps(dataset));
+  const auto rows =
+      evaluateTransforms(readTransformsCsv(transforms), frames, readGridMaps(dataset));
   for (const TransformError& r : rows)
   {
     std::cout << "transform " << r.map << " in " << (r.parent.empty() ? "-" : r.parent) << ": ";
@@ -120,38 +122,39 @@ int evaluateTransformsFile(const OptionParser& options)
     else
       std::cout << "not aligned\n";
   }
-  if (options.has("transforms-csv"))
-    writeTransformErrorsCsv(rows, options.get("transforms-csv", ""));
+  if (!errors_csv.empty()) writeTransformErrorsCsv(rows, errors_csv);
   return 0;
 }
 
 int runEval(const CommandArgs& args)
 {
-  const OptionParser options(args);
-  const bool transforms = options.has("transforms");
-  if (options.positional().size() != 2 && !(transforms && options.positional().size() == 1))
-  {
-    std::cerr << "usage: wmm eval DATASET_DIR [merged.csv] [--transforms transforms.csv "
-                 "[--transforms-csv OUT]]\n";
-    return 2;
-  }
+  CommandLine cli("eval", "Compares merged.csv and/or transforms.csv with the dataset's truth/.");
+  std::string dataset, merged, transforms, transforms_csv;
+  cli.positional("DATASET_DIR", dataset, "the dataset, with truth/");
+  cli.positional("MERGED_CSV", merged, "the merge to score (optional with --transforms)", false);
+  cli.option("--transforms", transforms, "transforms.csv to score against truth/frames.csv");
+  cli.option("--transforms-csv", transforms_csv, "write the transforms' errors here");
+  if (!cli.parse(args)) return 0;
+  if (merged.empty() && transforms.empty())
+    throw UsageError("MERGED_CSV is required without --transforms");
   try
   {
-    if (transforms && evaluateTransformsFile(options) != 0) return 1;
+    if (!transforms.empty() && evaluateTransformsFile(dataset, transforms, transforms_csv) != 0)
+      return 1;
   }
   catch (const InputError& error)
   {
     std::cerr << "wmm eval: " << error.what() << "\n";
     return 1;
   }
-  if (options.positional().size() == 1) return 0;
-  const auto truth = readTruth(options.positional()[0]);
+  if (merged.empty()) return 0;
+  const auto truth = readTruth(dataset);
   if (truth.empty())
   {
-    std::cerr << "wmm eval: " << options.positional()[0] << "/truth has no appearance_<name>.csv\n";
+    std::cerr << "wmm eval: " << dataset << "/truth has no appearance_<name>.csv\n";
     return 1;
   }
-  std::cout << formatEvaluation(evaluateMerge(readMergedCsv(options.positional()[1]), truth));
+  std::cout << formatEvaluation(evaluateMerge(readMergedCsv(merged), truth));
   return 0;
 }
 }  // namespace

@@ -36,14 +36,6 @@ namespace
 {
 namespace gm = grid_mapper;
 
-constexpr const char* kUsage =
-    "usage: wmm slam BAG --out DIR [--name NAME] [--config INI] [--robot NS] [--scan-topic T]\n"
-    "                [--wifi-topic T] [--odom-frame F] [--base-frame F] [--map-frame F]\n"
-    "                (--robot NS: topics NS/scan, NS/wifi and frames NS/odom, NS/base_link, as\n"
-    "                 in the bags of `wmm simulate`, docs/sim.md)\n"
-    "       wmm slam --rawlog FILE --out DIR [--wifi JOURNAL_DIR] [--name NAME] [--config INI]\n"
-    "       wmm slam --journal DIR --out DIR [--name NAME]   (rebuild wifi.csv after a crash)\n";
-
 /// config/grid_mapper.ini, the file the launch file passes the node: the installed one, or the
 /// source tree's for a devel space.
 std::string defaultConfig()
@@ -51,27 +43,53 @@ std::string defaultConfig()
   return packageFile("config/grid_mapper.ini", WMM_GRID_MAPPER_CONFIG);
 }
 
-/// `--robot NS` prefixes topics and frames with NS/ (a namespaced robot); explicit options win.
-std::string robotPrefix(const OptionParser& options)
+/// The options of `wmm slam`; empty topics and frames follow --robot.
+struct SlamArguments
 {
-  const std::string robot = options.get("robot", "");
-  return robot.empty() ? "" : robot + "/";
-}
+  std::string bag, rawlog, journal, out, name = "a", config = defaultConfig(), robot;
+  std::string scan_topic, wifi_topic, odom_frame, base_frame, map_frame = "map", wifi;
+  gm::PipelineParams defaults;
 
-gm::PipelineParams paramsFrom(const OptionParser& options)
-{
-  gm::PipelineParams params;
-  const std::string prefix = robotPrefix(options);
-  params.map_name = options.get("name", "a");
-  params.slam_config = options.get("config", defaultConfig());
-  params.odom_frame = options.get("odom-frame", prefix + params.odom_frame);
-  params.base_frame = options.get("base-frame", prefix + params.base_frame);
-  params.map_frame = options.get("map-frame", params.map_frame);
-  params.tf_timeout = options.getDouble("tf-timeout", params.tf_timeout);
-  params.wifi.clustering.max_diameter =
-      options.getDouble("cluster-max-diameter", params.wifi.clustering.max_diameter);
-  return params;
-}
+  explicit SlamArguments(CommandLine& cli)
+  {
+    cli.positional("BAG", bag, "a rosbag with the laser scans, tf and the WiFi scans", false);
+    cli.option("--rawlog", rawlog, "an MRPT rawlog instead of a bag");
+    cli.option("--journal", journal, "rebuild wifi.csv from a journal folder after a crash");
+    cli.option("--out", out, "the folder to write (grid_<name>/ files)", true);
+    cli.option("--name", name, "the map's name, [a-z0-9_]+");
+    cli.option("--config", config, "the SLAM configuration (.ini)");
+    cli.option("--robot", robot,
+               "namespace NS: topics NS/scan, NS/wifi and frames NS/odom, NS/base_link, as in "
+               "the bags of `wmm simulate` (docs/sim.md)");
+    cli.option("--scan-topic", scan_topic, "the LaserScan topic (default: [NS/]scan)");
+    cli.option("--wifi-topic", wifi_topic, "the WifiScan topic (default: [NS/]wifi)");
+    cli.option("--odom-frame", odom_frame, "default: [NS/]odom");
+    cli.option("--base-frame", base_frame, "default: [NS/]base_link");
+    cli.option("--map-frame", map_frame, "the map frame");
+    cli.option("--tf-timeout", defaults.tf_timeout, "s of message time a scan may wait for tf");
+    cli.option("--cluster-max-diameter", defaults.wifi.clustering.max_diameter,
+               "metres: largest WiFi scan cluster");
+    cli.option("--wifi", wifi, "with --rawlog: the WiFi journal folder of a live run");
+    cli.footer("(--config defaults to " + defaultConfig() + ")");
+  }
+
+  /// `--robot NS` prefixes topics and frames with NS/ (a namespaced robot); explicit ones win.
+  std::string prefixed(const std::string& given, const std::string& name) const
+  {
+    return !given.empty() ? given : (robot.empty() ? "" : robot + "/") + name;
+  }
+
+  gm::PipelineParams params() const
+  {
+    gm::PipelineParams params = defaults;
+    params.map_name = name;
+    params.slam_config = config;
+    params.odom_frame = prefixed(odom_frame, defaults.odom_frame);
+    params.base_frame = prefixed(base_frame, defaults.base_frame);
+    params.map_frame = map_frame;
+    return params;
+  }
+};
 
 void reportToStderr(gm::Severity severity, const std::string& line)
 {
@@ -93,16 +111,16 @@ void addTf(tf2::BufferCore& tf, const tf2_msgs::TFMessage& msg, bool is_static)
   for (const auto& transform : msg.transforms) tf.setTransform(transform, "bag", is_static);
 }
 
-int runBag(const std::string& bag_path, const OptionParser& options)
+int runBag(const std::string& bag_path, const SlamArguments& options)
 {
-  const std::string out = options.get("out", "");
-  gm::PipelineParams params = paramsFrom(options);
+  const std::string& out = options.out;
+  gm::PipelineParams params = options.params();
   params.journal_directory = out;
   // A cache long enough for any bag: tf is only looked up at scan stamps, in order.
   tf2::BufferCore tf(ros::Duration(3600.0));
   gm::GridMapperPipeline pipeline(params, tf, reportToStderr);
-  const std::string scan_topic = options.get("scan-topic", robotPrefix(options) + "scan");
-  const std::string wifi_topic = options.get("wifi-topic", robotPrefix(options) + "wifi");
+  const std::string scan_topic = options.prefixed(options.scan_topic, "scan");
+  const std::string wifi_topic = options.prefixed(options.wifi_topic, "wifi");
 
   rosbag::Bag bag(bag_path, rosbag::bagmode::Read);
   rosbag::View view(bag);
@@ -142,10 +160,10 @@ int runBag(const std::string& bag_path, const OptionParser& options)
 
 /// Rawlogs carry odometry either as increments (action/observation format) or as absolute
 /// CObservationOdometry poses; both are turned into an odom -> base_link tf at each scan.
-int runRawlog(const std::string& rawlog_path, const OptionParser& options)
+int runRawlog(const std::string& rawlog_path, const SlamArguments& options)
 {
-  const std::string out = options.get("out", "");
-  gm::PipelineParams params = paramsFrom(options);
+  const std::string& out = options.out;
+  gm::PipelineParams params = options.params();
   params.journal_directory = out;
   tf2::BufferCore tf(ros::Duration(3600.0));
   gm::GridMapperPipeline pipeline(params, tf, reportToStderr);
@@ -222,10 +240,10 @@ int runRawlog(const std::string& rawlog_path, const OptionParser& options)
         if (const auto laser = std::dynamic_pointer_cast<mrpt::obs::CObservation2DRangeScan>(obs))
           feedScan(*laser);
   }
-  if (options.has("wifi"))
+  if (!options.wifi.empty())
   {
     // WiFi scans journaled by a live run (wifi_journal.csv), in the rawlog's time base.
-    const gm::WifiLog journal = gm::readJournal(options.get("wifi", ""), params.wifi);
+    const gm::WifiLog journal = gm::readJournal(options.wifi, params.wifi);
     for (const auto& scan : journal.scans())
     {
       WifiScan msg;
@@ -239,10 +257,10 @@ int runRawlog(const std::string& rawlog_path, const OptionParser& options)
   return summarize(pipeline, out);
 }
 
-int runJournal(const std::string& journal, const OptionParser& options)
+int runJournal(const std::string& journal, const SlamArguments& options)
 {
-  const std::string out = options.get("out", "");
-  const gm::PipelineParams params = paramsFrom(options);
+  const std::string& out = options.out;
+  const gm::PipelineParams params = options.params();
   const gm::WifiLog log = gm::readJournal(journal, params.wifi);
   std::filesystem::create_directories(out);
   log.writeCsv((std::filesystem::path(out) / "wifi.csv").string(), params.map_name);
@@ -253,20 +271,18 @@ int runJournal(const std::string& journal, const OptionParser& options)
 
 int slamCommand(const CommandArgs& args)
 {
-  const OptionParser options(args);
-  const std::string out = options.get("out", "");
-  const std::size_t inputs =
-      options.positional().size() + options.has("rawlog") + options.has("journal");
-  if (options.has("help") || out.empty() || inputs != 1)
-  {
-    std::cerr << kUsage << "(--config defaults to " << defaultConfig() << ")\n";
-    return options.has("help") ? 0 : 2;
-  }
-  if (!isValidMapName(options.get("name", "a")))
-    throw std::invalid_argument("--name must match [a-z0-9_]+");
-  if (options.has("rawlog")) return runRawlog(options.get("rawlog", ""), options);
-  if (options.has("journal")) return runJournal(options.get("journal", ""), options);
-  return runBag(options.positional().front(), options);
+  CommandLine cli("slam",
+                  "The grid robot's front end offline: occupancy-grid SLAM + WiFi log of a laser "
+                  "robot's bag (or rawlog), as the live node makes them; or wifi.csv rebuilt "
+                  "from a journal.");
+  const SlamArguments options(cli);
+  if (!cli.parse(args)) return 0;
+  const int inputs = !options.bag.empty() + !options.rawlog.empty() + !options.journal.empty();
+  if (inputs != 1) throw UsageError("give one input: BAG, --rawlog FILE or --journal DIR");
+  if (!isValidMapName(options.name)) throw std::invalid_argument("--name must match [a-z0-9_]+");
+  if (!options.rawlog.empty()) return runRawlog(options.rawlog, options);
+  if (!options.journal.empty()) return runJournal(options.journal, options);
+  return runBag(options.bag, options);
 }
 }  // namespace
 

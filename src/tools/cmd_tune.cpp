@@ -14,18 +14,23 @@ namespace
 {
 int runTune(const CommandArgs& args)
 {
-  const OptionParser options(args);
-  if (options.positional().size() != 1 || !options.has("out"))
-  {
-    std::cerr << "usage: wmm tune DATASET_DIR --out params.yaml [--seed N] [--repr dbm|powed]\n"
-                 "  splits the first grid map in two halves (positives, negatives) as in the paper\n";
-    return 2;
-  }
-  const Dataset dataset = readDataset(options.positional()[0]);
+  CommandLine cli("tune",
+                  "The paper's brute-force parameter search of the one-class "
+                  "classifiers: the first grid map split in two halves (positives, "
+                  "negatives), cross-validated.");
+  std::string dataset, out, representation = "dbm";
+  long seed = 0;
+  cli.positional("DATASET_DIR", dataset, "the dataset (docs/formats.md)");
+  cli.option("--out", out, "params.yaml to write (read by --occ-params)", true);
+  cli.option("--seed", seed, "seed of the split");
+  cli.option("--repr", representation, "features: dbm or powed");
+  if (!cli.parse(args)) return 0;
+  if (seed < 0) throw std::invalid_argument("option --seed must not be negative");
+  const Dataset loaded = readDataset(dataset);
   FeatureOptions features;
-  features.representation = parseRepresentation(options.get("repr", "dbm"));
-  const OneClassSplit split = spatialSplit(dataset.grid_maps.at(0).scans, features,
-                                           static_cast<unsigned>(options.getInt("seed", 0)));
+  features.representation = parseRepresentation(representation);
+  const OneClassSplit split =
+      spatialSplit(loaded.grid_maps.at(0).scans, features, static_cast<unsigned>(seed));
   std::map<std::string, ParameterSet> tuned;
   for (const std::string& name : oneClassClassifierNames())
   {
@@ -36,7 +41,7 @@ int runTune(const CommandArgs& args)
     for (const auto& [key, value] : tuned[name]) std::cout << " " << key << "=" << value;
     std::cout << "\n";
   }
-  saveOneClassParameters(tuned, options.get("out", ""));
+  saveOneClassParameters(tuned, out);
   return 0;
 }
 }  // namespace

@@ -4,6 +4,8 @@
 
 #include <functional>
 #include <map>
+#include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -30,22 +32,54 @@ struct CommandRegistrar
   }
 };
 
-/// Small option parser shared by the commands: `--name value` and `--flag`.
-class OptionParser
+/// A command line that does not fit the command's declarations: `wmm` prints it with a
+/// pointer to `wmm COMMAND --help` and exits with status 2.
+struct UsageError : std::invalid_argument
+{
+  using std::invalid_argument::invalid_argument;
+};
+
+/// One command's options, declared once: the parser and the `--help` text both come from the
+/// declarations. CLI11 behind it (src/tools/command_line.cpp; kept out of this header, which
+/// every command includes): an unknown option is refused with the nearest declared one, a flag
+/// takes no value, an option that needs a value refuses a missing or empty one.
+class CommandLine
 {
 public:
-  explicit OptionParser(const CommandArgs& args);
-  /// Positional arguments, in order.
-  const std::vector<std::string>& positional() const { return positional_; }
-  bool has(const std::string& name) const;
-  std::string get(const std::string& name, const std::string& fallback) const;
-  /// Throws std::invalid_argument naming the option when the value is not a number.
-  double getDouble(const std::string& name, double fallback) const;
-  long getInt(const std::string& name, long fallback) const;
+ /// `command`: "merge" (the usage line reads `wmm merge`); `description` heads --help.
+ CommandLine(const std::string& command, const std::string& description);
+ ~CommandLine();
+ CommandLine(const CommandLine&) = delete;
+ CommandLine& operator=(const CommandLine&) = delete;
+
+ /// Names: "--out" or "--out,-o". Values keep what they hold when the option is not given,
+ /// and --help shows that as the default. `required`: the command cannot run without it.
+ void option(const std::string& names, std::string& value, const std::string& help,
+             bool required = false);
+ void option(const std::string& names, double& value, const std::string& help);
+ void option(const std::string& names, long& value, const std::string& help);
+ void option(const std::string& names, int& value, const std::string& help);
+ /// `--name` sets true; `negation` ("--no-name", may be empty) sets false. No value follows.
+ void flag(const std::string& names, bool& value, const std::string& help,
+           const std::string& negation = "");
+ /// A positional argument, by its name in the usage line (DATASET_DIR).
+ void positional(const std::string& name, std::string& value, const std::string& help,
+                 bool required = true);
+ /// Text after the options in --help.
+ void footer(const std::string& text);
+
+ /// Parses `args`. Returns false when --help was asked for (printed on stdout: exit 0);
+ /// throws UsageError for anything the declarations do not allow.
+ bool parse(const CommandArgs& args);
+ /// Whether the option or positional (by any of its names) was on the command line.
+ bool given(const std::string& name) const;
+ /// Whether an option of that name is declared.
+ bool declared(const std::string& name) const;
+ std::string help() const;
 
 private:
-  std::vector<std::string> positional_;
-  std::map<std::string, std::string> options_;
+ struct Impl;
+ std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace tools

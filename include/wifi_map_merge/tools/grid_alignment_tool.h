@@ -18,17 +18,32 @@ namespace tools
 using GridRefinementFactory = std::function<GridRefinement(const std::string& dataset_directory)>;
 GridRefinementFactory& gridRefinementFactory();
 
-/// --align-neighbours N, --align-inlier M, --align-min-span M, --align-min-inliers N, --align-min-confidence C,
-/// --align-same-radius M, --align-same-quantile Q, --align-iterations N, --seed N. Throws
-/// std::invalid_argument naming the option.
-GridAlignmentOptions alignmentOptionsFrom(const OptionParser& options);
-std::string alignmentOptionsUsage();
+/// The alignment's options on a command line: --root NAME, --no-grid-refine, --align-*, and
+/// --seed unless the command line has one already (the engine's, for `wmm merge --transforms`).
+class AlignmentArguments
+{
+ public:
+  explicit AlignmentArguments(CommandLine& cli);
+  /// The seed of a --seed declared by someone else, when it was given.
+  void useSeed(long seed) { seed_ = seed; }
+  /// After parsing; throws std::invalid_argument naming the option out of range.
+  GridAlignmentOptions options() const;
+  const std::string& root() const { return root_; }
+  bool refineOnGrids() const { return !no_grid_refine_; }
+
+ private:
+  GridAlignmentOptions options_;
+  long neighbours_, iterations_, min_inliers_, seed_;
+  std::string root_;
+  bool no_grid_refine_ = false;
+  bool signal_matches_ = false;
+};
 
 /// Every grid map of the dataset aligned (refined on its grids unless --no-grid-refine, when
 /// the refinement is built in); --root NAME picks the root.
 std::vector<MapTransform> alignDatasetGrids(const std::vector<GridWifiMap>& maps,
                                             const std::string& dataset_directory,
-                                            const OptionParser& options,
+                                            const AlignmentArguments& arguments,
                                             std::vector<PairAlignment>* pairs = nullptr);
 
 }  // namespace tools
