@@ -53,7 +53,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(wmm_merger_test test/test_main.cpp ${WMM_MERGER_TESTS}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   if(TARGET wmm_merger_test)
-    target_link_libraries(wmm_merger_test wmm_merger_ros)
+    target_link_libraries(wmm_merger_test wmm_merger_ros wmm_cli)
     target_compile_definitions(wmm_merger_test PRIVATE WMM_TOOL_PATH="$<TARGET_FILE:wmm>")
     add_dependencies(wmm_merger_test wmm)
   endif()

@@ -66,7 +66,9 @@ service_timeout: 60.0
 diagnostics_period: 1.0
 vertex_scale: 0.25
 
-# The engine: the same options and defaults as `wmm merge` (src/tools/engine_options.cpp).
+# The engine: the options of `wmm merge --<name>`, with the same defaults and checks, declared
+# once (core/engine_option_schema.h; the table in docs/merger.md, `wmm options`). An option not
+# listed keeps its default; a name that is no option stops the node.
 engine:
   mode: improved         # paper | improved
   occ: calibrated        # calibrated | svm | pca | kmeans | nnratio | gaussian
@@ -74,7 +76,7 @@ engine:
   refine: true
   card_offset: true
   ignore_new_aps: true   # ignore access points the grid robot never heard but this robot hears where they overlap
-  distance_weight: true  # weigh signal distance down where it contradicts the excess score
+  distance_weight: false # weigh signal distance down where it contradicts the excess score (off, as in wmm merge)
   deficit: true          # also score strong access points of the nearest scans heard weaker
   dispersion: true       # veto a vertex whose nearest scans in signal space lie scattered over the map
   distance_power: 4.0    # regression: scans weighed by (signal distance)^-power, 0 = paper

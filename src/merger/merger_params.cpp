@@ -3,10 +3,10 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
-#include <filesystem>
 #include <set>
 
 #include "wifi_map_merge/core/dataset_io.h"
+#include "wifi_map_merge/merger/engine_parameters.h"
 #include "wifi_map_merge/merger/merger_ros.h"
 #include "wifi_map_merge/ros_parameter.h"
 
@@ -19,23 +19,17 @@ std::invalid_argument badParam(const std::string& name, const std::string& why)
   return std::invalid_argument("parameter ~" + name + ": " + why);
 }
 
+/// A strictly read number > 0 (>= 0 when `zero_ok`), ros_parameter.h.
 double positiveParam(const ros::NodeHandle& pnh, const std::string& name, double fallback,
                      bool zero_ok = false)
 {
-  double value = fallback;
-  pnh.param(name, value, fallback);
-  if (!std::isfinite(value) || value < 0.0 || (!zero_ok && value == 0.0))
-    throw badParam(name, "must be a number " + std::string(zero_ok ? ">= 0" : "> 0") + ", got " +
-                             std::to_string(value));
-  return value;
+  return readParameterAtLeast(pnh, name, fallback, 0.0, !zero_ok);
 }
 
-/// A strictly read integer >= 1 (ros_parameter.h), as a count.
+/// A strictly read integer >= 1, as a count.
 std::size_t countParam(const ros::NodeHandle& pnh, const std::string& name, std::size_t fallback)
 {
-  const int value = readParameter<int>(pnh, name, static_cast<int>(fallback));
-  if (value < 1) throw badParam(name, "must be an integer >= 1, got " + std::to_string(value));
-  return static_cast<std::size_t>(value);
+  return static_cast<std::size_t>(readParameterAtLeast(pnh, name, static_cast<int>(fallback), 1));
 }
 
 /// The receiver's bounds on what strangers can make it hold (docs/lcm.md).
@@ -94,59 +88,6 @@ double number(XmlRpc::XmlRpcValue& value)
   throw std::invalid_argument("not a number");
 }
 
-EngineOptions loadEngine(const ros::NodeHandle& pnh)
-{
-  // The same names and defaults as `wmm merge` (src/tools/engine_options.cpp), so that the
-  // live merge and the offline one agree.
-  std::string mode;
-  pnh.param<std::string>("engine/mode", mode, "improved");
-  if (mode != "paper" && mode != "improved")
-    throw badParam("engine/mode", "must be paper or improved, got '" + mode + "'");
-  EngineOptions e = mode == "paper" ? EngineOptions::paper() : EngineOptions();
-  pnh.param("engine/occ", e.overlap.method, e.overlap.method);
-  std::string occ_params;
-#ifdef WMM_SOURCE_DIR
-  const std::string shipped = std::string(WMM_SOURCE_DIR) + "/config/occ_params.yaml";
-  if (std::filesystem::exists(shipped)) occ_params = shipped;
-#endif
-  pnh.param("engine/occ_params", e.overlap.parameters_file, occ_params);
-  int seed = 0;
-  pnh.param("engine/seed", seed, 0);
-  if (seed < 0) throw badParam("engine/seed", "must not be negative");
-  e.forest.seed = seed;
-  e.clustering.seed = static_cast<unsigned>(seed);
-  pnh.param("engine/trees", e.forest.trees, e.forest.trees);
-  pnh.param("engine/sigma", e.gmm_sigma, e.gmm_sigma);
-  pnh.param("engine/k", e.regression_neighbours, e.regression_neighbours);
-  pnh.param("engine/distance_power", e.regression_distance_power, e.regression_distance_power);
-  pnh.param("engine/dbm_neighbours", e.dbm_neighbours_on_mismatch, e.dbm_neighbours_on_mismatch);
-  pnh.param("engine/place", e.placement, e.placement);
-  pnh.param("engine/refine", e.refine, e.refine);
-  pnh.param("engine/refine_method", e.refine_method, e.refine_method);
-  pnh.param("engine/card_offset", e.overlap.estimate_card_offset, e.overlap.estimate_card_offset);
-  pnh.param("engine/ignore_new_aps", e.overlap.ignore_new_access_points,
-            e.overlap.ignore_new_access_points);
-  pnh.param("engine/distance_weight", e.overlap.adapt_distance_weight,
-            e.overlap.adapt_distance_weight);
-  pnh.param("engine/excess_only_lowers", e.overlap.excess_only_lowers,
-            e.overlap.excess_only_lowers);
-  pnh.param("engine/deficit", e.overlap.deficit, e.overlap.deficit);
-  pnh.param("engine/dispersion", e.overlap.dispersion, e.overlap.dispersion);
-  pnh.param("engine/smoothing", e.overlap.graph_smoothing, e.overlap.graph_smoothing);
-  pnh.param("engine/smoothing_strength", e.overlap.smoothing_strength,
-            e.overlap.smoothing_strength);
-  pnh.param("engine/boundary_radius", e.overlap.boundary_radius, e.overlap.boundary_radius);
-  pnh.param("engine/excess_cap", e.overlap.excess_cap_db, e.overlap.excess_cap_db);
-  try
-  {
-    e.validate();
-  }
-  catch (const std::invalid_argument& error)
-  {
-    throw std::invalid_argument(std::string("parameter ~engine/...: ") + error.what());
-  }
-  return e;
-}
 /// ~grid_poses: {map_name: [x, y, yaw]}, each a pose in merged_frame.
 std::map<std::string, Pose2> loadGridPoses(const ros::NodeHandle& pnh)
 {
@@ -246,23 +187,23 @@ MergerParams MergerParams::load(const ros::NodeHandle& pnh)
       throw badParam("grid_robots",
                      "two grid robots have the map name '" + p.grid_robots.back().name + "'");
   }
-  pnh.param("merged_frame", p.merged_frame, p.merged_frame);
-  if (p.merged_frame.empty()) throw badParam("merged_frame", "must not be empty");
+  p.merged_frame = readNonEmptyParameter(pnh, "merged_frame", p.merged_frame);
   p.grid_poses = loadGridPoses(pnh);
   loadFleetParams(pnh, p);
-  pnh.param("lcm_url", p.lcm_url, p.lcm_url);
-  pnh.param("lcm_channel_prefix", p.lcm_channel_prefix, p.lcm_channel_prefix);
-  pnh.param("lcm_key_file", p.lcm_key_file, p.lcm_key_file);
-  pnh.param("robot_id", p.robot_id, p.robot_id);
+  p.lcm_url = readParameter(pnh, "lcm_url", p.lcm_url);
+  p.lcm_channel_prefix = readParameter(pnh, "lcm_channel_prefix", p.lcm_channel_prefix);
+  p.lcm_key_file = readParameter(pnh, "lcm_key_file", p.lcm_key_file);
+  p.robot_id = readParameter(pnh, "robot_id", p.robot_id);
   if (!isValidMapName(p.robot_id))
     throw badParam("robot_id", "must be [a-z0-9_]+, got '" + p.robot_id + "'");
   const char* home = std::getenv("ROS_HOME");
   const std::string ros_home =
       home ? home : std::string(std::getenv("HOME") ? std::getenv("HOME") : "/tmp") + "/.ros";
-  pnh.param("journal", p.journal_path, ros_home + "/wmm_merger/" + p.robot_id + ".journal");
+  p.journal_path = readParameter<std::string>(pnh, "journal",
+                                              ros_home + "/wmm_merger/" + p.robot_id + ".journal");
   if (p.journal_path.empty()) throw badParam("journal", "must name a file");
-  pnh.param("journal_sync", p.journal_sync, p.journal_sync);
-  pnh.param("save_directory", p.save_directory, p.save_directory);
+  p.journal_sync = readParameter(pnh, "journal_sync", p.journal_sync);
+  p.save_directory = readParameter(pnh, "save_directory", p.save_directory);
   p.result_period = positiveParam(pnh, "result_period", p.result_period);
   p.diagnostics_period = positiveParam(pnh, "diagnostics_period", p.diagnostics_period);
   p.service_timeout = positiveParam(pnh, "service_timeout", p.service_timeout);
@@ -274,7 +215,7 @@ MergerParams MergerParams::load(const ros::NodeHandle& pnh)
       positiveParam(pnh, "idle_full_merge_delay", p.live.idle_full_merge_delay, true);
   p.lcm_limits = loadLcmLimits(pnh);
   p.max_wifi_map_scans = countParam(pnh, "max_wifi_map_scans", p.max_wifi_map_scans);
-  p.live.engine = loadEngine(pnh);
+  p.live.engine = readEngineParameters(pnh);
   return p;
 }
 
