@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "wifi_map_merge/grid_mapper/conversions.h"
+#include "wifi_map_merge/ros_parameter.h"
 #include "wifi_map_merge/ros_save_service.h"
 
 namespace wifi_map_merge
@@ -21,45 +22,39 @@ std::string defaultOutputDirectory(const std::string& map_name)
       ros_home ? ros_home : (std::filesystem::path(home ? home : "/tmp") / ".ros");
   return (base / "wifi_map_merge" / ("grid_" + map_name)).string();
 }
-
-void requirePositive(double value, const std::string& name)
-{
-  if (!(value > 0.0)) throw std::invalid_argument("parameter ~" + name + " must be > 0");
-}
 }  // namespace
 
 RosParams readParams(const ros::NodeHandle& pnh)
 {
   RosParams params;
   PipelineParams& p = params.pipeline;
-  pnh.param("map_name", p.map_name, p.map_name);
-  pnh.param("map_frame", p.map_frame, p.map_frame);
-  pnh.param("odom_frame", p.odom_frame, p.odom_frame);
-  pnh.param("base_frame", p.base_frame, p.base_frame);
-  pnh.param("slam_config", p.slam_config, p.slam_config);
-  pnh.param("tf_timeout", p.tf_timeout, p.tf_timeout);
-  pnh.param("log_throttle_period", p.log_throttle_period, p.log_throttle_period);
-  pnh.param("max_interpolation_gap", p.wifi.max_interpolation_gap, p.wifi.max_interpolation_gap);
-  pnh.param("max_extrapolation", p.wifi.max_extrapolation, p.wifi.max_extrapolation);
-  pnh.param("cluster_max_diameter", p.wifi.clustering.max_diameter, p.wifi.clustering.max_diameter);
-  int min_size = static_cast<int>(p.wifi.clustering.min_size);
-  pnh.param("cluster_min_size", min_size, min_size);
-  if (min_size < 1) throw std::invalid_argument("parameter ~cluster_min_size must be >= 1");
-  p.wifi.clustering.min_size = static_cast<std::size_t>(min_size);
-  pnh.param("output_directory", params.output_directory, std::string());
-  pnh.param("journal", params.journal, params.journal);
-  pnh.param("save_on_shutdown", params.save_on_shutdown, params.save_on_shutdown);
-  pnh.param("map_publish_rate", params.map_publish_rate, params.map_publish_rate);
-  pnh.param("wifi_map_publish_rate", params.wifi_map_publish_rate, params.wifi_map_publish_rate);
-  pnh.param("tf_publish_rate", params.tf_publish_rate, params.tf_publish_rate);
-  pnh.param("transform_tolerance", params.transform_tolerance, params.transform_tolerance);
+  p.map_name = readParameter(pnh, "map_name", p.map_name);
+  p.map_frame = readParameter(pnh, "map_frame", p.map_frame);
+  p.odom_frame = readParameter(pnh, "odom_frame", p.odom_frame);
+  p.base_frame = readParameter(pnh, "base_frame", p.base_frame);
+  p.slam_config = readParameter(pnh, "slam_config", p.slam_config);
+  p.tf_timeout = readParameter(pnh, "tf_timeout", p.tf_timeout);
+  p.log_throttle_period = readParameter(pnh, "log_throttle_period", p.log_throttle_period);
+  p.wifi.max_interpolation_gap =
+      readParameter(pnh, "max_interpolation_gap", p.wifi.max_interpolation_gap);
+  p.wifi.max_extrapolation = readParameter(pnh, "max_extrapolation", p.wifi.max_extrapolation);
+  p.wifi.clustering.max_diameter =
+      readParameter(pnh, "cluster_max_diameter", p.wifi.clustering.max_diameter);
+  p.wifi.clustering.min_size = static_cast<std::size_t>(readParameterAtLeast(
+      pnh, "cluster_min_size", static_cast<int>(p.wifi.clustering.min_size), 1));
+  params.output_directory = readParameter<std::string>(pnh, "output_directory", "");
+  params.journal = readParameter(pnh, "journal", params.journal);
+  params.save_on_shutdown = readParameter(pnh, "save_on_shutdown", params.save_on_shutdown);
+  params.map_publish_rate =
+      readParameterAtLeast(pnh, "map_publish_rate", params.map_publish_rate, 0.0, true);
+  params.wifi_map_publish_rate =
+      readParameterAtLeast(pnh, "wifi_map_publish_rate", params.wifi_map_publish_rate, 0.0, true);
+  params.tf_publish_rate =
+      readParameterAtLeast(pnh, "tf_publish_rate", params.tf_publish_rate, 0.0, true);
+  params.transform_tolerance =
+      readParameterAtLeast(pnh, "transform_tolerance", params.transform_tolerance, 0.0);
 
   validate(p);
-  requirePositive(params.map_publish_rate, "map_publish_rate");
-  requirePositive(params.wifi_map_publish_rate, "wifi_map_publish_rate");
-  requirePositive(params.tf_publish_rate, "tf_publish_rate");
-  if (!(params.transform_tolerance >= 0.0))
-    throw std::invalid_argument("parameter ~transform_tolerance must be >= 0");
   if (params.output_directory.empty()) params.output_directory = defaultOutputDirectory(p.map_name);
   if (params.journal) p.journal_directory = params.output_directory;
   return params;
