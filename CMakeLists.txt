@@ -1,8 +1,8 @@
 cmake_minimum_required(VERSION 3.16)
 project(wifi_map_merge)
 
-set(CMAKE_CXX_STANDARD 17)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_C_STANDARD 17)
+set(CMAKE_C_STANDARD_REQUIRED ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
@@ -19,6 +19,7 @@ set(WMM_CATKIN_COMPONENTS
 find_package(catkin REQUIRED COMPONENTS ${WMM_CATKIN_COMPONENTS} message_generation)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs ml features2d flann calib3d)
 find_package(Eigen3 REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)  # Debian libcli11-dev, header-only
 
 # python/: wifi_scanner, wmm_lcm, wmm_maps (setup.py), before the messages' Python module.
 catkin_python_setup()
@@ -43,14 +44,20 @@ target_include_directories(wmm_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(wmm_core PUBLIC opencv_core opencv_imgproc opencv_ml)
 set_target_properties(wmm_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# The command line of the offline tool (tools/command.h over CLI11, which only
+# command_line.cpp includes) and the engine's options on it.
+add_library(wmm_cli STATIC src/tools/command_line.cpp src/tools/engine_options.cpp)
+target_link_libraries(wmm_cli PUBLIC wmm_core PRIVATE CLI11::CLI11)
+set_target_properties(wmm_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 # The offline command behind scripts/wmm: the engine's commands here, each component's
 # commands (src/tools/cmd_*.cpp, listed below) only when that component is built.
-add_library(wmm_engine_commands OBJECT src/tools/wmm_main.cpp src/tools/engine_options.cpp
+add_library(wmm_engine_commands OBJECT src/tools/wmm_main.cpp src/tools/cmd_options.cpp
   src/tools/cmd_merge.cpp src/tools/cmd_align.cpp src/tools/cmd_tune.cpp src/tools/cmd_bench.cpp
   src/tools/feature_alignment.cpp)
-target_link_libraries(wmm_engine_commands PUBLIC wmm_core)
+target_link_libraries(wmm_engine_commands PUBLIC wmm_cli)
 # The image-feature baseline of `wmm align --method features` (feature_alignment.cpp).
-set(WMM_ENGINE_COMMAND_LIBS wmm_core opencv_features2d opencv_calib3d)
+set(WMM_ENGINE_COMMAND_LIBS wmm_cli opencv_features2d opencv_calib3d)
 target_compile_definitions(wmm_engine_commands PRIVATE WMM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 add_executable(wmm $<TARGET_OBJECTS:wmm_engine_commands>)
 target_link_libraries(wmm ${WMM_ENGINE_COMMAND_LIBS})
@@ -104,6 +111,11 @@ if(CATKIN_ENABLE_TESTING)
     WMM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     WMM_TOOL_PATH="$<TARGET_FILE:wmm>")
   add_dependencies(wmm_core_test wmm)
+  # The command line (CLI11 behind tools/command.h) and the engine options' one schema.
+  catkin_add_gtest(wmm_tools_test test/test_main.cpp test/tools/test_command_line.cpp
+    test/tools/test_engine_option_schema.cpp WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(wmm_tools_test wmm_cli)
+  target_compile_definitions(wmm_tools_test PRIVATE WMM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   # End to end on the world generator's worlds, when the simulated team is built.
   if(TARGET wmm_sim)
     target_sources(wmm_core_test PRIVATE test/core/end_to_end/test_generated_world.cpp)
