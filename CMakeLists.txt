@@ -23,7 +23,8 @@ find_package(Eigen3 REQUIRED)
 # python/: wifi_scanner, wmm_lcm, wmm_maps (setup.py), before the messages' Python module.
 catkin_python_setup()
 
-add_message_files(FILES WifiAccessPoint.msg WifiScan.msg LocatedWifiScan.msg WifiMap.msg)
+add_message_files(FILES WifiAccessPoint.msg WifiScan.msg LocatedWifiScan.msg WifiMap.msg
+  VertexPose.msg)
 add_service_files(FILES SaveMap.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 

@@ -7,7 +7,8 @@ if(NOT TARGET wmm_lcm)
 endif()
 
 find_package(Threads REQUIRED)
-add_library(wmm_merger src/merger/journal.cpp src/merger/live_merger.cpp src/merger/map_output.cpp
+add_library(wmm_merger src/merger/journal.cpp src/merger/journal_writer.cpp
+  src/merger/live_merger.cpp src/merger/map_output.cpp
   src/merger/fleet_alignment.cpp src/merger/grid_pose_estimator.cpp)
 target_include_directories(wmm_merger PUBLIC include)
 target_link_libraries(wmm_merger PUBLIC wmm_core Threads::Threads)
@@ -15,7 +16,7 @@ set_target_properties(wmm_merger PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(wmm_merger_ros src/merger/merger_ros.cpp src/merger/merger_conversions.cpp
   src/merger/merger_discovery.cpp src/merger/merger_grids.cpp src/merger/merger_markers.cpp
-  src/merger/merger_publish.cpp
+  src/merger/merger_publish.cpp src/merger/camera_streams.cpp
   src/merger/merger_services.cpp
   src/merger/merger_params.cpp
   src/merger/merger_status.cpp)

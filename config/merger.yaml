@@ -48,9 +48,13 @@ lcm_max_streams_without_key: 64
 max_wifi_map_scans: 20000
 
 # Every vertex is written here (and synced) before it counts as received; a restart replays it.
-# Default: $ROS_HOME/wmm_merger/<robot_id>.journal. Delete the file to start a new mission.
+# Default: $ROS_HOME/wmm_merger/<robot_id>.journal. A new mission: start_fresh, ~reset, or delete it.
 # journal: /path/to/merger.journal
 journal_sync: true
+# true: empty the journal at start instead of replaying the last run.
+start_fresh: false
+# Seconds after start without any camera robot heard before a warning (repeated); 0: off.
+camera_silence_warning: 30.0
 # Default folder of save_map (the service's directory field overrides it).
 save_directory: ""
 

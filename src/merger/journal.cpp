@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 namespace wifi_map_merge::merger
 {
@@ -94,8 +95,10 @@ JournalRecord parseRecord(const std::string& line)
   return r;
 }
 
-VertexJournal::VertexJournal(const std::string& path, bool sync) : path_(path), sync_(sync)
+VertexJournal::VertexJournal(const std::string& path, bool sync, SyncFunction sync_function)
+    : path_(path), sync_(sync), sync_function_(std::move(sync_function))
 {
+  if (!sync_function_) sync_function_ = [](int fd) { return ::fdatasync(fd); };
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
   std::error_code error;
   if (!parent.empty()) std::filesystem::create_directories(parent, error);
@@ -155,7 +158,15 @@ void VertexJournal::append(const std::vector<JournalRecord>& records)
     if (n <= 0) throw std::runtime_error(systemError("cannot write the journal", path_));
     written += static_cast<std::size_t>(n);
   }
-  if (sync_ && ::fdatasync(fd_) != 0)
+  if (sync_ && sync_function_(fd_) != 0)
+    throw std::runtime_error(systemError("cannot sync the journal", path_));
+}
+
+void VertexJournal::clear()
+{
+  if (::ftruncate(fd_, 0) != 0)
+    throw std::runtime_error(systemError("cannot empty the journal", path_));
+  if (sync_ && sync_function_(fd_) != 0)
     throw std::runtime_error(systemError("cannot sync the journal", path_));
 }
 

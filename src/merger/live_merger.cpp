@@ -138,6 +138,18 @@ void LiveMerger::requestFullMerge()
   merge_wake_.notify_one();
 }
 
+void LiveMerger::clearAppearanceMaps()
+{
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    graphs_.clear();
+    pending_.clear();
+    full_requested_ = true;  // the incremental merger still holds the old vertices
+    last_input_ = std::chrono::steady_clock::now();
+  }
+  merge_wake_.notify_one();
+}
+
 bool LiveMerger::waitForFullMerge(double timeout_seconds)
 {
   const auto deadline = std::chrono::steady_clock::now() +

@@ -262,6 +262,9 @@ MergerParams MergerParams::load(const ros::NodeHandle& pnh)
   pnh.param("journal", p.journal_path, ros_home + "/wmm_merger/" + p.robot_id + ".journal");
   if (p.journal_path.empty()) throw badParam("journal", "must name a file");
   pnh.param("journal_sync", p.journal_sync, p.journal_sync);
+  p.start_fresh = readParameter<bool>(pnh, "start_fresh", p.start_fresh);
+  p.camera_silence_warning =
+      positiveParam(pnh, "camera_silence_warning", p.camera_silence_warning, true);
   pnh.param("save_directory", p.save_directory, p.save_directory);
   p.result_period = positiveParam(pnh, "result_period", p.result_period);
   p.diagnostics_period = positiveParam(pnh, "diagnostics_period", p.diagnostics_period);

@@ -1,6 +1,6 @@
 // What the merger publishes from a snapshot: markers, vertex poses, the overlap
 // diagnostics, the camera robots' results and the status.
-#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include "wifi_map_merge/VertexPose.h"
 
 #include <algorithm>
 #include <sstream>
@@ -103,9 +103,13 @@ void MergerRos::publishPoses(const MergeSnapshot& snapshot)
         continue;
       published_poses_[key] = {p.grid_map, state};
     }
-    geometry_msgs::PoseWithCovarianceStamped pose;
+    VertexPose pose;
     pose.header.stamp = ros::Time::now();
     pose.header.frame_id = gridFrame(p.grid_map);
+    pose.appearance_map = p.appearance_map;
+    pose.vertex_id = p.id;
+    pose.grid_map = p.grid_map;
+    pose.confidence = p.overlap_confidence;
     pose.pose.pose.position = point(p.position);
     pose.pose.pose.orientation.w = 1.0;
     const double variance = p.position_sigma * p.position_sigma;
@@ -162,41 +166,37 @@ void MergerRos::logDecision(const std::string& map, std::size_t count,
 
 void MergerRos::onResultTimer(const ros::WallTimerEvent&)
 {
-  const auto snapshot = live_->latest();
-  if (!snapshot || snapshot->grid_maps.empty()) return;
   // Only streams the receiver has heard in this run: a stream replayed from the journal gets
   // its result once its robot speaks again.
   std::set<std::pair<std::string, std::int64_t>> heard;
   for (const ll::StreamStatus& status : receiver_->streams())
     if (status.heard) heard.emplace(status.stream.robot_id, status.stream.session_id);
+  const std::string silence = cameraSilenceWarning(
+      camera_streams_->secondsSinceStart(), params_.camera_silence_warning, !heard.empty(),
+      receiver_->counters(), params_.lcm_url, params_.lcm_channel_prefix);
+  if (!silence.empty())
+    ROS_WARN_THROTTLE(params_.camera_silence_warning, "merger: %s", silence.c_str());
+  const auto snapshot = live_->latest();
+  if (!snapshot || snapshot->grid_maps.empty()) return;
   std::map<std::string, std::vector<VertexPlacement>> by_map;
   for (const VertexPlacement& p : snapshot->placements) by_map[p.appearance_map].push_back(p);
   for (auto& [map, placements] : by_map)
   {
-    std::pair<std::string, std::int64_t> stream;
-    {
-      std::lock_guard<std::mutex> lock(vertex_mutex_);
-      const auto found = map_streams_.find(map);
-      if (found == map_streams_.end()) continue;
-      stream = found->second;
-    }
-    if (!heard.count(stream)) continue;
+    const std::optional<ll::StreamKey> key = camera_streams_->streamOf(map);
+    if (!key || !heard.count({key->robot_id, key->session_id})) continue;
     {
       std::lock_guard<std::mutex> lock(state_mutex_);
       if (results_sent_[map] >= snapshot->revision) continue;
     }
-    ll::StreamKey key;
-    key.robot_id = stream.first;
-    key.session_id = stream.second;
     try
     {
-      receiver_->publishResult(key, placements);
+      receiver_->publishResult(*key, placements);
       std::lock_guard<std::mutex> lock(state_mutex_);
       results_sent_[map] = snapshot->revision;
     }
     catch (const std::exception& error)
     {
-      ROS_ERROR("merger: result for %s not sent: %s", key.str().c_str(), error.what());
+      ROS_ERROR("merger: result for %s not sent: %s", key->str().c_str(), error.what());
     }
   }
 }

@@ -1,9 +1,9 @@
-// MergerRos: construction, the journal, and the inputs (camera vertices over LCM, grid
+// MergerRos: construction and the inputs (camera vertices over LCM into CameraStreams, grid
 // robots' map and wifi_map over ROS); what it publishes is in merger_publish.cpp, its services
 // in merger_services.cpp.
 #include "wifi_map_merge/merger/merger_ros.h"
 
-#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include "wifi_map_merge/VertexPose.h"
 
 #ifdef WMM_HAVE_GRID_REFINEMENT
 #include "wifi_map_merge/grid_mapper/grid_refinement.h"
@@ -60,22 +60,29 @@ MergerRos::~MergerRos()
     subscribers.swap(subscribers_);
   }
   for (ros::Subscriber& s : subscribers) s.shutdown();
+  camera_streams_.reset();  // commits what is queued into the engine
   live_.reset();
 }
 
 void MergerRos::start(ll::Transport& transport)
 {
-  journal_ = std::make_unique<VertexJournal>(params_.journal_path, params_.journal_sync);
   live_ = std::make_unique<LiveMerger>(
       params_.live, [this](std::shared_ptr<const MergeSnapshot> s) { onSnapshot(std::move(s)); },
       [this](const std::string& e) { onError(e); });
+  CameraStreamsOptions streams;
+  streams.journal_path = params_.journal_path;
+  streams.journal_sync = params_.journal_sync;
+  streams.start_fresh = params_.start_fresh;
+  camera_streams_ = std::make_unique<CameraStreams>(streams, *live_,
+                                                    [this](const std::string& e) { onError(e); });
 
   markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 4, true);
-  poses_pub_ = pnh_.advertise<geometry_msgs::PoseWithCovarianceStamped>("vertex_poses", 2000);
+  poses_pub_ = pnh_.advertise<VertexPose>("vertex_poses", 2000);
   overlap_pub_ = pnh_.advertise<diagnostic_msgs::DiagnosticArray>("overlap", 4, true);
   status_pub_ = pnh_.advertise<diagnostic_msgs::DiagnosticArray>("status", 4, true);
   merged_map_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
-  replayJournal();
+  // JournalError: refuse to start.
+  ROS_INFO("merger: %s", describeReplay(camera_streams_->replay()).c_str());
   alignment_ = FleetAlignment(params_.root_map);
   if (params_.align_grid_maps)
     estimator_ = std::make_unique<GridPoseEstimator>(
@@ -87,6 +94,7 @@ void MergerRos::start(ll::Transport& transport)
       nh_.createTimer(ros::Duration(params_.map_publish_period), &MergerRos::onMapTimer, this);
   merge_now_srv_ = pnh_.advertiseService("merge_now", &MergerRos::onMergeNow, this);
   save_map_srv_ = pnh_.advertiseService("save_map", &MergerRos::onSaveMap, this);
+  reset_srv_ = pnh_.advertiseService("reset", &MergerRos::onReset, this);
   result_timer_ = nh_.createWallTimer(ros::WallDuration(params_.result_period),
                                       &MergerRos::onResultTimer, this);
   diagnostics_timer_ = nh_.createWallTimer(ros::WallDuration(params_.diagnostics_period),
@@ -144,8 +152,9 @@ void MergerRos::startReceiver(ll::Transport& transport)
     }
   };
   receiver_ = std::make_unique<ll::VertexReceiver>(transport, options);
-  giveJournalToReceiver();
-  receiver_->onVertex([this](const ll::ReceivedVertex& v) { onVertex(v); });
+  // What the journal holds is never asked for again after a restart.
+  camera_streams_->giveJournalTo(*receiver_);
+  receiver_->onVertex([this](const ll::ReceivedVertex& v) { camera_streams_->onVertex(v); });
   receiver_->onSession(
       [](const ll::StreamKey& stream, const std::optional<ll::StreamKey>& old)
       {
@@ -154,74 +163,6 @@ void MergerRos::startReceiver(ll::Transport& transport)
       });
   ROS_INFO("merger: camera robots over LCM %s on %sWMM_VERTEX; journal %s", params_.lcm_url.c_str(),
            params_.lcm_channel_prefix.c_str(), params_.journal_path.c_str());
-}
-
-void MergerRos::replayJournal()
-{
-  const std::vector<JournalRecord> records = journal_->load();  // JournalError: refuse to start
-  std::map<std::string, std::pair<std::vector<AppearanceVertex>, std::vector<AppearanceEdge>>> maps;
-  std::lock_guard<std::mutex> lock(vertex_mutex_);
-  for (const JournalRecord& r : records)
-  {
-    if (!journaled_.emplace(r.robot_id, r.session_id, r.vertex.id).second) continue;
-    auto& [vertices, edges] = maps[appearanceMapName(r.robot_id, r.session_id)];
-    vertices.push_back(r.vertex);
-    edges.insert(edges.end(), r.edges.begin(), r.edges.end());
-  }
-  for (const auto& [name, graph] : maps) live_->addVertices(name, graph.first, graph.second);
-  if (!records.empty())
-    ROS_INFO("merger: replayed %zu vertices of %zu appearance maps from %s", records.size(),
-             maps.size(), journal_->path().c_str());
-}
-
-void MergerRos::giveJournalToReceiver()
-{
-  // What the journal holds is never asked for again after a restart.
-  std::map<ll::StreamKey, std::vector<std::int64_t>> journaled;
-  std::lock_guard<std::mutex> lock(vertex_mutex_);
-  for (const auto& [robot, session, id] : journaled_)
-    journaled[ll::StreamKey{robot, session}].push_back(static_cast<std::int64_t>(id));
-  for (const auto& [stream, ids] : journaled) receiver_->addDelivered(stream, ids);
-}
-
-std::string MergerRos::appearanceMapName(const std::string& robot_id, std::int64_t session_id)
-{
-  const auto key = std::make_pair(robot_id, session_id);
-  const auto found = stream_maps_.find(key);
-  if (found != stream_maps_.end()) return found->second;
-  // The first session of a robot is its map; a restarted robot's later sessions get
-  // robot_2, robot_3, ... in the order they first appear (the journal's order).
-  std::size_t sessions = 0;
-  for (const auto& [stream, name] : stream_maps_) sessions += stream.first == robot_id ? 1 : 0;
-  const std::string name = sessions == 0 ? robot_id : robot_id + "_" + std::to_string(sessions + 1);
-  stream_maps_[key] = name;
-  map_streams_[name] = key;
-  return name;
-}
-
-void MergerRos::onVertex(const ll::ReceivedVertex& received)
-{
-  const SteadyTime receipt = std::chrono::steady_clock::now();
-  std::string name;
-  {
-    std::lock_guard<std::mutex> lock(vertex_mutex_);
-    const auto key =
-        std::make_tuple(received.stream.robot_id, received.stream.session_id, received.vertex.id);
-    if (journaled_.count(key)) return;  // sent again after our restart: already counted
-    name = appearanceMapName(received.stream.robot_id, received.stream.session_id);
-    try
-    {
-      journal_->append({JournalRecord{received.stream.robot_id, received.stream.session_id,
-                                      received.vertex, received.edges}});
-    }
-    catch (const std::exception& error)
-    {
-      ROS_ERROR("merger: vertex %s/%llu kept in memory only, not journaled: %s", name.c_str(),
-                static_cast<unsigned long long>(received.vertex.id), error.what());
-    }
-    journaled_.insert(key);
-  }
-  live_->addVertices(name, {received.vertex}, received.edges, receipt);
 }
 
 void MergerRos::onWifiMap(const GridRobot& robot, const WifiMap::ConstPtr& message)

@@ -11,6 +11,7 @@ namespace wifi_map_merge::merger
 {
 bool MergerRos::onMergeNow(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response)
 {
+  camera_streams_->flush();  // every vertex received so far, journaled and in the engine
   response.success = live_->waitForFullMerge(params_.service_timeout);
   const auto snapshot = live_->latest();
   std::ostringstream text;
@@ -35,6 +36,7 @@ bool MergerRos::onSaveMap(SaveMap::Request& request, SaveMap::Response& response
     response.message = "no directory: pass one or set ~save_directory";
     return true;
   }
+  camera_streams_->flush();
   if (!live_->waitForFullMerge(params_.service_timeout))
   {
     response.success = false;
@@ -101,6 +103,26 @@ std::string MergerRos::save(const std::string& directory)
     text += "; not in merged.png (their grid maps are not aligned): vertices of " +
             joined(std::vector<std::string>(unaligned.begin(), unaligned.end()));
   return text;
+}
+
+bool MergerRos::onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response)
+{
+  const std::size_t vertices = camera_streams_->vertices();
+  try
+  {
+    camera_streams_->reset();
+    response.success = true;
+    response.message = "journal " + params_.journal_path + " emptied; " + std::to_string(vertices) +
+                       " camera vertices forgotten";
+    ROS_INFO("merger: reset: %s", response.message.c_str());
+  }
+  catch (const std::exception& error)
+  {
+    response.success = false;
+    response.message = error.what();
+    ROS_ERROR("merger: reset: %s", response.message.c_str());
+  }
+  return true;
 }
 
 }  // namespace wifi_map_merge::merger

@@ -22,12 +22,12 @@ import rospkg
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
-from geometry_msgs.msg import PoseWithCovarianceStamped, Quaternion
+from geometry_msgs.msg import Quaternion
 from nav_msgs.msg import OccupancyGrid
 from std_srvs.srv import Trigger
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import Marker, MarkerArray
-from wifi_map_merge.msg import LocatedWifiScan, WifiAccessPoint, WifiMap
+from wifi_map_merge.msg import LocatedWifiScan, VertexPose, WifiAccessPoint, WifiMap
 from wifi_map_merge.srv import SaveMap
 
 PKG = "wifi_map_merge"
@@ -316,7 +316,7 @@ class MergerLiveTest(unittest.TestCase):
         overlap = Latest("/%s/overlap" % name, DiagnosticArray)
         markers = Latest("/%s/markers" % name, MarkerArray)
         republished = Latest("/%s/a/map" % name, OccupancyGrid)
-        poses = Latest("/%s/vertex_poses" % name, PoseWithCovarianceStamped, keep=True)
+        poses = Latest("/%s/vertex_poses" % name, VertexPose, keep=True)
         tf_static = Latest("/tf_static", TFMessage, keep=True)
         merged_map = Latest("/%s/map" % name, OccupancyGrid)
         merger = self.start_merger(name, self.prefix)
@@ -337,6 +337,17 @@ class MergerLiveTest(unittest.TestCase):
             wait_for(same_as_saved, 20, "the saved merge as the result on the camera robot")
         finally:
             camera.stop()
+        # ~vertex_poses names each vertex: the newest pose of every placed vertex is its saved one.
+        placed = {v for v, p in live.items() if p[0]}
+        wait_for(lambda: placed <= {str(p.vertex_id) for p in poses.all if p.appearance_map == "cam"}, 10,
+                 "~vertex_poses of every placed vertex")
+        newest = {str(p.vertex_id): p for p in poses.all if p.appearance_map == "cam"}
+        for vertex in placed:
+            grid, x, y = live[vertex]
+            self.assertEqual(newest[vertex].grid_map, grid)
+            self.assertEqual(newest[vertex].header.frame_id, "grid_robot/map")
+            self.assertAlmostEqual(newest[vertex].pose.pose.position.x, x, delta=6e-4)
+            self.assertAlmostEqual(newest[vertex].pose.pose.position.y, y, delta=6e-4)
         # The one grid map is the root: on tf as the merged frame itself, and ~map is its grid.
         wait_for(lambda: any(t.header.frame_id == "merged_map" and t.child_frame_id == "grid_robot/map"
                              for m in tf_static.all for t in m.transforms), 10, "merged_map -> grid_robot/map")
@@ -473,6 +484,46 @@ class MergerLiveTest(unittest.TestCase):
             wait_for(same_as_saved, 30, "the restarted merger's full result on the camera robot")
         finally:
             camera.stop()
+
+    def test_7_reset_and_start_fresh_forget_the_journal(self):
+        name, prefix = "reset_merger", self.prefix + "X_"
+        journal = self.tmp / (name + ".journal")
+        status_topic = Latest("/%s/overlap" % name, DiagnosticArray)
+        merger = self.start_merger(name, prefix)
+        camera = Camera(self.office / "appearance_cam", prefix, session=321)
+        try:
+            wait_for(lambda: decided(status_topic.message, "cam", 250), 30, "250 vertices of cam")
+        finally:
+            camera.stop()
+        self.assertEqual(len(journal.read_text().splitlines()), 250)
+        reply = rospy.ServiceProxy("/%s/reset" % name, Trigger)()
+        self.assertTrue(reply.success, reply.message)
+        self.assertIn("250 camera vertices forgotten", reply.message)
+        self.assertEqual(journal.read_text(), "")
+        self.assertEqual(merger.save(self.tmp / "save_reset"), {})
+        merger.kill()
+        merger.start()
+        status_topic.message = None
+        self.assertEqual(merger.save(self.tmp / "save_reset_restart"), {})
+        self.assertIn("replayed 0 vertices: journal %s is empty" % journal, pathlib.Path(merger.log).read_text())
+
+        # A new run journals again; ~start_fresh drops it at the next start instead of replaying it.
+        camera = Camera(self.office / "appearance_cam", prefix, session=654)
+        try:
+            wait_for(lambda: decided(status_topic.message, "cam", 250), 30, "250 vertices after the reset")
+        finally:
+            camera.stop()
+        self.assertEqual(len(journal.read_text().splitlines()), 250)
+        merger.kill()
+        rospy.set_param("/%s/start_fresh" % name, True)
+        try:
+            merger.start()
+        finally:
+            rospy.delete_param("/%s/start_fresh" % name)
+        self.assertEqual(journal.read_text(), "")
+        self.assertEqual(merger.save(self.tmp / "save_fresh"), {})
+        self.assertIn("started fresh (~start_fresh): journal %s emptied" % journal,
+                      pathlib.Path(merger.log).read_text())
 
     def test_6_bad_bounds_stop_the_node_naming_the_parameter(self):
         for params, named in [({"lcm_max_held_total": 0}, "~lcm_max_held_total"),

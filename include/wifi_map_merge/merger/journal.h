@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -31,10 +32,15 @@ class JournalError : public std::runtime_error
 class VertexJournal
 {
  public:
-  /// Opens (creates, with its directories) `path` for appending. `sync` = fdatasync after
-  /// every append; turn it off only where losing the tail on power loss is acceptable.
-  /// Throws std::runtime_error naming the path.
-  explicit VertexJournal(const std::string& path, bool sync = true);
+  /// Makes an appended batch durable: fdatasync(fd) by default; tests count the calls.
+  /// Returns 0 or -1 with errno set, as fdatasync does.
+  using SyncFunction = std::function<int(int fd)>;
+
+  /// Opens (creates, with its directories) `path` for appending. `sync` = one `sync_function`
+  /// call (fdatasync) after every append; turn it off only where losing the tail on power
+  /// loss is acceptable. Throws std::runtime_error naming the path.
+  explicit VertexJournal(const std::string& path, bool sync = true,
+                         SyncFunction sync_function = {});
   ~VertexJournal();
   VertexJournal(const VertexJournal&) = delete;
   VertexJournal& operator=(const VertexJournal&) = delete;
@@ -43,14 +49,17 @@ class VertexJournal
   /// (the process died while writing it) was never acknowledged: it is cut off the file.
   /// Any other unreadable line throws JournalError (nothing is silently dropped).
   std::vector<JournalRecord> load();
-  /// Appends and syncs; when it returns, the record survives a SIGKILL. Throws
-  /// std::runtime_error naming the path when the write fails.
+  /// Appends the records with one write and one sync (a group commit); when it returns, they
+  /// survive a SIGKILL. Throws std::runtime_error naming the path when the write fails.
   void append(const std::vector<JournalRecord>& records);
+  /// Empties the file (synced): the next start replays nothing. Throws like append.
+  void clear();
   const std::string& path() const { return path_; }
 
  private:
   std::string path_;
   bool sync_;
+  SyncFunction sync_function_;
   int fd_ = -1;
 };
 

@@ -90,6 +90,9 @@ class LiveMerger
                    SteadyTime receipt = std::chrono::steady_clock::now());
   /// Queues a merge from scratch.
   void requestFullMerge();
+  /// Forgets every appearance map (received and queued vertices); the grid models stay. The
+  /// next snapshot, a merge from scratch, places nothing.
+  void clearAppearanceMaps();
   /// Waits until every queued input is trained and merged and a full merge ran after it.
   /// False on timeout.
   bool waitForFullMerge(double timeout_seconds);

@@ -22,9 +22,9 @@
 #include "wifi_map_merge/SaveMap.h"
 #include "wifi_map_merge/WifiMap.h"
 #include "wifi_map_merge/lcm/options.h"
+#include "wifi_map_merge/merger/camera_streams.h"
 #include "wifi_map_merge/merger/fleet_alignment.h"
 #include "wifi_map_merge/merger/grid_pose_estimator.h"
-#include "wifi_map_merge/merger/journal.h"
 #include "wifi_map_merge/merger/live_merger.h"
 #include "wifi_map_merge/merger/map_output.h"
 #include "wifi_map_merge/ros_occupancy_grid.h"
@@ -73,6 +73,9 @@ struct MergerParams
   std::string robot_id = "merger";
   std::string journal_path;
   bool journal_sync = true;
+  bool start_fresh = false;  ///< empty the journal at start instead of replaying it
+  /// Seconds after start without any camera robot heard before a (throttled) warning; 0: off.
+  double camera_silence_warning = 30.0;
   std::string save_directory;
   double result_period = 1.0;  ///< seconds between two results sent to one camera robot
   double diagnostics_period = 1.0;
@@ -138,16 +141,14 @@ class MergerRos
   void discover();
   void onDiscoveryTimer(const ros::TimerEvent& event);
   void startReceiver(lcm_link::Transport& transport);
-  void replayJournal();
-  void giveJournalToReceiver();
-  std::string appearanceMapName(const std::string& robot_id, std::int64_t session_id);
-  void onVertex(const lcm_link::ReceivedVertex& received);
   void onGridMap(const GridRobot& robot, const nav_msgs::OccupancyGrid::ConstPtr& message);
   void onWifiMap(const GridRobot& robot, const WifiMap::ConstPtr& message);
   void onSnapshot(std::shared_ptr<const MergeSnapshot> snapshot);
   void onError(const std::string& error);
   bool onMergeNow(std_srvs::Trigger::Request& request, std_srvs::Trigger::Response& response);
   bool onSaveMap(SaveMap::Request& request, SaveMap::Response& response);
+  /// Empties the journal and forgets every camera robot's vertices.
+  bool onReset(std_srvs::Trigger::Request& request, std_srvs::Trigger::Response& response);
   void onResultTimer(const ros::WallTimerEvent& event);
   void onDiagnosticsTimer(const ros::WallTimerEvent& event);
 
@@ -178,14 +179,9 @@ class MergerRos
   std::unique_ptr<lcm_link::LcmTransport> own_transport_;
   std::unique_ptr<lcm_link::VertexReceiver> receiver_;
   std::unique_ptr<lcm_link::LcmLoop> loop_;
-  std::unique_ptr<VertexJournal> journal_;
   std::unique_ptr<LiveMerger> live_;
+  std::unique_ptr<CameraStreams> camera_streams_;  ///< the journal and the stream names
   std::unique_ptr<GridPoseEstimator> estimator_;  ///< null when ~align_grid_maps is false
-
-  std::mutex vertex_mutex_;  ///< journal, stream names, received ids
-  std::map<std::pair<std::string, std::int64_t>, std::string> stream_maps_;
-  std::map<std::string, std::pair<std::string, std::int64_t>> map_streams_;
-  std::set<std::tuple<std::string, std::int64_t, VertexId>> journaled_;
 
   mutable std::mutex state_mutex_;  ///< grid images, publication bookkeeping
   std::map<std::string, GridImage> grids_;
@@ -212,6 +208,7 @@ class MergerRos
   ros::Publisher merged_map_pub_;
   ros::ServiceServer merge_now_srv_;
   ros::ServiceServer save_map_srv_;
+  ros::ServiceServer reset_srv_;
   ros::WallTimer result_timer_;
   ros::WallTimer diagnostics_timer_;
   ros::Timer discovery_timer_;  ///< ROS time, like map_timer_
