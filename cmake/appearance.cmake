@@ -21,7 +21,9 @@ target_link_libraries(wmm_appearance_bench wmm_appearance)
 
 # ROS glue: one class (AppearanceMapper) behind the node and the nodelet. With the lcm
 # component built, it can also publish every vertex over LCM (~lcm_url, docs/appearance.md).
-add_library(wmm_appearance_ros src/appearance/ros/appearance_mapper.cpp)
+add_library(wmm_appearance_ros src/appearance/ros/appearance_mapper.cpp
+  src/appearance/ros/appearance_mapper_params.cpp src/appearance/ros/appearance_conversions.cpp
+  src/appearance/ros/appearance_mapper_status.cpp src/appearance/ros/lcm_uplink.cpp)
 target_include_directories(wmm_appearance_ros PUBLIC include)
 target_include_directories(wmm_appearance_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(wmm_appearance_ros PUBLIC wmm_appearance ${catkin_LIBRARIES})

@@ -69,6 +69,9 @@ void checkImageMessage(const sensor_msgs::Image& image);
 cv::Mat toCvImage(const sensor_msgs::Image& image);
 WifiScanSample toWifiScanSample(const wifi_map_merge::WifiScan& scan);
 Pose2D toPose2D(const geometry_msgs::Transform& transform);
+/// A small JPEG of the keyframe for the LCM vertex (the merger may show it); empty when
+/// `width` is 0 or the image empty.
+std::vector<unsigned char> thumbnailOf(const cv::Mat& image, int width);
 
 class AppearanceMapper
 {
@@ -91,7 +94,7 @@ class AppearanceMapper
   bool save(const std::string& directory, std::string* message);
 
  private:
-  struct LcmUplink;  // defined in the .cpp: no LCM header here
+  struct LcmUplink;  // src/appearance/ros/lcm_uplink.h: no LCM header here
   struct Event
   {
     double stamp = 0.0;
