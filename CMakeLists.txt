@@ -24,7 +24,7 @@ find_package(Eigen3 REQUIRED)
 catkin_python_setup()
 
 add_message_files(FILES WifiAccessPoint.msg WifiScan.msg LocatedWifiScan.msg WifiMap.msg
-  VertexPose.msg)
+  VertexPlacements.msg VertexPose.msg)
 add_service_files(FILES SaveMap.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 

@@ -1,22 +1,28 @@
 // rostest of the appearance_mapper node (test/appearance/appearance_mapper.test) and of the
 // nodelet (appearance_mapper_nodelet.test): publishes a procedural camera sequence and WiFi
 // scans once the mapper has subscribed, then checks ~status, the folder ~save writes (read back
-// by the engine's reader), the vertices published over LCM, that a bad image is rejected
-// without losing anything, and that a mapper given a bad parameter does not start.
+// by the engine's reader), the vertices published over LCM, the merge result sent back as
+// ~placements, ~placement_poses and ~placement_markers, that a bad image is rejected without
+// losing anything, and that a mapper given a bad parameter does not start.
 #include <diagnostic_msgs/DiagnosticStatus.h>
+#include <geometry_msgs/PoseArray.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/image_encodings.h>
 #include <unistd.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include <cv_bridge/cv_bridge.h>
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <optional>
 
 #include "wifi_map_merge/SaveMap.h"
+#include "wifi_map_merge/VertexPlacements.h"
 #include "wifi_map_merge/WifiScan.h"
+#include "wifi_map_merge/appearance/ros/appearance_mapper.h"
 #include "wifi_map_merge/appearance/synthetic_scenes.h"
 #include "wifi_map_merge/core/dataset_io.h"
 #include "wifi_map_merge/lcm/lcm_transport.h"
@@ -78,6 +84,19 @@ TEST(AppearanceMapperNode, BuildsSavesAndPublishesOverLcm)
         over_lcm[vertex.vertex.id] = vertex;
       });
   ll::LcmLoop loop(transport, [&] { receiver.poll(); });
+
+  std::optional<wifi_map_merge::VertexPlacements> placements;
+  std::optional<geometry_msgs::PoseArray> placement_poses;
+  std::optional<visualization_msgs::MarkerArray> placement_markers;
+  ros::Subscriber placements_subscriber = nh.subscribe<wifi_map_merge::VertexPlacements>(
+      "appearance_mapper/placements", 2,
+      [&](const wifi_map_merge::VertexPlacementsConstPtr& m) { placements = *m; });
+  ros::Subscriber poses_subscriber = nh.subscribe<geometry_msgs::PoseArray>(
+      "appearance_mapper/placement_poses", 2,
+      [&](const geometry_msgs::PoseArrayConstPtr& m) { placement_poses = *m; });
+  ros::Subscriber markers_subscriber = nh.subscribe<visualization_msgs::MarkerArray>(
+      "appearance_mapper/placement_markers", 2,
+      [&](const visualization_msgs::MarkerArrayConstPtr& m) { placement_markers = *m; });
 
   diagnostic_msgs::DiagnosticStatus status;
   ros::Subscriber status_subscriber = nh.subscribe<diagnostic_msgs::DiagnosticStatus>(
@@ -145,7 +164,7 @@ TEST(AppearanceMapperNode, BuildsSavesAndPublishesOverLcm)
         return over_lcm.size() == 10;
       }))
       << "vertices over LCM: " << over_lcm.size();
-  std::lock_guard<std::mutex> lock(mutex);
+  std::unique_lock<std::mutex> lock(mutex);
   std::size_t lcm_edges = 0;
   for (const auto& [id, vertex] : over_lcm)
   {
@@ -161,7 +180,76 @@ TEST(AppearanceMapperNode, BuildsSavesAndPublishesOverLcm)
   }
   EXPECT_EQ(lcm_edges, map.edges.size());
   EXPECT_EQ(receiver.counters().rejected_malformed, 0u);
+  const ll::StreamKey stream = over_lcm.begin()->second.stream;
+  lock.unlock();
   std::filesystem::remove_all(std::filesystem::path(folder).parent_path());
+
+  // A merge result back: vertices 0-6 in grid map a (~grid_map_frames: frame grid_robot/map),
+  // 7-8 in b (no frame given: its name), 9 in none.
+  std::vector<wifi_map_merge::VertexPlacement> result;
+  for (wifi_map_merge::VertexId id = 0; id < 10; ++id)
+  {
+    wifi_map_merge::VertexPlacement p;
+    p.id = id;
+    p.grid_map = id < 7 ? "a" : id < 9 ? "b" : "";
+    if (p.placed()) p.position = Eigen::Vector2d(1.0 * id, -2.0 * id);
+    p.overlap_confidence = 0.1 * id;
+    p.position_sigma = 0.5;
+    result.push_back(p);
+  }
+  const std::int64_t result_id = receiver.publishResult(stream, result);
+  ASSERT_TRUE(spinUntil([&] { return placements && placement_poses && placement_markers; }))
+      << "no placements back on the mapper's topics";
+  EXPECT_EQ(placements->appearance_map, "rt_cam");
+  EXPECT_EQ(placements->result_id, result_id);
+  ASSERT_EQ(placements->vertex_ids.size(), 10u);
+  for (std::size_t i = 0; i < 10; ++i)
+  {
+    EXPECT_EQ(placements->vertex_ids[i], i);
+    EXPECT_EQ(placements->grid_maps[i], result[i].grid_map);
+    EXPECT_EQ(placements->frames[i], i < 7 ? "grid_robot/map" : i < 9 ? "b" : "");
+    EXPECT_DOUBLE_EQ(placements->positions[i].x, result[i].position.x());
+    EXPECT_DOUBLE_EQ(placements->positions[i].y, result[i].position.y());
+    EXPECT_DOUBLE_EQ(placements->confidences[i], 0.1 * static_cast<double>(i));
+    EXPECT_DOUBLE_EQ(placements->sigmas[i], 0.5);
+  }
+  // The PoseArray holds the grid map with most placements (a), in its frame.
+  EXPECT_EQ(placement_poses->header.frame_id, "grid_robot/map");
+  ASSERT_EQ(placement_poses->poses.size(), 7u);
+  EXPECT_DOUBLE_EQ(placement_poses->poses[6].position.y, -12.0);
+  // DELETEALL, then one sphere list per grid map in its frame.
+  ASSERT_EQ(placement_markers->markers.size(), 3u);
+  EXPECT_EQ(placement_markers->markers[0].action, visualization_msgs::Marker::DELETEALL);
+  EXPECT_EQ(placement_markers->markers[1].header.frame_id, "grid_robot/map");
+  EXPECT_EQ(placement_markers->markers[1].points.size(), 7u);
+  EXPECT_EQ(placement_markers->markers[2].header.frame_id, "b");
+  EXPECT_EQ(placement_markers->markers[2].points.size(), 2u);
+}
+
+TEST(MergerSilenceWarning, WarnsAfterTheDelayUntilAMergerAnswers)
+{
+  const std::string url = "udpm://239.255.76.67:7667?ttl=1";
+  EXPECT_EQ(app::mergerSilenceWarning(29.0, 30.0, 5, 0, url, ""), "");
+  EXPECT_EQ(app::mergerSilenceWarning(300.0, 0.0, 5, 0, url, ""), "");   // off
+  EXPECT_EQ(app::mergerSilenceWarning(300.0, 30.0, 0, 0, url, ""), "");  // nothing sent yet
+  EXPECT_EQ(app::mergerSilenceWarning(300.0, 30.0, 5, 1, url, ""), "");  // a merger answered
+  const std::string warning = app::mergerSilenceWarning(31.0, 30.0, 5, 0, url, "TEAM2_");
+  EXPECT_NE(warning.find("no merger answered in 31 s: 5 vertices sent on LCM " + url +
+                         " (channels TEAM2_WMM_*), no result and no resend request back"),
+            std::string::npos)
+      << warning;
+}
+
+TEST(PlacementConversions, AResultWithNothingPlacedGivesAnEmptyPoseArray)
+{
+  wifi_map_merge::VertexPlacement outside;
+  outside.id = 4;
+  const wifi_map_merge::VertexPlacements message =
+      app::toPlacementsMessage({outside}, "cam", "merger/1", 3, {}, ros::Time(5.0));
+  ASSERT_EQ(message.vertex_ids.size(), 1u);
+  EXPECT_EQ(message.frames[0], "");
+  EXPECT_TRUE(app::toPoseArray(message).poses.empty());
+  EXPECT_EQ(app::toPlacementMarkers(message, 0.25).markers.size(), 1u);  // DELETEALL only
 }
 
 TEST(AppearanceMapperNode, BadParameterStopsTheNode)

@@ -24,7 +24,7 @@ AppearanceMapper::AppearanceMapper(ros::NodeHandle nh, ros::NodeHandle private_n
   builder_.setVertexCallback([this](const NewVertex& vertex) { settled_batch_.push_back(vertex); });
   if (!parameters_.lcm_url.empty())
   {
-    uplink_ = std::make_unique<LcmUplink>(parameters_);
+    uplink_ = std::make_unique<LcmUplink>(parameters_, private_nh_);
     ROS_INFO_STREAM("appearance_mapper: publishing vertices over LCM "
                     << parameters_.lcm_url << " as robot " << parameters_.lcm_robot_id);
   }

@@ -1,6 +1,9 @@
 // AppearanceMapperParameters::read: every ~parameter of the camera robot's node read with the
 // strict readParameter and checked in one place; a bad one is an std::invalid_argument naming it.
+#include <map>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "wifi_map_merge/appearance/ros/appearance_mapper.h"
 #include "wifi_map_merge/core/dataset_io.h"
@@ -21,6 +24,57 @@ void readInto(const ros::NodeHandle& nh, const std::string& name, T& value)
 void requireNonEmpty(const std::string& value, const std::string& name)
 {
   if (value.empty()) throw std::invalid_argument("parameter ~" + name + " must not be empty");
+}
+
+/// ~grid_map_frames: a list of "map_name=frame".
+std::map<std::string, std::string> readGridMapFrames(const ros::NodeHandle& nh)
+{
+  std::vector<std::string> entries;
+  if (nh.hasParam("grid_map_frames") && !nh.getParam("grid_map_frames", entries))
+    throw std::invalid_argument(
+        "parameter ~grid_map_frames must be a list of strings 'map_name=frame'");
+  std::map<std::string, std::string> frames;
+  for (const std::string& entry : entries)
+  {
+    const std::size_t equals = entry.find('=');
+    if (equals == std::string::npos || equals == 0 || equals + 1 == entry.size())
+      throw std::invalid_argument("parameter ~grid_map_frames: entry '" + entry +
+                                  "' is not 'map_name=frame'");
+    if (!frames.emplace(entry.substr(0, equals), entry.substr(equals + 1)).second)
+      throw std::invalid_argument("parameter ~grid_map_frames: map '" + entry.substr(0, equals) +
+                                  "' is listed twice");
+  }
+  return frames;
+}
+
+/// The LCM link's parameters, once ~map_name is checked (~lcm_robot_id defaults to it).
+void readLinkParameters(const ros::NodeHandle& nh, AppearanceMapperParameters& p)
+{
+  readInto(nh, "lcm_url", p.lcm_url);
+  readInto(nh, "lcm_robot_id", p.lcm_robot_id);
+  readInto(nh, "lcm_channel_prefix", p.lcm_channel_prefix);
+  readInto(nh, "lcm_key_file", p.lcm_key_file);
+  readInto(nh, "lcm_thumbnail_width", p.lcm_thumbnail_width);
+  readInto(nh, "merger_silence_warning", p.merger_silence_warning);
+  readInto(nh, "placement_marker_scale", p.placement_marker_scale);
+  p.grid_map_frames = readGridMapFrames(nh);
+  if (p.lcm_robot_id.empty()) p.lcm_robot_id = p.map_name;
+  if (!isValidMapName(p.lcm_robot_id))
+    throw std::invalid_argument("parameter ~lcm_robot_id must match [a-z0-9_]+, got '" +
+                                p.lcm_robot_id + "'");
+  if (p.lcm_thumbnail_width < 0 || p.lcm_thumbnail_width > 640)
+    throw std::invalid_argument("parameter ~lcm_thumbnail_width must be in [0, 640] pixels, got " +
+                                std::to_string(p.lcm_thumbnail_width));
+  if (!(p.merger_silence_warning >= 0.0))
+    throw std::invalid_argument("parameter ~merger_silence_warning must be >= 0 seconds");
+  if (!(p.placement_marker_scale > 0.0))
+    throw std::invalid_argument("parameter ~placement_marker_scale must be > 0 metres");
+#ifndef WMM_APPEARANCE_WITH_LCM
+  if (!p.lcm_url.empty())
+    throw std::invalid_argument(
+        "parameter ~lcm_url is set but this build has no LCM support "
+        "(build with the lcm component: WMM_COMPONENTS)");
+#endif
 }
 }  // namespace
 
@@ -61,11 +115,6 @@ AppearanceMapperParameters AppearanceMapperParameters::read(const ros::NodeHandl
   readInto(nh, "vocabulary_kmeans_iterations", b.vocabulary.kmeans_iterations);
   readInto(nh, "vocabulary_training_images", b.vocabulary.training_images);
   readInto(nh, "vocabulary_max_training_images", b.vocabulary.max_training_images);
-  readInto(nh, "lcm_url", p.lcm_url);
-  readInto(nh, "lcm_robot_id", p.lcm_robot_id);
-  readInto(nh, "lcm_channel_prefix", p.lcm_channel_prefix);
-  readInto(nh, "lcm_key_file", p.lcm_key_file);
-  readInto(nh, "lcm_thumbnail_width", p.lcm_thumbnail_width);
 
   requireNonEmpty(p.image_topic, "image_topic");
   requireNonEmpty(p.wifi_topic, "wifi_topic");
@@ -78,19 +127,7 @@ AppearanceMapperParameters AppearanceMapperParameters::read(const ros::NodeHandl
                                 std::to_string(p.queue_size));
   if (!(p.status_period > 0.0))
     throw std::invalid_argument("parameter ~status_period must be > 0 seconds");
-  if (p.lcm_robot_id.empty()) p.lcm_robot_id = p.map_name;
-  if (!isValidMapName(p.lcm_robot_id))
-    throw std::invalid_argument("parameter ~lcm_robot_id must match [a-z0-9_]+, got '" +
-                                p.lcm_robot_id + "'");
-  if (p.lcm_thumbnail_width < 0 || p.lcm_thumbnail_width > 640)
-    throw std::invalid_argument("parameter ~lcm_thumbnail_width must be in [0, 640] pixels, got " +
-                                std::to_string(p.lcm_thumbnail_width));
-#ifndef WMM_APPEARANCE_WITH_LCM
-  if (!p.lcm_url.empty())
-    throw std::invalid_argument(
-        "parameter ~lcm_url is set but this build has no LCM support "
-        "(build with the lcm component: WMM_COMPONENTS)");
-#endif
+  readLinkParameters(nh, p);
   validate(p.keyframes, "~keyframe_");
   validate(p.builder, "~");
   return p;

@@ -4,7 +4,10 @@
 // Subscribes   camera/image_raw (sensor_msgs/Image, parameter ~image_topic), wifi
 //              (wifi_map_merge/WifiScan, ~wifi_topic); tf odom_frame -> base_frame (optional).
 // Publishes    ~status (diagnostic_msgs/DiagnosticStatus, latched), ~graph_markers
-//              (visualization_msgs/MarkerArray: vertices at their keyframe odometry pose).
+//              (visualization_msgs/MarkerArray: vertices at their keyframe odometry pose);
+//              with LCM, the merge results that come back: ~placements
+//              (wifi_map_merge/VertexPlacements), ~placement_poses (geometry_msgs/PoseArray)
+//              and ~placement_markers (visualization_msgs/MarkerArray), all latched.
 // Services     ~save (wifi_map_merge/SaveMap): writes appearance_<map_name>/.
 // LCM          with ~lcm_url set (and the lcm component built), every settled vertex is also
 //              published on WMM_VERTEX by a VertexSender (docs/lcm.md), with a small thumbnail.
@@ -23,13 +26,16 @@
 #include <vector>
 
 #include <diagnostic_msgs/DiagnosticStatus.h>
+#include <geometry_msgs/PoseArray.h>
 #include <geometry_msgs/Transform.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include "wifi_map_merge/SaveMap.h"
+#include "wifi_map_merge/VertexPlacements.h"
 #include "wifi_map_merge/WifiScan.h"
 #include "wifi_map_merge/appearance/graph_builder.h"
 #include "wifi_map_merge/appearance/keyframe_selector.h"
@@ -56,6 +62,13 @@ struct AppearanceMapperParameters
   std::string lcm_channel_prefix;  ///< prepended to WMM_VERTEX, WMM_HEARTBEAT, ...
   std::string lcm_key_file;        ///< team key for HMAC-SHA256; empty: no authentication
   int lcm_thumbnail_width = 160;   ///< pixels of the JPEG thumbnail sent; 0: none
+  /// Seconds after the first vertex sent without any result or resend request from a merger
+  /// before a (throttled) warning; 0: off.
+  double merger_silence_warning = 30.0;
+  /// tf frame of each grid map the merger names in its results (~grid_map_frames, a list of
+  /// "map_name=frame"); a map not listed is taken as its own frame.
+  std::map<std::string, std::string> grid_map_frames;
+  double placement_marker_scale = 0.25;  ///< metres
 
   /// Reads and validates every ~parameter; throws std::invalid_argument naming the one to fix.
   static AppearanceMapperParameters read(const ros::NodeHandle& private_nh);
@@ -72,6 +85,26 @@ Pose2D toPose2D(const geometry_msgs::Transform& transform);
 /// A small JPEG of the keyframe for the LCM vertex (the merger may show it); empty when
 /// `width` is 0 or the image empty.
 std::vector<unsigned char> thumbnailOf(const cv::Mat& image, int width);
+
+/// One merge result as ~placements: one entry per placement, frames from `grid_map_frames`.
+VertexPlacements toPlacementsMessage(const std::vector<VertexPlacement>& placements,
+                                     const std::string& appearance_map, const std::string& merger,
+                                     std::int64_t result_id,
+                                     const std::map<std::string, std::string>& grid_map_frames,
+                                     const ros::Time& stamp);
+/// The placed vertices of the grid map that holds most of them (one PoseArray has one
+/// frame; ties: the first name), in its frame; no pose when none is placed.
+geometry_msgs::PoseArray toPoseArray(const VertexPlacements& placements);
+/// For rviz: DELETEALL, then per grid map a sphere list of its placed vertices in its frame
+/// (ns "placements <map>"), darker where the confidence is lower.
+visualization_msgs::MarkerArray toPlacementMarkers(const VertexPlacements& placements,
+                                                   double scale);
+/// What the camera robot warns when no merger answered `silent_seconds` after its first
+/// vertex went out; empty before `threshold` s, when `threshold` is 0 (off), before any
+/// vertex was sent, or once a merger's result or resend request arrived.
+std::string mergerSilenceWarning(double silent_seconds, double threshold,
+                                 std::uint64_t vertices_sent, std::uint64_t merger_messages,
+                                 const std::string& lcm_url, const std::string& channel_prefix);
 
 class AppearanceMapper
 {
