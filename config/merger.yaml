@@ -63,6 +63,9 @@ save_directory: ""
 min_merge_interval: 0.0
 # Least seconds between two trainings of one grid map (its wifi_map is republished as it grows).
 min_train_interval: 2.0
+# Grid maps trained at once, each on its own thread (a big one holds up neither the others nor
+# the merges).
+training_threads: 2
 idle_full_merge_delay: 1.0
 # Seconds merge_now and save_map wait for the engine.
 service_timeout: 60.0

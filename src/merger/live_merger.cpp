@@ -35,6 +35,7 @@ void LiveMergerOptions::validate() const
   if (!(min_train_interval >= 0.0))
     throw std::invalid_argument("min_train_interval must be >= 0 seconds, got " +
                                 std::to_string(min_train_interval));
+  if (training_threads < 1) throw std::invalid_argument("training_threads must be >= 1, got 0");
   if (!(min_merge_interval >= 0.0))
     throw std::invalid_argument("min_merge_interval must be >= 0 seconds, got " +
                                 std::to_string(min_merge_interval));
@@ -47,7 +48,8 @@ LiveMerger::LiveMerger(const LiveMergerOptions& options, SnapshotCallback on_sna
 {
   options_.validate();
   last_input_ = std::chrono::steady_clock::now();
-  train_thread_ = std::thread([this] { trainLoop(); });
+  for (std::size_t i = 0; i < options_.training_threads; ++i)
+    train_threads_.emplace_back([this] { trainLoop(); });
   merge_thread_ = std::thread([this] { mergeLoop(); });
 }
 
@@ -60,7 +62,7 @@ LiveMerger::~LiveMerger()
   train_wake_.notify_all();
   merge_wake_.notify_all();
   idle_.notify_all();
-  train_thread_.join();
+  for (std::thread& thread : train_threads_) thread.join();
   merge_thread_.join();
 }
 
@@ -79,7 +81,7 @@ void LiveMerger::setGridMap(const GridWifiMap& map)
   }
   to_train_[map.name] = map;
   last_input_ = std::chrono::steady_clock::now();
-  train_wake_.notify_one();
+  train_wake_.notify_all();
 }
 
 void LiveMerger::addVertices(const std::string& appearance_map,
@@ -194,41 +196,52 @@ LiveMergerStats LiveMerger::stats() const
   return stats_;
 }
 
+std::map<std::string, GridWifiMap>::iterator LiveMerger::nextToTrain(SteadyTime& due)
+{
+  // The map whose turn comes first: a map retrains at most every min_train_interval, and a
+  // map another thread is training waits for it (the newest of its versions wins after).
+  auto next = to_train_.end();
+  due = SteadyTime::max();
+  for (auto it = to_train_.begin(); it != to_train_.end(); ++it)
+  {
+    if (in_training_.count(it->first)) continue;
+    const auto last = last_trained_.find(it->first);
+    const SteadyTime at =
+        last == last_trained_.end()
+            ? SteadyTime::min()
+            : last->second + std::chrono::duration_cast<SteadyTime::duration>(
+                                 std::chrono::duration<double>(options_.min_train_interval));
+    if (at < due) due = at, next = it;
+  }
+  return next;
+}
+
 void LiveMerger::trainLoop()
 {
   std::unique_lock<std::mutex> lock(mutex_);
   while (true)
   {
-    train_wake_.wait(lock, [&] { return stopping_ || !to_train_.empty(); });
+    SteadyTime due;
+    train_wake_.wait(lock, [&] { return stopping_ || nextToTrain(due) != to_train_.end(); });
     if (stopping_) return;
-    // The map whose turn comes first: a map retrains at most every min_train_interval.
-    auto next = to_train_.end();
-    SteadyTime due = SteadyTime::max();
-    for (auto it = to_train_.begin(); it != to_train_.end(); ++it)
-    {
-      const auto last = last_trained_.find(it->first);
-      const SteadyTime at =
-          last == last_trained_.end()
-              ? SteadyTime::min()
-              : last->second + std::chrono::duration_cast<SteadyTime::duration>(
-                                   std::chrono::duration<double>(options_.min_train_interval));
-      if (at < due) due = at, next = it;
-    }
     if (due > std::chrono::steady_clock::now())
     {
       train_wake_.wait_until(lock, due);
       continue;
     }
+    const auto next = nextToTrain(due);
     GridWifiMap map = std::move(next->second);
     to_train_.erase(next);
     last_trained_[map.name] = std::chrono::steady_clock::now();
+    in_training_.insert(map.name);
     ++training_;
     lock.unlock();
     std::shared_ptr<const GridModel> model;
     std::string error;
     try
     {
-      model = GridModel::train(map, options_.engine);
+      model = options_.trainer ? options_.trainer(map, options_.engine)
+                               : GridModel::train(map, options_.engine);
     }
     catch (const std::exception& e)
     {
@@ -238,6 +251,8 @@ void LiveMerger::trainLoop()
     if (!error.empty()) on_error_(error);
     lock.lock();
     --training_;
+    in_training_.erase(map.name);
+    train_wake_.notify_all();  // a newer version of this map may wait for its turn
     if (model)
     {
       new_models_[map.name] = model;

@@ -3,12 +3,14 @@
 
 #include <algorithm>
 #include <atomic>
+#include <condition_variable>
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
 #include <thread>
 
 #include "wifi_map_merge/core/dataset_io.h"
+#include "wifi_map_merge/core/grid_model.h"
 #include "wifi_map_merge/merger/live_merger.h"
 
 namespace fs = std::filesystem;
@@ -39,6 +41,7 @@ const Dataset& office()
 struct Sink
 {
   std::mutex mutex;
+  std::condition_variable changed;
   std::vector<std::shared_ptr<const MergeSnapshot>> snapshots;
   std::vector<std::string> errors;
   LiveMerger::SnapshotCallback snapshot()
@@ -47,7 +50,17 @@ struct Sink
     {
       std::lock_guard<std::mutex> lock(mutex);
       snapshots.push_back(std::move(s));
+      changed.notify_all();
     };
+  }
+  /// Waits for a snapshot that satisfies `good` (the bound fails a broken test, it is no
+  /// speed requirement).
+  template <class Good>
+  bool waitForSnapshot(Good good)
+  {
+    std::unique_lock<std::mutex> lock(mutex);
+    return changed.wait_for(lock, std::chrono::seconds(120),
+                            [&] { return !snapshots.empty() && good(*snapshots.back()); });
   }
   LiveMerger::ErrorCallback error()
   {
@@ -151,6 +164,57 @@ TEST(LiveMergerTest, IncrementalSnapshotsPublishEveryVertexAndThenConvergeWhenId
   EXPECT_EQ(sink.snapshots.back()->placements.size(), 250u);
 }
 
+TEST(LiveMergerTest, ABigMapInTrainingHoldsUpNeitherTheOtherMapsNorTheMerges)
+{
+  // "big" trains until the test releases it; meanwhile "a" trains and the camera's vertices
+  // are merged against it.
+  std::mutex gate_mutex;
+  std::condition_variable gate;
+  bool big_started = false, released = false;
+  LiveMergerOptions options;
+  options.idle_full_merge_delay = 0.0;
+  options.training_threads = 2;  // 'big' on one thread, 'a' on the other
+  options.trainer = [&](const GridWifiMap& map, const EngineOptions& engine)
+  {
+    if (map.name == "big")
+    {
+      std::unique_lock<std::mutex> lock(gate_mutex);
+      big_started = true;
+      gate.notify_all();
+      gate.wait(lock, [&] { return released; });
+    }
+    return GridModel::train(map, engine);
+  };
+  Sink sink;
+  LiveMerger live(options, sink.snapshot(), sink.error());
+  GridWifiMap big = office().grid_maps.front();
+  big.name = "big";
+  live.setGridMap(big);
+  {
+    std::unique_lock<std::mutex> lock(gate_mutex);
+    gate.wait(lock, [&] { return big_started; });
+  }
+  live.setGridMap(office().grid_maps.front());
+  feedOneByOne(live, office().appearance_maps.front());
+  const bool merged_meanwhile = sink.waitForSnapshot(
+      [](const MergeSnapshot& s)
+      {
+        std::size_t placed = 0;
+        for (const VertexPlacement& p : s.placements) placed += p.placed() ? 1 : 0;
+        return s.grid_maps == std::vector<std::string>{"a"} && s.placements.size() == 250 &&
+               placed > 0;
+      });
+  {
+    std::lock_guard<std::mutex> lock(gate_mutex);
+    released = true;
+  }
+  gate.notify_all();
+  EXPECT_TRUE(merged_meanwhile) << "no merge against 'a' while 'big' trained";
+  ASSERT_TRUE(live.waitForFullMerge(120.0));
+  EXPECT_EQ(live.latest()->grid_maps, (std::vector<std::string>{"a", "big"}));
+  EXPECT_EQ(live.stats().trainings, 2u);
+}
+
 TEST(LiveMergerTest, AnUnchangedWifiMapIsNotTrainedAgainAndAChangedOneIs)
 {
   Sink sink;
@@ -220,5 +284,20 @@ TEST(LiveMergerOptionsTest, ANegativeIntervalIsRefusedByName)
   catch (const std::invalid_argument& error)
   {
     EXPECT_NE(std::string(error.what()).find("min_merge_interval"), std::string::npos);
+  }
+}
+
+TEST(LiveMergerOptionsTest, NoTrainingThreadIsRefusedByName)
+{
+  LiveMergerOptions options;
+  options.training_threads = 0;
+  try
+  {
+    options.validate();
+    FAIL() << "no error";
+  }
+  catch (const std::invalid_argument& error)
+  {
+    EXPECT_NE(std::string(error.what()).find("training_threads"), std::string::npos);
   }
 }

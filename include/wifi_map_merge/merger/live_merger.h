@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -32,6 +33,12 @@ struct LiveMergerOptions
   /// Seconds: least time between two trainings of one grid map (a growing WiFi map is
   /// republished often; the newest waits and wins).
   double min_train_interval = 0.0;
+  /// Grid maps trained at once, each on a thread of its own: a big WiFi map that trains for
+  /// a minute holds up neither the merges nor the training of the other maps.
+  std::size_t training_threads = 2;
+  /// Trains one grid map; empty: GridModel::train (tests inject a slow one).
+  std::function<std::shared_ptr<const GridModel>(const GridWifiMap&, const EngineOptions&)>
+      trainer;
   /// Throws std::invalid_argument naming the option.
   void validate() const;
 };
@@ -111,6 +118,9 @@ class LiveMerger
   };
 
   void trainLoop();
+  /// The queued map whose turn comes first and that no other thread trains, and when it is due
+  /// (to_train_.end() when none; under the lock).
+  std::map<std::string, GridWifiMap>::iterator nextToTrain(SteadyTime& due);
   void mergeLoop();
   std::unique_ptr<Merger> buildFromScratch(
       const std::map<std::string, std::shared_ptr<const GridModel>>& models);
@@ -129,6 +139,7 @@ class LiveMerger
   std::map<std::string, GridWifiMap> trained_maps_;
   std::map<std::string, SteadyTime> last_trained_;  ///< the input of each model, for change checks
   std::size_t training_ = 0;
+  std::set<std::string> in_training_;  ///< maps a training thread works on
   std::map<std::string, std::shared_ptr<const GridModel>> new_models_;
   std::vector<Pending> pending_;
   bool full_requested_ = false;
@@ -144,7 +155,7 @@ class LiveMerger
   std::unique_ptr<Merger> merger_;
   std::map<std::string, std::shared_ptr<const GridModel>> models_;
 
-  std::thread train_thread_;
+  std::vector<std::thread> train_threads_;
   std::thread merge_thread_;
 };
 
