@@ -48,9 +48,13 @@ lcm_max_streams_without_key: 64
 max_wifi_map_scans: 20000
 
 # Every vertex is written here (and synced) before it counts as received; a restart replays it.
-# Default: $ROS_HOME/wmm_merger/<robot_id>.journal. Delete the file to start a new mission.
+# Default: $ROS_HOME/wmm_merger/<robot_id>.journal. A new mission: start_fresh, ~reset, or delete it.
 # journal: /path/to/merger.journal
 journal_sync: true
+# true: empty the journal at start instead of replaying the last run.
+start_fresh: false
+# Seconds after start without any camera robot heard before a warning (repeated); 0: off.
+camera_silence_warning: 30.0
 # Default folder of save_map (the service's directory field overrides it).
 save_directory: ""
 
@@ -59,6 +63,9 @@ save_directory: ""
 min_merge_interval: 0.0
 # Least seconds between two trainings of one grid map (its wifi_map is republished as it grows).
 min_train_interval: 2.0
+# Grid maps trained at once, each on its own thread (a big one holds up neither the others nor
+# the merges).
+training_threads: 2
 idle_full_merge_delay: 1.0
 # Seconds merge_now and save_map wait for the engine.
 service_timeout: 60.0

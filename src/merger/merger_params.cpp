@@ -203,6 +203,9 @@ MergerParams MergerParams::load(const ros::NodeHandle& pnh)
                                               ros_home + "/wmm_merger/" + p.robot_id + ".journal");
   if (p.journal_path.empty()) throw badParam("journal", "must name a file");
   p.journal_sync = readParameter(pnh, "journal_sync", p.journal_sync);
+  p.start_fresh = readParameter<bool>(pnh, "start_fresh", p.start_fresh);
+  p.camera_silence_warning =
+      positiveParam(pnh, "camera_silence_warning", p.camera_silence_warning, true);
   p.save_directory = readParameter(pnh, "save_directory", p.save_directory);
   p.result_period = positiveParam(pnh, "result_period", p.result_period);
   p.diagnostics_period = positiveParam(pnh, "diagnostics_period", p.diagnostics_period);
@@ -211,6 +214,7 @@ MergerParams MergerParams::load(const ros::NodeHandle& pnh)
   p.live.min_merge_interval =
       positiveParam(pnh, "min_merge_interval", p.live.min_merge_interval, true);
   p.live.min_train_interval = positiveParam(pnh, "min_train_interval", 2.0, true);
+  p.live.training_threads = countParam(pnh, "training_threads", p.live.training_threads);
   p.live.idle_full_merge_delay =
       positiveParam(pnh, "idle_full_merge_delay", p.live.idle_full_merge_delay, true);
   p.lcm_limits = loadLcmLimits(pnh);
