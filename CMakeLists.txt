@@ -15,7 +15,8 @@ endif()
 
 set(WMM_CATKIN_COMPONENTS
   roscpp rospy std_msgs std_srvs geometry_msgs sensor_msgs nav_msgs visualization_msgs
-  diagnostic_msgs tf2 tf2_msgs tf2_ros tf2_geometry_msgs nodelet pluginlib rosbag cv_bridge)
+  diagnostic_msgs diagnostic_updater dynamic_reconfigure tf2 tf2_msgs tf2_ros tf2_geometry_msgs
+  nodelet pluginlib rosbag cv_bridge)
 find_package(catkin REQUIRED COMPONENTS ${WMM_CATKIN_COMPONENTS} message_generation)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs ml features2d flann calib3d)
 find_package(Eigen3 REQUIRED)
@@ -26,6 +27,9 @@ catkin_python_setup()
 add_message_files(FILES WifiAccessPoint.msg WifiScan.msg LocatedWifiScan.msg WifiMap.msg)
 add_service_files(FILES SaveMap.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+# The merger's runtime knobs (docs/merger.md): wifi_map_merge/MergerConfig.h and the Python
+# wifi_map_merge.cfg module; before catkin_package(), as dynamic_reconfigure requires.
+generate_dynamic_reconfigure_options(cfg/Merger.cfg)
 
 catkin_package(
   INCLUDE_DIRS include

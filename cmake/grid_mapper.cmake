@@ -34,7 +34,8 @@ add_library(wmm_grid_mapper
   src/grid_mapper/conversions.cpp
   src/grid_mapper/map_files.cpp
   src/grid_mapper/pipeline.cpp
-  src/grid_mapper/grid_mapper_ros.cpp)
+  src/grid_mapper/grid_mapper_ros.cpp
+  src/grid_mapper/grid_mapper_diagnostics.cpp)
 target_include_directories(wmm_grid_mapper PUBLIC include)
 target_include_directories(wmm_grid_mapper SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(wmm_grid_mapper PUBLIC wmm_grid_mapper_core wmm_wifi_msgs mrpt::ros1bridge ${catkin_LIBRARIES})
@@ -71,6 +72,7 @@ if(CATKIN_ENABLE_TESTING)
     test/grid_mapper/test_map_files.cpp
     test/grid_mapper/test_pipeline.cpp
     test/grid_mapper/test_slam_command.cpp
+    test/grid_mapper/test_grid_mapper_diagnostics.cpp
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(wmm_grid_mapper_test wmm_grid_mapper)
   target_compile_definitions(wmm_grid_mapper_test PRIVATE

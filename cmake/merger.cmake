@@ -18,12 +18,13 @@ add_library(wmm_merger_ros src/merger/merger_ros.cpp src/merger/merger_conversio
   src/merger/merger_publish.cpp
   src/merger/merger_services.cpp
   src/merger/merger_params.cpp
-  src/merger/merger_status.cpp)
+  src/merger/merger_status.cpp
+  src/merger/merger_diagnostics.cpp src/merger/merger_reconfigure.cpp)
 target_include_directories(wmm_merger_ros PUBLIC include)
 target_include_directories(wmm_merger_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(wmm_merger_ros PUBLIC wmm_merger wmm_lcm ${catkin_LIBRARIES})
 target_compile_definitions(wmm_merger_ros PRIVATE WMM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-add_dependencies(wmm_merger_ros ${PROJECT_NAME}_generate_messages_cpp)
+add_dependencies(wmm_merger_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 # The WiFi alignment of grid maps is refined by MRPT's ICP on the grids when the grid mapper
 # component is built (grid_mapper/grid_refinement.h); without it, the WiFi estimate alone.
 if(TARGET wmm_grid_mapper_core)
@@ -60,4 +61,6 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/merger/merger.test DEPENDENCIES merger_node wmm ${PROJECT_NAME}_generate_messages_py)
   add_rostest(test/merger/merger_fleet.test DEPENDENCIES merger_node ${PROJECT_NAME}_generate_messages_py)
+  add_rostest(test/merger/merger_diagnostics.test
+    DEPENDENCIES merger_node wmm ${PROJECT_NAME}_generate_messages_py ${PROJECT_NAME}_gencfg)
 endif()

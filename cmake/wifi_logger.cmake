@@ -18,6 +18,7 @@ set_target_properties(wmm_wifi_logger_core PROPERTIES POSITION_INDEPENDENT_CODE 
 # ROS glue of both nodes.
 add_library(wmm_wifi_logger
   src/wifi_logger/wifi_logger_ros.cpp
+  src/wifi_logger/wifi_logger_diagnostics.cpp
   src/wifi_logger/wifi_map_server_ros.cpp)
 target_include_directories(wmm_wifi_logger PUBLIC include)
 target_include_directories(wmm_wifi_logger SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
@@ -42,8 +43,9 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(wmm_wifi_logger_test test/test_main.cpp
     test/wifi_logger/test_tf_wifi_log.cpp
     test/wifi_logger/test_saved_map.cpp
+    test/wifi_logger/test_wifi_logger_diagnostics.cpp
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(wmm_wifi_logger_test wmm_wifi_logger_core)
+  target_link_libraries(wmm_wifi_logger_test wmm_wifi_logger)
   target_compile_definitions(wmm_wifi_logger_test PRIVATE
     WMM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 endif()
@@ -70,4 +72,7 @@ if(CATKIN_ENABLE_TESTING)
   # wifi_logger.launch as a nodelet in a namespace, fed tf and WiFi scans by the test.
   add_rostest(test/wifi_logger/wifi_logger_launch_nodelet.test
     DEPENDENCIES wmm_wifi_logger_nodelet ${PROJECT_NAME}_generate_messages_py)
+  # The front ends' /diagnostics: wifi_logger as a nodelet, grid_mapper as a node.
+  add_rostest(test/wifi_logger/front_end_diagnostics.test
+    DEPENDENCIES wmm_wifi_logger_nodelet grid_mapper ${PROJECT_NAME}_generate_messages_py)
 endif()

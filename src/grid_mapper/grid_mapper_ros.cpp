@@ -90,6 +90,16 @@ GridMapperRos::GridMapperRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
                                    &GridMapperRos::onWifiMapTimer, this);
   tf_timer_ =
       nh.createTimer(ros::Duration(1.0 / params_.tf_publish_rate), &GridMapperRos::onTfTimer, this);
+  diagnostics_ = std::make_unique<GridMapperDiagnostics>(
+      nh, private_nh, params_.pipeline.tf_timeout,
+      [this]
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        GridMapperHealth health = map_health_;
+        health.counters = pipeline_->counters();
+        health.queued_scans = pipeline_->queuedScans();
+        return health;
+      });
   ROS_INFO_STREAM("grid_mapper: map '" << params_.pipeline.map_name << "', SLAM config "
                                        << params_.pipeline.slam_config << ", saving to "
                                        << params_.output_directory);
@@ -127,6 +137,7 @@ void GridMapperRos::processQueued()
 
 void GridMapperRos::onLaserScan(const sensor_msgs::LaserScan::ConstPtr& scan)
 {
+  diagnostics_->onLaserScan();
   std::lock_guard<std::mutex> lock(mutex_);
   pipeline_->addLaserScan(*scan);
   processQueued();
@@ -134,6 +145,7 @@ void GridMapperRos::onLaserScan(const sensor_msgs::LaserScan::ConstPtr& scan)
 
 void GridMapperRos::onWifiScan(const WifiScan::ConstPtr& scan)
 {
+  diagnostics_->onWifiScan();
   std::lock_guard<std::mutex> lock(mutex_);
   pipeline_->addWifiScan(*scan);
 }
@@ -150,7 +162,11 @@ void GridMapperRos::onMapTimer(const ros::TimerEvent&)
   // Refreshed at ~map_publish_rate (stamped now) once the first scan is in, changed or not,
   // so a late subscriber and a stale-map watchdog both see a live map.
   if (pipeline_->counters().laser_processed == 0) return;
-  map_pub_.publish(pipeline_->occupancyGrid(ros::Time::now()));
+  const nav_msgs::OccupancyGrid grid = pipeline_->occupancyGrid(ros::Time::now());
+  map_pub_.publish(grid);
+  map_health_.map_width = grid.info.width;
+  map_health_.map_height = grid.info.height;
+  map_health_.map_resolution = grid.info.resolution;
 }
 
 void GridMapperRos::onWifiMapTimer(const ros::TimerEvent&)

@@ -304,6 +304,7 @@ std::vector<SlamStep> GridMapperPipeline::processReady()
     const double stamp = front.scan.header.stamp.toSec();
     if (*last_laser_stamp_ - stamp <= params_.tf_timeout) break;  // its tf may still come
     ++counters_.laser_rejected;
+    ++counters_.laser_tf_dropped;
     std::ostringstream line;
     line << std::fixed << std::setprecision(3) << "grid_mapper: dropped laser scan at " << stamp
          << " s (frame '" << front.scan.header.frame_id << "'): no transform " << params_.odom_frame

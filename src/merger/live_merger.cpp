@@ -164,6 +164,30 @@ bool LiveMerger::waitForFullMerge(double timeout_seconds)
   }
 }
 
+void LiveMerger::setOptions(const LiveMergerOptions& options, bool retrain)
+{
+  options.validate();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    options_ = options;
+    full_requested_ = true;
+    if (retrain)
+      for (const auto& [name, map] : trained_maps_)
+      {
+        to_train_.emplace(name, map);  // a newer map already queued wins
+        last_trained_.erase(name);     // not held back by min_train_interval
+      }
+  }
+  train_wake_.notify_one();
+  merge_wake_.notify_one();
+}
+
+LiveMergerOptions LiveMerger::options() const
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  return options_;
+}
+
 std::shared_ptr<const MergeSnapshot> LiveMerger::latest() const
 {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -211,12 +235,13 @@ void LiveMerger::trainLoop()
     to_train_.erase(next);
     last_trained_[map.name] = std::chrono::steady_clock::now();
     ++training_;
+    const EngineOptions engine = options_.engine;  // setOptions may change them meanwhile
     lock.unlock();
     std::shared_ptr<const GridModel> model;
     std::string error;
     try
     {
-      model = GridModel::train(map, options_.engine);
+      model = GridModel::train(map, engine);
     }
     catch (const std::exception& e)
     {
@@ -246,11 +271,13 @@ std::unique_ptr<Merger> LiveMerger::buildFromScratch(
     const std::map<std::string, std::shared_ptr<const GridModel>>& models)
 {
   std::map<std::string, ReceivedGraph> graphs;
+  EngineOptions engine;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     graphs = graphs_;
+    engine = options_.engine;
   }
-  auto merger = std::make_unique<Merger>(options_.engine);
+  auto merger = std::make_unique<Merger>(engine);
   for (const auto& [name, model] : models) merger->setGridModel(model);
   // The order `wmm merge` reads a dataset in: vertices by id, edges as (smaller, larger) id.
   for (auto& [name, graph] : graphs)

@@ -168,10 +168,15 @@ void MergerRos::onMapTimer(const ros::TimerEvent&)
   {
     const GridImage merged = composedGrid();
     if (merged.width > 0)
+    {
+      diagnostics_->onMapInput();
       merged_map_pub_.publish(toOccupancyGridMsg(merged, merged.frame, ros::Time::now()));
+      diagnostics_->onMapPublished();
+    }
   }
   catch (const std::exception& error)  // poses far apart: more cells than the bound
   {
+    diagnostics_->onMapInput();  // something to show, and nothing shown
     ROS_ERROR_THROTTLE(60.0, "merger: ~map not published: %s", error.what());
   }
 }

@@ -7,76 +7,13 @@
 
 #include "merger_helpers.h"
 #include "wifi_map_merge/lcm/vertex_receiver.h"
+#include "wifi_map_merge/merger/merger_diagnostics.h"
 #include "wifi_map_merge/merger/merger_ros.h"
 #include "wifi_map_merge/merger/merger_status.h"
 
 namespace wifi_map_merge::merger
 {
 namespace ll = lcm_link;
-
-namespace
-{
-diagnostic_msgs::DiagnosticStatus undecidedStatus(const std::string& map, std::size_t count)
-{
-  diagnostic_msgs::DiagnosticStatus status;
-  status.name = "merger: appearance map " + map;
-  status.hardware_id = map;
-  status.values.push_back(keyValue("vertices", std::to_string(count)));
-  status.level = diagnostic_msgs::DiagnosticStatus::STALE;
-  status.message = "undecided: no grid map trained yet";
-  status.values.push_back(keyValue("decision", "undecided"));
-  return status;
-}
-
-/// The `~overlap` status of one appearance map (docs/merger.md); `overlapping` gets the grid
-/// maps it overlaps.
-diagnostic_msgs::DiagnosticStatus overlapStatus(const std::string& map, std::size_t count,
-                                                const OverlapSummary& summary,
-                                                const std::vector<std::string>& grid_maps,
-                                                std::vector<std::string>& overlapping)
-{
-  diagnostic_msgs::DiagnosticStatus status;
-  status.name = "merger: appearance map " + map;
-  status.hardware_id = map;
-  status.values.push_back(keyValue("vertices", std::to_string(count)));
-  std::vector<std::string> apart;
-  for (const auto& [grid, inside] : summary.vertices_in)
-  {
-    (inside > 0 ? overlapping : apart).push_back(grid);
-    status.values.push_back(keyValue("in " + grid, std::to_string(inside)));
-    const auto offset = summary.card_offset_db.find(grid);
-    if (offset != summary.card_offset_db.end())
-      status.values.push_back(keyValue("card offset dB " + grid, std::to_string(offset->second)));
-    const auto added = summary.new_access_points.find(grid);
-    if (added != summary.new_access_points.end())
-      status.values.push_back(
-          keyValue("new access points ignored " + grid, std::to_string(added->second)));
-  }
-  status.values.push_back(keyValue("outside", std::to_string(summary.vertices_outside)));
-  status.values.push_back(keyValue("mean confidence", std::to_string(summary.mean_confidence)));
-  status.values.push_back(keyValue("verdict", summary.verdict()));
-  status.values.push_back(keyValue("decision", overlapping.empty() ? "none" : joined(overlapping)));
-  std::ostringstream text;
-  if (overlapping.empty())
-  {
-    status.level = diagnostic_msgs::DiagnosticStatus::WARN;
-    text << "does not overlap any grid map (" << joined(grid_maps) << "): " << count
-         << " vertices outside every map";
-  }
-  else
-  {
-    // A shaky decision is a warning: the map it draws is plausible and may be wrong.
-    status.level = summary.uncertain() ? diagnostic_msgs::DiagnosticStatus::WARN
-                                       : diagnostic_msgs::DiagnosticStatus::OK;
-    text << "overlaps " << joined(overlapping) << " (" << (count - summary.vertices_outside)
-         << " of " << count << " vertices inside)";
-    if (!apart.empty()) text << "; does not overlap " << joined(apart);
-  }
-  text << ", mean confidence " << summary.mean_confidence << "; " << summary.verdict();
-  status.message = text.str();
-  return status;
-}
-}  // namespace
 
 void MergerRos::publishMarkers(const MergeSnapshot& snapshot)
 {
@@ -139,6 +76,7 @@ void MergerRos::publishOverlap(const MergeSnapshot& snapshot)
     logDecision(map, count, overlapping, snapshot.grid_maps, array.status.back().message);
   }
   overlap_pub_.publish(array);
+  diagnostics_->setOverlap(array.status);
 }
 
 void MergerRos::logDecision(const std::string& map, std::size_t count,
@@ -216,8 +154,10 @@ void MergerRos::onDiagnosticsTimer(const ros::WallTimerEvent&)
   diagnostic_msgs::DiagnosticArray array;
   array.header.stamp = ros::Time::now();
   array.status.push_back(mergerStatus(in));
-  for (diagnostic_msgs::DiagnosticStatus& grid : gridStatuses()) array.status.push_back(grid);
+  const std::vector<diagnostic_msgs::DiagnosticStatus> grids = gridStatuses();
+  array.status.insert(array.status.end(), grids.begin(), grids.end());
   status_pub_.publish(array);
+  diagnostics_->report(in, array.status.front(), grids);
 }
 
 }  // namespace wifi_map_merge::merger

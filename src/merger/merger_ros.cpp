@@ -48,7 +48,9 @@ MergerRos::MergerRos(ros::NodeHandle nh, ros::NodeHandle pnh, ll::Transport& tra
 
 MergerRos::~MergerRos()
 {
-  // Stop the inputs first: the LCM thread and the timers call into the engine.
+  // Stop the inputs first: the LCM thread, the timers and dynamic_reconfigure call into the
+  // engine.
+  reconfigure_.reset();
   loop_.reset();
   estimator_.reset();  // its callback publishes
   result_timer_.stop();
@@ -65,6 +67,8 @@ MergerRos::~MergerRos()
 
 void MergerRos::start(ll::Transport& transport)
 {
+  diagnostics_ =
+      std::make_unique<MergerDiagnostics>(nh_, pnh_, params_.robot_id, params_.diagnostics_period);
   journal_ = std::make_unique<VertexJournal>(params_.journal_path, params_.journal_sync);
   live_ = std::make_unique<LiveMerger>(
       params_.live, [this](std::shared_ptr<const MergeSnapshot> s) { onSnapshot(std::move(s)); },
@@ -92,6 +96,7 @@ void MergerRos::start(ll::Transport& transport)
   diagnostics_timer_ = nh_.createWallTimer(ros::WallDuration(params_.diagnostics_period),
                                            &MergerRos::onDiagnosticsTimer, this);
   startReceiver(transport);
+  startReconfigure();
 }
 
 void MergerRos::subscribeGridRobots()
@@ -272,6 +277,7 @@ void MergerRos::onSnapshot(std::shared_ptr<const MergeSnapshot> snapshot)
   publishMarkers(*snapshot);
   publishPoses(*snapshot);
   publishOverlap(*snapshot);
+  diagnostics_->onSnapshot(*snapshot);
   const SteadyTime now = std::chrono::steady_clock::now();
   std::lock_guard<std::mutex> lock(state_mutex_);
   for (const SteadyTime& receipt : snapshot->receipts)

@@ -155,6 +155,15 @@ WifiLoggerRos::WifiLoggerRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
   save_srv_ = nh.advertiseService("save_map", &WifiLoggerRos::onSaveMap, this);
   publish_timer_ = nh.createTimer(ros::Duration(1.0 / params_.wifi_map_publish_rate),
                                   &WifiLoggerRos::onPublishTimer, this);
+  diagnostics_ = std::make_unique<WifiLoggerDiagnostics>(nh, private_nh,
+                                                         [this]
+                                                         {
+                                                           std::lock_guard<std::mutex> lock(mutex_);
+                                                           WifiLoggerHealth health = placement_;
+                                                           health.logged = accepted_;
+                                                           health.refused = refused_;
+                                                           return health;
+                                                         });
   ROS_INFO_STREAM("wifi_logger: map '" << params_.map_name << "', poses from tf "
                                        << params_.map_frame << " -> " << params_.odom_frame
                                        << " -> " << params_.base_frame << ", saving to "
@@ -176,6 +185,7 @@ WifiLoggerRos::~WifiLoggerRos()
 
 void WifiLoggerRos::onWifiScan(const WifiScan::ConstPtr& scan)
 {
+  diagnostics_->onWifiScan();
   std::lock_guard<std::mutex> lock(mutex_);
   const double stamp = scan->header.stamp.toSec();
   std::ostringstream where;
@@ -209,7 +219,10 @@ void WifiLoggerRos::onPublishTimer(const ros::TimerEvent&)
 {
   std::lock_guard<std::mutex> lock(mutex_);
   log_.update(source_);
-  const WifiSnapshot snapshot = log_.snapshot(params_.map_name, source_, false);
+  const WifiSnapshot snapshot = log_.snapshot(params_.map_name, source_, false, &placement_.jumps);
+  placement_.placed = snapshot.map.scans.size();
+  placement_.pending = snapshot.pending;
+  placement_.failed = snapshot.unplaced.size();
   WifiMap msg =
       grid_mapper::toWifiMapMsg(snapshot, log_.scans(), params_.map_frame, ros::Time::now());
   // Republished whenever a scan was added or moved, not otherwise.

@@ -94,6 +94,7 @@ struct PipelineCounters
 {
   std::size_t laser_processed = 0;
   std::size_t laser_rejected = 0;
+  std::size_t laser_tf_dropped = 0;  ///< of laser_rejected: no tf within tf_timeout
   std::size_t wifi_accepted = 0;
   std::size_t wifi_rejected = 0;
   std::size_t access_points_dropped = 0;

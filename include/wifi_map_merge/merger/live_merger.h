@@ -94,6 +94,12 @@ class LiveMerger
   /// False on timeout.
   bool waitForFullMerge(double timeout_seconds);
 
+  /// Options changed while running (validated: throws std::invalid_argument naming the
+  /// option): the next merge runs from scratch with them. With `retrain`, every grid map is
+  /// trained again first (for options its model keeps, such as the overlap thresholds).
+  void setOptions(const LiveMergerOptions& options, bool retrain);
+  LiveMergerOptions options() const;
+
   std::shared_ptr<const MergeSnapshot> latest() const;
   std::map<std::string, ReceivedGraph> graphs() const;
   LiveMergerStats stats() const;

@@ -27,6 +27,8 @@
 #include "wifi_map_merge/merger/journal.h"
 #include "wifi_map_merge/merger/live_merger.h"
 #include "wifi_map_merge/merger/map_output.h"
+#include "wifi_map_merge/merger/merger_diagnostics.h"
+#include "wifi_map_merge/merger/merger_reconfigure.h"
 #include "wifi_map_merge/ros_occupancy_grid.h"
 
 namespace wifi_map_merge::lcm_link
@@ -170,10 +172,15 @@ class MergerRos
   /// One `~status` entry per grid map: aligned (how) or not (why), its frame, its robot.
   std::vector<diagnostic_msgs::DiagnosticStatus> gridStatuses() const;
   std::string gridFrame(const std::string& name) const;
+  /// dynamic_reconfigure (merger_reconfigure.cpp): the server, and a requested change applied
+  /// (empty) or refused (why, naming the parameter).
+  void startReconfigure();
+  std::string applyKnobs(const RuntimeKnobs& knobs);
 
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_;
   MergerParams params_;
+  std::unique_ptr<MergerDiagnostics> diagnostics_;  ///< /diagnostics; outlives the engine
 
   std::unique_ptr<lcm_link::LcmTransport> own_transport_;
   std::unique_ptr<lcm_link::VertexReceiver> receiver_;
@@ -181,6 +188,7 @@ class MergerRos
   std::unique_ptr<VertexJournal> journal_;
   std::unique_ptr<LiveMerger> live_;
   std::unique_ptr<GridPoseEstimator> estimator_;  ///< null when ~align_grid_maps is false
+  std::unique_ptr<MergerReconfigure> reconfigure_;  ///< its callback changes live_
 
   std::mutex vertex_mutex_;  ///< journal, stream names, received ids
   std::map<std::pair<std::string, std::int64_t>, std::string> stream_maps_;

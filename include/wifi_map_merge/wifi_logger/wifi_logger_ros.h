@@ -16,6 +16,7 @@
 #include "wifi_map_merge/WifiMap.h"
 #include "wifi_map_merge/WifiScan.h"
 #include "wifi_map_merge/wifi_logger/tf_wifi_log.h"
+#include "wifi_map_merge/wifi_logger/wifi_logger_diagnostics.h"
 
 namespace wifi_map_merge
 {
@@ -84,6 +85,8 @@ class WifiLoggerRos
   ros::Timer publish_timer_;
   std::optional<WifiMap> published_;
   std::size_t accepted_ = 0, refused_ = 0;
+  WifiLoggerHealth placement_;  ///< placed, pending, failed, jumps at the last publish timer
+  std::unique_ptr<WifiLoggerDiagnostics> diagnostics_;  ///< /diagnostics; reads the above
 };
 
 }  // namespace wifi_logger
