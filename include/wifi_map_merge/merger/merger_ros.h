@@ -27,6 +27,8 @@
 #include "wifi_map_merge/merger/grid_pose_estimator.h"
 #include "wifi_map_merge/merger/live_merger.h"
 #include "wifi_map_merge/merger/map_output.h"
+#include "wifi_map_merge/merger/merger_diagnostics.h"
+#include "wifi_map_merge/merger/merger_reconfigure.h"
 #include "wifi_map_merge/ros_occupancy_grid.h"
 
 namespace wifi_map_merge::lcm_link
@@ -171,10 +173,15 @@ class MergerRos
   /// One `~status` entry per grid map: aligned (how) or not (why), its frame, its robot.
   std::vector<diagnostic_msgs::DiagnosticStatus> gridStatuses() const;
   std::string gridFrame(const std::string& name) const;
+  /// dynamic_reconfigure (merger_reconfigure.cpp): the server, and a requested change applied
+  /// (empty) or refused (why, naming the parameter).
+  void startReconfigure();
+  std::string applyKnobs(const RuntimeKnobs& knobs);
 
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_;
   MergerParams params_;
+  std::unique_ptr<MergerDiagnostics> diagnostics_;  ///< /diagnostics; outlives the engine
 
   std::unique_ptr<lcm_link::LcmTransport> own_transport_;
   std::unique_ptr<lcm_link::VertexReceiver> receiver_;
@@ -182,6 +189,7 @@ class MergerRos
   std::unique_ptr<LiveMerger> live_;
   std::unique_ptr<CameraStreams> camera_streams_;  ///< the journal and the stream names
   std::unique_ptr<GridPoseEstimator> estimator_;  ///< null when ~align_grid_maps is false
+  std::unique_ptr<MergerReconfigure> reconfigure_;  ///< its callback changes live_
 
   mutable std::mutex state_mutex_;  ///< grid images, publication bookkeeping
   std::map<std::string, GridImage> grids_;
