@@ -78,5 +78,7 @@ component_bench grid_mapper
 if [ "$quick" = 1 ]; then component_bench appearance 100,250 50; else component_bench appearance; fi
 if [ "$quick" = 1 ]; then component_bench lcm 500; else component_bench lcm; fi
 component_bench merger "$out/merger"
+# A fleet on one merger: 5 growing WiFi maps, 10 then 50 camera robots (quick: 10 only).
+if [ "$quick" = 1 ]; then component_bench fleet "$out/fleet" 10; else component_bench fleet "$out/fleet"; fi
 rm -f "$out/.time" "$out/.stdout" "$out/.stderr"
 echo "bench: results in $out"
