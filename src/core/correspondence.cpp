@@ -74,15 +74,17 @@ int leafLabel(const Tree& tree, const float* row)
 std::vector<std::vector<float>> distinctValues(const SignalIndex& index)
 {
   std::vector<std::vector<float>> values(static_cast<std::size_t>(index.columns()));
-  parallelFor(values.size(), [&](std::size_t f) {
-    const auto& heard = index.postings(static_cast<int>(f));
-    std::vector<float>& distinct = values[f];
-    distinct.reserve(heard.size() + 1);
-    for (const auto& [row, shifted] : heard) distinct.push_back(shifted);
-    if (static_cast<int>(heard.size()) < index.rows()) distinct.push_back(0.0f);
-    std::sort(distinct.begin(), distinct.end());
-    distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
-  });
+  parallelFor(values.size(),
+              [&](std::size_t f)
+              {
+                const auto& heard = index.postings(static_cast<int>(f));
+                std::vector<float>& distinct = values[f];
+                distinct.reserve(heard.size() + 1);
+                for (const auto& [row, shifted] : heard) distinct.push_back(shifted);
+                if (static_cast<int>(heard.size()) < index.rows()) distinct.push_back(0.0f);
+                std::sort(distinct.begin(), distinct.end());
+                distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+              });
   return values;
 }
 
@@ -100,8 +102,9 @@ struct RankedFeatures
   int rows = 0;
 
   RankedFeatures(const SignalIndex& index, std::vector<std::vector<float>> distinct)
-    : rank(static_cast<std::size_t>(index.rows()) * static_cast<std::size_t>(index.columns())),
-      values(std::move(distinct)), rows(index.rows())
+      : rank(static_cast<std::size_t>(index.rows()) * static_cast<std::size_t>(index.columns())),
+        values(std::move(distinct)),
+        rows(index.rows())
   {
     parallelFor(values.size(), [&](std::size_t f) { rankColumn(index, static_cast<int>(f)); });
   }
@@ -109,7 +112,8 @@ struct RankedFeatures
   void rankColumn(const SignalIndex& index, int f)
   {
     std::vector<float>& distinct = values[static_cast<std::size_t>(f)];
-    auto rankOf = [&distinct](float value) {
+    auto rankOf = [&distinct](float value)
+    {
       const auto found = std::lower_bound(distinct.begin(), distinct.end(), value);
       return static_cast<Rank>(found - distinct.begin());
     };
@@ -137,11 +141,17 @@ namespace
 template <typename Rank>
 class TreeGrower
 {
-public:
+ public:
   TreeGrower(const RankedFeatures<Rank>& ranked, const std::vector<int>& y, int label_count,
              const ForestOptions& options, int active, unsigned seed)
-    : ranked_(ranked), y_(y), labels_(label_count), options_(options), active_(active), rng_(seed),
-      parent_(label_count, 0), right_(label_count, 0)
+      : ranked_(ranked),
+        y_(y),
+        labels_(label_count),
+        options_(options),
+        active_(active),
+        rng_(seed),
+        parent_(label_count, 0),
+        right_(label_count, 0)
   {
   }
 
@@ -176,7 +186,8 @@ public:
       tree_[task.node].label = majority;
       if (feature < 0) continue;
       const auto middle = std::partition(samples.begin() + task.begin, samples.begin() + task.end,
-                                         [&, column = ranked_.column(feature)](int s) { return static_cast<int>(column[s]) <= threshold_rank; });
+                                         [&, column = ranked_.column(feature)](int s)
+                                         { return static_cast<int>(column[s]) <= threshold_rank; });
       const int split = static_cast<int>(middle - samples.begin());
       tree_[task.node].feature = feature;
       tree_[task.node].threshold = threshold;
@@ -190,7 +201,7 @@ public:
     return std::move(tree_);
   }
 
-private:
+ private:
   bool pure(const std::vector<int>& s, int begin, int end) const
   {
     for (int i = begin + 1; i < end; ++i)
@@ -251,6 +262,33 @@ private:
     return heard;
   }
 
+  /// The best cut of the `heard` samples sorted in order_ (of `n` at the node): its score, the
+  /// rank below it and the rank above it. From the highest rank down, samples move to the right
+  /// side; the left side is the parent's counts less the right's, so the rank-0 block is never
+  /// walked.
+  void bestCut(int heard, int n, double parent_sq, double& best, int& rank, int& upper)
+  {
+    double left_sq = parent_sq, right_sq = 0.0;
+    for (int j = heard - 1; j >= 0; --j)
+    {
+      const int c = order_[j].second;
+      right_sq += 2.0 * right_[c] + 1.0;
+      left_sq -= 2.0 * (parent_[c] - right_[c]) - 1.0;
+      ++right_[c];
+      const int lower = j > 0 ? order_[j - 1].first : 0;
+      if (lower == order_[j].first || (j == 0 && heard == n)) continue;
+      const int moved = heard - j;
+      const double score = left_sq / (n - moved) + right_sq / moved;
+      if (score >= best - 1e-12)  // ties: the lowest threshold, as an upward scan
+      {
+        best = score;
+        rank = lower;
+        upper = order_[j].first;
+      }
+    }
+    for (int j = 0; j < heard; ++j) right_[order_[j].second] = 0;
+  }
+
   /// Best Gini split over `active_` random non-constant features; feature = -1 when none
   /// separates. Features found constant here stay constant in the children: they move into
   /// candidates_[0, constant) and are never sorted again below this node (scikit-learn's
@@ -272,19 +310,22 @@ private:
     // sqrt of the features not known to be constant here: a part of a large building hears
     // only its own access points, and sqrt of all of them would make every split there try
     // three times as many features as a forest trained on that part alone.
-    const int active = active_ > 0 ? active_
-                                   : std::max(1, static_cast<int>(std::lround(std::sqrt(
-                                                     static_cast<double>(candidates_.size()) - known_constant))));
+    const int active =
+        active_ > 0 ? active_
+                    : std::max(1, static_cast<int>(std::lround(std::sqrt(
+                                      static_cast<double>(candidates_.size()) - known_constant))));
     int unvisited_end = static_cast<int>(candidates_.size());  // [unvisited_end, F): tried here
     int found_constant = 0, drawn_constant = 0, visited = 0;
-    while (unvisited_end > constant && (visited < active || visited <= found_constant + drawn_constant))
+    while (unvisited_end > constant &&
+           (visited < active || visited <= found_constant + drawn_constant))
     {
       ++visited;
       std::uniform_int_distribution<int> pick(drawn_constant, unvisited_end - found_constant - 1);
       int j = pick(rng_);
       if (j < known_constant)
       {
-        std::swap(candidates_[static_cast<std::size_t>(drawn_constant)], candidates_[static_cast<std::size_t>(j)]);
+        std::swap(candidates_[static_cast<std::size_t>(drawn_constant)],
+                  candidates_[static_cast<std::size_t>(j)]);
         ++drawn_constant;
         continue;
       }
@@ -292,42 +333,25 @@ private:
       const int f = candidates_[static_cast<std::size_t>(j)];
       if (isConstant(s, begin, end, f))
       {
-        std::swap(candidates_[static_cast<std::size_t>(j)], candidates_[static_cast<std::size_t>(constant)]);
+        std::swap(candidates_[static_cast<std::size_t>(j)],
+                  candidates_[static_cast<std::size_t>(constant)]);
         ++found_constant;
         ++constant;
         continue;
       }
       --unvisited_end;
-      std::swap(candidates_[static_cast<std::size_t>(unvisited_end)], candidates_[static_cast<std::size_t>(j)]);
-      // From the highest rank down, samples move to the right side; the left side is the
-      // parent's counts less the right's, so the rank-0 block is never walked.
+      std::swap(candidates_[static_cast<std::size_t>(unvisited_end)],
+                candidates_[static_cast<std::size_t>(j)]);
       const int heard = sortHeardByRank(s, begin, end, f);
-      double left_sq = parent_sq, right_sq = 0.0;
       double feature_best = -1.0;
       int feature_rank = 0, feature_upper = 0;
-      for (int j = heard - 1; j >= 0; --j)
-      {
-        const int c = order_[j].second;
-        right_sq += 2.0 * right_[c] + 1.0;
-        left_sq -= 2.0 * (parent_[c] - right_[c]) - 1.0;
-        ++right_[c];
-        const int lower = j > 0 ? order_[j - 1].first : 0;
-        if (lower == order_[j].first || (j == 0 && heard == n)) continue;
-        const int moved = heard - j;
-        const double score = left_sq / (n - moved) + right_sq / moved;
-        if (score >= feature_best - 1e-12)  // ties: the lowest threshold, as an upward scan
-        {
-          feature_best = score;
-          feature_rank = lower;
-          feature_upper = order_[j].first;
-        }
-      }
-      for (int j = 0; j < heard; ++j) right_[order_[j].second] = 0;
+      bestCut(heard, n, parent_sq, feature_best, feature_rank, feature_upper);
       if (feature_best > best_score + 1e-12)
       {
         best_score = feature_best;
         best_feature = f;
-        best_threshold = 0.5f * (ranked_.values[f][feature_rank] + ranked_.values[f][feature_upper]);
+        best_threshold =
+            0.5f * (ranked_.values[f][feature_rank] + ranked_.values[f][feature_upper]);
         best_rank = feature_rank;
       }
     }
@@ -341,7 +365,8 @@ private:
   const ForestOptions& options_;
   int active_;  ///< features tried per split; 0: sqrt of the node's non-constant ones
   std::mt19937 rng_;
-  std::vector<int> parent_, right_, candidates_;  ///< per label: the node's and the right side's counts
+  std::vector<int> parent_, right_,
+      candidates_;                          ///< per label: the node's and the right side's counts
   std::vector<std::pair<int, int>> order_;  ///< (rank, label) of a node's samples
   std::vector<int> bin_start_;
   Tree tree_;
@@ -352,11 +377,14 @@ void growTrees(const RankedFeatures<Rank>& ranked, const std::vector<int>& label
                const ForestOptions& options, std::vector<Tree>& trees)
 {
   const int active = std::max(0, options.active_variables);
-  parallelFor(trees.size(), [&](std::size_t t) {
-    const unsigned seed = static_cast<unsigned>(options.seed) * 7919u + static_cast<unsigned>(t);
-    TreeGrower<Rank> grower(ranked, labels, label_count, options, active, seed);
-    trees[t] = grower.grow();
-  });
+  parallelFor(trees.size(),
+              [&](std::size_t t)
+              {
+                const unsigned seed =
+                    static_cast<unsigned>(options.seed) * 7919u + static_cast<unsigned>(t);
+                TreeGrower<Rank> grower(ranked, labels, label_count, options, active, seed);
+                trees[t] = grower.grow();
+              });
 }
 }  // namespace
 
@@ -365,7 +393,10 @@ WifiForest::~WifiForest() = default;
 WifiForest::WifiForest(WifiForest&&) noexcept = default;
 WifiForest& WifiForest::operator=(WifiForest&&) noexcept = default;
 
-bool WifiForest::trained() const { return model_ && !model_->trees.empty(); }
+bool WifiForest::trained() const
+{
+  return model_ && !model_->trees.empty();
+}
 
 void WifiForest::train(const FeatureMatrix& features, const std::vector<int>& labels,
                        int label_count, const ForestOptions& options)
@@ -380,13 +411,15 @@ void WifiForest::train(const SignalIndex& features, const std::vector<int>& labe
     throw std::invalid_argument("forest: one label per feature row is needed");
   if (options.trees < 1) throw std::invalid_argument("forest: trees must be >= 1");
   for (const int label : labels)
-    if (label < 0 || label >= label_count) throw std::invalid_argument("forest: label out of range");
+    if (label < 0 || label >= label_count)
+      throw std::invalid_argument("forest: label out of range");
   std::vector<std::vector<float>> distinct = distinctValues(features);
   std::size_t most = 0;
   for (const auto& column : distinct) most = std::max(most, column.size());
   auto model = std::make_unique<Model>();
   model->trees.resize(static_cast<std::size_t>(options.trees));
-  auto grow = [&](auto narrowest) {
+  auto grow = [&](auto narrowest)
+  {
     using Rank = decltype(narrowest);
     growTrees(RankedFeatures<Rank>(features, std::move(distinct)), labels, label_count, options,
               model->trees);
@@ -419,7 +452,8 @@ Gmm buildGmm(const Eigen::Ref<const Eigen::VectorXf>& votes,
   gmm.sigma = sigma;
   for (Eigen::Index j = 0; j < votes.size(); ++j)
     if (votes[j] > 0.0f)
-      gmm.components.push_back(GmmComponent{static_cast<int>(j), centroids[static_cast<std::size_t>(j)],
+      gmm.components.push_back(GmmComponent{static_cast<int>(j),
+                                            centroids[static_cast<std::size_t>(j)],
                                             static_cast<double>(votes[j])});
   return gmm;
 }

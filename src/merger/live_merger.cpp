@@ -320,6 +320,44 @@ std::unique_ptr<Merger> LiveMerger::buildFromScratch(
   return merger;
 }
 
+bool LiveMerger::mergeOnce(
+    bool full, const std::vector<Pending>& pending,
+    const std::map<std::string, std::shared_ptr<const GridModel>>& new_models)
+{
+  std::vector<SteadyTime> receipts;
+  for (const Pending& p : pending) receipts.push_back(p.receipt);
+  for (const auto& [name, model] : new_models)
+  {
+    models_[name] = model;
+    if (merger_ && !full) merger_->setGridModel(model);
+  }
+  bool merged_fully = false;
+  try
+  {
+    if (full || !merger_)
+    {
+      merger_ = buildFromScratch(models_);  // holds every pending vertex already
+      merged_fully = full;
+    }
+    else
+    {
+      for (const Pending& p : pending) merger_->addVertices(p.map, p.vertices, p.edges);
+    }
+    if (!models_.empty()) merger_->merge();
+    publish(*merger_, merged_fully, std::move(receipts));
+  }
+  catch (const std::exception& e)
+  {
+    // Everything received stays in graphs_; the next full merge starts over from it.
+    merger_.reset();
+    on_error_(std::string("merge failed: ") + e.what() +
+              "; retrying from scratch on the next input");
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++stats_.errors;
+  }
+  return merged_fully;
+}
+
 void LiveMerger::mergeLoop()
 {
   SteadyTime last_merge = std::chrono::steady_clock::now() - std::chrono::hours(1);
@@ -358,38 +396,7 @@ void LiveMerger::mergeLoop()
     merging_ = true;
     lock.unlock();
 
-    std::vector<SteadyTime> receipts;
-    for (const Pending& p : pending) receipts.push_back(p.receipt);
-    for (const auto& [name, model] : new_models)
-    {
-      models_[name] = model;
-      if (merger_ && !full) merger_->setGridModel(model);
-    }
-    bool merged_fully = false;
-    try
-    {
-      if (full || !merger_)
-      {
-        merger_ = buildFromScratch(models_);  // holds every pending vertex already
-        merged_fully = full;
-      }
-      else
-      {
-        for (const Pending& p : pending) merger_->addVertices(p.map, p.vertices, p.edges);
-      }
-      if (!models_.empty()) merger_->merge();
-      publish(*merger_, merged_fully, std::move(receipts));
-    }
-    catch (const std::exception& e)
-    {
-      // Everything received stays in graphs_; the next full merge starts over from it.
-      merger_.reset();
-      on_error_(std::string("merge failed: ") + e.what() +
-                "; retrying from scratch on the next input");
-      lock.lock();
-      ++stats_.errors;
-      lock.unlock();
-    }
+    const bool merged_fully = mergeOnce(full, pending, new_models);
     last_merge = std::chrono::steady_clock::now();
     lock.lock();
     merging_ = false;

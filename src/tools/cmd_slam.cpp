@@ -158,6 +158,43 @@ int runBag(const std::string& bag_path, const SlamArguments& options)
   return summarize(pipeline, out);
 }
 
+/// A rawlog's range scan as a LaserScan in `frame` (the scan's centre angle in its angles, its
+/// mount's translation on tf).
+sensor_msgs::LaserScan toLaserScan(const mrpt::obs::CObservation2DRangeScan& obs, double stamp,
+                                   const std::string& frame)
+{
+  sensor_msgs::LaserScan scan;
+  scan.header.stamp.fromSec(stamp);
+  scan.header.frame_id = frame;
+  const std::size_t n = obs.getScanSize();
+  const double yaw = obs.sensorPose.yaw();
+  scan.angle_min = static_cast<float>(yaw - obs.aperture / 2);
+  scan.angle_increment = n > 1 ? obs.aperture / (n - 1) : 0.0f;
+  scan.angle_max = scan.angle_min + scan.angle_increment * (n - 1);
+  scan.range_min = 0.01f;
+  scan.range_max = obs.maxRange;
+  for (std::size_t i = 0; i < n; ++i)
+    scan.ranges.push_back(obs.getScanRangeValidity(i) ? obs.getScanRange(i)
+                                                      : std::numeric_limits<float>::quiet_NaN());
+  if (!obs.rightToLeft) std::reverse(scan.ranges.begin(), scan.ranges.end());
+  return scan;
+}
+
+/// WiFi scans journaled by a live run (wifi_journal.csv), in the rawlog's time base.
+void addJournaledWifi(gm::GridMapperPipeline& pipeline, const std::string& journal_path,
+                      const gm::PipelineParams& params)
+{
+  const gm::WifiLog journal = gm::readJournal(journal_path, params.wifi);
+  for (const auto& scan : journal.scans())
+  {
+    WifiScan msg;
+    msg.header.stamp.fromSec(scan.stamp);
+    msg.header.frame_id = params.base_frame;
+    msg.access_points = gm::toAccessPointMsgs(scan.access_points);
+    pipeline.addWifiScan(msg);
+  }
+}
+
 /// Rawlogs carry odometry either as increments (action/observation format) or as absolute
 /// CObservationOdometry poses; both are turned into an odom -> base_link tf at each scan.
 int runRawlog(const std::string& rawlog_path, const SlamArguments& options)
@@ -198,21 +235,7 @@ int runRawlog(const std::string& rawlog_path, const SlamArguments& options)
     mount.transform.rotation.w = 1.0;
     // The scan's own centre angle goes into the LaserScan angles below.
     tf.setTransform(mount, "rawlog", true);
-    sensor_msgs::LaserScan scan;
-    scan.header.stamp.fromSec(stamp);
-    scan.header.frame_id = laser_frame;
-    const std::size_t n = obs.getScanSize();
-    const double yaw = obs.sensorPose.yaw();
-    scan.angle_min = static_cast<float>(yaw - obs.aperture / 2);
-    scan.angle_increment = n > 1 ? obs.aperture / (n - 1) : 0.0f;
-    scan.angle_max = scan.angle_min + scan.angle_increment * (n - 1);
-    scan.range_min = 0.01f;
-    scan.range_max = obs.maxRange;
-    for (std::size_t i = 0; i < n; ++i)
-      scan.ranges.push_back(obs.getScanRangeValidity(i) ? obs.getScanRange(i)
-                                                        : std::numeric_limits<float>::quiet_NaN());
-    if (!obs.rightToLeft) std::reverse(scan.ranges.begin(), scan.ranges.end());
-    pipeline.addLaserScan(scan);
+    pipeline.addLaserScan(toLaserScan(obs, stamp, laser_frame));
     pipeline.processReady();
   };
   for (;;)
@@ -240,19 +263,7 @@ int runRawlog(const std::string& rawlog_path, const SlamArguments& options)
         if (const auto laser = std::dynamic_pointer_cast<mrpt::obs::CObservation2DRangeScan>(obs))
           feedScan(*laser);
   }
-  if (!options.wifi.empty())
-  {
-    // WiFi scans journaled by a live run (wifi_journal.csv), in the rawlog's time base.
-    const gm::WifiLog journal = gm::readJournal(options.wifi, params.wifi);
-    for (const auto& scan : journal.scans())
-    {
-      WifiScan msg;
-      msg.header.stamp.fromSec(scan.stamp);
-      msg.header.frame_id = params.base_frame;
-      msg.access_points = gm::toAccessPointMsgs(scan.access_points);
-      pipeline.addWifiScan(msg);
-    }
-  }
+  if (!options.wifi.empty()) addJournaledWifi(pipeline, options.wifi, params);
   pipeline.save(out);
   return summarize(pipeline, out);
 }

@@ -65,76 +65,15 @@ wifi_map_merge::WifiScan scanAt(double stamp, int i)
 }
 }  // namespace
 
-TEST(AppearanceMapperNode, BuildsSavesAndPublishesOverLcm)
+namespace
 {
-  ros::NodeHandle nh;
-  // The URL the mapper under test publishes on (the .test file gives each variant its own).
-  const std::string url =
-      ros::NodeHandle("~").param<std::string>("lcm_url", "udpm://239.255.76.67:7683?ttl=0");
-  ll::LcmTransport transport(url);
-  ll::ReceiverOptions options;
-  options.channels = ll::Channels::withPrefix("RTEST_");
-  ll::VertexReceiver receiver(transport, options);
-  std::mutex mutex;
-  std::map<wifi_map_merge::VertexId, ll::ReceivedVertex> over_lcm;
-  receiver.onVertex(
-      [&](const ll::ReceivedVertex& vertex)
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        over_lcm[vertex.vertex.id] = vertex;
-      });
-  ll::LcmLoop loop(transport, [&] { receiver.poll(); });
+using EdgeWeights = std::map<std::pair<wifi_map_merge::VertexId, wifi_map_merge::VertexId>, double>;
+using VerticesOverLcm = std::map<wifi_map_merge::VertexId, ll::ReceivedVertex>;
 
-  std::optional<wifi_map_merge::VertexPlacements> placements;
-  std::optional<geometry_msgs::PoseArray> placement_poses;
-  std::optional<visualization_msgs::MarkerArray> placement_markers;
-  ros::Subscriber placements_subscriber = nh.subscribe<wifi_map_merge::VertexPlacements>(
-      "appearance_mapper/placements", 2,
-      [&](const wifi_map_merge::VertexPlacementsConstPtr& m) { placements = *m; });
-  ros::Subscriber poses_subscriber = nh.subscribe<geometry_msgs::PoseArray>(
-      "appearance_mapper/placement_poses", 2,
-      [&](const geometry_msgs::PoseArrayConstPtr& m) { placement_poses = *m; });
-  ros::Subscriber markers_subscriber = nh.subscribe<visualization_msgs::MarkerArray>(
-      "appearance_mapper/placement_markers", 2,
-      [&](const visualization_msgs::MarkerArrayConstPtr& m) { placement_markers = *m; });
-
-  diagnostic_msgs::DiagnosticStatus status;
-  ros::Subscriber status_subscriber = nh.subscribe<diagnostic_msgs::DiagnosticStatus>(
-      "appearance_mapper/status", 10,
-      [&](const diagnostic_msgs::DiagnosticStatusConstPtr& message) { status = *message; });
-  ros::Publisher images = nh.advertise<sensor_msgs::Image>("camera/image_raw", 50);
-  ros::Publisher wifi = nh.advertise<wifi_map_merge::WifiScan>("wifi", 50);
-  ASSERT_TRUE(spinUntil(
-      [&]
-      {
-        return images.getNumSubscribers() > 0 && wifi.getNumSubscribers() > 0 &&
-               status_subscriber.getNumPublishers() > 0;
-      }))
-      << "appearance_mapper did not subscribe";
-
-  const std::vector<cv::Mat> frames = app::SyntheticWorld(5).sequence(10, 40.0);
-  const double t0 = 1000.0;
-  // A mono8 image with a height but no pixels: rejected, counted, and nothing lost.
-  sensor_msgs::Image broken;
-  broken.header.stamp = ros::Time(t0 - 5.0);
-  broken.encoding = sensor_msgs::image_encodings::MONO8;
-  broken.width = broken.height = broken.step = 64;
-  images.publish(broken);
-  for (std::size_t i = 0; i < frames.size(); ++i)
-  {
-    wifi.publish(scanAt(t0 + i - 0.1, static_cast<int>(i)));
-    std_msgs::Header header;
-    header.stamp = ros::Time(t0 + i);
-    images.publish(cv_bridge::CvImage(header, "bgr8", frames[i]).toImageMsg());
-    ros::WallDuration(0.05).sleep();  // pacing only: the node's queue keeps 20 keyframes
-  }
-  wifi.publish(scanAt(t0 + frames.size(), 50));  // settles the last vertex
-
-  ASSERT_TRUE(spinUntil([&] { return valueOf(status, "settled_vertices") == "10"; }))
-      << "settled: " << valueOf(status, "settled_vertices");
-  EXPECT_EQ(valueOf(status, "rejected"), "1");
-  EXPECT_EQ(status.level, diagnostic_msgs::DiagnosticStatus::WARN);
-
+/// Calls ~save and reads the folder back with the engine's reader: 10 vertices with their WiFi
+/// and images, an edge between consecutive ones. `edges` gets the saved edges.
+void checkSavedFolder(EdgeWeights& edges)
+{
   const std::string folder = (std::filesystem::temp_directory_path() /
                               ("wmm_rostest_" + std::to_string(getpid())) / "appearance_rt")
                                  .string();
@@ -150,13 +89,18 @@ TEST(AppearanceMapperNode, BuildsSavesAndPublishesOverLcm)
     EXPECT_DOUBLE_EQ(vertex.readings[0].rssi, -40.0 - static_cast<double>(vertex.id));
     EXPECT_TRUE(std::filesystem::exists(folder + "/images/" + std::to_string(vertex.id) + ".jpg"));
   }
-  std::map<std::pair<wifi_map_merge::VertexId, wifi_map_merge::VertexId>, double> edges;
   for (const auto& edge : map.edges)
     edges[{std::min(edge.source, edge.target), std::max(edge.source, edge.target)}] = edge.weight;
+  EXPECT_EQ(edges.size(), map.edges.size());
   for (wifi_map_merge::VertexId i = 0; i + 1 < 10; ++i)
     EXPECT_TRUE(edges.count({i, i + 1})) << "no edge " << i << "-" << i + 1;
+  std::filesystem::remove_all(std::filesystem::path(folder).parent_path());
+}
 
-  // Every vertex over LCM, with the same WiFi, edges and a thumbnail.
+/// Every vertex came over LCM with the same WiFi and edges as saved, and a thumbnail.
+void checkVerticesOverLcm(std::mutex& mutex, const VerticesOverLcm& over_lcm,
+                          const EdgeWeights& edges)
+{
   ASSERT_TRUE(spinUntil(
       [&]
       {
@@ -164,7 +108,7 @@ TEST(AppearanceMapperNode, BuildsSavesAndPublishesOverLcm)
         return over_lcm.size() == 10;
       }))
       << "vertices over LCM: " << over_lcm.size();
-  std::unique_lock<std::mutex> lock(mutex);
+  std::lock_guard<std::mutex> lock(mutex);
   std::size_t lcm_edges = 0;
   for (const auto& [id, vertex] : over_lcm)
   {
@@ -178,14 +122,27 @@ TEST(AppearanceMapperNode, BuildsSavesAndPublishesOverLcm)
       ++lcm_edges;
     }
   }
-  EXPECT_EQ(lcm_edges, map.edges.size());
-  EXPECT_EQ(receiver.counters().rejected_malformed, 0u);
-  const ll::StreamKey stream = over_lcm.begin()->second.stream;
-  lock.unlock();
-  std::filesystem::remove_all(std::filesystem::path(folder).parent_path());
+  EXPECT_EQ(lcm_edges, edges.size());
+}
 
-  // A merge result back: vertices 0-6 in grid map a (~grid_map_frames: frame grid_robot/map),
-  // 7-8 in b (no frame given: its name), 9 in none.
+/// Sends a merge result back to the mapper's stream and checks ~placements, ~placement_poses
+/// and ~placement_markers (latched): vertices 0-6 in grid map a (~grid_map_frames: frame
+/// grid_robot/map), 7-8 in b (no frame given: its name), 9 in none.
+void checkPlacementsComeBack(ros::NodeHandle& nh, ll::VertexReceiver& receiver,
+                             const ll::StreamKey& stream)
+{
+  std::optional<wifi_map_merge::VertexPlacements> placements;
+  std::optional<geometry_msgs::PoseArray> placement_poses;
+  std::optional<visualization_msgs::MarkerArray> placement_markers;
+  ros::Subscriber placements_subscriber = nh.subscribe<wifi_map_merge::VertexPlacements>(
+      "appearance_mapper/placements", 2,
+      [&](const wifi_map_merge::VertexPlacementsConstPtr& m) { placements = *m; });
+  ros::Subscriber poses_subscriber = nh.subscribe<geometry_msgs::PoseArray>(
+      "appearance_mapper/placement_poses", 2,
+      [&](const geometry_msgs::PoseArrayConstPtr& m) { placement_poses = *m; });
+  ros::Subscriber markers_subscriber = nh.subscribe<visualization_msgs::MarkerArray>(
+      "appearance_mapper/placement_markers", 2,
+      [&](const visualization_msgs::MarkerArrayConstPtr& m) { placement_markers = *m; });
   std::vector<wifi_map_merge::VertexPlacement> result;
   for (wifi_map_merge::VertexId id = 0; id < 10; ++id)
   {
@@ -224,6 +181,80 @@ TEST(AppearanceMapperNode, BuildsSavesAndPublishesOverLcm)
   EXPECT_EQ(placement_markers->markers[1].points.size(), 7u);
   EXPECT_EQ(placement_markers->markers[2].header.frame_id, "b");
   EXPECT_EQ(placement_markers->markers[2].points.size(), 2u);
+}
+
+/// Publishes a mono8 image without pixels (to be rejected), then 10 frames each after a WiFi
+/// scan, and one more scan that settles the last vertex.
+void publishSequence(ros::Publisher& images, ros::Publisher& wifi)
+{
+  const std::vector<cv::Mat> frames = app::SyntheticWorld(5).sequence(10, 40.0);
+  const double t0 = 1000.0;
+  sensor_msgs::Image broken;
+  broken.header.stamp = ros::Time(t0 - 5.0);
+  broken.encoding = sensor_msgs::image_encodings::MONO8;
+  broken.width = broken.height = broken.step = 64;
+  images.publish(broken);
+  for (std::size_t i = 0; i < frames.size(); ++i)
+  {
+    wifi.publish(scanAt(t0 + i - 0.1, static_cast<int>(i)));
+    std_msgs::Header header;
+    header.stamp = ros::Time(t0 + i);
+    images.publish(cv_bridge::CvImage(header, "bgr8", frames[i]).toImageMsg());
+    ros::WallDuration(0.05).sleep();  // pacing only: the node's queue keeps 20 keyframes
+  }
+  wifi.publish(scanAt(t0 + frames.size(), 50));
+}
+}  // namespace
+
+TEST(AppearanceMapperNode, BuildsSavesAndPublishesOverLcm)
+{
+  ros::NodeHandle nh;
+  // The URL the mapper under test publishes on (the .test file gives each variant its own).
+  const std::string url =
+      ros::NodeHandle("~").param<std::string>("lcm_url", "udpm://239.255.76.67:7683?ttl=0");
+  ll::LcmTransport transport(url);
+  ll::ReceiverOptions options;
+  options.channels = ll::Channels::withPrefix("RTEST_");
+  ll::VertexReceiver receiver(transport, options);
+  std::mutex mutex;
+  VerticesOverLcm over_lcm;
+  receiver.onVertex(
+      [&](const ll::ReceivedVertex& vertex)
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        over_lcm[vertex.vertex.id] = vertex;
+      });
+  ll::LcmLoop loop(transport, [&] { receiver.poll(); });
+
+  diagnostic_msgs::DiagnosticStatus status;
+  ros::Subscriber status_subscriber = nh.subscribe<diagnostic_msgs::DiagnosticStatus>(
+      "appearance_mapper/status", 10,
+      [&](const diagnostic_msgs::DiagnosticStatusConstPtr& message) { status = *message; });
+  ros::Publisher images = nh.advertise<sensor_msgs::Image>("camera/image_raw", 50);
+  ros::Publisher wifi = nh.advertise<wifi_map_merge::WifiScan>("wifi", 50);
+  ASSERT_TRUE(spinUntil(
+      [&]
+      {
+        return images.getNumSubscribers() > 0 && wifi.getNumSubscribers() > 0 &&
+               status_subscriber.getNumPublishers() > 0;
+      }))
+      << "appearance_mapper did not subscribe";
+  publishSequence(images, wifi);
+  ASSERT_TRUE(spinUntil([&] { return valueOf(status, "settled_vertices") == "10"; }))
+      << "settled: " << valueOf(status, "settled_vertices");
+  EXPECT_EQ(valueOf(status, "rejected"), "1");  // the broken image, and nothing lost
+  EXPECT_EQ(status.level, diagnostic_msgs::DiagnosticStatus::WARN);
+
+  EdgeWeights edges;
+  ASSERT_NO_FATAL_FAILURE(checkSavedFolder(edges));
+  ASSERT_NO_FATAL_FAILURE(checkVerticesOverLcm(mutex, over_lcm, edges));
+  EXPECT_EQ(receiver.counters().rejected_malformed, 0u);
+  ll::StreamKey stream;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    stream = over_lcm.begin()->second.stream;
+  }
+  checkPlacementsComeBack(nh, receiver, stream);
 }
 
 TEST(MergerSilenceWarning, WarnsAfterTheDelayUntilAMergerAnswers)

@@ -27,7 +27,8 @@ PKG = "wifi_map_merge"
 NAME = "diag_merger"
 HERE = pathlib.Path(__file__).resolve().parent
 # The live test's helpers: datasets, grid and WiFi map messages, the camera robot over LCM.
-_loader = importlib.machinery.SourceFileLoader("test_merger_live", str(HERE / "test_merger_live.py"))
+_loader = importlib.machinery.SourceFileLoader(
+    "merger_live_support", str(HERE / "merger_live_support.py"))
 live = importlib.util.module_from_spec(importlib.util.spec_from_loader(_loader.name, _loader))
 _loader.exec_module(live)
 

@@ -37,8 +37,7 @@ struct LiveMergerOptions
   /// a minute holds up neither the merges nor the training of the other maps.
   std::size_t training_threads = 2;
   /// Trains one grid map; empty: GridModel::train (tests inject a slow one).
-  std::function<std::shared_ptr<const GridModel>(const GridWifiMap&, const EngineOptions&)>
-      trainer;
+  std::function<std::shared_ptr<const GridModel>(const GridWifiMap&, const EngineOptions&)> trainer;
   /// Throws std::invalid_argument naming the option.
   void validate() const;
 };
@@ -128,6 +127,10 @@ class LiveMerger
   /// (to_train_.end() when none; under the lock).
   std::map<std::string, GridWifiMap>::iterator nextToTrain(SteadyTime& due);
   void mergeLoop();
+  /// One merge outside the lock: the new models in, then a full merge from scratch (`full`,
+  /// or no engine yet) or the pending vertices added; publishes. True when it merged fully.
+  bool mergeOnce(bool full, const std::vector<Pending>& pending,
+                 const std::map<std::string, std::shared_ptr<const GridModel>>& new_models);
   std::unique_ptr<Merger> buildFromScratch(
       const std::map<std::string, std::shared_ptr<const GridModel>>& models);
   void publish(Merger& merger, bool full, std::vector<SteadyTime> receipts);
