@@ -34,7 +34,7 @@ std::string mapNameOf(const std::string& out)
 /// The graph builder's options; `model` and `selection` are read by name after parsing.
 struct AppearanceArguments
 {
-  app::AppearanceParameters p;
+  app::AppearanceParams p;
   std::string model = "fundamental", selection = "vocabulary";
 
   explicit AppearanceArguments(wifi_map_merge::tools::CommandLine& cli)
@@ -51,12 +51,12 @@ struct AppearanceArguments
     cli.option("--image-format", p.image_format, "png, jpg or none: the images kept");
   }
 
-  app::AppearanceParameters parameters() const;
+  app::AppearanceParams parameters() const;
 };
 
-app::AppearanceParameters AppearanceArguments::parameters() const
+app::AppearanceParams AppearanceArguments::parameters() const
 {
-  app::AppearanceParameters p = this->p;
+  app::AppearanceParams p = this->p;
   p.features.model = app::parseGeometricModel(model, "--model");
   p.selection = app::parseCandidateSelection(selection, "--selection");
   try

@@ -8,7 +8,7 @@ namespace app = wifi_map_merge::appearance;
 
 namespace
 {
-int shared(const cv::Mat& a, const cv::Mat& b, const app::FeatureParameters& parameters = {})
+int shared(const cv::Mat& a, const cv::Mat& b, const app::FeatureParams& parameters = {})
 {
   const app::FeatureExtractor extractor(parameters);
   return app::SimilarityMeasure(parameters)
@@ -43,7 +43,7 @@ TEST(Features, DifferentPlacesShareFewFeatures)
 
 TEST(Features, HomographyModelAgreesOnAPlanarScene)
 {
-  app::FeatureParameters homography;
+  app::FeatureParams homography;
   homography.model = app::GeometricModel::kHomography;
   const app::SyntheticWorld world(11), other(12);
   EXPECT_GE(shared(world.view(300, 1), world.view(330, 2), homography), 100);
@@ -52,7 +52,7 @@ TEST(Features, HomographyModelAgreesOnAPlanarScene)
 
 TEST(Features, GeometricCheckRemovesRatioTestMatches)
 {
-  const app::FeatureParameters parameters;
+  const app::FeatureParams parameters;
   const app::FeatureExtractor extractor(parameters);
   const app::SimilarityMeasure similarity(parameters);
   const app::SyntheticWorld first(11), second(12);
@@ -70,7 +70,7 @@ TEST(Features, ImageWithoutTextureHasNoSharedFeatures)
 
 TEST(Features, ParametersOutOfRangeNameTheParameter)
 {
-  app::FeatureParameters parameters;
+  app::FeatureParams parameters;
   parameters.ratio = 1.5;
   try
   {

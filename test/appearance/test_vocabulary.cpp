@@ -54,7 +54,7 @@ TEST(VocabularyTree, SeparatedClustersGetTheirOwnWordsAndUnitVectors)
     }
     images.push_back(descriptors);
   }
-  app::VocabularyParameters parameters;
+  app::VocabularyParams parameters;
   parameters.branching = 4;
   parameters.depth = 1;
   parameters.training_images = 4;
@@ -80,7 +80,7 @@ TEST(VocabularyTree, SeparatedClustersGetTheirOwnWordsAndUnitVectors)
 
 TEST(VocabularyTree, ParametersOutOfRangeNameTheParameter)
 {
-  app::VocabularyParameters parameters;
+  app::VocabularyParams parameters;
   parameters.max_training_images = parameters.training_images - 1;
   try
   {

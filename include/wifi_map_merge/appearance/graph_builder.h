@@ -50,10 +50,10 @@ enum class CandidateSelection
 
 CandidateSelection parseCandidateSelection(const std::string& text, const std::string& parameter);
 
-struct AppearanceParameters
+struct AppearanceParams
 {
-  FeatureParameters features;
-  VocabularyParameters vocabulary;
+  FeatureParams features;
+  VocabularyParams vocabulary;
   CandidateSelection selection = CandidateSelection::kVocabulary;
   int similarity_threshold = 20;     ///< shared features for an edge (> 0)
   int candidates = 8;                ///< top-K of the inverted index verified per image
@@ -64,7 +64,7 @@ struct AppearanceParameters
 };
 
 /// Throws std::invalid_argument naming the parameter (prefixed with `prefix`) to fix.
-void validate(const AppearanceParameters& parameters, const std::string& prefix = "");
+void validate(const AppearanceParams& parameters, const std::string& prefix = "");
 
 /// One settled vertex and its edges to earlier vertices (source: earlier, target: this one).
 struct NewVertex
@@ -91,7 +91,7 @@ class AppearanceGraphBuilder
   /// addImage/addWifiScan/finish on the caller's thread.
   using VertexCallback = std::function<void(const NewVertex&)>;
 
-  explicit AppearanceGraphBuilder(const AppearanceParameters& parameters);
+  explicit AppearanceGraphBuilder(const AppearanceParams& parameters);
   ~AppearanceGraphBuilder();
   AppearanceGraphBuilder(const AppearanceGraphBuilder&) = delete;
   AppearanceGraphBuilder& operator=(const AppearanceGraphBuilder&) = delete;
@@ -114,7 +114,7 @@ class AppearanceGraphBuilder
   /// Edges of an accepted image to earlier images, settled or not.
   const std::vector<AppearanceEdge>& edgesOf(VertexId id) const;
   BuilderStatistics statistics() const;
-  const AppearanceParameters& parameters() const { return parameters_; }
+  const AppearanceParams& parameters() const { return parameters_; }
 
  private:
   struct Record;
@@ -126,7 +126,7 @@ class AppearanceGraphBuilder
   void trainVocabulary();
   void settle(const std::vector<WifiAssignment>& assignments);
 
-  AppearanceParameters parameters_;
+  AppearanceParams parameters_;
   FeatureExtractor extractor_;
   SimilarityMeasure similarity_;
   VocabularyTree vocabulary_;

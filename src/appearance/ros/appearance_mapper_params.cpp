@@ -1,4 +1,4 @@
-// AppearanceMapperParameters::read: every ~parameter of the camera robot's node read with the
+// AppearanceMapperParams::read: every ~parameter of the camera robot's node read with the
 // strict readParameter and checked in one place; a bad one is an std::invalid_argument naming it.
 #include <map>
 #include <stdexcept>
@@ -48,7 +48,7 @@ std::map<std::string, std::string> readGridMapFrames(const ros::NodeHandle& nh)
 }
 
 /// The LCM link's parameters, once ~map_name is checked (~lcm_robot_id defaults to it).
-void readLinkParameters(const ros::NodeHandle& nh, AppearanceMapperParameters& p)
+void readLinkParameters(const ros::NodeHandle& nh, AppearanceMapperParams& p)
 {
   readInto(nh, "lcm_url", p.lcm_url);
   readInto(nh, "lcm_robot_id", p.lcm_robot_id);
@@ -78,9 +78,9 @@ void readLinkParameters(const ros::NodeHandle& nh, AppearanceMapperParameters& p
 }
 }  // namespace
 
-AppearanceMapperParameters AppearanceMapperParameters::read(const ros::NodeHandle& nh)
+AppearanceMapperParams AppearanceMapperParams::read(const ros::NodeHandle& nh)
 {
-  AppearanceMapperParameters p;
+  AppearanceMapperParams p;
   readInto(nh, "image_topic", p.image_topic);
   readInto(nh, "wifi_topic", p.wifi_topic);
   readInto(nh, "map_name", p.map_name);
@@ -94,7 +94,7 @@ AppearanceMapperParameters AppearanceMapperParameters::read(const ros::NodeHandl
   readInto(nh, "queue_size", p.queue_size);
   readInto(nh, "status_period", p.status_period);
 
-  AppearanceParameters& b = p.builder;
+  AppearanceParams& b = p.builder;
   readInto(nh, "similarity_threshold", b.similarity_threshold);
   readInto(nh, "candidates", b.candidates);
   readInto(nh, "max_candidates", b.max_candidates);
@@ -133,7 +133,7 @@ AppearanceMapperParameters AppearanceMapperParameters::read(const ros::NodeHandl
   return p;
 }
 
-std::string AppearanceMapperParameters::outputDirectory() const
+std::string AppearanceMapperParams::outputDirectory() const
 {
   return output_directory.empty() ? "appearance_" + map_name : output_directory;
 }

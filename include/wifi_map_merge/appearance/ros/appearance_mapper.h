@@ -44,7 +44,7 @@ namespace wifi_map_merge
 {
 namespace appearance
 {
-struct AppearanceMapperParameters
+struct AppearanceMapperParams
 {
   std::string image_topic = "camera/image_raw";
   std::string wifi_topic = "wifi";
@@ -53,10 +53,10 @@ struct AppearanceMapperParameters
   bool save_on_shutdown = true;
   std::string odom_frame = "odom";  ///< empty: no odometry, keyframes by interval only
   std::string base_frame = "base_link";
-  KeyframeParameters keyframes;
+  KeyframeParams keyframes;
   int queue_size = 20;         ///< keyframes waiting for the worker before the oldest is dropped
   double status_period = 1.0;  ///< seconds between ~status / ~graph_markers while busy
-  AppearanceParameters builder;
+  AppearanceParams builder;
   std::string lcm_url;             ///< empty: no LCM; e.g. udpm://239.255.76.67:7667?ttl=1
   std::string lcm_robot_id;        ///< empty: map_name
   std::string lcm_channel_prefix;  ///< prepended to WMM_VERTEX, WMM_HEARTBEAT, ...
@@ -71,7 +71,7 @@ struct AppearanceMapperParameters
   double placement_marker_scale = 0.25;  ///< metres
 
   /// Reads and validates every ~parameter; throws std::invalid_argument naming the one to fix.
-  static AppearanceMapperParameters read(const ros::NodeHandle& private_nh);
+  static AppearanceMapperParams read(const ros::NodeHandle& private_nh);
   std::string outputDirectory() const;
 };
 
@@ -148,7 +148,7 @@ class AppearanceMapper
   void publish();
   diagnostic_msgs::DiagnosticStatus status() const;
 
-  AppearanceMapperParameters parameters_;
+  AppearanceMapperParams parameters_;
   ros::NodeHandle nh_, private_nh_;
   tf2_ros::Buffer tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
