@@ -15,9 +15,10 @@ namespace test
 /// A fresh directory under the system's temporary directory, removed with the object.
 class TempDir
 {
-public:
+ public:
   explicit TempDir(const std::string& tag)
-    : path_(std::filesystem::temp_directory_path() / ("wmm_" + tag + "_" + std::to_string(::getpid())))
+      : path_(std::filesystem::temp_directory_path() /
+              ("wmm_" + tag + "_" + std::to_string(::getpid())))
   {
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
@@ -29,7 +30,7 @@ public:
   std::string str() const { return path_.string(); }
   const std::filesystem::path& path() const { return path_; }
 
-private:
+ private:
   std::filesystem::path path_;
 };
 

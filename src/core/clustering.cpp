@@ -29,8 +29,9 @@ std::pair<std::vector<std::size_t>, std::vector<std::size_t>> bisect(
     samples.at<float>(row, 1) = static_cast<float>(points[members[row]].y());
   }
   cv::Mat labels;
-  cv::kmeans(samples, 2, labels, cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 50, 1e-4),
-             3, cv::KMEANS_PP_CENTERS);
+  cv::kmeans(samples, 2, labels,
+             cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 50, 1e-4), 3,
+             cv::KMEANS_PP_CENTERS);
   std::pair<std::vector<std::size_t>, std::vector<std::size_t>> halves;
   for (int row = 0; row < samples.rows; ++row)
     (labels.at<int>(row) == 0 ? halves.first : halves.second).push_back(members[row]);
@@ -66,7 +67,8 @@ std::vector<PositionCluster> binarySplitClustering(const std::vector<Eigen::Vect
 {
   if (!(params.max_diameter > 0.0))
     throw std::invalid_argument("clustering: max_diameter (d_max) must be > 0");
-  if (params.min_size == 0) throw std::invalid_argument("clustering: min_size (s_min) must be >= 1");
+  if (params.min_size == 0)
+    throw std::invalid_argument("clustering: min_size (s_min) must be >= 1");
 
   std::vector<PositionCluster> finished;
   if (points.empty()) return finished;
@@ -99,7 +101,8 @@ std::vector<PositionCluster> binarySplitClustering(const std::vector<Eigen::Vect
   }
   // Deterministic order: by first member.
   std::sort(finished.begin(), finished.end(),
-            [](const PositionCluster& a, const PositionCluster& b) { return a.members[0] < b.members[0]; });
+            [](const PositionCluster& a, const PositionCluster& b)
+            { return a.members[0] < b.members[0]; });
   return finished;
 }
 

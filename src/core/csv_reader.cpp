@@ -61,7 +61,7 @@ std::string stripCr(std::string line)
 }  // namespace
 
 CsvReader::CsvReader(const std::string& path, const std::vector<std::string>& columns)
-  : path_(path), in_(path), columns_(columns)
+    : path_(path), in_(path), columns_(columns)
 {
   if (!in_) throw InputError(path_, 0, "cannot open file");
   std::string header;
@@ -70,8 +70,9 @@ CsvReader::CsvReader(const std::string& path, const std::vector<std::string>& co
   const auto names = splitCsv(stripCr(header));
   for (std::size_t i = 0; i < columns_.size(); ++i)
     if (i >= names.size() || names[i] != columns_[i])
-      throw InputError(path_, 1, "missing column '" + columns_[i] + "' at position " + std::to_string(i + 1) +
-                                     " of the header");
+      throw InputError(path_, 1,
+                       "missing column '" + columns_[i] + "' at position " + std::to_string(i + 1) +
+                           " of the header");
 }
 
 bool CsvReader::next(std::vector<std::string>& fields)
@@ -84,13 +85,17 @@ bool CsvReader::next(std::vector<std::string>& fields)
     if (line.find_first_not_of(" \t") == std::string::npos) continue;
     fields = splitCsv(line);
     if (fields.size() < columns_.size())
-      fail("expected " + std::to_string(columns_.size()) + " columns, found " + std::to_string(fields.size()));
+      fail("expected " + std::to_string(columns_.size()) + " columns, found " +
+           std::to_string(fields.size()));
     return true;
   }
   return false;
 }
 
-void CsvReader::fail(const std::string& reason) const { throw InputError(path_, line_number_, reason); }
+void CsvReader::fail(const std::string& reason) const
+{
+  throw InputError(path_, line_number_, reason);
+}
 
 double CsvReader::number(const std::string& text, const std::string& column) const
 {

@@ -59,7 +59,7 @@ void writeAtomically(const std::string& path, const std::string& content)
 }
 
 InputError::InputError(const std::string& file, std::size_t line, const std::string& reason)
-  : std::runtime_error(describe(file, line, reason)), file_(file), line_(line)
+    : std::runtime_error(describe(file, line, reason)), file_(file), line_(line)
 {
 }
 
@@ -183,8 +183,7 @@ Dataset readMapFolders(const std::string& directory, bool grids_only)
 Dataset readDataset(const std::string& directory)
 {
   Dataset dataset = readMapFolders(directory, false);
-  if (dataset.appearance_maps.empty())
-    throw InputError(directory, 0, "no appearance_<name>/ map");
+  if (dataset.appearance_maps.empty()) throw InputError(directory, 0, "no appearance_<name>/ map");
   return dataset;
 }
 
@@ -212,7 +211,8 @@ void writeAppearanceMap(const AppearanceMap& map, const std::string& directory)
   vertices << "id,stamp,bssid,rssi\n";
   for (const AppearanceVertex& vertex : map.vertices)
   {
-    const std::string prefix = std::to_string(vertex.id) + "," + formatNumber(vertex.stamp, 3) + ",";
+    const std::string prefix =
+        std::to_string(vertex.id) + "," + formatNumber(vertex.stamp, 3) + ",";
     if (vertex.readings.empty()) vertices << prefix << ",\n";
     appendReadings(vertices, prefix, vertex.readings);
   }

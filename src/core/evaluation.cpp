@@ -59,13 +59,17 @@ MergeEvaluation evaluateMerge(const std::vector<VertexPlacement>& placements,
       }
     }
   }
-  e.overlap_accuracy = e.vertices ? static_cast<double>(right) / static_cast<double>(e.vertices) : 0.0;
+  e.overlap_accuracy =
+      e.vertices ? static_cast<double>(right) / static_cast<double>(e.vertices) : 0.0;
   e.precision = placed ? static_cast<double>(placed_right_map) / static_cast<double>(placed) : 0.0;
-  e.recall = truly_inside ? static_cast<double>(placed_right_map) / static_cast<double>(truly_inside) : 0.0;
+  e.recall = truly_inside
+                 ? static_cast<double>(placed_right_map) / static_cast<double>(truly_inside)
+                 : 0.0;
   e.placed_right = e.errors.size();
   if (!e.errors.empty())
   {
-    e.mean_error = std::accumulate(e.errors.begin(), e.errors.end(), 0.0) / static_cast<double>(e.errors.size());
+    e.mean_error = std::accumulate(e.errors.begin(), e.errors.end(), 0.0) /
+                   static_cast<double>(e.errors.size());
     e.median_error = percentile(e.errors, 0.5);
     e.p90_error = percentile(e.errors, 0.9);
   }

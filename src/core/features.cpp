@@ -17,7 +17,8 @@ float featureValue(double rssi, const FeatureOptions& options)
 {
   const double corrected = std::clamp(rssi + options.rssi_offset_db, kUnheardRssi, kMaxRssi);
   if (options.representation == Representation::kDbm) return static_cast<float>(corrected);
-  return static_cast<float>(std::pow((corrected - kUnheardRssi) / -kUnheardRssi, options.powed_beta));
+  return static_cast<float>(
+      std::pow((corrected - kUnheardRssi) / -kUnheardRssi, options.powed_beta));
 }
 
 float unheardFeatureValue(const FeatureOptions& options)
@@ -68,7 +69,8 @@ FeatureVector featureRow(const std::vector<WifiReading>& readings, const AccessP
 FeatureMatrix featureMatrix(const std::vector<GridScan>& scans, const AccessPointIndex& index,
                             const FeatureOptions& options)
 {
-  FeatureMatrix matrix(static_cast<Eigen::Index>(scans.size()), static_cast<Eigen::Index>(index.size()));
+  FeatureMatrix matrix(static_cast<Eigen::Index>(scans.size()),
+                       static_cast<Eigen::Index>(index.size()));
   for (std::size_t i = 0; i < scans.size(); ++i)
     matrix.row(static_cast<Eigen::Index>(i)) = featureRow(scans[i].readings, index, options);
   return matrix;

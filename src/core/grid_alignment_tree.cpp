@@ -43,7 +43,8 @@ double alignmentConfidence(const PairAlignment& pair, const GridAlignmentOptions
   const double z =
       options.confidence_bias +
       options.confidence_log_inliers * std::log1p(static_cast<double>(pair.inliers)) +
-      options.confidence_inlier_share * share + options.confidence_agreement * pair.signal_agreement +
+      options.confidence_inlier_share * share +
+      options.confidence_agreement * pair.signal_agreement +
       options.confidence_log_together * std::log1p(static_cast<double>(pair.predicted_overlap));
   return 1.0 / (1.0 + std::exp(-z));
 }

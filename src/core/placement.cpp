@@ -17,9 +17,10 @@ PlacementResult regressPosition(const Gmm& aggregated, const Neighbours& neighbo
   for (std::size_t i = 0; i < neighbours.scans.size(); ++i)
   {
     const double density = aggregated.pdf(positions[static_cast<std::size_t>(neighbours.scans[i])]);
-    const double match = distance_power > 0.0 && i < neighbours.distances.size()
-                             ? std::pow(static_cast<double>(neighbours.distances[i]) + 1e-6, -distance_power)
-                             : 1.0;
+    const double match =
+        distance_power > 0.0 && i < neighbours.distances.size()
+            ? std::pow(static_cast<double>(neighbours.distances[i]) + 1e-6, -distance_power)
+            : 1.0;
     weights.push_back(density * match);
     total += weights.back();
   }
@@ -35,11 +36,13 @@ PlacementResult regressPosition(const Gmm& aggregated, const Neighbours& neighbo
   }
   if (!(total > 0.0)) return result;
   for (std::size_t i = 0; i < weights.size(); ++i)
-    result.position += weights[i] / total * positions[static_cast<std::size_t>(neighbours.scans[i])];
+    result.position +=
+        weights[i] / total * positions[static_cast<std::size_t>(neighbours.scans[i])];
   double spread = 0.0;
   for (std::size_t i = 0; i < weights.size(); ++i)
-    spread += weights[i] / total *
-              (positions[static_cast<std::size_t>(neighbours.scans[i])] - result.position).squaredNorm();
+    spread +=
+        weights[i] / total *
+        (positions[static_cast<std::size_t>(neighbours.scans[i])] - result.position).squaredNorm();
   result.sigma = std::sqrt(spread);
   return result;
 }
@@ -136,7 +139,8 @@ void placeOnGraph(const std::vector<PlacementResult>& own,
 Neighbours unionOfNeighbours(const Neighbours& a, const Neighbours& b)
 {
   Neighbours both;
-  auto add = [&both](const Neighbours& list) {
+  auto add = [&both](const Neighbours& list)
+  {
     if (list.distances.empty()) return;
     const float nearest = list.distances.front() + 1e-6f;
     for (std::size_t i = 0; i < list.scans.size() && i < list.distances.size(); ++i)
@@ -167,7 +171,8 @@ Gmm aggregateGmm(int vertex, const std::vector<VertexEvidence>& evidence,
   const std::size_t self = static_cast<std::size_t>(vertex);
   // Components of the vertex and its neighbours, summed per cluster below.
   std::vector<GmmComponent> weights;
-  auto add = [&](const Gmm& gmm, double scale) {
+  auto add = [&](const Gmm& gmm, double scale)
+  {
     for (GmmComponent c : gmm.components)
     {
       c.weight *= scale;
@@ -178,18 +183,21 @@ Gmm aggregateGmm(int vertex, const std::vector<VertexEvidence>& evidence,
   for (const PlacementEdge& edge : adjacency[self])
   {
     if (positions &&
-        ((*positions)[self] - (*positions)[static_cast<std::size_t>(edge.neighbour)]).norm() >= r_max)
+        ((*positions)[self] - (*positions)[static_cast<std::size_t>(edge.neighbour)]).norm() >=
+            r_max)
       continue;
     add(evidence[static_cast<std::size_t>(edge.neighbour)].gmm, edge.weight);
   }
-  std::sort(weights.begin(), weights.end(), [](const auto& a, const auto& b) { return a.cluster < b.cluster; });
+  std::sort(weights.begin(), weights.end(),
+            [](const auto& a, const auto& b) { return a.cluster < b.cluster; });
   Gmm aggregated;
   aggregated.sigma = evidence[self].gmm.sigma;
   for (std::size_t i = 0; i < weights.size();)
   {
     GmmComponent component = weights[i];
     component.weight = 0.0;
-    for (; i < weights.size() && weights[i].cluster == component.cluster; ++i) component.weight += weights[i].weight;
+    for (; i < weights.size() && weights[i].cluster == component.cluster; ++i)
+      component.weight += weights[i].weight;
     aggregated.components.push_back(component);
   }
   return aggregated;
@@ -208,8 +216,8 @@ double medianEdgeWeight(const std::vector<std::vector<std::pair<int, double>>>& 
   return std::max(all[all.size() / 2], 1e-9);
 }
 
-std::vector<PlacementEdge> scaledEdges(const std::vector<std::pair<int, double>>& raw, double median,
-                                       double neighbour_weight)
+std::vector<PlacementEdge> scaledEdges(const std::vector<std::pair<int, double>>& raw,
+                                       double median, double neighbour_weight)
 {
   std::vector<PlacementEdge> scaled;
   scaled.reserve(raw.size());
@@ -228,8 +236,8 @@ std::vector<std::vector<PlacementEdge>> aggregationWeights(
   return scaled;
 }
 
-std::vector<std::vector<PlacementEdge>> capNeighbourWeight(std::vector<std::vector<PlacementEdge>> adjacency,
-                                                           double cap)
+std::vector<std::vector<PlacementEdge>> capNeighbourWeight(
+    std::vector<std::vector<PlacementEdge>> adjacency, double cap)
 {
   for (auto& edges : adjacency)
   {
@@ -248,7 +256,8 @@ double maximumNeighbourDistance(const std::vector<Eigen::Vector2d>& positions,
   for (std::size_t v = 0; v < adjacency.size(); ++v)
     for (const PlacementEdge& edge : adjacency[v])
       if (static_cast<std::size_t>(edge.neighbour) > v)
-        distances.push_back((positions[v] - positions[static_cast<std::size_t>(edge.neighbour)]).norm());
+        distances.push_back(
+            (positions[v] - positions[static_cast<std::size_t>(edge.neighbour)]).norm());
   if (distances.empty()) return std::numeric_limits<double>::infinity();
   const double mean = std::accumulate(distances.begin(), distances.end(), 0.0) / distances.size();
   double variance = 0.0;
@@ -290,8 +299,8 @@ std::vector<PlacementResult> placeVertices(const std::vector<VertexEvidence>& ev
   std::vector<int> all(count);
   std::iota(all.begin(), all.end(), 0);
   const std::vector<int>& work = active ? *active : all;
-  std::vector<PlacementResult> results = previous.size() == count ? std::move(previous)
-                                                                  : std::vector<PlacementResult>(count);
+  std::vector<PlacementResult> results =
+      previous.size() == count ? std::move(previous) : std::vector<PlacementResult>(count);
   if (options.use_edges && options.method != RefinementMethod::kMixture)
   {
     std::vector<PlacementResult> own(count);
@@ -348,7 +357,8 @@ std::vector<PlacementResult> placeVertices(const std::vector<VertexEvidence>& ev
       moved += (next[i].position - positions[i]).norm();
     }
     results = std::move(next);
-    for (const int v : work) positions[static_cast<std::size_t>(v)] = results[static_cast<std::size_t>(v)].position;
+    for (const int v : work)
+      positions[static_cast<std::size_t>(v)] = results[static_cast<std::size_t>(v)].position;
     if (moved / static_cast<double>(work.size()) < options.epsilon) break;
   }
   return results;

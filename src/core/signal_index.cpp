@@ -7,7 +7,7 @@
 namespace wifi_map_merge
 {
 SignalIndex::SignalIndex(const FeatureMatrix& rows, float unheard)
-  : SignalIndex(static_cast<int>(rows.cols()), unheard)
+    : SignalIndex(static_cast<int>(rows.cols()), unheard)
 {
   rows_.reserve(static_cast<std::size_t>(rows.rows()));
   squared_norms_.reserve(static_cast<std::size_t>(rows.rows()));
@@ -15,7 +15,7 @@ SignalIndex::SignalIndex(const FeatureMatrix& rows, float unheard)
 }
 
 SignalIndex::SignalIndex(int columns, float unheard)
-  : unheard_(unheard), postings_(static_cast<std::size_t>(columns))
+    : unheard_(unheard), postings_(static_cast<std::size_t>(columns))
 {
 }
 
@@ -55,13 +55,16 @@ SparseQuery SignalIndex::queryOfRow(int row) const
   return q;
 }
 
-void SignalIndex::squaredDistances(const SparseQuery& query, float extra_energy, std::vector<float>& out) const
+void SignalIndex::squaredDistances(const SparseQuery& query, float extra_energy,
+                                   std::vector<float>& out) const
 {
   out.assign(squared_norms_.size(), 0.0f);
   for (const auto& [column, value] : query.entries)
-    for (const auto& [row, stored] : postings_[static_cast<std::size_t>(column)]) out[static_cast<std::size_t>(row)] += value * stored;
+    for (const auto& [row, stored] : postings_[static_cast<std::size_t>(column)])
+      out[static_cast<std::size_t>(row)] += value * stored;
   const float base = query.squared_norm + extra_energy;
-  for (std::size_t r = 0; r < out.size(); ++r) out[r] = std::max(0.0f, base + squared_norms_[r] - 2.0f * out[r]);
+  for (std::size_t r = 0; r < out.size(); ++r)
+    out[r] = std::max(0.0f, base + squared_norms_[r] - 2.0f * out[r]);
 }
 
 Neighbours SignalIndex::nearest(const SparseQuery& query, float extra_energy, int count) const
@@ -72,12 +75,14 @@ Neighbours SignalIndex::nearest(const SparseQuery& query, float extra_energy, in
   std::vector<int> order(d2.size());
   std::iota(order.begin(), order.end(), 0);
   std::partial_sort(order.begin(), order.begin() + k, order.end(),
-                    [&](int a, int b) { return d2[static_cast<std::size_t>(a)] < d2[static_cast<std::size_t>(b)]; });
+                    [&](int a, int b)
+                    { return d2[static_cast<std::size_t>(a)] < d2[static_cast<std::size_t>(b)]; });
   Neighbours result;
   for (int i = 0; i < k; ++i)
   {
     result.scans.push_back(order[static_cast<std::size_t>(i)]);
-    result.distances.push_back(std::sqrt(d2[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])]));
+    result.distances.push_back(
+        std::sqrt(d2[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])]));
   }
   return result;
 }

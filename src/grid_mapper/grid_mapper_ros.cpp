@@ -85,16 +85,16 @@ GridMapperRos::GridMapperRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
                                    &GridMapperRos::onWifiMapTimer, this);
   tf_timer_ =
       nh.createTimer(ros::Duration(1.0 / params_.tf_publish_rate), &GridMapperRos::onTfTimer, this);
-  diagnostics_ = std::make_unique<GridMapperDiagnostics>(
-      nh, private_nh, params_.pipeline.tf_timeout,
-      [this]
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        GridMapperHealth health = map_health_;
-        health.counters = pipeline_->counters();
-        health.queued_scans = pipeline_->queuedScans();
-        return health;
-      });
+  diagnostics_ =
+      std::make_unique<GridMapperDiagnostics>(nh, private_nh, params_.pipeline.tf_timeout,
+                                              [this]
+                                              {
+                                                std::lock_guard<std::mutex> lock(mutex_);
+                                                GridMapperHealth health = map_health_;
+                                                health.counters = pipeline_->counters();
+                                                health.queued_scans = pipeline_->queuedScans();
+                                                return health;
+                                              });
   ROS_INFO_STREAM("grid_mapper: map '" << params_.pipeline.map_name << "', SLAM config "
                                        << params_.pipeline.slam_config << ", saving to "
                                        << params_.output_directory);

@@ -36,10 +36,11 @@ mrpt::maps::CSimplePointsMap occupiedPoints(const OccupancyGrid& grid)
 /// self-similar building (a row of equal rooms) scores high when folded onto itself.
 class WallAgreement
 {
-public:
+ public:
   explicit WallAgreement(const OccupancyGrid& parent)
-    : parent_(parent), near_wall_(parent.cells.size(), 0),
-      to_cells_(inverse(Pose2D{parent.origin.x(), parent.origin.y(), parent.origin_yaw}))
+      : parent_(parent),
+        near_wall_(parent.cells.size(), 0),
+        to_cells_(inverse(Pose2D{parent.origin.x(), parent.origin.y(), parent.origin_yaw}))
   {
     for (int row = 0; row < parent.height; ++row)
       for (int col = 0; col < parent.width; ++col)
@@ -64,7 +65,8 @@ public:
       float x = 0.0f, y = 0.0f, z = 0.0f;
       map.getPoint(i, x, y, z);
       const Eigen::Vector2d p = to_cells.apply({x, y}) / parent_.resolution;
-      const int col = static_cast<int>(std::floor(p.x())), row = static_cast<int>(std::floor(p.y()));
+      const int col = static_cast<int>(std::floor(p.x())),
+                row = static_cast<int>(std::floor(p.y()));
       if (col < 0 || row < 0 || col >= parent_.width || row >= parent_.height) continue;
       const std::size_t cell = static_cast<std::size_t>(row) * parent_.width + col;
       if (parent_.cells[cell] < 0 && !near_wall_[cell]) continue;
@@ -74,7 +76,7 @@ public:
     return {known ? static_cast<double>(matched) / static_cast<double>(known) : 0.0, known};
   }
 
-private:
+ private:
   const OccupancyGrid& parent_;
   std::vector<std::uint8_t> near_wall_;
   Pose2D to_cells_;
@@ -123,7 +125,8 @@ std::optional<GridMatch> refineOnGrids(const OccupancyGrid& parent, const Occupa
           std::abs(wrapAngle(pose.yaw - initial.yaw)) > options.max_rotation)
         continue;
       const auto [share, known] = agreement(map_points, pose);
-      if (known >= options.min_points && (!best || share > best->score)) best = GridMatch{pose, share};
+      if (known >= options.min_points && (!best || share > best->score))
+        best = GridMatch{pose, share};
     }
   if (best) return best;
   // No start stayed within the allowed correction on common ground: the grids do not confirm

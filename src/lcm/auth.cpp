@@ -19,7 +19,9 @@ KeyFileError::KeyFileError(const std::string& path, const std::string& reason)
 
 Bytes loadTeamKey(const std::string& path)
 {
-  struct stat info{};
+  struct stat info
+  {
+  };
   if (::stat(path.c_str(), &info) != 0) throw KeyFileError(path, "cannot be read (missing?)");
   if (!S_ISREG(info.st_mode)) throw KeyFileError(path, "is not a regular file");
   if ((info.st_mode & 077) != 0)

@@ -55,8 +55,8 @@ bool isValidRobotId(const std::string& id, std::size_t max_length)
   return true;
 }
 
-void validateIdentity(const std::string& options, const std::string& robot_id, std::int64_t session_id,
-                      const Limits& limits)
+void validateIdentity(const std::string& options, const std::string& robot_id,
+                      std::int64_t session_id, const Limits& limits)
 {
   if (!isValidRobotId(robot_id, limits.max_text_length))
     throw std::invalid_argument(options + ".robot_id '" + robot_id + "' is not [a-z0-9_]+");

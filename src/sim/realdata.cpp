@@ -89,7 +89,8 @@ std::pair<int, int> chooseFloor(const std::vector<FingerprintRecord>& train, int
 std::vector<FingerprintRecord> onFloor(std::vector<FingerprintRecord> records,
                                        std::pair<int, int> floor)
 {
-  records.erase(std::remove_if(records.begin(), records.end(), [&](const FingerprintRecord& r)
+  records.erase(std::remove_if(records.begin(), records.end(),
+                               [&](const FingerprintRecord& r)
                                { return r.building != floor.first || r.floor != floor.second; }),
                 records.end());
   return records;
@@ -279,7 +280,8 @@ SimulatedDataset convertRealData(const RealDataOptions& o)
   if (o.grid_fraction <= 0.0 || o.grid_fraction >= 1.0)
     throw std::invalid_argument("realdata: grid fraction must be in (0, 1)");
   if (o.inside_radius <= 0.0) throw std::invalid_argument("realdata: inside radius must be > 0");
-  if (o.coverage_radius < 0.0) throw std::invalid_argument("realdata: coverage radius must be >= 0");
+  if (o.coverage_radius < 0.0)
+    throw std::invalid_argument("realdata: coverage radius must be >= 0");
   const std::vector<FingerprintRecord> all_train = readFingerprintCsvGz(databasePath(o, "train"));
   const std::pair<int, int> floor = chooseFloor(all_train, o.floor);
   const std::vector<FingerprintRecord> train = onFloor(all_train, floor);

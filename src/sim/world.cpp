@@ -129,7 +129,8 @@ Polyline corridorRoute(const World& world, double x_from, double x_to,
   std::vector<const Room*> rooms;
   for (const std::string& name : room_names) rooms.push_back(&roomNamed(world, name));
   const double sign = x_to >= x_from ? 1.0 : -1.0;
-  std::stable_sort(rooms.begin(), rooms.end(), [sign](const Room* a, const Room* b)
+  std::stable_sort(rooms.begin(), rooms.end(),
+                   [sign](const Room* a, const Room* b)
                    { return sign * a->outside.x() < sign * b->outside.x(); });
   const double corridor_y = 0.5 * (kCorridorY0 + kCorridorY1);
   Polyline route{{x_from, corridor_y}};

@@ -51,7 +51,8 @@ GridAlignmentOptions AlignmentArguments::options() const
   if (!(o.inlier_scale > 0.0))
     throw std::invalid_argument("option --align-inlier-scale must be > 0");
   if (!(o.fit_scale > 0.0)) throw std::invalid_argument("option --align-fit-scale must be > 0");
-  if (!(o.min_sample_span >= 0.0)) throw std::invalid_argument("option --align-min-span must be >= 0");
+  if (!(o.min_sample_span >= 0.0))
+    throw std::invalid_argument("option --align-min-span must be >= 0");
   if (min_inliers_ < 3) throw std::invalid_argument("option --align-min-inliers must be >= 3");
   if (!(o.min_confidence >= 0.0 && o.min_confidence <= 1.0))
     throw std::invalid_argument("option --align-min-confidence must be in [0, 1]");

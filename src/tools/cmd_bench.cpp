@@ -86,7 +86,8 @@ int runTile(const CommandArgs& args)
 
 double millisecondsSince(std::chrono::steady_clock::time_point start)
 {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
 }
 
 int runIncremental(const CommandArgs& args)
@@ -102,9 +103,11 @@ int runIncremental(const CommandArgs& args)
   if (!cli.parse(args)) return 0;
   if (add < 1) throw UsageError("--add needs a count >= 1");
   const Dataset dataset = readDataset(directory);
-  if (dataset.appearance_maps.empty() || dataset.appearance_maps[0].vertices.size() <= static_cast<std::size_t>(add))
+  if (dataset.appearance_maps.empty() ||
+      dataset.appearance_maps[0].vertices.size() <= static_cast<std::size_t>(add))
   {
-    std::cerr << "wmm incremental: the first appearance map needs more than " << add << " vertices\n";
+    std::cerr << "wmm incremental: the first appearance map needs more than " << add
+              << " vertices\n";
     return 1;
   }
   Merger merger(engine.options());
@@ -112,7 +115,8 @@ int runIncremental(const CommandArgs& args)
   const AppearanceMap& map = dataset.appearance_maps[0];
   const std::size_t first = map.vertices.size() - static_cast<std::size_t>(add);
   std::set<VertexId> known;
-  AppearanceMap initial{map.name, {map.vertices.begin(), map.vertices.begin() + static_cast<long>(first)}, {}};
+  AppearanceMap initial{
+      map.name, {map.vertices.begin(), map.vertices.begin() + static_cast<long>(first)}, {}};
   for (const auto& v : initial.vertices) known.insert(v.id);
   for (const AppearanceEdge& e : map.edges)
     if (known.count(e.source) && known.count(e.target)) initial.edges.push_back(e);
@@ -128,7 +132,8 @@ int runIncremental(const CommandArgs& args)
     known.insert(vertex.id);
     std::vector<AppearanceEdge> edges;
     for (const AppearanceEdge& e : map.edges)
-      if ((e.source == vertex.id || e.target == vertex.id) && known.count(e.source) && known.count(e.target))
+      if ((e.source == vertex.id || e.target == vertex.id) && known.count(e.source) &&
+          known.count(e.target))
         edges.push_back(e);
     start = std::chrono::steady_clock::now();
     merger.addVertices(map.name, {vertex}, edges);
@@ -136,14 +141,15 @@ int runIncremental(const CommandArgs& args)
     times.push_back(millisecondsSince(start));
   }
   std::sort(times.begin(), times.end());
-  std::cout << "add_one_vertex_ms median " << times[times.size() / 2] << " max " << times.back() << " over "
-            << times.size() << " additions\n";
+  std::cout << "add_one_vertex_ms median " << times[times.size() / 2] << " max " << times.back()
+            << " over " << times.size() << " additions\n";
   return 0;
 }
 }  // namespace
 
 WMM_REGISTER_COMMAND("tile", "benchmark: a dataset N times the size, copies side by side", runTile);
-WMM_REGISTER_COMMAND("incremental", "benchmark: time adding vertices one at a time to a merged map", runIncremental);
+WMM_REGISTER_COMMAND("incremental", "benchmark: time adding vertices one at a time to a merged map",
+                     runIncremental);
 
 }  // namespace tools
 }  // namespace wifi_map_merge

@@ -21,11 +21,13 @@ namespace
 using Location = std::vector<const sim::FingerprintRecord*>;
 
 /// Locations (records sharing position and floor) with at least `min_observations` records.
-std::vector<Location> repeatedLocations(const std::vector<sim::FingerprintRecord>& records, std::size_t min_observations)
+std::vector<Location> repeatedLocations(const std::vector<sim::FingerprintRecord>& records,
+                                        std::size_t min_observations)
 {
   std::map<std::tuple<int, long, long>, Location> grouped;
   for (const auto& r : records)
-    grouped[{r.floor, std::lround(r.position.x() * 100), std::lround(r.position.y() * 100)}].push_back(&r);
+    grouped[{r.floor, std::lround(r.position.x() * 100), std::lround(r.position.y() * 100)}]
+        .push_back(&r);
   std::vector<Location> locations;
   for (auto& [key, location] : grouped)
     if (location.size() >= min_observations) locations.push_back(location);
@@ -65,17 +67,20 @@ int runFig3(const CommandArgs& args)
   cli.option("--out", out, "table.csv to write (default: stdout)");
   if (!cli.parse(args)) return 0;
   if (max_n < 1 || repetitions < 1) throw UsageError("--max-n and --repetitions need counts >= 1");
-  std::vector<sim::FingerprintRecord> records = sim::readFingerprintCsvGz(data + "/" + name + "_train.csv.gz");
+  std::vector<sim::FingerprintRecord> records =
+      sim::readFingerprintCsvGz(data + "/" + name + "_train.csv.gz");
   const auto test = sim::readFingerprintCsvGz(data + "/" + name + "_test.csv.gz");
   records.insert(records.end(), test.begin(), test.end());
-  const std::vector<Location> locations = repeatedLocations(records, static_cast<std::size_t>(max_n));
+  const std::vector<Location> locations =
+      repeatedLocations(records, static_cast<std::size_t>(max_n));
   if (locations.size() < 8)
   {
-    std::cerr << "wmm fig3: " << name << " has only " << locations.size() << " locations with " << max_n
-              << " observations or more\n";
+    std::cerr << "wmm fig3: " << name << " has only " << locations.size() << " locations with "
+              << max_n << " observations or more\n";
     return 1;
   }
-  std::cerr << name << ": " << locations.size() << " locations with >= " << max_n << " observations\n";
+  std::cerr << name << ": " << locations.size() << " locations with >= " << max_n
+            << " observations\n";
 
   FeatureOptions features;
   features.representation = Representation::kDbm;  // the paper's features
@@ -94,8 +99,8 @@ int runFig3(const CommandArgs& args)
       std::vector<double> accuracies;
       for (int repetition = 0; repetition < repetitions; ++repetition)
       {
-        const OneClassSplit split =
-            spatialSplit(drawScans(locations, n, random), features, static_cast<unsigned>(repetition));
+        const OneClassSplit split = spatialSplit(drawScans(locations, n, random), features,
+                                                 static_cast<unsigned>(repetition));
         auto fresh = makeOneClassClassifier(classifier_name);
         fresh->setParameters(tuned);
         fresh->train(split.train_positives);
@@ -111,7 +116,9 @@ int runFig3(const CommandArgs& args)
 }
 }  // namespace
 
-WMM_REGISTER_COMMAND("fig3", "the paper's Fig. 3: one-class accuracy against observations per location", runFig3);
+WMM_REGISTER_COMMAND("fig3",
+                     "the paper's Fig. 3: one-class accuracy against observations per location",
+                     runFig3);
 
 }  // namespace tools
 }  // namespace wifi_map_merge

@@ -79,24 +79,29 @@ int runMerge(const CommandArgs& args)
     {
       std::cerr << ", " << count << " in '" << grid << "'";
       const auto offset = s.card_offset_db.find(grid);
-      if (offset != s.card_offset_db.end()) std::cerr << " (card offset " << offset->second << " dB)";
+      if (offset != s.card_offset_db.end())
+        std::cerr << " (card offset " << offset->second << " dB)";
       const auto added = s.new_access_points.find(grid);
       if (added != s.new_access_points.end() && added->second > 0)
         std::cerr << " (" << added->second << " access points new to it ignored)";
     }
     std::cerr << ", " << s.vertices_outside << " outside every grid map; " << s.verdict() << "\n";
     for (const auto& [grid, count] : s.vertices_in)
-      if (count == 0) std::cerr << "  note: appearance map '" << s.appearance_map << "' does not overlap grid map '" << grid << "'\n";
+      if (count == 0)
+        std::cerr << "  note: appearance map '" << s.appearance_map
+                  << "' does not overlap grid map '" << grid << "'\n";
   }
   if (times)
   {
     const StageTimes& t = merger.stageTimes();
-    const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::cerr << "times_s: read " << std::chrono::duration<double>(read - start).count() << " train " << t.train
-              << " (features " << t.training.features << " clustering " << t.training.clustering << " forest "
-              << t.training.forest << " calibration " << t.training.calibration << ")"
-              << " evaluate " << t.evaluate << " overlap " << t.overlap << " place " << t.place << " total "
-              << total << "\n";
+    const double total =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::cerr << "times_s: read " << std::chrono::duration<double>(read - start).count()
+              << " train " << t.train << " (features " << t.training.features << " clustering "
+              << t.training.clustering << " forest " << t.training.forest << " calibration "
+              << t.training.calibration << ")"
+              << " evaluate " << t.evaluate << " overlap " << t.overlap << " place " << t.place
+              << " total " << total << "\n";
   }
   return 0;
 }
@@ -159,7 +164,9 @@ int runEval(const CommandArgs& args)
 }
 }  // namespace
 
-WMM_REGISTER_COMMAND("merge", "merge a dataset directory: grid maps + appearance maps -> merged.csv", runMerge);
+WMM_REGISTER_COMMAND("merge",
+                     "merge a dataset directory: grid maps + appearance maps -> merged.csv",
+                     runMerge);
 WMM_REGISTER_COMMAND("eval", "compare merged.csv and/or transforms.csv with the dataset's truth/",
                      runEval);
 

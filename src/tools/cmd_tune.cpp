@@ -46,7 +46,9 @@ int runTune(const CommandArgs& args)
 }
 }  // namespace
 
-WMM_REGISTER_COMMAND("tune", "brute-force cross-validated parameters of the five one-class classifiers", runTune);
+WMM_REGISTER_COMMAND("tune",
+                     "brute-force cross-validated parameters of the five one-class classifiers",
+                     runTune);
 
 }  // namespace tools
 }  // namespace wifi_map_merge

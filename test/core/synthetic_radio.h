@@ -16,7 +16,7 @@ namespace test
 {
 class SyntheticRadio
 {
-public:
+ public:
   /// Access points on a lattice of `spacing` metres covering [x0, x1] x [y0, y1].
   SyntheticRadio(double x0, double x1, double y0, double y1, double spacing, unsigned seed)
       : random_(seed)
@@ -41,7 +41,8 @@ public:
   }
 
   /// A grid map of scans along horizontal lines y = y0, y0 + 1, ... between x0 and x1.
-  GridWifiMap gridMap(const std::string& name, double x0, double x1, double y0, double y1, double step = 0.5)
+  GridWifiMap gridMap(const std::string& name, double x0, double x1, double y0, double y1,
+                      double step = 0.5)
   {
     GridWifiMap map;
     map.name = name;
@@ -84,16 +85,18 @@ public:
     return text;
   }
 
-private:
+ private:
   std::vector<Eigen::Vector2d> access_points_;
   std::mt19937 random_;
 };
 
 /// Points on the segment from a to b, `count` of them, ends included.
-inline std::vector<Eigen::Vector2d> segment(const Eigen::Vector2d& a, const Eigen::Vector2d& b, int count)
+inline std::vector<Eigen::Vector2d> segment(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                            int count)
 {
   std::vector<Eigen::Vector2d> points;
-  for (int i = 0; i < count; ++i) points.push_back(a + (b - a) * (count == 1 ? 0.0 : double(i) / (count - 1)));
+  for (int i = 0; i < count; ++i)
+    points.push_back(a + (b - a) * (count == 1 ? 0.0 : double(i) / (count - 1)));
   return points;
 }
 

@@ -37,7 +37,7 @@ CommandRun run(const std::string& arguments)
 
 class WmmCli : public ::testing::Test
 {
-protected:
+ protected:
   void SetUp() override
   {
     dir_ = fs::temp_directory_path() / ("wmm_cli_" + std::to_string(::getpid()));
@@ -57,9 +57,15 @@ protected:
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  void overwrite(const std::string& relative, const std::string& content) { std::ofstream(dir_ / relative) << content; }
+  void overwrite(const std::string& relative, const std::string& content)
+  {
+    std::ofstream(dir_ / relative) << content;
+  }
   std::string merged() const { return (dir_ / "merged.csv").string(); }
-  CommandRun merge() const { return run("merge " + dir_.string() + " --out " + merged() + " --trees 30"); }
+  CommandRun merge() const
+  {
+    return run("merge " + dir_.string() + " --out " + merged() + " --trees 30");
+  }
 
   fs::path dir_;
 };
@@ -79,7 +85,9 @@ TEST_F(WmmCli, MergesAndEvaluatesAGoodDataset)
 
 TEST_F(WmmCli, RefusesABadRssiNamingFileAndLine)
 {
-  overwrite("grid_a/wifi.csv", "stamp,x,y,bssid,rssi\n1.0,0,0,02:00:00:00:00:01,-50\n2.0,1,0,02:00:00:00:00:01,loud\n");
+  overwrite(
+      "grid_a/wifi.csv",
+      "stamp,x,y,bssid,rssi\n1.0,0,0,02:00:00:00:00:01,-50\n2.0,1,0,02:00:00:00:00:01,loud\n");
   const CommandRun r = merge();
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.output.find("grid_a/wifi.csv:3"), std::string::npos) << r.output;
@@ -121,7 +129,8 @@ TEST_F(WmmCli, RefusesABadOptionNamingIt)
   const CommandRun k = run("merge " + dir_.string() + " --out " + merged() + " --k zero");
   EXPECT_NE(k.status, 0);
   EXPECT_NE(k.output.find("k"), std::string::npos) << k.output;
-  const CommandRun power = run("merge " + dir_.string() + " --out " + merged() + " --distance-power -1");
+  const CommandRun power =
+      run("merge " + dir_.string() + " --out " + merged() + " --distance-power -1");
   EXPECT_NE(power.status, 0);
   EXPECT_NE(power.output.find("--distance-power"), std::string::npos) << power.output;
   const CommandRun method =

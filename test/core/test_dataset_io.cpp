@@ -12,7 +12,7 @@ namespace
 {
 class DatasetIoTest : public ::testing::Test
 {
-protected:
+ protected:
   void SetUp() override
   {
     dir_ = fs::temp_directory_path() / ("wmm_io_" + std::to_string(::getpid()));
@@ -20,7 +20,8 @@ protected:
     fs::create_directories(dir_ / "grid_a");
     fs::create_directories(dir_ / "appearance_cam");
     write("grid_a/wifi.csv",
-          "stamp,x,y,bssid,rssi\n1.0,0.5,1.5,a4:2b:8c:01:02:03,-61\n1.0,0.5,1.5,a4:2b:8c:01:02:04,-70\n"
+          "stamp,x,y,bssid,rssi\n1.0,0.5,1.5,a4:2b:8c:01:02:03,-61\n1.0,0.5,1.5,a4:2b:8c:01:02:04,-"
+          "70\n"
           "2.0,1.0,1.5,a4:2b:8c:01:02:03,-65\n");
     write("appearance_cam/vertices.csv",
           "id,stamp,bssid,rssi\n17,40.1,a4:2b:8c:01:02:03,-70\n18,41.0,,\n");

@@ -105,7 +105,8 @@ TEST(Merger, DistanceLosesItsWeightOnARobotWhereItContradictsTheExcessScore)
   AppearanceMap drifted = radio.chain("drifted", path);
   for (AppearanceVertex& v : drifted.vertices)
     v.readings.erase(std::remove_if(v.readings.begin(), v.readings.end(),
-                                    [](const WifiReading& r) { return std::hash<std::string>()(r.bssid) % 3 == 0; }),
+                                    [](const WifiReading& r)
+                                    { return std::hash<std::string>()(r.bssid) % 3 == 0; }),
                      v.readings.end());
   merger.addAppearanceMap(radio.chain("clean", path));
   merger.addAppearanceMap(drifted);
@@ -152,7 +153,8 @@ TEST(Merger, DistanceKeepsItsWeightWhereTheGraphPutsTheExcessBlindSpotOutside)
   const auto inside = segment({2, 1.5}, {18, 1.5}, 30);
   const auto outside = segment({30, 1.5}, {42, 1.5}, 40);
   // `blind(i)`: outside vertex i hears what x = 10 in the map hears, 20 dB weaker.
-  auto cameraMap = [&](const std::function<bool(std::size_t)>& blind, bool skip_edges) {
+  auto cameraMap = [&](const std::function<bool(std::size_t)>& blind, bool skip_edges)
+  {
     std::vector<Eigen::Vector2d> points = inside;
     points.insert(points.end(), outside.begin(), outside.end());
     AppearanceMap map = radio.chain("cam", points);
@@ -227,7 +229,8 @@ TEST(Merger, AccessPointsNewSinceTheSurveyAreIgnoredAndThoseOfUnmappedAreasAreNo
   for (VertexId id = 25; id < 30; ++id)
     camera.vertices[id].readings.push_back({"0b:00:00:00:00:00", -85.0});
 
-  auto run = [&](bool ignore_new) {
+  auto run = [&](bool ignore_new)
+  {
     EngineOptions options = fastOptions();
     options.overlap.ignore_new_access_points = ignore_new;
     Merger merger(options);
@@ -254,7 +257,9 @@ TEST(GridModel, DistanceWeightFallsLinearlyBetweenTheRates)
 {
   EXPECT_EQ(GridModel::distanceWeight(0.0), 1.0);
   EXPECT_EQ(GridModel::distanceWeight(GridModel::kAgreeingRate), 1.0);
-  EXPECT_NEAR(GridModel::distanceWeight(0.5 * (GridModel::kAgreeingRate + GridModel::kDisagreeingRate)), 0.5, 1e-12);
+  EXPECT_NEAR(
+      GridModel::distanceWeight(0.5 * (GridModel::kAgreeingRate + GridModel::kDisagreeingRate)),
+      0.5, 1e-12);
   EXPECT_EQ(GridModel::distanceWeight(GridModel::kDisagreeingRate), 0.0);
   EXPECT_EQ(GridModel::distanceWeight(1.0), 0.0);
 }

@@ -203,9 +203,10 @@ TEST_F(Fixture, ThrottlesRepeatsOfOneKindAndCountsThem)
   WifiScan empty = wifi(11.0);
   empty.access_points.clear();
   for (double t : {11.0, 12.0, 13.0}) pipeline->addWifiScan((empty.header.stamp.fromSec(t), empty));
-  EXPECT_EQ(std::count_if(lines.begin(), lines.end(), [](const std::string& l)
-                          { return l.find("empty scan") != std::string::npos; }),
-            1);
+  EXPECT_EQ(
+      std::count_if(lines.begin(), lines.end(),
+                    [](const std::string& l) { return l.find("empty scan") != std::string::npos; }),
+      1);
   empty.header.stamp.fromSec(16.5);
   pipeline->addWifiScan(empty);
   EXPECT_TRUE(logged("(2 more like this since the last report)"));

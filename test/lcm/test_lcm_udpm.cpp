@@ -84,8 +84,10 @@ TEST(LcmUdpm, LoopThreadDeliversToo)
         ++delivered;
         arrived.notify_all();
       });
-  LcmLoop merger_loop(merger_side, [&] { receiver.poll(); }, 10);
-  LcmLoop camera_loop(camera_side, [&] { sender.poll(); }, 10);
+  LcmLoop merger_loop(
+      merger_side, [&] { receiver.poll(); }, 10);
+  LcmLoop camera_loop(
+      camera_side, [&] { sender.poll(); }, 10);
   for (VertexId id = 0; id < 10; ++id) sender.publishVertex(makeVertex(id), makeEdges(id));
   std::unique_lock<std::mutex> lock(mutex);
   // A bound on the wait, not a speed requirement: resends fill any loss long before.

@@ -41,7 +41,7 @@ using test::readBytes;
 /// Temporary directories of this file.
 class TempDir : public test::TempDir
 {
-public:
+ public:
   explicit TempDir(const std::string& tag) : test::TempDir("sim_bags_" + tag) {}
 };
 

@@ -14,7 +14,7 @@ class SignalIndex;
 
 struct ForestOptions
 {
-  int trees = 250;        ///< the paper's 250
+  int trees = 250;  ///< the paper's 250
   int max_depth = 30;
   int min_sample_count = 1;
   int active_variables = 0;  ///< features tried per split; 0: sqrt of the non-constant ones
@@ -46,7 +46,7 @@ struct Gmm
 /// correspondence.cpp for why not OpenCV's RTrees).
 class WifiForest
 {
-public:
+ public:
   WifiForest();
   ~WifiForest();
   WifiForest(WifiForest&&) noexcept;
@@ -62,7 +62,7 @@ public:
   /// For each query row, the fraction of trees voting for each label (rows sum to 1).
   Eigen::MatrixXf voteDistribution(const FeatureMatrix& queries) const;
 
-private:
+ private:
   struct Model;
   std::unique_ptr<Model> model_;
   int label_count_ = 0;

@@ -20,7 +20,7 @@ bool isPlainName(const std::string& text, bool lower_case_only);
 
 class CsvReader
 {
-public:
+ public:
   /// Opens the file and checks that its header starts with `columns`; throws InputError.
   CsvReader(const std::string& path, const std::vector<std::string>& columns);
 
@@ -36,7 +36,7 @@ public:
 
   const std::string& path() const { return path_; }
 
-private:
+ private:
   std::string path_;
   std::ifstream in_;
   std::vector<std::string> columns_;

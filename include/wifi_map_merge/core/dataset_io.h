@@ -12,12 +12,12 @@ namespace wifi_map_merge
 {
 class InputError : public std::runtime_error
 {
-public:
+ public:
   InputError(const std::string& file, std::size_t line, const std::string& reason);
   const std::string& file() const { return file_; }
   std::size_t line() const { return line_; }
 
-private:
+ private:
   std::string file_;
   std::size_t line_;
 };

@@ -18,8 +18,8 @@ using FeatureVector = Eigen::Matrix<float, 1, Eigen::Dynamic, Eigen::RowMajor>;
 /// How a reading becomes a feature value.
 enum class Representation
 {
-  kDbm,      ///< the paper: dBm, -100 for an unheard access point
-  kPowed,    ///< ((rssi + 100) / 100)^beta, 0 unheard: weak, unstable readings weigh less
+  kDbm,    ///< the paper: dBm, -100 for an unheard access point
+  kPowed,  ///< ((rssi + 100) / 100)^beta, 0 unheard: weak, unstable readings weigh less
 };
 
 Representation parseRepresentation(const std::string& name);  ///< "dbm" | "powed"
@@ -37,7 +37,7 @@ float unheardFeatureValue(const FeatureOptions& options);
 /// BSSID -> column.
 class AccessPointIndex
 {
-public:
+ public:
   /// Column of the BSSID, or -1 when unknown.
   int find(const std::string& bssid) const;
   /// Column of the BSSID, added when new.
@@ -45,7 +45,7 @@ public:
   std::size_t size() const { return names_.size(); }
   const std::vector<std::string>& names() const { return names_; }
 
-private:
+ private:
   std::unordered_map<std::string, int> columns_;
   std::vector<std::string> names_;
 };

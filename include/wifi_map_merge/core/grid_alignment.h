@@ -38,7 +38,7 @@ struct GridAlignmentOptions
   double inlier_scale = 2.5;
   double min_inlier_distance = 3.0;
   double max_inlier_distance = 10.0;
-  double fit_scale = 0.5;  ///< the Cauchy loss's scale, as a share of the inlier distance
+  double fit_scale = 0.5;        ///< the Cauchy loss's scale, as a share of the inlier distance
   double min_sample_span = 4.0;  ///< metres between a RANSAC sample's two scans (for a heading)
   std::size_t min_inliers = 12;  ///< fewer consistent correspondences: no common ground
   /// Below: no common ground, never published. Chosen on the tuning set, where estimates at
@@ -78,8 +78,8 @@ struct PairAlignment
   bool aligned = false;
   Pose2D pose;  ///< a point p of map's frame is pose.apply(p) in parent's frame
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  ///< of (x, y, yaw)
-  double confidence = 0.0;                                ///< in [0, 1]
-  std::size_t correspondences = 0;                        ///< putative, before the fit
+  double confidence = 0.0;                               ///< in [0, 1]
+  std::size_t correspondences = 0;                       ///< putative, before the fit
   std::size_t inliers = 0;
   double inlier_distance = 0.0;  ///< metres: the inlier radius used
   /// Of the map's scans the pose puts next to a parent scan (predicted_overlap of a sample of

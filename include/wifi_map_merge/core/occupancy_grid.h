@@ -23,7 +23,10 @@ struct OccupancyGrid
   std::vector<std::int8_t> cells;
   /// Empty string, or what is wrong (sizes, resolution, values).
   std::string check() const;
-  std::int8_t at(int col, int row) const { return cells[static_cast<std::size_t>(row) * width + col]; }
+  std::int8_t at(int col, int row) const
+  {
+    return cells[static_cast<std::size_t>(row) * width + col];
+  }
   /// The centre of cell (col, row) in the map's frame.
   Eigen::Vector2d cellCentre(int col, int row) const;
 };
@@ -46,9 +49,9 @@ std::vector<std::uint8_t> mapServerImage(const OccupancyGrid& grid);
 void writeMapServerFiles(const OccupancyGrid& grid, const std::string& directory,
                          const std::string& stem = "map");
 
-/// Reads a map_server map.yaml and the image it names (PGM, binary or plain, 8 or 16 bits; `negate`, the two
-/// thresholds; trinary: occupied 100, free 0, unknown -1). Throws std::runtime_error naming
-/// the file and the key or value that is wrong.
+/// Reads a map_server map.yaml and the image it names (PGM, binary or plain, 8 or 16 bits;
+/// `negate`, the two thresholds; trinary: occupied 100, free 0, unknown -1). Throws
+/// std::runtime_error naming the file and the key or value that is wrong.
 OccupancyGrid readMapServerFiles(const std::string& yaml_path, const std::string& name = "");
 
 }  // namespace wifi_map_merge

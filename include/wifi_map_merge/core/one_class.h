@@ -16,7 +16,7 @@ using ParameterSet = std::map<std::string, double>;
 
 class OneClassClassifier
 {
-public:
+ public:
   virtual ~OneClassClassifier() = default;
   virtual std::string name() const = 0;
   /// Learns the one class from its examples (rows).

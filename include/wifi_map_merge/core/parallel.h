@@ -19,7 +19,8 @@ void parallelFor(std::size_t count, Work&& work)
   const unsigned cores = std::max(1u, std::min(std::thread::hardware_concurrency(), 8u));
   const std::size_t workers = std::min<std::size_t>(count, cores);
   std::atomic<std::size_t> next{0};
-  auto run = [&] {
+  auto run = [&]
+  {
     for (std::size_t i = next++; i < count; i = next++) work(i);
   };
   std::vector<std::thread> threads;

@@ -61,16 +61,16 @@ Gmm aggregateGmm(int vertex, const std::vector<VertexEvidence>& evidence,
 /// The median of all raw similarity weights (1 with no edge).
 double medianEdgeWeight(const std::vector<std::vector<std::pair<int, double>>>& raw);
 /// One vertex's raw weights scaled to [0, neighbour_weight]: w / median, capped at 1.
-std::vector<PlacementEdge> scaledEdges(const std::vector<std::pair<int, double>>& raw, double median,
-                                       double neighbour_weight);
+std::vector<PlacementEdge> scaledEdges(const std::vector<std::pair<int, double>>& raw,
+                                       double median, double neighbour_weight);
 /// scaledEdges of every vertex, with the median of all the weights.
 std::vector<std::vector<PlacementEdge>> aggregationWeights(
     const std::vector<std::vector<std::pair<int, double>>>& raw, double neighbour_weight);
 
 /// Scales each vertex's edges down so that they weigh at most `cap` together: an image similar
 /// to many others (repeated textures) does not let its neighbours' mixtures drown its own.
-std::vector<std::vector<PlacementEdge>> capNeighbourWeight(std::vector<std::vector<PlacementEdge>> adjacency,
-                                                           double cap);
+std::vector<std::vector<PlacementEdge>> capNeighbourWeight(
+    std::vector<std::vector<PlacementEdge>> adjacency, double cap);
 
 /// r_max = mean + 3 std of the distances between placed neighbours.
 double maximumNeighbourDistance(const std::vector<Eigen::Vector2d>& positions,
@@ -117,7 +117,7 @@ enum class RefinementMethod
 
 struct RefinementOptions
 {
-  bool use_edges = true;   ///< false: each vertex alone (no aggregation, no pruning)
+  bool use_edges = true;  ///< false: each vertex alone (no aggregation, no pruning)
   RefinementMethod method = RefinementMethod::kMixture;
   bool prune = true;  ///< Algorithm 3's iterations (kMixture)
   double epsilon = 0.01;

@@ -8,7 +8,10 @@
 
 namespace wifi_map_merge
 {
-inline double wrapAngle(double angle) { return std::atan2(std::sin(angle), std::cos(angle)); }
+inline double wrapAngle(double angle)
+{
+  return std::atan2(std::sin(angle), std::cos(angle));
+}
 
 struct Pose2D
 {
@@ -39,7 +42,10 @@ inline Pose2D inverse(const Pose2D& a)
 }
 
 /// b seen from a: (-)a (+) b.
-inline Pose2D relative(const Pose2D& a, const Pose2D& b) { return compose(inverse(a), b); }
+inline Pose2D relative(const Pose2D& a, const Pose2D& b)
+{
+  return compose(inverse(a), b);
+}
 
 /// Linear in position, shortest way in yaw; fraction 0 gives a, 1 gives b.
 inline Pose2D interpolate(const Pose2D& a, const Pose2D& b, double fraction)

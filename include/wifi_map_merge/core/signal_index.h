@@ -29,7 +29,7 @@ struct SparseQuery
 
 class SignalIndex
 {
-public:
+ public:
   SignalIndex() = default;
   /// Indexes the rows; `unheard` is the value of an access point a row did not hear.
   SignalIndex(const FeatureMatrix& rows, float unheard);
@@ -43,7 +43,8 @@ public:
 
   /// Squared distances from the query to every row; `extra_energy` is added to each (the
   /// query's energy in columns the index does not have).
-  void squaredDistances(const SparseQuery& query, float extra_energy, std::vector<float>& out) const;
+  void squaredDistances(const SparseQuery& query, float extra_energy,
+                        std::vector<float>& out) const;
   Neighbours nearest(const SparseQuery& query, float extra_energy, int count) const;
 
   int rows() const { return static_cast<int>(squared_norms_.size()); }
@@ -55,7 +56,7 @@ public:
   /// Row `r`'s heard columns with their shifted values, in ascending column order.
   const std::vector<std::pair<int, float>>& row(int r) const { return rows_[r]; }
 
-private:
+ private:
   float unheard_ = 0.0f;
   std::vector<std::vector<std::pair<int, float>>> postings_;  ///< per column: (row, value)
   std::vector<std::vector<std::pair<int, float>>> rows_;      ///< per row: (column, value)

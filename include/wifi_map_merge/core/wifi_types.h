@@ -17,7 +17,7 @@ constexpr double kMaxRssi = 0.0;
 
 struct WifiReading
 {
-  std::string bssid;  ///< six lower-case hex pairs joined by ':' (or a dataset's AP name)
+  std::string bssid;           ///< six lower-case hex pairs joined by ':' (or a dataset's AP name)
   double rssi = kUnheardRssi;  ///< dBm
 };
 
@@ -73,10 +73,10 @@ struct VertexPlacement
 {
   std::string appearance_map;
   VertexId id = 0;
-  std::string grid_map;  ///< empty: the vertex lies in no grid map
+  std::string grid_map;                                ///< empty: the vertex lies in no grid map
   Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< the grid map's frame
-  double overlap_confidence = 0.0;  ///< in [0, 1]: belief in the map decision
-  double position_sigma = 0.0;      ///< metres: spread of the placement estimate
+  double overlap_confidence = 0.0;                     ///< in [0, 1]: belief in the map decision
+  double position_sigma = 0.0;                         ///< metres: spread of the placement estimate
   bool placed() const { return !grid_map.empty(); }
 };
 

@@ -64,7 +64,7 @@ class GridMapperRos
   tf2_ros::TransformListener tf_listener_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
   std::unique_ptr<GridMapperPipeline> pipeline_;
-  GridMapperHealth map_health_;  ///< the size of the last ~map, under mutex_
+  GridMapperHealth map_health_;                         ///< the size of the last ~map, under mutex_
   std::unique_ptr<GridMapperDiagnostics> diagnostics_;  ///< /diagnostics; reads pipeline_
   ros::Subscriber scan_sub_, wifi_sub_;
   ros::Publisher map_pub_, wifi_map_pub_;

@@ -40,8 +40,8 @@ std::string checkHeader(const wmm::header_t& header, const Limits& limits);
 /// `[a-z0-9_]+` up to max_length: robot ids become appearance-map names.
 bool isValidRobotId(const std::string& id, std::size_t max_length);
 /// Throws std::invalid_argument naming `<options>.robot_id` or `<options>.session_id`.
-void validateIdentity(const std::string& options, const std::string& robot_id, std::int64_t session_id,
-                      const Limits& limits);
+void validateIdentity(const std::string& options, const std::string& robot_id,
+                      std::int64_t session_id, const Limits& limits);
 std::string checkVertex(const wmm::vertex_t& message, const Limits& limits);
 std::string checkHeartbeat(const wmm::heartbeat_t& message, const Limits& limits);
 std::string checkResend(const wmm::resend_request_t& message, const Limits& limits);

@@ -89,7 +89,8 @@ DecodeStatus decodeVerified(const std::uint8_t* data, std::size_t size, const Li
 /// decodeVerified, then the message type's own content check (checkVertex, checkHeartbeat, ...).
 template <class Message, class Check>
 DecodeStatus decodeChecked(const std::uint8_t* data, std::size_t size, const Limits& limits,
-                           const Authenticator& auth, Message& message, std::string& why, Check check)
+                           const Authenticator& auth, Message& message, std::string& why,
+                           Check check)
 {
   const DecodeStatus status = decodeVerified(data, size, limits, auth, message, why);
   if (status != DecodeStatus::kOk) return status;

@@ -187,8 +187,8 @@ class MergerRos
   std::unique_ptr<lcm_link::VertexReceiver> receiver_;
   std::unique_ptr<lcm_link::LcmLoop> loop_;
   std::unique_ptr<LiveMerger> live_;
-  std::unique_ptr<CameraStreams> camera_streams_;  ///< the journal and the stream names
-  std::unique_ptr<GridPoseEstimator> estimator_;  ///< null when ~align_grid_maps is false
+  std::unique_ptr<CameraStreams> camera_streams_;   ///< the journal and the stream names
+  std::unique_ptr<GridPoseEstimator> estimator_;    ///< null when ~align_grid_maps is false
   std::unique_ptr<MergerReconfigure> reconfigure_;  ///< its callback changes live_
 
   mutable std::mutex state_mutex_;  ///< grid images, publication bookkeeping

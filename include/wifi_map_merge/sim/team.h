@@ -31,9 +31,10 @@ struct TeamOptions
   double camera_card_offset_db = std::numeric_limits<double>::quiet_NaN();
   double missed_probability = 0.05;
   std::size_t aliasing_edges = 6;
-  bool random_frames = true;    ///< false: every grid map's frame is the world frame
-  double inside_radius = 2.0;   ///< a vertex within this of a grid robot's scan lies in its map
-  bool truth_sees_walls = true;  ///< false: the truth ignores walls (within inside_radius is inside)
+  bool random_frames = true;   ///< false: every grid map's frame is the world frame
+  double inside_radius = 2.0;  ///< a vertex within this of a grid robot's scan lies in its map
+  bool truth_sees_walls =
+      true;                     ///< false: the truth ignores walls (within inside_radius is inside)
   double speed = 0.5;           ///< m/s
   double scan_rate_hz = 1.5;    ///< grid robots' WiFi scans
   double vertex_spacing = 1.0;  ///< metres between camera vertices

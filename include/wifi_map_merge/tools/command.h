@@ -45,45 +45,46 @@ struct UsageError : std::invalid_argument
 /// takes no value, an option that needs a value refuses a missing or empty one.
 class CommandLine
 {
-public:
- /// `command`: "merge" (the usage line reads `wmm merge`); `description` heads --help.
- CommandLine(const std::string& command, const std::string& description);
- ~CommandLine();
- CommandLine(const CommandLine&) = delete;
- CommandLine& operator=(const CommandLine&) = delete;
+ public:
+  /// `command`: "merge" (the usage line reads `wmm merge`); `description` heads --help.
+  CommandLine(const std::string& command, const std::string& description);
+  ~CommandLine();
+  CommandLine(const CommandLine&) = delete;
+  CommandLine& operator=(const CommandLine&) = delete;
 
- /// Names: "--out" or "--out,-o". Values keep what they hold when the option is not given,
- /// and --help shows that as the default. `required`: the command cannot run without it.
- void option(const std::string& names, std::string& value, const std::string& help,
-             bool required = false);
- void option(const std::string& names, double& value, const std::string& help);
- void option(const std::string& names, long& value, const std::string& help);
- void option(const std::string& names, int& value, const std::string& help);
- /// `--name` sets true; `negation` ("--no-name", may be empty) sets false. No value follows.
- void flag(const std::string& names, bool& value, const std::string& help,
-           const std::string& negation = "");
- /// A positional argument, by its name in the usage line (DATASET_DIR).
- void positional(const std::string& name, std::string& value, const std::string& help,
-                 bool required = true);
- /// Text after the options in --help.
- void footer(const std::string& text);
+  /// Names: "--out" or "--out,-o". Values keep what they hold when the option is not given,
+  /// and --help shows that as the default. `required`: the command cannot run without it.
+  void option(const std::string& names, std::string& value, const std::string& help,
+              bool required = false);
+  void option(const std::string& names, double& value, const std::string& help);
+  void option(const std::string& names, long& value, const std::string& help);
+  void option(const std::string& names, int& value, const std::string& help);
+  /// `--name` sets true; `negation` ("--no-name", may be empty) sets false. No value follows.
+  void flag(const std::string& names, bool& value, const std::string& help,
+            const std::string& negation = "");
+  /// A positional argument, by its name in the usage line (DATASET_DIR).
+  void positional(const std::string& name, std::string& value, const std::string& help,
+                  bool required = true);
+  /// Text after the options in --help.
+  void footer(const std::string& text);
 
- /// Parses `args`. Returns false when --help was asked for (printed on stdout: exit 0);
- /// throws UsageError for anything the declarations do not allow.
- bool parse(const CommandArgs& args);
- /// Whether the option or positional (by any of its names) was on the command line.
- bool given(const std::string& name) const;
- /// Whether an option of that name is declared.
- bool declared(const std::string& name) const;
- std::string help() const;
+  /// Parses `args`. Returns false when --help was asked for (printed on stdout: exit 0);
+  /// throws UsageError for anything the declarations do not allow.
+  bool parse(const CommandArgs& args);
+  /// Whether the option or positional (by any of its names) was on the command line.
+  bool given(const std::string& name) const;
+  /// Whether an option of that name is declared.
+  bool declared(const std::string& name) const;
+  std::string help() const;
 
-private:
- struct Impl;
- std::unique_ptr<Impl> impl_;
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace tools
 }  // namespace wifi_map_merge
 
-#define WMM_REGISTER_COMMAND(name, summary, function) \
-  static ::wifi_map_merge::tools::CommandRegistrar wmm_command_registrar_##function(name, summary, function)
+#define WMM_REGISTER_COMMAND(name, summary, function)                                              \
+  static ::wifi_map_merge::tools::CommandRegistrar wmm_command_registrar_##function(name, summary, \
+                                                                                    function)

@@ -18,7 +18,7 @@ namespace
 {
 class GeneratedWorld : public ::testing::Test
 {
-protected:
+ protected:
   void SetUp() override
   {
     dir_ = fs::temp_directory_path() / ("wmm_e2e_" + std::to_string(::getpid()));
@@ -28,7 +28,8 @@ protected:
 
   void generate(const std::string& world, int seed)
   {
-    ASSERT_EQ(wmm("gen --world " + world + " --seed " + std::to_string(seed) + " --out " + dataset()), 0);
+    ASSERT_EQ(
+        wmm("gen --world " + world + " --seed " + std::to_string(seed) + " --out " + dataset()), 0);
   }
   MergeEvaluation merge(const std::string& options)
   {
@@ -38,7 +39,8 @@ protected:
   }
   static int wmm(const std::string& arguments)
   {
-    const int status = std::system((std::string(WMM_TOOL_PATH) + " " + arguments + " > /dev/null 2>&1").c_str());
+    const int status =
+        std::system((std::string(WMM_TOOL_PATH) + " " + arguments + " > /dev/null 2>&1").c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
   std::string dataset() const { return (dir_ / "data").string(); }
@@ -76,7 +78,8 @@ TEST_F(GeneratedWorld, OneAppearanceMapJoinsTwoWings)
   EXPECT_GE(ours.overlap_accuracy, 0.8);
   const auto placements = readMergedCsv((dir_ / "merged.csv").string());
   std::size_t in_a = 0, in_b = 0, outside = 0;
-  for (const auto& p : placements) (p.grid_map == "a" ? in_a : p.grid_map == "b" ? in_b : outside)++;
+  for (const auto& p : placements)
+    (p.grid_map == "a" ? in_a : p.grid_map == "b" ? in_b : outside)++;
   EXPECT_GT(in_a, 20u);
   EXPECT_GT(in_b, 20u);
   EXPECT_GT(outside, 10u) << "the hallway between the wings lies in neither map";
