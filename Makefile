@@ -12,7 +12,7 @@ SETUP := source $(WS)/devel/setup.bash
 WMM_CMAKE_ARGS ?=
 CATKIN := catkin_make -C $(WS) -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 $(WMM_CMAKE_ARGS)
 
-.PHONY: deps build test demo bench clean format
+.PHONY: deps build test demo bench clean format check
 
 # Idempotent: only asks apt when a package is missing.
 deps:
@@ -35,9 +35,10 @@ TARGETS ?= all
 build: $(WS)/src/wifi_map_merge
 	$(CATKIN) -j$(JOBS) $(TARGETS)
 
-# Every test: gtest and rostest through catkin, the Python suites, then the install space
-# (catkin_make install into a temporary prefix, launch files started from there).
-test: deps build
+# Every test: the house rules (check), gtest and rostest through catkin, the Python suites,
+# then the install space (catkin_make install into a temporary prefix, launch files started
+# from there).
+test: deps check build
 	$(CATKIN) -j$(JOBS) tests
 	$(SETUP) && $(CATKIN) -j1 run_tests > $(WS)/run_tests.log 2>&1 || (tail -50 $(WS)/run_tests.log; true)
 	$(SETUP) && catkin_test_results --verbose $(WS)/build/test_results
@@ -51,7 +52,13 @@ bench: deps build
 	$(SETUP) && bash bench/run.sh
 
 format:
-	find include src test -name '*.h' -o -name '*.cpp' | xargs clang-format -i
+	cd $(ROOT) && git ls-files '*.cpp' '*.h' | xargs clang-format -i
+
+# House rules: every C++ file as .clang-format says (`make format` fixes it), no file over 500
+# lines and no function over 80 (.ci/sizes lists the offenders).
+check:
+	cd $(ROOT) && git ls-files '*.cpp' '*.h' | xargs clang-format --dry-run --Werror
+	bash $(ROOT)/.ci/sizes
 
 clean:
 	rm -rf $(WS)
