@@ -108,11 +108,17 @@ class MergerDiagnosticsTest(unittest.TestCase):
     def test_1_statuses_on_diagnostics(self):
         # Each appearance map as on ~overlap, once its 250 vertices are decided.
         live.wait_for(lambda: live.decided(self.overlap.message, "cam", 250), 60, "cam decided")
-        latched = live.status_of(self.overlap.message, "cam")
-        cam = self.wait_for_status("appearance map cam",
-                                   lambda s: s is not None and values(s).get("vertices") == "250",
-                                   "250 vertices")
-        self.assertEqual(cam.level, latched.level)
+        # The updater reports at its own period: wait for a report of a decided map (the
+        # undecided one, before a grid map trains, also counts 250 vertices) that says what
+        # ~overlap says now.
+        def as_latched(status):
+            latched = live.status_of(self.overlap.message, "cam")
+            return (status is not None and latched is not None
+                    and values(status).get("decision") not in (None, "undecided")
+                    and status.level == latched.level
+                    and values(status).get("decision") == values(latched).get("decision"))
+        cam = self.wait_for_status("appearance map cam", as_latched, "as on ~overlap")
+        self.assertEqual(values(cam)["vertices"], "250")
         self.assertEqual(cam.hardware_id, "cam")
         self.assertIn("a", values(cam)["decision"])
         # The root grid map is aligned; the other building's cannot be: WARN.
