@@ -31,17 +31,11 @@ from tf2_msgs.msg import TFMessage
 from wifi_map_merge.msg import LocatedWifiScan, WifiAccessPoint, WifiMap
 from wifi_map_merge.srv import SaveMap
 
+from merger_live_support import Latest, executable, wait_for, wmm
+
 PKG = "wifi_map_merge"
 SIM_START = 100.0
 SIM_STEP = 0.0125  # simulated seconds per 0.1 s of wall time: 8x slower than the wall clock
-
-
-def executable(name):
-    found = subprocess.run(["catkin_find", "--first-only", "--libexec", PKG, name], capture_output=True,
-                           text=True).stdout.strip()
-    if not found:
-        raise RuntimeError("%s is not built" % name)
-    return found
 
 
 class SimClock:
@@ -181,10 +175,6 @@ def covers(merged, grid, pose, share):
     return known > 0 and hit >= share * known
 
 
-def wmm(*args):
-    subprocess.run([executable("wmm")] + [str(a) for a in args], check=True, stdout=subprocess.DEVNULL)
-
-
 class GridRobot:
     """Latched <ns>/map and <ns>/wifi_map of one robot, its init pose parameters."""
 
@@ -200,26 +190,6 @@ class GridRobot:
             grid.data = grid.data[:-7]  # fewer cells than width x height
         self.map_pub.publish(grid)
         self.wifi_pub.publish(wifi_map_message(self.frame, ns.strip("/").split("/")[-1], bssid_base, bad))
-
-
-class Latest:
-    def __init__(self, topic, kind, keep=False):
-        self.message, self.all, self.keep = None, [], keep
-        self.sub = rospy.Subscriber(topic, kind, self.on, queue_size=100)
-
-    def on(self, message):
-        self.message = message
-        if self.keep:
-            self.all.append(message)
-
-
-def wait_for(predicate, timeout, what):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if predicate():
-            return
-        time.sleep(0.05)
-    raise AssertionError("timed out after %.0f s (wall) waiting for %s" % (timeout, what))
 
 
 def grid_status(array, name):

@@ -16,19 +16,6 @@ using namespace wifi_map_merge;
 using namespace wifi_map_merge::sim;
 using Eigen::Vector2d;
 
-namespace
-{
-using test::readBytes;
-
-/// Temporary directories of this file.
-class TempDir : public test::TempDir
-{
- public:
-  explicit TempDir(const std::string& tag) : test::TempDir("sim_" + tag) {}
-};
-
-}  // namespace
-
 TEST(SimRealData, Dsi1BecomesATwoRobotDataset)
 {
   // The copy in test/data: the test runs without ../shared.
@@ -67,7 +54,7 @@ TEST(SimRealData, Dsi1BecomesATwoRobotDataset)
   }
   EXPECT_GT(camera.edges.size(), 300u);
   for (const WifiReading& r : grid.scans.front().readings) EXPECT_EQ(r.bssid.rfind("AP", 0), 0u);
-  TempDir dir("dsi1");
+  test::TempDir dir("sim_dsi1");
   writeSimulatedDataset(converted, dir.str());
   EXPECT_EQ(readDataset(dir.str()).appearance_maps.at(0).vertices.size(), 348u);
 }

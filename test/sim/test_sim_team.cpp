@@ -24,13 +24,6 @@ namespace
 {
 using test::readBytes;
 
-/// Temporary directories of this file.
-class TempDir : public test::TempDir
-{
- public:
-  explicit TempDir(const std::string& tag) : test::TempDir("sim_" + tag) {}
-};
-
 /// Every file under `a` has the same bytes under `b`, and `b` has no other file.
 void expectSameTree(const fs::path& a, const fs::path& b)
 {
@@ -63,7 +56,7 @@ TeamOptions smallTeam(const std::string& world)
 
 TEST(SimTeam, SameSeedSameBytesOtherSeedOtherBytes)
 {
-  TempDir a("seed_a"), b("seed_b"), c("seed_c");
+  test::TempDir a("sim_seed_a"), b("sim_seed_b"), c("sim_seed_c");
   TeamOptions o = smallTeam("office");
   writeSimulatedDataset(simulateTeam(o).data, a.str());
   writeSimulatedDataset(simulateTeam(o).data, b.str());
@@ -77,7 +70,7 @@ TEST(SimTeam, DatasetPassesTheContractReader)
 {
   for (const std::string& world : worldNames())
   {
-    TempDir dir("contract_" + world);
+    test::TempDir dir("sim_contract_" + world);
     const TeamOptions o = smallTeam(world);
     const SimulatedTeam team = simulateTeam(o);
     writeSimulatedDataset(team.data, dir.str());
@@ -267,7 +260,7 @@ TEST(SimTeam, BadOptionsAreRefusedByName)
 
 TEST(SimCommand, GenWritesADatasetAndRefusesBadOptions)
 {
-  TempDir dir("cli");
+  test::TempDir dir("sim_cli");
   const std::string tool = WMM_TOOL_PATH;
   const std::string ok =
       tool + " gen --world hall --seed 2 --grid-scans 100 --vertices 30 --aps 40 --out " +

@@ -14,18 +14,7 @@ using namespace wifi_map_merge;
 using namespace wifi_map_merge::sim;
 using Eigen::Vector2d;
 
-namespace
-{
 using test::readBytes;
-
-/// Temporary directories of this file.
-class TempDir : public test::TempDir
-{
- public:
-  explicit TempDir(const std::string& tag) : test::TempDir("sim_" + tag) {}
-};
-
-}  // namespace
 
 TEST(SimWorld, DoorsLetPathsThroughAndWallsDoNot)
 {
@@ -61,7 +50,7 @@ TEST(SimWorld, RoutesStayInFreeSpaceAndGridRoutesAreApart)
 
 TEST(SimWorld, CommittedMapFilesMatchTheGenerator)
 {
-  TempDir dir("maps");
+  test::TempDir dir("sim_maps");
   for (const std::string& name : worldNames()) writeMapFiles(makeWorld(name), dir.str());
   for (const std::string& name : worldNames())
     for (const std::string suffix : {".pgm", ".yaml", "_walls.csv"})
