@@ -72,6 +72,14 @@ if(CATKIN_ENABLE_TESTING)
       DEPENDENCIES wmm_appearance_mapper_rostest appearance_mapper)
     add_rostest(test/appearance/appearance_mapper_nodelet.test
       DEPENDENCIES wmm_appearance_mapper_rostest wmm_appearance_nodelet)
+    # ~image_transport compressed: JPEG frames on camera/image_raw/compressed.
+    add_executable(wmm_appearance_compressed_rostest
+      test/appearance/rostest_appearance_compressed.cpp)
+    target_link_libraries(wmm_appearance_compressed_rostest wmm_appearance_ros ${GTEST_LIBRARIES})
+    target_include_directories(wmm_appearance_compressed_rostest SYSTEM PRIVATE
+      ${GTEST_INCLUDE_DIRS})
+    add_rostest(test/appearance/appearance_mapper_compressed.test
+      DEPENDENCIES wmm_appearance_compressed_rostest appearance_mapper)
   endif()
 
 endif()

@@ -1,7 +1,7 @@
 <launch>
   <!-- The camera robot's front end: appearance-graph builder (SIFT + vocabulary candidates +
        geometric check) with its WiFi log, optionally publishing every vertex over LCM.
-       Subscribes: image (sensor_msgs/Image), wifi (wifi_map_merge/WifiScan), tf odom->base_link.
+       Subscribes: image (sensor_msgs/Image, or CompressedImage on image/compressed), wifi (wifi_map_merge/WifiScan), tf odom->base_link.
        Publishes: ~status (diagnostic_msgs/DiagnosticStatus), ~graph_markers (MarkerArray).
        Service: ~save (wifi_map_merge/SaveMap). See docs/appearance.md and docs/lcm.md. -->
 
@@ -11,6 +11,9 @@
   <arg name="output_directory" default=""/>
   <!-- Topics the front end reads. -->
   <arg name="image_topic" default="camera/image_raw"/>
+  <!-- raw: sensor_msgs/Image on image_topic; compressed: sensor_msgs/CompressedImage (JPEG,
+       PNG) on image_topic/compressed, as image_transport's compressed subscriber reads it. -->
+  <arg name="image_transport" default="raw"/>
   <arg name="wifi_topic" default="wifi"/>
   <!-- Odometry frames for keyframe selection; empty odom_frame = keyframes by interval only. -->
   <arg name="odom_frame" default="odom"/>
@@ -47,6 +50,7 @@
       <param name="map_name" value="$(arg map_name)"/>
       <param name="output_directory" value="$(arg output_directory)"/>
       <param name="image_topic" value="$(arg image_topic)"/>
+      <param name="image_transport" value="$(arg image_transport)"/>
       <param name="wifi_topic" value="$(arg wifi_topic)"/>
       <param name="odom_frame" value="$(arg odom_frame)"/>
       <param name="base_frame" value="$(arg base_frame)"/>
@@ -71,6 +75,7 @@
       <param name="map_name" value="$(arg map_name)"/>
       <param name="output_directory" value="$(arg output_directory)"/>
       <param name="image_topic" value="$(arg image_topic)"/>
+      <param name="image_transport" value="$(arg image_transport)"/>
       <param name="wifi_topic" value="$(arg wifi_topic)"/>
       <param name="odom_frame" value="$(arg odom_frame)"/>
       <param name="base_frame" value="$(arg base_frame)"/>

@@ -51,6 +51,17 @@ cv::Mat toCvImage(const sensor_msgs::Image& image)
   }
 }
 
+cv::Mat toCvImage(const sensor_msgs::CompressedImage& image)
+{
+  if (image.data.empty()) throw AppearanceInputError("empty compressed image");
+  // 8-bit grey stays grey, anything else becomes BGR, as for a raw image.
+  cv::Mat decoded = cv::imdecode(image.data, cv::IMREAD_ANYCOLOR);
+  if (decoded.empty())
+    throw AppearanceInputError("compressed image (format '" + image.format + "', " +
+                               std::to_string(image.data.size()) + " bytes) does not decode");
+  return decoded;
+}
+
 WifiScanSample toWifiScanSample(const wifi_map_merge::WifiScan& scan)
 {
   WifiScanSample sample;

@@ -35,8 +35,12 @@ AppearanceMapper::AppearanceMapper(ros::NodeHandle nh, ros::NodeHandle private_n
       private_nh_.advertise<visualization_msgs::MarkerArray>("graph_markers", 1, true);
   save_server_ = private_nh_.advertiseService("save", &AppearanceMapper::saveService, this);
   worker_ = std::thread(&AppearanceMapper::workerLoop, this);
-  image_subscriber_ =
-      nh_.subscribe(parameters_.image_topic, 5, &AppearanceMapper::imageCallback, this);
+  if (parameters_.image_transport == "compressed")
+    image_subscriber_ = nh_.subscribe(parameters_.imageTopic(), 5,
+                                      &AppearanceMapper::compressedImageCallback, this);
+  else
+    image_subscriber_ =
+        nh_.subscribe(parameters_.imageTopic(), 5, &AppearanceMapper::imageCallback, this);
   wifi_subscriber_ =
       nh_.subscribe(parameters_.wifi_topic, 50, &AppearanceMapper::wifiCallback, this);
   publish();
@@ -78,12 +82,27 @@ std::optional<Pose2D> AppearanceMapper::poseAt(const ros::Time& stamp) const
 
 void AppearanceMapper::imageCallback(const sensor_msgs::ImageConstPtr& message)
 {
+  offerImage(
+      message->header.stamp, [&] { checkImageMessage(*message); },
+      [&] { return toCvImage(*message); });
+}
+
+void AppearanceMapper::compressedImageCallback(const sensor_msgs::CompressedImageConstPtr& message)
+{
+  cv::Mat decoded;  // decoding is the check
+  offerImage(
+      message->header.stamp, [&] { decoded = toCvImage(*message); }, [&] { return decoded; });
+}
+
+void AppearanceMapper::offerImage(const ros::Time& when, const std::function<void()>& check,
+                                  const std::function<cv::Mat()>& convert)
+{
   ++images_received_;
-  const double stamp = message->header.stamp.toSec();
+  const double stamp = when.toSec();
   try
   {
-    checkImageMessage(*message);  // before the selector: a bad image must not take a keyframe
-    const std::optional<Pose2D> pose = poseAt(message->header.stamp);
+    check();  // before the selector: a bad image must not take a keyframe
+    const std::optional<Pose2D> pose = poseAt(when);
     {
       std::lock_guard<std::mutex> lock(selector_mutex_);
       if (stamp < last_image_stamp_)
@@ -94,7 +113,7 @@ void AppearanceMapper::imageCallback(const sensor_msgs::ImageConstPtr& message)
     }
     Event event;
     event.stamp = stamp;
-    event.image = toCvImage(*message);
+    event.image = convert();
     event.pose = pose;
     ++keyframes_;
     push(std::move(event));

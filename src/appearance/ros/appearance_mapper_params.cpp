@@ -82,6 +82,7 @@ AppearanceMapperParams AppearanceMapperParams::read(const ros::NodeHandle& nh)
 {
   AppearanceMapperParams p;
   readInto(nh, "image_topic", p.image_topic);
+  readInto(nh, "image_transport", p.image_transport);
   readInto(nh, "wifi_topic", p.wifi_topic);
   readInto(nh, "map_name", p.map_name);
   readInto(nh, "output_directory", p.output_directory);
@@ -118,6 +119,9 @@ AppearanceMapperParams AppearanceMapperParams::read(const ros::NodeHandle& nh)
 
   requireNonEmpty(p.image_topic, "image_topic");
   requireNonEmpty(p.wifi_topic, "wifi_topic");
+  if (p.image_transport != "raw" && p.image_transport != "compressed")
+    throw std::invalid_argument("parameter ~image_transport must be raw or compressed, got '" +
+                                p.image_transport + "'");
   if (!isValidMapName(p.map_name))
     throw std::invalid_argument("parameter ~map_name must match [a-z0-9_]+, got '" + p.map_name +
                                 "'");
@@ -136,6 +140,11 @@ AppearanceMapperParams AppearanceMapperParams::read(const ros::NodeHandle& nh)
 std::string AppearanceMapperParams::outputDirectory() const
 {
   return output_directory.empty() ? "appearance_" + map_name : output_directory;
+}
+
+std::string AppearanceMapperParams::imageTopic() const
+{
+  return image_transport == "compressed" ? image_topic + "/compressed" : image_topic;
 }
 }  // namespace appearance
 }  // namespace wifi_map_merge

@@ -1,7 +1,9 @@
 // ROS glue of the camera robot's appearance-graph builder: the one class behind the node
 // `appearance_mapper` and the nodelet `wifi_map_merge/AppearanceMapperNodelet`.
 //
-// Subscribes   camera/image_raw (sensor_msgs/Image, parameter ~image_topic), wifi
+// Subscribes   camera/image_raw (sensor_msgs/Image, parameter ~image_topic), or with
+//              ~image_transport "compressed" <image_topic>/compressed (sensor_msgs/
+//              CompressedImage), as an image_transport subscriber would; wifi
 //              (wifi_map_merge/WifiScan, ~wifi_topic); tf odom_frame -> base_frame (optional).
 // Publishes    ~status (diagnostic_msgs/DiagnosticStatus, latched), ~graph_markers
 //              (visualization_msgs/MarkerArray: vertices at their keyframe odometry pose);
@@ -17,6 +19,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -29,6 +32,7 @@
 #include <geometry_msgs/PoseArray.h>
 #include <geometry_msgs/Transform.h>
 #include <ros/ros.h>
+#include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
@@ -47,6 +51,7 @@ namespace appearance
 struct AppearanceMapperParams
 {
   std::string image_topic = "camera/image_raw";
+  std::string image_transport = "raw";  ///< "raw" or "compressed" (<image_topic>/compressed)
   std::string wifi_topic = "wifi";
   std::string map_name = "camera";
   std::string output_directory;  ///< empty: appearance_<map_name> in the working directory
@@ -73,6 +78,8 @@ struct AppearanceMapperParams
   /// Reads and validates every ~parameter; throws std::invalid_argument naming the one to fix.
   static AppearanceMapperParams read(const ros::NodeHandle& private_nh);
   std::string outputDirectory() const;
+  /// The topic images come on: image_topic, or image_topic/compressed.
+  std::string imageTopic() const;
 };
 
 /// Conversions (free functions, no state). Throw AppearanceInputError on bad input.
@@ -80,6 +87,9 @@ struct AppearanceMapperParams
 void checkImageMessage(const sensor_msgs::Image& image);
 /// The image as a BGR or grey cv::Mat (a copy).
 cv::Mat toCvImage(const sensor_msgs::Image& image);
+/// The decoded image (cv::imdecode: JPEG, PNG, ...) as BGR or grey; data that does not decode
+/// is an AppearanceInputError naming the message's format.
+cv::Mat toCvImage(const sensor_msgs::CompressedImage& image);
 WifiScanSample toWifiScanSample(const wifi_map_merge::WifiScan& scan);
 Pose2D toPose2D(const geometry_msgs::Transform& transform);
 /// A small JPEG of the keyframe for the LCM vertex (the merger may show it); empty when
@@ -137,6 +147,11 @@ class AppearanceMapper
   };
 
   void imageCallback(const sensor_msgs::ImageConstPtr& message);
+  void compressedImageCallback(const sensor_msgs::CompressedImageConstPtr& message);
+  /// Both image callbacks: `check` throws AppearanceInputError on a bad image (before the
+  /// selector: a bad image must not take a keyframe), `convert` gives a keyframe's pixels.
+  void offerImage(const ros::Time& stamp, const std::function<void()>& check,
+                  const std::function<cv::Mat()>& convert);
   void wifiCallback(const wifi_map_merge::WifiScanConstPtr& message);
   bool saveService(wifi_map_merge::SaveMap::Request& request,
                    wifi_map_merge::SaveMap::Response& response);
