@@ -23,7 +23,8 @@ target_link_libraries(wmm_appearance_bench wmm_appearance)
 # component built, it can also publish every vertex over LCM (~lcm_url, docs/appearance.md).
 add_library(wmm_appearance_ros src/appearance/ros/appearance_mapper.cpp
   src/appearance/ros/appearance_mapper_params.cpp src/appearance/ros/appearance_conversions.cpp
-  src/appearance/ros/appearance_mapper_status.cpp src/appearance/ros/lcm_uplink.cpp)
+  src/appearance/ros/appearance_mapper_status.cpp src/appearance/ros/lcm_uplink.cpp
+  src/appearance/ros/appearance_bag.cpp)
 target_include_directories(wmm_appearance_ros PUBLIC include)
 target_include_directories(wmm_appearance_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(wmm_appearance_ros PUBLIC wmm_appearance ${catkin_LIBRARIES})
@@ -33,6 +34,10 @@ if(TARGET wmm_lcm)
   target_link_libraries(wmm_appearance_ros PRIVATE wmm_lcm)
   target_compile_definitions(wmm_appearance_ros PRIVATE WMM_APPEARANCE_WITH_LCM=1)
 endif()
+
+# `wmm appearance --bag` reads a bag through the node's steps (rosbag, cv_bridge).
+target_link_libraries(wmm wmm_appearance_ros)
+add_dependencies(wmm ${PROJECT_NAME}_generate_messages_cpp)
 
 add_executable(appearance_mapper src/appearance/ros/appearance_mapper_node.cpp)
 target_link_libraries(appearance_mapper wmm_appearance_ros)
@@ -54,11 +59,13 @@ if(CATKIN_ENABLE_TESTING)
     test/appearance/test_keyframe_selector.cpp
     test/appearance/test_offline_command.cpp
     test/appearance/test_vocabulary.cpp
+    test/appearance/test_appearance_bag.cpp
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   if(TARGET wmm_appearance_test)
-    target_link_libraries(wmm_appearance_test wmm_appearance)
+    # The bag reader (test_appearance_bag.cpp) is ROS glue: wmm_appearance_ros.
+    target_link_libraries(wmm_appearance_test wmm_appearance wmm_appearance_ros)
     target_compile_definitions(wmm_appearance_test PRIVATE WMM_TOOL_PATH="$<TARGET_FILE:wmm>")
-    add_dependencies(wmm_appearance_test wmm)
+    add_dependencies(wmm_appearance_test wmm ${PROJECT_NAME}_generate_messages_cpp)
   endif()
 
   # The node end to end, its LCM uplink included (needs the lcm component).
