@@ -17,6 +17,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <tuple>
 
+#include <tf2_msgs/TFMessage.h>
+
 #include "wifi_map_merge/WifiScan.h"
 #include "wifi_map_merge/appearance/ros/appearance_bag.h"
 #include "wifi_map_merge/appearance/synthetic_scenes.h"
@@ -46,6 +48,19 @@ wifi_map_merge::WifiScan scanMessage(double stamp, int i)
   return scan;
 }
 
+tf2_msgs::TFMessage odometryAt(double stamp, double x)
+{
+  geometry_msgs::TransformStamped transform;
+  transform.header.stamp = ros::Time(stamp);
+  transform.header.frame_id = "odom";
+  transform.child_frame_id = "base_link";
+  transform.transform.translation.x = x;
+  transform.transform.rotation.w = 1.0;
+  tf2_msgs::TFMessage message;
+  message.transforms.push_back(transform);
+  return message;
+}
+
 class AppearanceBag : public ::testing::Test
 {
  protected:
@@ -61,7 +76,8 @@ class AppearanceBag : public ::testing::Test
   /// on /camera/image_raw/compressed, a corrupt JPEG there after frame 2, and a last scan.
   /// Returns what the builder must see when the images of `image_topic` are read: every scan
   /// and the frames of that topic (the JPEG ones decoded).
-  std::vector<Input> writeBag(const std::string& image_topic)
+  /// With `odometry_step`, /tf also has odom -> base_link moving that far (m) per frame.
+  std::vector<Input> writeBag(const std::string& image_topic, double odometry_step = 0.0)
   {
     const auto frames = app::SyntheticWorld(23).sequence(8, 30.0);
     rosbag::Bag bag(bag_path(), rosbag::bagmode::Write);
@@ -73,6 +89,8 @@ class AppearanceBag : public ::testing::Test
       bag.write("/wifi", scan.header.stamp, scan);
       inputs.push_back(Input{t - 0.1, cv::Mat(), app::toWifiScanSample(scan)});
       if (i == frames.size()) break;
+      if (odometry_step > 0.0)
+        bag.write("/tf", ros::Time(t - 0.05), odometryAt(t - 0.05, i * odometry_step));
       std_msgs::Header header;
       header.stamp = ros::Time(t);
       if (i % 2 == 0)
@@ -174,6 +192,29 @@ TEST_F(AppearanceBag, RawImagesGiveTheGraphOfTheFramesFedDirectly)
   EXPECT_EQ(map.vertices.size(), 4u);
   EXPECT_FALSE(map.edges.empty());
   expectSameGraph(map, fedDirectly(inputs));
+}
+
+TEST_F(AppearanceBag, KeyframesAreSelectedByTheBagsOdometryAsTheNodeDoes)
+{
+  // Raw frames 0.4 m apart: with keyframe_distance 0.5, frames 0 and 2 of the four.
+  auto inputs = writeBag(kRaw, 0.2);
+  app::AppearanceMapperParams p = nodeParams();
+  p.keyframes.angle = 0.0;
+  app::AppearanceGraphBuilder builder(app::AppearanceParams{});
+  const app::BagCounters counters =
+      app::buildFromBag(bag_path(), p, builder, [](const std::string&) {});
+  EXPECT_EQ(counters.images, 4u);
+  EXPECT_EQ(counters.keyframes, 2u);
+  int image = 0;
+  inputs.erase(
+      std::remove_if(inputs.begin(), inputs.end(),
+                     [&](const Input& input) { return !input.pixels.empty() && image++ % 2 == 1; }),
+      inputs.end());
+  expectSameGraph(builder.map("cam"), fedDirectly(inputs));
+
+  p.odom_frame = "map";  // no such tf in the bag: keyframes by interval only (0: every image)
+  app::AppearanceGraphBuilder every(app::AppearanceParams{});
+  EXPECT_EQ(app::buildFromBag(bag_path(), p, every, [](const std::string&) {}).keyframes, 4u);
 }
 
 TEST_F(AppearanceBag, CompressedImagesGiveTheGraphOfTheDecodedFramesAndACorruptOneIsRejected)
