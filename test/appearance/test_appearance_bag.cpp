@@ -89,8 +89,9 @@ class AppearanceBag : public ::testing::Test
       bag.write("/wifi", scan.header.stamp, scan);
       inputs.push_back(Input{t - 0.1, cv::Mat(), app::toWifiScanSample(scan)});
       if (i == frames.size()) break;
-      if (odometry_step > 0.0)
-        bag.write("/tf", ros::Time(t - 0.05), odometryAt(t - 0.05, i * odometry_step));
+      if (odometry_step > 0.0)  // stamped at the frame, recorded just after it
+        bag.write("/tf", ros::Time(t + 0.01),
+                  odometryAt(t, static_cast<double>(i) * odometry_step));
       std_msgs::Header header;
       header.stamp = ros::Time(t);
       if (i % 2 == 0)
@@ -196,7 +197,9 @@ TEST_F(AppearanceBag, RawImagesGiveTheGraphOfTheFramesFedDirectly)
 
 TEST_F(AppearanceBag, KeyframesAreSelectedByTheBagsOdometryAsTheNodeDoes)
 {
-  // Raw frames 0.4 m apart: with keyframe_distance 0.5, frames 0 and 2 of the four.
+  // Raw frames 0.4 m apart: with keyframe_distance 0.5, frames 0 and 2 of the four. Their
+  // poses come after them in the bag: the reader interpolates at the image's stamp (taking the
+  // latest pose known when the image comes would lag a frame behind).
   auto inputs = writeBag(kRaw, 0.2);
   app::AppearanceMapperParams p = nodeParams();
   p.keyframes.angle = 0.0;

@@ -7,6 +7,7 @@
 #include <tf2/exceptions.h>
 #include <tf2_msgs/TFMessage.h>
 
+#include <algorithm>
 #include <optional>
 #include <stdexcept>
 
@@ -35,17 +36,22 @@ std::string topicsOf(rosbag::View& view)
 class BagReader
 {
  public:
+  /// `duration`: the bag's, so that the whole /tf fits in the buffer.
   BagReader(const std::string& bag_path, const AppearanceMapperParams& parameters,
-            AppearanceGraphBuilder& builder, const std::function<void(const std::string&)>& warn)
+            AppearanceGraphBuilder& builder, const std::function<void(const std::string&)>& warn,
+            const ros::Duration& duration)
       : bag_path_(bag_path),
         parameters_(parameters),
         builder_(builder),
         warn_(warn),
         selector_(parameters.keyframes),
-        tf_(ros::Duration(3600.0))  // tf is looked up at image stamps, in order
+        tf_(std::max(duration + ros::Duration(10.0), ros::Duration(3600.0)))
   {
   }
 
+  /// The bag's /tf and /tf_static, before any image: each image's pose is then interpolated
+  /// at its stamp, whichever of the image and the next transform the bag holds first.
+  void loadTf(rosbag::Bag& bag);
   void read(const rosbag::MessageInstance& message);
   const BagCounters& counters() const { return counters_; }
 
@@ -73,9 +79,14 @@ void BagReader::read(const rosbag::MessageInstance& message)
     image(message);
   else if (sameTopic(topic, parameters_.wifi_topic))
     scan(message);
-  else if (!parameters_.odom_frame.empty() &&
-           (sameTopic(topic, "tf") || sameTopic(topic, "tf_static")))
-    addTf(message, sameTopic(topic, "tf_static"));
+}
+
+void BagReader::loadTf(rosbag::Bag& bag)
+{
+  if (parameters_.odom_frame.empty()) return;
+  rosbag::View view(bag, rosbag::TopicQuery({"/tf", "tf", "/tf_static", "tf_static"}));
+  for (const rosbag::MessageInstance& message : view)
+    addTf(message, sameTopic(message.getTopic(), "tf_static"));
 }
 
 void BagReader::addTf(const rosbag::MessageInstance& message, bool is_static)
@@ -89,16 +100,23 @@ void BagReader::addTf(const rosbag::MessageInstance& message, bool is_static)
 std::optional<Pose2D> BagReader::poseAt(const ros::Time& stamp) const
 {
   if (parameters_.odom_frame.empty()) return std::nullopt;
-  for (const ros::Time& when : {stamp, ros::Time(0)})  // at the image, else the latest known
+  try
   {
-    try
-    {
-      return toPose2D(
-          tf_.lookupTransform(parameters_.odom_frame, parameters_.base_frame, when).transform);
-    }
-    catch (const tf2::TransformException&)
-    {
-    }
+    return toPose2D(
+        tf_.lookupTransform(parameters_.odom_frame, parameters_.base_frame, stamp).transform);
+  }
+  catch (const tf2::TransformException&)
+  {
+  }
+  // After the last transform, the latest known (as the node); before the first, none yet.
+  try
+  {
+    const auto latest =
+        tf_.lookupTransform(parameters_.odom_frame, parameters_.base_frame, ros::Time(0));
+    if (stamp >= latest.header.stamp) return toPose2D(latest.transform);
+  }
+  catch (const tf2::TransformException&)
+  {
   }
   return std::nullopt;
 }
@@ -174,7 +192,8 @@ BagCounters buildFromBag(const std::string& bag_path, const AppearanceMapperPara
     throw std::runtime_error(bag_path + ": cannot read the bag: " + error.what());
   }
   rosbag::View view(bag);
-  BagReader reader(bag_path, parameters, builder, warn);
+  BagReader reader(bag_path, parameters, builder, warn, view.getEndTime() - view.getBeginTime());
+  reader.loadTf(bag);
   for (const rosbag::MessageInstance& message : view) reader.read(message);
   const BagCounters& counters = reader.counters();
   if (counters.images == 0)

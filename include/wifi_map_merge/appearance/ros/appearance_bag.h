@@ -1,9 +1,10 @@
 // The appearance graph of a rosbag (`wmm appearance --bag`): the messages the appearance_mapper
-// node would have received, fed in the bag's order through the node's steps (image check, time
-// order, odometry from the bag's /tf at the image's stamp, keyframe selection, then the same
-// AppearanceGraphBuilder), so that replaying the bag to the node and reading it here give the
-// same graph. Images: sensor_msgs/Image or sensor_msgs/CompressedImage (cv::imdecode), by each
-// message's type, on AppearanceMapperParams::imageTopic(); WiFi: wifi_map_merge/WifiScan.
+// node would have received, fed in the bag's order through the node's steps: image check, time
+// order, odometry from the bag's /tf interpolated at the image's stamp (the whole /tf is loaded
+// first), keyframe selection, then the same AppearanceGraphBuilder; so replaying the bag to the
+// node and reading it here give the same graph. Images: sensor_msgs/Image or
+// sensor_msgs/CompressedImage (cv::imdecode), by each message's type, on
+// AppearanceMapperParams::imageTopic(); WiFi: wifi_map_merge/WifiScan.
 #pragma once
 
 #include <functional>
