@@ -1,7 +1,8 @@
 // rostest of the appearance_mapper node with ~image_transport compressed
 // (test/appearance/appearance_mapper_compressed.test): it subscribes to
 // camera/image_raw/compressed, builds its graph from JPEG frames, and rejects and counts a
-// compressed image that does not decode without losing any frame.
+// compressed image that does not decode without losing any frame; an unknown transport
+// stops the node.
 #include <diagnostic_msgs/DiagnosticStatus.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
@@ -90,6 +91,12 @@ TEST(AppearanceMapperCompressed, BuildsFromJpegFramesAndRejectsACorruptOne)
   EXPECT_EQ(valueOf(status, "images_received"), "6");
   EXPECT_EQ(valueOf(status, "rejected"), "1");  // the corrupt JPEG, and nothing lost
   EXPECT_NE(valueOf(status, "edges"), "0");
+}
+
+TEST(AppearanceMapperCompressed, AnUnknownImageTransportStopsTheNode)
+{
+  // bad_transport_mapper (~image_transport jpeg) must have exited instead of serving ~save.
+  EXPECT_FALSE(ros::service::waitForService("bad_transport_mapper/save", ros::Duration(3.0)));
 }
 
 int main(int argc, char** argv)

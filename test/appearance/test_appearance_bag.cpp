@@ -295,4 +295,7 @@ TEST_F(AppearanceBag, TheCommandWritesTheBagsGraphAndNamesAWrongTopic)
   EXPECT_FALSE(fs::exists(out));
   EXPECT_NE(runTool(bag_path(), out, "--images " + root_.string(), log), 0);
   EXPECT_NE(log.find("give either --images and --wifi, or --bag"), std::string::npos) << log;
+  EXPECT_NE(runTool(bag_path(), out, "--image-transport jpeg", log), 0);
+  EXPECT_NE(log.find("--image-transport must be raw or compressed, got 'jpeg'"), std::string::npos)
+      << log;
 }
