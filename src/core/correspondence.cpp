@@ -374,7 +374,7 @@ class TreeGrower
 
 template <typename Rank>
 void growTrees(const RankedFeatures<Rank>& ranked, const std::vector<int>& labels, int label_count,
-               const ForestOptions& options, std::vector<Tree>& trees)
+               const ForestOptions& options, std::vector<Tree>& trees, ProgressStage* progress)
 {
   const int active = std::max(0, options.active_variables);
   parallelFor(trees.size(),
@@ -384,6 +384,7 @@ void growTrees(const RankedFeatures<Rank>& ranked, const std::vector<int>& label
                     static_cast<unsigned>(options.seed) * 7919u + static_cast<unsigned>(t);
                 TreeGrower<Rank> grower(ranked, labels, label_count, options, active, seed);
                 trees[t] = grower.grow();
+                if (progress) progress->advance();
               });
 }
 }  // namespace
@@ -399,13 +400,13 @@ bool WifiForest::trained() const
 }
 
 void WifiForest::train(const FeatureMatrix& features, const std::vector<int>& labels,
-                       int label_count, const ForestOptions& options)
+                       int label_count, const ForestOptions& options, ProgressStage* progress)
 {
-  train(SignalIndex(features, 0.0f), labels, label_count, options);
+  train(SignalIndex(features, 0.0f), labels, label_count, options, progress);
 }
 
 void WifiForest::train(const SignalIndex& features, const std::vector<int>& labels, int label_count,
-                       const ForestOptions& options)
+                       const ForestOptions& options, ProgressStage* progress)
 {
   if (features.rows() != static_cast<int>(labels.size()) || labels.empty())
     throw std::invalid_argument("forest: one label per feature row is needed");
@@ -422,7 +423,7 @@ void WifiForest::train(const SignalIndex& features, const std::vector<int>& labe
   {
     using Rank = decltype(narrowest);
     growTrees(RankedFeatures<Rank>(features, std::move(distinct)), labels, label_count, options,
-              model->trees);
+              model->trees, progress);
   };
   if (most <= 1u << 8)
     grow(std::uint8_t{});

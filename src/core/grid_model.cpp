@@ -86,7 +86,8 @@ EngineOptions EngineOptions::paper()
 }
 
 std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map,
-                                                  const EngineOptions& options)
+                                                  const EngineOptions& options,
+                                                  const ProgressSink* progress)
 {
   options.validate();
   if (map.scans.empty()) throw std::invalid_argument("grid map '" + map.name + "' has no scans");
@@ -99,14 +100,18 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map,
     lap = now;
     return elapsed;
   };
+  const std::string stage = "train " + map.name + ": ";
   std::shared_ptr<GridModel> model(new GridModel());
   model->name_ = map.name;
   model->options_ = options;
   model->options_.features.rssi_offset_db = 0.0;  // the grid robot's card is the reference
   model->scans_ = map.scans;
+  ProgressStage indexing(progress, stage + "index", 1);
   model->indexScans(map);
+  indexing.finish();
   model->training_times_.features = seconds();
 
+  ProgressStage clustering(progress, stage + "clusters", 1);
   model->clusters_ = binarySplitClustering(model->positions_, options.clustering);
   model->cluster_of_scan_.assign(map.scans.size(), 0);
   for (std::size_t c = 0; c < model->clusters_.size(); ++c)
@@ -117,15 +122,22 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map,
   }
   model->gmm_sigma_ =
       options.gmm_sigma > 0.0 ? options.gmm_sigma : defaultGmmSigma(model->centroids_);
+  clustering.finish();
   model->training_times_.clustering = seconds();
+  ProgressStage forest(progress, stage + "forest", static_cast<std::size_t>(options.forest.trees));
   model->forest_.train(model->feature_index_, model->cluster_of_scan_,
-                       static_cast<int>(model->clusters_.size()), options.forest);
+                       static_cast<int>(model->clusters_.size()), options.forest, &forest);
+  forest.finish();
   model->training_times_.forest = seconds();
 
   if (options.overlap.method == "calibrated")
-    model->calibrate();
+    model->calibrate(progress);
   else
+  {
+    ProgressStage classifier(progress, stage + "classifier", 1);
     model->trainOverlapClassifier(map);
+    classifier.finish();
+  }
   model->training_times_.calibration = seconds();
   return model;
 }

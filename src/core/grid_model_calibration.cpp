@@ -46,7 +46,7 @@ std::pair<double, double> thresholdAndSpread(const std::vector<double>& values, 
 
 }  // namespace
 
-void GridModel::calibrate()
+void GridModel::calibrate(const ProgressSink* progress)
 {
   // What a vertex at the boundary of the map looks like: a scan of the map scored against
   // the scans farther than boundary_radius from it. The threshold is a quantile of those
@@ -56,9 +56,15 @@ void GridModel::calibrate()
   const std::size_t stride = std::max<std::size_t>(1, count / 250);
   std::vector<std::size_t> samples;
   for (std::size_t i = 0; i < count; i += stride) samples.push_back(i);
-  calibrateExcess(samples);
+  ProgressStage stage(progress, "train " + name_ + ": calibration", 2 * samples.size());
+  calibrateExcess(samples, stage);
   std::vector<BoundarySample> boundary(samples.size());
-  parallelFor(samples.size(), [&](std::size_t s) { boundary[s] = boundarySample(samples[s]); });
+  parallelFor(samples.size(),
+              [&](std::size_t s)
+              {
+                boundary[s] = boundarySample(samples[s]);
+                stage.advance();
+              });
   std::vector<double> scores, deficits, dispersions;
   for (const BoundarySample& sample : boundary)
     if (sample.score >= 0.0)
@@ -94,6 +100,7 @@ void GridModel::calibrate()
       thresholdAndSpread(scores, options_.overlap.boundary_quantile, 1e-6);
   std::tie(deficit_threshold_, deficit_spread_) =
       thresholdAndSpread(deficits, options_.overlap.deficit_quantile, 1.0);
+  stage.finish();
 }
 
 GridModel::BoundarySample GridModel::boundarySample(std::size_t i) const
@@ -126,7 +133,7 @@ GridModel::BoundarySample GridModel::boundarySample(std::size_t i) const
   return sample;
 }
 
-void GridModel::calibrateExcess(const std::vector<std::size_t>& samples)
+void GridModel::calibrateExcess(const std::vector<std::size_t>& samples, ProgressStage& progress)
 {
   // As for the distance: a scan of the map against the loudest readings of the scans farther
   // than boundary_radius from it is what a vertex just outside the map's log looks like.
@@ -135,6 +142,7 @@ void GridModel::calibrateExcess(const std::vector<std::size_t>& samples)
   parallelFor(samples.size(),
               [&](std::size_t s)
               {
+                progress.advance();
                 const std::size_t i = samples[s];
                 std::vector<char> far(positions_.size());
                 bool any_far = false;

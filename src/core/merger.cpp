@@ -25,7 +25,7 @@ Merger::~Merger() = default;
 void Merger::setGridMap(const GridWifiMap& map)
 {
   const auto start = Clock::now();
-  const auto model = GridModel::train(map, options_);
+  const auto model = GridModel::train(map, options_, &progress_);
   setGridModel(model);
   times_.train += secondsSince(start);
   times_.training += model->trainingTimes();
@@ -170,7 +170,14 @@ bool Merger::evaluate(AppearanceState& state)
   std::vector<std::size_t> pending;
   for (std::size_t v = 0; v < count; ++v)
     if (!state.evaluated[v]) pending.push_back(v);
-  parallelFor(pending.size(), [&](std::size_t i) { evaluateVertex(state, pending[i]); });
+  ProgressStage stage(&progress_, "evaluate " + state.name, pending.size());
+  parallelFor(pending.size(),
+              [&](std::size_t i)
+              {
+                evaluateVertex(state, pending[i]);
+                stage.advance();
+              });
+  stage.finish();
   for (const std::size_t v : pending)
   {
     state.evaluated[v] = 1;
@@ -235,7 +242,12 @@ void Merger::decideOverlap()
   times_.evaluate += secondsSince(start);
   start = Clock::now();
   for (auto& [name, state] : appearance_)
-    if (!grid_models_.empty()) smoothLabels(*state, everything[name]);
+    if (!grid_models_.empty())
+    {
+      ProgressStage stage(&progress_, "overlap " + name, 1);
+      smoothLabels(*state, everything[name]);
+      stage.finish();
+    }
   times_.overlap += secondsSince(start);
 }
 
@@ -325,7 +337,13 @@ void Merger::place()
   const auto start = Clock::now();
   for (auto& [name, state] : appearance_)
   {
-    for (std::size_t m = 0; m < grid_models_.size(); ++m) placeInMap(*state, m);
+    ProgressStage stage(&progress_, "place " + name, grid_models_.size());
+    for (std::size_t m = 0; m < grid_models_.size(); ++m)
+    {
+      placeInMap(*state, m);
+      stage.advance();
+    }
+    stage.finish();
     std::fill(state->placement_stale.begin(), state->placement_stale.end(), 0);
   }
   times_.place += secondsSince(start);

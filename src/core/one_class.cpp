@@ -68,15 +68,19 @@ double oneClassAccuracy(const OneClassClassifier& classifier, const OneClassSpli
   return total > 0 ? right / total : 0.0;
 }
 
-double tuneOneClass(OneClassClassifier& classifier, const OneClassSplit& split)
+double tuneOneClass(OneClassClassifier& classifier, const OneClassSplit& split,
+                    const ProgressSink* progress)
 {
   double best_accuracy = -1.0;
   ParameterSet best;
-  for (const ParameterSet& candidate : classifier.parameterGrid(split.train_positives))
+  const std::vector<ParameterSet> candidates = classifier.parameterGrid(split.train_positives);
+  ProgressStage stage(progress, "tune " + classifier.name(), candidates.size() + 1);
+  for (const ParameterSet& candidate : candidates)
   {
     classifier.setParameters(candidate);
     classifier.train(split.train_positives);
     const double accuracy = oneClassAccuracy(classifier, split);
+    stage.advance();
     if (accuracy > best_accuracy)
     {
       best_accuracy = accuracy;
@@ -85,6 +89,7 @@ double tuneOneClass(OneClassClassifier& classifier, const OneClassSplit& split)
   }
   classifier.setParameters(best);
   classifier.train(split.train_positives);
+  stage.finish();
   return best_accuracy;
 }
 

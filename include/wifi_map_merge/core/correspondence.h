@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "wifi_map_merge/core/features.h"
+#include "wifi_map_merge/core/progress.h"
 
 namespace wifi_map_merge
 {
@@ -52,11 +53,12 @@ class WifiForest
   WifiForest(WifiForest&&) noexcept;
   WifiForest& operator=(WifiForest&&) noexcept;
 
+  /// `progress` (may be null) is advanced by one for each tree grown.
   void train(const FeatureMatrix& features, const std::vector<int>& labels, int label_count,
-             const ForestOptions& options);
+             const ForestOptions& options, ProgressStage* progress = nullptr);
   /// The same forest from the sparse rows of an index: no dense copy of the features.
   void train(const SignalIndex& features, const std::vector<int>& labels, int label_count,
-             const ForestOptions& options);
+             const ForestOptions& options, ProgressStage* progress = nullptr);
   bool trained() const;
   int labelCount() const { return label_count_; }
   /// For each query row, the fraction of trees voting for each label (rows sum to 1).

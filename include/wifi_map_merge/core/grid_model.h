@@ -10,6 +10,7 @@
 #include "wifi_map_merge/core/correspondence.h"
 #include "wifi_map_merge/core/features.h"
 #include "wifi_map_merge/core/one_class.h"
+#include "wifi_map_merge/core/progress.h"
 #include "wifi_map_merge/core/signal_index.h"
 #include "wifi_map_merge/core/wifi_types.h"
 
@@ -162,8 +163,11 @@ class GridModel
 {
  public:
   /// Trains everything for one grid map. Throws std::invalid_argument for an empty map.
+  /// `progress` (may be null) hears the stages "train <map>: index", "...: clusters",
+  /// "...: forest" (one item a tree) and "...: calibration" (one item a boundary sample).
   static std::shared_ptr<const GridModel> train(const GridWifiMap& map,
-                                                const EngineOptions& options);
+                                                const EngineOptions& options,
+                                                const ProgressSink* progress = nullptr);
 
   const std::string& name() const { return name_; }
   const AccessPointIndex& accessPoints() const { return access_points_; }
@@ -230,7 +234,7 @@ class GridModel
 
  private:
   GridModel() = default;
-  void calibrate();
+  void calibrate(const ProgressSink* progress);
   /// One of the map's scans scored as a vertex just outside it would be, against the scans
   /// farther than boundary_radius; all -1 when fewer than k are that far.
   struct BoundarySample
@@ -241,7 +245,7 @@ class GridModel
   /// The signal indexes of the map's scans, the loudest reading per access point, positions.
   void indexScans(const GridWifiMap& map);
   void trainOverlapClassifier(const GridWifiMap& map);
-  void calibrateExcess(const std::vector<std::size_t>& samples);
+  void calibrateExcess(const std::vector<std::size_t>& samples, ProgressStage& progress);
   /// deficitStrength for readings given as (column, dBm shifted by 100), sorted by column.
   double deficitOf(const std::vector<std::pair<int, float>>& heard,
                    const std::vector<int>& scans) const;

@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "wifi_map_merge/core/grid_model.h"
@@ -75,6 +76,10 @@ class Merger
   /// Adds or replaces a grid map whose model was trained elsewhere (e.g. in a worker thread).
   void setGridModel(std::shared_ptr<const GridModel> model);
   void removeGridMap(const std::string& name);
+  /// Tells `sink` (empty: nobody) the stages of the calls that follow: GridModel::train's in
+  /// setGridMap, "evaluate <appearance map>" (one item a vertex), "overlap <appearance map>",
+  /// "place <appearance map>" (one item a grid map). See core/progress.h.
+  void setProgress(ProgressSink sink) { progress_ = std::move(sink); }
   /// Adds vertices and edges to an appearance map (created when new). Edges may join new and
   /// old vertices; a vertex id already present is replaced. Throws std::invalid_argument for
   /// an edge to an unknown vertex or a weight <= 0, adding nothing of that call.
@@ -129,6 +134,7 @@ class Merger
   std::vector<std::shared_ptr<const GridModel>> grid_models_;
   std::map<std::string, std::unique_ptr<AppearanceState>> appearance_;
   StageTimes times_;
+  ProgressSink progress_;
 };
 
 }  // namespace wifi_map_merge

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "wifi_map_merge/core/features.h"
+#include "wifi_map_merge/core/progress.h"
 #include "wifi_map_merge/core/wifi_types.h"
 
 namespace wifi_map_merge
@@ -54,7 +55,9 @@ double oneClassAccuracy(const OneClassClassifier& classifier, const OneClassSpli
 
 /// The paper's brute force: every candidate of the grid, keep the most accurate.
 /// Leaves the classifier trained with the best parameters; returns their accuracy.
-double tuneOneClass(OneClassClassifier& classifier, const OneClassSplit& split);
+/// `progress` (may be null) hears the stage "tune <classifier>", one item a candidate.
+double tuneOneClass(OneClassClassifier& classifier, const OneClassSplit& split,
+                    const ProgressSink* progress = nullptr);
 
 /// The parameter file: one section per classifier (OpenCV FileStorage YAML).
 void saveOneClassParameters(const std::map<std::string, ParameterSet>& parameters,
