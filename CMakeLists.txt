@@ -51,7 +51,8 @@ set_target_properties(wmm_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The command line of the offline tool (tools/command.h over CLI11, which only
 # command_line.cpp includes) and the engine's options on it.
-add_library(wmm_cli STATIC src/tools/command_line.cpp src/tools/engine_options.cpp)
+add_library(wmm_cli STATIC src/tools/command_line.cpp src/tools/engine_options.cpp
+  src/tools/progress_bar.cpp)
 target_link_libraries(wmm_cli PUBLIC wmm_core PRIVATE CLI11::CLI11)
 set_target_properties(wmm_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -118,7 +119,8 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(wmm_core_test wmm)
   # The command line (CLI11 behind tools/command.h) and the engine options' one schema.
   catkin_add_gtest(wmm_tools_test test/test_main.cpp test/tools/test_command_line.cpp
-    test/tools/test_engine_option_schema.cpp WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+    test/tools/test_engine_option_schema.cpp test/tools/test_progress_bar.cpp
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(wmm_tools_test wmm_cli)
   target_compile_definitions(wmm_tools_test PRIVATE WMM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   # End to end on the world generator's worlds, when the simulated team is built.

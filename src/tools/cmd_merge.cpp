@@ -11,6 +11,7 @@
 #include "wifi_map_merge/tools/command.h"
 #include "wifi_map_merge/tools/engine_options.h"
 #include "wifi_map_merge/tools/grid_alignment_tool.h"
+#include "wifi_map_merge/tools/progress_bar.h"
 
 namespace wifi_map_merge
 {
@@ -32,46 +33,9 @@ void writeEvidenceCsv(const std::vector<EvidenceRow>& rows, const std::string& p
   if (!out.flush()) throw std::runtime_error(path + ": cannot write");
 }
 
-int runMerge(const CommandArgs& args)
+/// What the merge decided for each appearance map, on stderr.
+void printOverlapSummaries(const Merger& merger)
 {
-  CommandLine cli("merge",
-                  "The whole engine on a dataset: grid maps + appearance maps -> "
-                  "merged.csv (docs/formats.md). Engine options: docs/merger.md.");
-  std::string dataset, out, evidence, transforms;
-  bool times = false;
-  cli.positional("DATASET_DIR", dataset, "the dataset (docs/formats.md)");
-  cli.option("--out", out, "merged.csv to write", true);
-  cli.flag("--times", times, "print the time of each stage");
-  cli.option("--evidence", evidence, "also write each vertex's overlap evidence per grid map");
-  cli.option("--transforms", transforms,
-             "also align the grid maps (options --align-*, --root, --no-grid-refine) and write "
-             "transforms.csv");
-  const EngineArguments engine_arguments(cli);
-  AlignmentArguments alignment(cli);
-  if (!cli.parse(args)) return 0;
-  const auto start = std::chrono::steady_clock::now();
-  const EngineOptions engine = engine_arguments.options();
-  if (cli.given("--seed")) alignment.useSeed(engine.forest.seed);
-  Dataset loaded;
-  try
-  {
-    loaded = readDataset(dataset);
-  }
-  catch (const InputError& error)
-  {
-    std::cerr << "wmm merge: " << error.what() << "\n";
-    return 1;
-  }
-  const auto read = std::chrono::steady_clock::now();
-  Merger merger(engine);
-  for (const GridWifiMap& map : loaded.grid_maps) merger.setGridMap(map);
-  for (const AppearanceMap& map : loaded.appearance_maps) merger.addAppearanceMap(map);
-  merger.merge();
-  writeMergedCsv(merger.placements(), out, loaded.appearance_maps.size() > 1);
-  if (cli.given("--evidence")) writeEvidenceCsv(merger.evidenceRows(), evidence);
-  if (cli.given("--transforms"))
-    writeTransformsCsv(alignDatasetGrids(loaded.grid_maps, dataset, alignment), transforms);
-
   for (const OverlapSummary& s : merger.overlapSummaries())
   {
     std::cerr << "appearance map '" << s.appearance_map << "': " << s.vertices << " vertices";
@@ -91,18 +55,70 @@ int runMerge(const CommandArgs& args)
         std::cerr << "  note: appearance map '" << s.appearance_map
                   << "' does not overlap grid map '" << grid << "'\n";
   }
-  if (times)
+}
+
+/// --times: the seconds of each stage, on stderr.
+void printTimes(const StageTimes& t, double read, double total)
+{
+  std::cerr << "times_s: read " << read << " train " << t.train << " (features "
+            << t.training.features << " clustering " << t.training.clustering << " forest "
+            << t.training.forest << " calibration " << t.training.calibration << ")"
+            << " evaluate " << t.evaluate << " overlap " << t.overlap << " place " << t.place
+            << " total " << total << "\n";
+}
+
+int runMerge(const CommandArgs& args)
+{
+  CommandLine cli("merge",
+                  "The whole engine on a dataset: grid maps + appearance maps -> "
+                  "merged.csv (docs/formats.md). Engine options: docs/merger.md.");
+  std::string dataset, out, evidence, transforms;
+  bool times = false;
+  cli.positional("DATASET_DIR", dataset, "the dataset (docs/formats.md)");
+  cli.option("--out", out, "merged.csv to write", true);
+  cli.flag("--times", times, "print the time of each stage");
+  cli.option("--evidence", evidence, "also write each vertex's overlap evidence per grid map");
+  cli.option("--transforms", transforms,
+             "also align the grid maps (options --align-*, --root, --no-grid-refine) and write "
+             "transforms.csv");
+  const ProgressArguments progress_arguments(cli);
+  const EngineArguments engine_arguments(cli);
+  AlignmentArguments alignment(cli);
+  if (!cli.parse(args)) return 0;
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  const EngineOptions engine = engine_arguments.options();
+  if (cli.given("--seed")) alignment.useSeed(engine.forest.seed);
+  ProgressReporter progress(std::cerr, progress_arguments.mode());
+  Dataset loaded;
+  try
   {
-    const StageTimes& t = merger.stageTimes();
-    const double total =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::cerr << "times_s: read " << std::chrono::duration<double>(read - start).count()
-              << " train " << t.train << " (features " << t.training.features << " clustering "
-              << t.training.clustering << " forest " << t.training.forest << " calibration "
-              << t.training.calibration << ")"
-              << " evaluate " << t.evaluate << " overlap " << t.overlap << " place " << t.place
-              << " total " << total << "\n";
+    loaded = asStage(progress, "read " + dataset, [&] { return readDataset(dataset); });
   }
+  catch (const InputError& error)
+  {
+    std::cerr << "wmm merge: " << error.what() << "\n";
+    return 1;
+  }
+  const auto read = Clock::now();
+  Merger merger(engine);
+  merger.setProgress(progress.sink());
+  for (const GridWifiMap& map : loaded.grid_maps) merger.setGridMap(map);
+  for (const AppearanceMap& map : loaded.appearance_maps) merger.addAppearanceMap(map);
+  merger.merge();
+  asStage(progress, "write " + out,
+          [&] { writeMergedCsv(merger.placements(), out, loaded.appearance_maps.size() > 1); });
+  if (cli.given("--evidence")) writeEvidenceCsv(merger.evidenceRows(), evidence);
+  if (cli.given("--transforms"))
+    asStage(progress, "align the grid maps",
+            [&] {
+              writeTransformsCsv(alignDatasetGrids(loaded.grid_maps, dataset, alignment),
+                                 transforms);
+            });
+  printOverlapSummaries(merger);
+  if (times)
+    printTimes(merger.stageTimes(), std::chrono::duration<double>(read - start).count(),
+               std::chrono::duration<double>(Clock::now() - start).count());
   return 0;
 }
 

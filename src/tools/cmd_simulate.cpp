@@ -9,11 +9,13 @@
 #include "wifi_map_merge/sim/team.h"
 #include "wifi_map_merge/sim/true_grid.h"
 #include "wifi_map_merge/tools/command.h"
+#include "wifi_map_merge/tools/progress_bar.h"
 
 namespace
 {
 namespace sim = wifi_map_merge::sim;
 namespace sim_ros = wifi_map_merge::sim_ros;
+namespace tools = wifi_map_merge::tools;
 
 int runSimulate(const wifi_map_merge::tools::CommandArgs& args)
 {
@@ -33,6 +35,7 @@ int runSimulate(const wifi_map_merge::tools::CommandArgs& args)
   cli.option("--camera-rate", bags.camera_rate_hz, "Hz of the camera images");
   cli.flag("--no-images", no_images, "no camera images");
   const wifi_map_merge::tools::TeamArguments team_arguments(cli);
+  const tools::ProgressArguments progress_arguments(cli);
   if (!cli.parse(args)) return 0;
   if (!relabel.empty())
   {
@@ -54,10 +57,19 @@ int runSimulate(const wifi_map_merge::tools::CommandArgs& args)
   bags.write_images = !no_images;
   bags.validate();
 
-  const sim::SimulatedTeam team = sim::simulateTeam(team_options);
-  sim::writeSimulatedDataset(team.data, out);
-  sim::writeTrueGridMaps(team, out);
-  for (const sim_ros::BagSummary& bag : sim_ros::writeTeamBags(team, bags, team_options.seed, out))
+  tools::ProgressReporter progress(std::cerr, progress_arguments.mode());
+  const sim::SimulatedTeam team = tools::asStage(progress, "simulate the team",
+                                                 [&] { return sim::simulateTeam(team_options); });
+  tools::asStage(progress, "write the dataset",
+                 [&]
+                 {
+                   sim::writeSimulatedDataset(team.data, out);
+                   sim::writeTrueGridMaps(team, out);
+                 });
+  const auto written =
+      tools::asStage(progress, "write the bags",
+                     [&] { return sim_ros::writeTeamBags(team, bags, team_options.seed, out); });
+  for (const sim_ros::BagSummary& bag : written)
     std::cout << "wrote " << bag.path << ": " << bag.laser_scans << " scans, " << bag.odometry
               << " odometry, " << bag.wifi_scans << " WiFi scans, " << bag.images << " images\n";
   return 0;

@@ -5,6 +5,7 @@
 #include "wifi_map_merge/core/dataset_io.h"
 #include "wifi_map_merge/core/one_class.h"
 #include "wifi_map_merge/tools/command.h"
+#include "wifi_map_merge/tools/progress_bar.h"
 
 namespace wifi_map_merge
 {
@@ -24,9 +25,11 @@ int runTune(const CommandArgs& args)
   cli.option("--out", out, "params.yaml to write (read by --occ-params)", true);
   cli.option("--seed", seed, "seed of the split");
   cli.option("--repr", representation, "features: dbm or powed");
+  const ProgressArguments progress_arguments(cli);
   if (!cli.parse(args)) return 0;
   if (seed < 0) throw std::invalid_argument("option --seed must not be negative");
-  const Dataset loaded = readDataset(dataset);
+  ProgressReporter progress(std::cerr, progress_arguments.mode());
+  const Dataset loaded = asStage(progress, "read " + dataset, [&] { return readDataset(dataset); });
   FeatureOptions features;
   features.representation = parseRepresentation(representation);
   const OneClassSplit split =
@@ -35,7 +38,7 @@ int runTune(const CommandArgs& args)
   for (const std::string& name : oneClassClassifierNames())
   {
     auto classifier = makeOneClassClassifier(name);
-    const double accuracy = tuneOneClass(*classifier, split);
+    const double accuracy = tuneOneClass(*classifier, split, progress.sinkPointer());
     tuned[name] = classifier->parameters();
     std::cout << name << ": accuracy " << accuracy;
     for (const auto& [key, value] : tuned[name]) std::cout << " " << key << "=" << value;
