@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <vector>
 
 #include "synthetic_radio.h"
 #include "wifi_map_merge/core/dataset_io.h"
@@ -148,4 +150,31 @@ TEST_F(WmmCli, PrintsUsageForMissingArguments)
   EXPECT_EQ(run("merge").status, 2);
   EXPECT_EQ(run("eval " + dir_.string()).status, 2);
   EXPECT_NE(run("no-such-command").status, 0);
+}
+
+// Piped (popen), `wmm merge` prints a line per stage start and end; --quiet prints none; the
+// merge is the same byte for byte.
+TEST_F(WmmCli, ShowsProgressUnlessQuietAndMergesTheSame)
+{
+  auto contents = [](const std::string& path)
+  {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  const CommandRun shown = merge();
+  ASSERT_EQ(shown.status, 0) << shown.output;
+  for (const std::string& line : std::vector<std::string>{
+           "read " + dir_.string() + ": started\n", "train a: forest: started (30)\n",
+           "train a: calibration: done in ", "evaluate cam: started (30)\n", "place cam: done in "})
+    EXPECT_NE(shown.output.find(line), std::string::npos) << line << " in\n" << shown.output;
+  EXPECT_EQ(shown.output.find('\r'), std::string::npos) << "no bar when piped";
+  const std::string with_progress = contents(merged());
+  const CommandRun quiet =
+      run("merge " + dir_.string() + " --out " + merged() + " --trees 30 --quiet");
+  ASSERT_EQ(quiet.status, 0) << quiet.output;
+  EXPECT_EQ(quiet.output.find("started"), std::string::npos) << quiet.output;
+  EXPECT_EQ(quiet.output.find("done in"), std::string::npos) << quiet.output;
+  EXPECT_NE(quiet.output.find("appearance map 'cam'"), std::string::npos) << "the summary stays";
+  EXPECT_FALSE(with_progress.empty());
+  EXPECT_EQ(contents(merged()), with_progress);
 }
