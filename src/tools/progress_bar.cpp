@@ -46,7 +46,6 @@ void ProgressReporter::interrupt()
   std::lock_guard<std::mutex> lock(mutex_);
   if (bar_width_ > 0) out_ << "\n" << std::flush;
   bar_width_ = 0;
-  stage_.clear();
 }
 
 ProgressReporter::Mode ProgressReporter::modeForStderr(bool quiet)

@@ -130,3 +130,28 @@ TEST(ProgressArguments, QuietIsAFlagOfTheCommandLine)
   EXPECT_FALSE(progress.quiet());
   EXPECT_NE(progress.mode(), ProgressReporter::Mode::kQuiet);
 }
+
+TEST(ProgressReporter, AWarningDuringAStageGetsALineOfItsOwn)
+{
+  std::ostringstream out;
+  FakeClock clock;
+  ProgressReporter bar(out, ProgressReporter::Mode::kBar, clock.now());
+  bar.report("slam a.bag", 0, 4);
+  bar.interrupt();
+  out << "warning: scan refused\n";
+  clock.seconds = 1.0;
+  bar.report("slam a.bag", 2, 4);
+  EXPECT_EQ(out.str(),
+            "\rslam a.bag [..............................]   0% 0/4 0.0 s\n"
+            "warning: scan refused\n"
+            "\rslam a.bag [###############...............]  50% 2/4 1.0 s");
+
+  std::ostringstream piped;
+  ProgressReporter lines(piped, ProgressReporter::Mode::kLines, clock.now());
+  lines.report("slam a.bag", 0, 4);
+  lines.interrupt();
+  clock.seconds = 2.0;
+  lines.report("slam a.bag", 4, 4);
+  EXPECT_EQ(piped.str(), "slam a.bag: started (4)\nslam a.bag: done in 1.0 s\n")
+      << "the stage goes on: not started again";
+}

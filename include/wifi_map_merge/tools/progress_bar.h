@@ -42,8 +42,9 @@ class ProgressReporter
   static Mode modeForStderr(bool quiet);
   static double steadyNow();
 
-  /// Ends a bar left open (a stage cut short by an exception) with a newline, so that what
-  /// follows on the stream starts a line of its own.
+  /// Ends a bar left open with a newline, so that what follows on the stream (a warning, an
+  /// error that cut the stage short) starts a line of its own; a stage that goes on is
+  /// redrawn on the line after. Piped, lines are always whole: nothing to do.
   void interrupt();
   /// One report, as a core ProgressSink makes them (thread-safe).
   void report(const std::string& stage, std::size_t done, std::size_t total);
