@@ -27,6 +27,7 @@
 #include "wifi_map_merge/grid_mapper/pipeline.h"
 #include "wifi_map_merge/tools/command.h"
 #include "wifi_map_merge/tools/package_files.h"
+#include "wifi_map_merge/tools/progress_bar.h"
 
 namespace wifi_map_merge
 {
@@ -91,9 +92,15 @@ struct SlamArguments
   }
 };
 
-void reportToStderr(gm::Severity severity, const std::string& line)
+/// The pipeline's warnings and errors on stderr, each on a line of its own beside the bar.
+gm::Reporter reportToStderr(ProgressReporter& progress)
 {
-  if (severity != gm::Severity::kInfo) std::cerr << line << "\n";
+  return [&progress](gm::Severity severity, const std::string& line)
+  {
+    if (severity == gm::Severity::kInfo) return;
+    progress.interrupt();
+    std::cerr << line << "\n";
+  };
 }
 
 int summarize(const gm::GridMapperPipeline& pipeline, const std::string& out)
@@ -111,14 +118,14 @@ void addTf(tf2::BufferCore& tf, const tf2_msgs::TFMessage& msg, bool is_static)
   for (const auto& transform : msg.transforms) tf.setTransform(transform, "bag", is_static);
 }
 
-int runBag(const std::string& bag_path, const SlamArguments& options)
+int runBag(const std::string& bag_path, const SlamArguments& options, ProgressReporter& progress)
 {
   const std::string& out = options.out;
   gm::PipelineParams params = options.params();
   params.journal_directory = out;
   // A cache long enough for any bag: tf is only looked up at scan stamps, in order.
   tf2::BufferCore tf(ros::Duration(3600.0));
-  gm::GridMapperPipeline pipeline(params, tf, reportToStderr);
+  gm::GridMapperPipeline pipeline(params, tf, reportToStderr(progress));
   const std::string scan_topic = options.prefixed(options.scan_topic, "scan");
   const std::string wifi_topic = options.prefixed(options.wifi_topic, "wifi");
 
@@ -126,8 +133,10 @@ int runBag(const std::string& bag_path, const SlamArguments& options)
   rosbag::View view(bag);
   auto same_topic = [](const std::string& topic, const std::string& wanted)
   { return topic == wanted || topic == "/" + wanted; };
+  ProgressStage stage(progress.sinkPointer(), "slam " + bag_path, view.size());
   for (const rosbag::MessageInstance& message : view)
   {
+    stage.advance();
     const std::string& topic = message.getTopic();
     if (same_topic(topic, "tf") || same_topic(topic, "tf_static"))
     {
@@ -146,6 +155,7 @@ int runBag(const std::string& bag_path, const SlamArguments& options)
     pipeline.processReady();
   }
   pipeline.processReady();
+  stage.finish();
   if (pipeline.counters().laser_processed + pipeline.counters().laser_rejected == 0)
   {
     std::string topics;
@@ -154,7 +164,7 @@ int runBag(const std::string& bag_path, const SlamArguments& options)
     throw std::runtime_error(bag_path + ": no sensor_msgs/LaserScan on topic '" + scan_topic +
                              "' (use --scan-topic or --robot); the bag has:" + topics);
   }
-  pipeline.save(out);
+  asStage(progress, "write " + out, [&] { pipeline.save(out); });
   return summarize(pipeline, out);
 }
 
@@ -197,13 +207,16 @@ void addJournaledWifi(gm::GridMapperPipeline& pipeline, const std::string& journ
 
 /// Rawlogs carry odometry either as increments (action/observation format) or as absolute
 /// CObservationOdometry poses; both are turned into an odom -> base_link tf at each scan.
-int runRawlog(const std::string& rawlog_path, const SlamArguments& options)
+int runRawlog(const std::string& rawlog_path, const SlamArguments& options,
+              ProgressReporter& progress)
 {
   const std::string& out = options.out;
   gm::PipelineParams params = options.params();
   params.journal_directory = out;
   tf2::BufferCore tf(ros::Duration(3600.0));
-  gm::GridMapperPipeline pipeline(params, tf, reportToStderr);
+  gm::GridMapperPipeline pipeline(params, tf, reportToStderr(progress));
+  // A compressed rawlog does not tell its count of entries: one stage of one item.
+  ProgressStage stage(progress.sinkPointer(), "slam " + rawlog_path, 1);
 
   mrpt::io::CFileGZInputStream file;
   if (!file.open(rawlog_path)) throw std::runtime_error("cannot read rawlog " + rawlog_path);
@@ -264,7 +277,8 @@ int runRawlog(const std::string& rawlog_path, const SlamArguments& options)
           feedScan(*laser);
   }
   if (!options.wifi.empty()) addJournaledWifi(pipeline, options.wifi, params);
-  pipeline.save(out);
+  stage.finish();
+  asStage(progress, "write " + out, [&] { pipeline.save(out); });
   return summarize(pipeline, out);
 }
 
@@ -287,13 +301,15 @@ int slamCommand(const CommandArgs& args)
                   "robot's bag (or rawlog), as the live node makes them; or wifi.csv rebuilt "
                   "from a journal.");
   const SlamArguments options(cli);
+  const ProgressArguments progress_arguments(cli);
   if (!cli.parse(args)) return 0;
   const int inputs = !options.bag.empty() + !options.rawlog.empty() + !options.journal.empty();
   if (inputs != 1) throw UsageError("give one input: BAG, --rawlog FILE or --journal DIR");
   if (!isValidMapName(options.name)) throw std::invalid_argument("--name must match [a-z0-9_]+");
-  if (!options.rawlog.empty()) return runRawlog(options.rawlog, options);
   if (!options.journal.empty()) return runJournal(options.journal, options);
-  return runBag(options.bag, options);
+  ProgressReporter progress(std::cerr, progress_arguments.mode());
+  if (!options.rawlog.empty()) return runRawlog(options.rawlog, options, progress);
+  return runBag(options.bag, options, progress);
 }
 }  // namespace
 

@@ -153,6 +153,33 @@ TEST(SlamCommand, NamesTheMissingScanTopic)
   fs::remove_all(out);
 }
 
+// Piped, a line when the bag's stage starts (with its count of messages) and ends, then the
+// writing; --quiet: none of them, the same wifi.csv.
+TEST(SlamCommand, ShowsTheBagsProgressUnlessQuiet)
+{
+  const fs::path out =
+      fs::temp_directory_path() / ("wmm_slam_progress_" + std::to_string(::getpid()));
+  const std::string bag = std::string(WMM_SOURCE_DIR) + "/test/data/grid_mapper/loop.bag";
+  const std::string shown = run(bag + " --out " + (out / "shown").string());
+  EXPECT_NE(shown.find("slam " + bag + ": started ("), std::string::npos) << shown;
+  EXPECT_NE(shown.find("slam " + bag + ": done in "), std::string::npos) << shown;
+  EXPECT_NE(shown.find("write " + (out / "shown").string() + ": done in "), std::string::npos)
+      << shown;
+  const std::string quiet = run(bag + " --out " + (out / "quiet").string() + " --quiet");
+  EXPECT_EQ(quiet.find("started"), std::string::npos) << quiet;
+  EXPECT_NE(quiet.find("slam: "), std::string::npos) << "the summary stays: " << quiet;
+  auto contents = [](const fs::path& path)
+  {
+    std::ifstream in(path);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+  };
+  EXPECT_FALSE(contents(out / "shown" / "wifi.csv").empty());
+  EXPECT_EQ(contents(out / "shown" / "wifi.csv"), contents(out / "quiet" / "wifi.csv"));
+  fs::remove_all(out);
+}
+
 }  // namespace
 }  // namespace grid_mapper
 }  // namespace wifi_map_merge
