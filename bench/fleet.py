@@ -111,6 +111,8 @@ def start_merger(args, work, lcm_url, prefix):
     rospy.set_param(ns + "/lcm_channel_prefix", prefix)
     rospy.set_param(ns + "/journal", str(work / "merger.journal"))
     rospy.set_param(ns + "/diagnostics_period", 0.25)
+    if args.training_nice is not None:
+        rospy.set_param(ns + "/training_nice", args.training_nice)
     log = open(work / "merger.log", "w")
     process = subprocess.Popen([executable("merger_node"), "__name:=fleet_merger"],
                                stdout=log, stderr=subprocess.STDOUT)
@@ -141,7 +143,7 @@ def run(args, work):
             [sys.executable, str(ROOT / "bench" / "fleet_camera.py"), str(folder),
              "--robot", "cam%d" % k, "--url", lcm_url, "--prefix", prefix,
              "--rate", str(args.rate), "--out", str(out)])))
-    last_growth = time.monotonic()
+    last_growth = grown_at = time.monotonic()  # grown_at: the last time a map really grew
     while any(p.poll() is None for _, p in cameras):
         time.sleep(0.2)
         if time.monotonic() - last_growth >= args.growth_period:
@@ -150,8 +152,8 @@ def run(args, work):
                 if shown < len(scans):
                     grid[2] = min(len(scans), shown + max(1, len(scans) // 10))
                     publisher.publish(wifi_map("g%d" % k, scans[:grid[2]]))
+                    grown_at = time.monotonic()
             last_growth = time.monotonic()
-    grown_at = last_growth
     time.sleep(3.0)  # the last statuses, the last training
     cpu, peak = proc_figures(merger.pid)
     merger.send_signal(signal.SIGINT)
@@ -187,6 +189,7 @@ def main():
     parser.add_argument("--grid", type=int, default=5)
     parser.add_argument("--rate", type=float, default=2.0)
     parser.add_argument("--growth-period", type=float, default=10.0)
+    parser.add_argument("--training-nice", type=int, help="the merger's ~training_nice")
     parser.add_argument("--out")
     args = parser.parse_args()
     work = pathlib.Path(args.out) if args.out else pathlib.Path(tempfile.mkdtemp(prefix="wmm_fleet_"))

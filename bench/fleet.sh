@@ -3,7 +3,8 @@
 # then 50, simulated camera robots (one process each) send 250 vertices at 2 Hz over LCM on
 # loopback. Needs devel/setup.bash sourced; about 2.5 minutes per camera count.
 #   bench/fleet.sh [OUT_DIR] [CAMERA_COUNTS]   (default counts: "10 50")
-#   FLEET_RATE=10 bench/fleet.sh OUT 30         (issue 18's load: 30 robots at 10 vertices/s)
+#   FLEET_RATE=10 bench/fleet.sh OUT 30         (30 robots at 10 vertices/s)
+#   FLEET_ARGS="--training-nice 0" ...          (more fleet.py arguments)
 set -euo pipefail
 root=$(cd "$(dirname "$(readlink -f "$0")")/.." && pwd)
 out=${1:-$(mktemp -d)}
@@ -20,6 +21,6 @@ done
 list=$(IFS=,; echo "${datasets[*]}")
 for cameras in $counts; do
   /usr/bin/python3 "$root/bench/fleet.py" --datasets "$list" --cameras "$cameras" \
-    --rate "${FLEET_RATE:-2}" \
+    --rate "${FLEET_RATE:-2}" ${FLEET_ARGS:-} \
     --out "$out/run_$cameras"
 done
