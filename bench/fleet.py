@@ -26,6 +26,8 @@ import sys
 import tempfile
 import time
 
+import yaml
+
 import rospy
 from diagnostic_msgs.msg import DiagnosticArray
 from wifi_map_merge.msg import LocatedWifiScan, WifiAccessPoint, WifiMap
@@ -111,8 +113,9 @@ def start_merger(args, work, lcm_url, prefix):
     rospy.set_param(ns + "/lcm_channel_prefix", prefix)
     rospy.set_param(ns + "/journal", str(work / "merger.journal"))
     rospy.set_param(ns + "/diagnostics_period", 0.25)
-    if args.training_nice is not None:
-        rospy.set_param(ns + "/training_nice", args.training_nice)
+    for assignment in args.param:  # NAME=VALUE, as YAML
+        name, value = assignment.split("=", 1)
+        rospy.set_param(ns + "/" + name, yaml.safe_load(value))
     log = open(work / "merger.log", "w")
     process = subprocess.Popen([executable("merger_node"), "__name:=fleet_merger"],
                                stdout=log, stderr=subprocess.STDOUT)
@@ -189,7 +192,8 @@ def main():
     parser.add_argument("--grid", type=int, default=5)
     parser.add_argument("--rate", type=float, default=2.0)
     parser.add_argument("--growth-period", type=float, default=10.0)
-    parser.add_argument("--training-nice", type=int, help="the merger's ~training_nice")
+    parser.add_argument("--param", action="append", default=[],
+                        help="NAME=VALUE: a ~parameter of the merger (repeatable)")
     parser.add_argument("--out")
     args = parser.parse_args()
     work = pathlib.Path(args.out) if args.out else pathlib.Path(tempfile.mkdtemp(prefix="wmm_fleet_"))

@@ -4,7 +4,7 @@
 # loopback. Needs devel/setup.bash sourced; about 2.5 minutes per camera count.
 #   bench/fleet.sh [OUT_DIR] [CAMERA_COUNTS]   (default counts: "10 50")
 #   FLEET_RATE=10 bench/fleet.sh OUT 30         (30 robots at 10 vertices/s)
-#   FLEET_ARGS="--training-nice 0" ...          (more fleet.py arguments)
+#   FLEET_ARGS="--param min_merge_interval=0.1" ...   (more fleet.py arguments)
 set -euo pipefail
 root=$(cd "$(dirname "$(readlink -f "$0")")/.." && pwd)
 out=${1:-$(mktemp -d)}

@@ -66,8 +66,6 @@ min_train_interval: 2.0
 # Grid maps trained at once, each on its own thread (a big one holds up neither the others nor
 # the merges).
 training_threads: 2
-# Niceness of the training threads (0-19): a retraining runs in the gaps the merges leave.
-training_nice: 10
 idle_full_merge_delay: 1.0
 # Seconds merge_now and save_map wait for the engine.
 service_timeout: 60.0

@@ -1,9 +1,5 @@
 #include "wifi_map_merge/merger/live_merger.h"
 
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <set>
 #include <stdexcept>
@@ -40,9 +36,6 @@ void LiveMergerOptions::validate() const
     throw std::invalid_argument("min_train_interval must be >= 0 seconds, got " +
                                 std::to_string(min_train_interval));
   if (training_threads < 1) throw std::invalid_argument("training_threads must be >= 1, got 0");
-  if (training_nice < 0 || training_nice > 19)
-    throw std::invalid_argument("training_nice must be in [0, 19], got " +
-                                std::to_string(training_nice));
   if (!(min_merge_interval >= 0.0))
     throw std::invalid_argument("min_merge_interval must be >= 0 seconds, got " +
                                 std::to_string(min_merge_interval));
@@ -249,10 +242,6 @@ std::map<std::string, GridWifiMap>::iterator LiveMerger::nextToTrain(SteadyTime&
 
 void LiveMerger::trainLoop()
 {
-  // POSIX gives a nice value to the process, Linux to each thread (setpriority on the thread
-  // id): only the training threads yield. Best effort: an error leaves the thread as it is.
-  if (options_.training_nice > 0)
-    setpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)), options_.training_nice);
   std::unique_lock<std::mutex> lock(mutex_);
   while (true)
   {

@@ -215,7 +215,6 @@ MergerParams MergerParams::load(const ros::NodeHandle& pnh)
       positiveParam(pnh, "min_merge_interval", p.live.min_merge_interval, true);
   p.live.min_train_interval = positiveParam(pnh, "min_train_interval", 2.0, true);
   p.live.training_threads = countParam(pnh, "training_threads", p.live.training_threads);
-  p.live.training_nice = readParameterInRange(pnh, "training_nice", p.live.training_nice, 0, 19);
   p.live.idle_full_merge_delay =
       positiveParam(pnh, "idle_full_merge_delay", p.live.idle_full_merge_delay, true);
   p.lcm_limits = loadLcmLimits(pnh);

@@ -301,21 +301,3 @@ TEST(LiveMergerOptionsTest, NoTrainingThreadIsRefusedByName)
     EXPECT_NE(std::string(error.what()).find("training_threads"), std::string::npos);
   }
 }
-
-TEST(LiveMergerOptionsTest, ANiceOutsideZeroToNineteenIsRefusedByName)
-{
-  for (const int nice : {-1, 20})
-  {
-    LiveMergerOptions options;
-    options.training_nice = nice;
-    try
-    {
-      options.validate();
-      FAIL() << "no error for " << nice;
-    }
-    catch (const std::invalid_argument& error)
-    {
-      EXPECT_NE(std::string(error.what()).find("training_nice"), std::string::npos);
-    }
-  }
-}

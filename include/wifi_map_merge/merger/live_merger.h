@@ -36,10 +36,6 @@ struct LiveMergerOptions
   /// Grid maps trained at once, each on a thread of its own: a big WiFi map that trains for
   /// a minute holds up neither the merges nor the training of the other maps.
   std::size_t training_threads = 2;
-  /// Niceness of the training threads (0-19; Linux gives each thread its own): a training
-  /// that takes the cores for seconds then runs in the gaps the merges leave, so a vertex is
-  /// not published seconds late while a growing WiFi map retrains.
-  int training_nice = 10;
   /// Trains one grid map; empty: GridModel::train (tests inject a slow one).
   std::function<std::shared_ptr<const GridModel>(const GridWifiMap&, const EngineOptions&)> trainer;
   /// Throws std::invalid_argument naming the option.
