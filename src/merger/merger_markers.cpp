@@ -1,6 +1,9 @@
 // The merged graph as rviz markers (docs/merger.md, `~markers`): one sphere list per grid
-// map, the vertices outside every map in rows below, one line list of the placed edges.
+// map, the vertices outside every map in rows below, one line list of the placed edges, the
+// name of each aligned grid map as text at its centre.
+#include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 
 #include "merger_helpers.h"
 #include "wifi_map_merge/merger/merger_ros.h"
@@ -46,8 +49,18 @@ std::string frameOf(const std::vector<GridImage>& grids, const std::string& name
   return name + "/map";
 }
 
-/// The lowest x and y of the grid maps' origins in the merged frame: vertices outside every
-/// map go in rows below it (they have no position).
+/// The four corners of a grid in its map's frame (the origin is cell (0, 0)'s corner, the
+/// grid turned by origin_yaw about it).
+std::array<Eigen::Vector2d, 4> corners(const GridImage& grid)
+{
+  const Eigen::Rotation2Dd turn(grid.origin_yaw);
+  const double w = grid.width * grid.resolution, h = grid.height * grid.resolution;
+  return {grid.origin, grid.origin + turn * Eigen::Vector2d(w, 0.0),
+          grid.origin + turn * Eigen::Vector2d(0.0, h), grid.origin + turn * Eigen::Vector2d(w, h)};
+}
+
+/// The lowest x and y of the aligned grid maps' corners in the merged frame: vertices outside
+/// every map go in rows below it (they have no position), not over a (turned) map.
 Eigen::Vector2d lowerLeft(const std::vector<GridImage>& grids,
                           const std::map<std::string, Pose2>& poses)
 {
@@ -56,9 +69,12 @@ Eigen::Vector2d lowerLeft(const std::vector<GridImage>& grids,
   for (const GridImage& grid : grids)
   {
     if (!poses.count(grid.name)) continue;  // not in the merged frame
-    const Eigen::Vector2d c = poseOf(poses, grid.name).apply(grid.origin);
-    corner = first ? c : Eigen::Vector2d(corner.cwiseMin(c));
-    first = false;
+    for (const Eigen::Vector2d& at : corners(grid))
+    {
+      const Eigen::Vector2d c = poseOf(poses, grid.name).apply(at);
+      corner = first ? c : Eigen::Vector2d(corner.cwiseMin(c));
+      first = false;
+    }
   }
   return corner;
 }
@@ -100,6 +116,28 @@ void appendEdges(const MergeSnapshot& snapshot, const DrawnVertices& drawn,
       edges.points.push_back(b->second.first);
       edges.colors.push_back(b->second.second);
     }
+}
+
+/// The name of each aligned grid map as text at the centre of its grid in the merged frame
+/// (ns "names", id its colour index, in its colour).
+void appendNames(const std::vector<GridImage>& grids, const std::map<std::string, Pose2>& poses,
+                 const std::map<std::string, int>& colour_index, const MarkerFactory& marker,
+                 visualization_msgs::MarkerArray& array)
+{
+  for (const GridImage& grid : grids)
+  {
+    const auto index = colour_index.find(grid.name);
+    if (!poses.count(grid.name) || index == colour_index.end()) continue;
+    const std::array<Eigen::Vector2d, 4> c = corners(grid);
+    visualization_msgs::Marker name =
+        marker("names", index->second, visualization_msgs::Marker::TEXT_VIEW_FACING);
+    name.pose.position = point(poseOf(poses, grid.name).apply(0.5 * (c[0] + c[3])));
+    name.scale.x = name.scale.y = 0.0;  // unused by text
+    name.scale.z = 4.0 * marker.scale;  // the height of a capital letter
+    name.color = colour(mapColour(index->second), 1.0);
+    name.text = grid.name;
+    array.markers.push_back(name);
+  }
 }
 
 /// DELETE for every marker of `live` not in `array`; `live` becomes what `array` holds.
@@ -172,6 +210,7 @@ visualization_msgs::MarkerArray toMarkers(const MergeSnapshot& snapshot,
   for (auto& [index, m] : vertices) array.markers.push_back(m);
   if (!outside.points.empty()) array.markers.push_back(outside);
   if (!edges.points.empty()) array.markers.push_back(edges);
+  appendNames(grids, poses, colour_index, marker, array);
   deleteGone(array, marker, live);
   return array;
 }

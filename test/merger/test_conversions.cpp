@@ -112,10 +112,13 @@ TEST(MarkersTest, VerticesByMapOutsideInARowEdgesInOneLineListStaleOnesDeleted)
   GridImage grid;
   grid.name = "a";
   grid.origin = {-5.0, -4.0};
+  grid.width = 100;  // 10 m x 8 m
+  grid.height = 80;
+  grid.resolution = 0.1;
   const std::map<std::string, Pose2> layout = {{"a", Pose2{10.0, 0.0, 0.0}}};
   std::set<std::pair<std::string, int>> live;
   const auto first = toMarkers(snapshot, {grid}, layout, "merged_map", 0.25, ros::Time(1.0), live);
-  ASSERT_EQ(first.markers.size(), 3u);
+  ASSERT_EQ(first.markers.size(), 4u);
   const auto* vertices = find(first, "vertices/a");
   ASSERT_NE(vertices, nullptr);
   EXPECT_EQ(vertices->type, visualization_msgs::Marker::SPHERE_LIST);
@@ -132,21 +135,65 @@ TEST(MarkersTest, VerticesByMapOutsideInARowEdgesInOneLineListStaleOnesDeleted)
   ASSERT_NE(edges, nullptr);
   EXPECT_EQ(edges->type, visualization_msgs::Marker::LINE_LIST);
   ASSERT_EQ(edges->points.size(), 2u);  // only the edge between placed vertices
-  EXPECT_EQ(live.size(), 3u);
+  const auto* name = find(first, "names");
+  ASSERT_NE(name, nullptr);
+  EXPECT_EQ(name->type, visualization_msgs::Marker::TEXT_VIEW_FACING);
+  EXPECT_EQ(name->action, visualization_msgs::Marker::ADD);
+  EXPECT_EQ(name->text, "a");
+  EXPECT_EQ(name->header.frame_id, "merged_map");
+  EXPECT_DOUBLE_EQ(name->pose.position.x, 10.0);  // the grid's centre in merged_map
+  EXPECT_DOUBLE_EQ(name->pose.position.y, 0.0);
+  EXPECT_GT(name->scale.z, 0.0);
+  EXPECT_EQ(live.size(), 4u);
 
-  // Everything now outside: the grid map's vertices and the edges are deleted.
+  // Everything now outside: the grid map's vertices and the edges are deleted, its name stays.
   for (auto& p : snapshot.placements) p.grid_map.clear();
   const auto second = toMarkers(snapshot, {grid}, layout, "merged_map", 0.25, ros::Time(2.0), live);
-  ASSERT_EQ(second.markers.size(), 3u);
+  ASSERT_EQ(second.markers.size(), 4u);
   EXPECT_EQ(find(second, "outside")->action, visualization_msgs::Marker::ADD);
   EXPECT_EQ(find(second, "outside")->points.size(), 3u);
   EXPECT_EQ(find(second, "vertices/a")->action, visualization_msgs::Marker::DELETE);
   EXPECT_EQ(find(second, "edges")->action, visualization_msgs::Marker::DELETE);
-  EXPECT_EQ(live.size(), 1u);
+  EXPECT_EQ(find(second, "names")->action, visualization_msgs::Marker::ADD);
+  EXPECT_EQ(live.size(), 2u);
   // Nothing stale left: no more DELETE.
   EXPECT_EQ(
       toMarkers(snapshot, {grid}, layout, "merged_map", 0.25, ros::Time(3.0), live).markers.size(),
-      1u);
+      2u);
+}
+
+TEST(MarkersTest, NamesOfAlignedGridMapsOnlyAndOutsideBelowATurnedMap)
+{
+  MergeSnapshot snapshot;
+  snapshot.grid_maps = {"a", "b"};
+  snapshot.placements = {placement(0, "", 0, 0)};
+  GridImage a, b;
+  a.name = "a";
+  a.width = a.height = 100;  // 10 m x 10 m from (0, 0), turned by +90 degrees in merged_map
+  a.resolution = 0.1;
+  b.name = "b";
+  b.frame = "robot_b/map";
+  const std::map<std::string, Pose2> aligned = {{"a", Pose2{0.0, 0.0, M_PI / 2}}};  // b is not
+  std::set<std::pair<std::string, int>> live;
+  const auto array = toMarkers(snapshot, {a, b}, aligned, "merged_map", 0.25, ros::Time(1.0), live);
+  const auto* name = find(array, "names");
+  ASSERT_NE(name, nullptr);
+  EXPECT_EQ(name->text, "a");
+  EXPECT_NEAR(name->pose.position.x, -5.0, 1e-9);
+  EXPECT_NEAR(name->pose.position.y, 5.0, 1e-9);
+  int names = 0;
+  for (const auto& m : array.markers) names += m.ns == "names";
+  EXPECT_EQ(names, 1);  // none for b, which is not in merged_map
+  // The turned map spans x in [-10, 0]: the outside row starts at its left edge, below it.
+  const auto* outside = find(array, "outside");
+  ASSERT_NE(outside, nullptr);
+  EXPECT_NEAR(outside->points[0].x, -10.0, 1e-9);
+  EXPECT_NEAR(outside->points[0].y, -1.0, 1e-9);
+
+  // a no longer aligned: its name is deleted.
+  const auto later = toMarkers(snapshot, {a, b}, {}, "merged_map", 0.25, ros::Time(2.0), live);
+  ASSERT_NE(find(later, "names"), nullptr);
+  EXPECT_EQ(find(later, "names")->action, visualization_msgs::Marker::DELETE);
 }
 
 TEST(MarkersTest, UndecidedVerticesAreNotDrawnAsOutside)

@@ -113,6 +113,8 @@ std::string mapNameOf(const std::string& ns);
 std::optional<Pose2> loadInitPose(const ros::NodeHandle& nh, const std::string& ns);
 /// The markers of a snapshot in `frame` (docs/merger.md), through the `poses` of the aligned
 /// grid maps; a grid map without a pose has its vertices in its own frame and no edges drawn.
+/// Each aligned grid map's name is a TEXT_VIEW_FACING marker (ns "names") at its grid's centre;
+/// the vertices outside every map go in rows below the aligned grids' lowest corner.
 /// Markers of `live` (ns, id) that are gone are sent with action DELETE, and `live` becomes
 /// the markers sent now.
 visualization_msgs::MarkerArray toMarkers(const MergeSnapshot& snapshot,
