@@ -133,7 +133,7 @@ void appendNames(const std::vector<GridImage>& grids, const std::map<std::string
         marker("names", index->second, visualization_msgs::Marker::TEXT_VIEW_FACING);
     name.pose.position = point(poseOf(poses, grid.name).apply(0.5 * (c[0] + c[3])));
     name.scale.x = name.scale.y = 0.0;  // unused by text
-    name.scale.z = 4.0 * marker.scale;  // the height of a capital letter
+    name.scale.z = 8.0 * marker.scale;  // the height of a capital letter (2 m by default)
     name.color = colour(mapColour(index->second), 1.0);
     name.text = grid.name;
     array.markers.push_back(name);
