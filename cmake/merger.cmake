@@ -64,4 +64,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/merger/merger_fleet.test DEPENDENCIES merger_node ${PROJECT_NAME}_generate_messages_py)
   add_rostest(test/merger/merger_diagnostics.test
     DEPENDENCIES merger_node wmm ${PROJECT_NAME}_generate_messages_py ${PROJECT_NAME}_gencfg)
+  # rviz/merger.rviz under Xvfb (xvfb, .ci/debs.txt) on the merger's output.
+  add_rostest(test/merger/merger_rviz.test DEPENDENCIES merger_node wmm ${PROJECT_NAME}_generate_messages_py)
 endif()
