@@ -2,7 +2,9 @@
 # `make demo` (docs/merger.md): the live merger end to end, headless, on the built-in office
 # team, then its overlap accuracy and placement error against ground truth (`wmm eval`), and
 # (dataset chain) the alignment of its two laser robots' maps (`wmm eval --transforms`).
-#   [WMM_DEMO=bags|dataset] [WMM_DEMO_RATE=4] scripts/demo.sh OUT_DIR   (devel/setup.bash sourced)
+#   [WMM_DEMO=bags|dataset] [WMM_DEMO_RATE=4] [WMM_DEMO_SCREENSHOT=1] scripts/demo.sh OUT_DIR
+#   (devel/setup.bash sourced). WMM_DEMO_SCREENSHOT=1: rviz/merger.rviz on the merger once it
+#   saved, as OUT_DIR/rviz.png (under xvfb-run, or on $DISPLAY with ImageMagick's import).
 # Dataset chain: `wmm gen --grid-robots 2` writes a team of two laser robots (each in its own
 # frame, 30 % of their ground shared) and a camera robot; each laser robot publishes its latched
 # `map` and `wifi_map` from that dataset; the merger aligns the second map to the first through
@@ -34,6 +36,40 @@ cleanup() {
   for pid in "${pids[@]}"; do wait "$pid" 2>/dev/null || true; done
 }
 trap cleanup EXIT
+
+# WMM_DEMO_SCREENSHOT=1: rviz with rviz/merger.rviz on the running /merger, its screen saved as
+# $out/rviz.png once rviz subscribed ~markers and drew a few seconds: under Xvfb (xvfb-run; -fbdir
+# keeps the screen in a file, scripts/wmm_xwd_png turns it into a PNG), else on $DISPLAY with
+# ImageMagick's import; without either, skipped with a message.
+screenshot() {
+  [ "${WMM_DEMO_SCREENSHOT:-0}" = 1 ] || return 0
+  command -v rviz >/dev/null || { echo "demo: no screenshot: rviz is not installed"; return 0; }
+  local config=$root/rviz/merger.rviz grab viewer
+  if command -v xvfb-run >/dev/null; then
+    mkdir -p "$work/xvfb"
+    setsid xvfb-run -a -s "-screen 0 1280x1024x24 -fbdir $work/xvfb" \
+      rviz -d "$config" __name:=demo_rviz >"$work/rviz.log" 2>&1 &
+    grab=(/usr/bin/python3 "$root/scripts/wmm_xwd_png" "$work/xvfb/Xvfb_screen0" "$out/rviz.png")
+  elif [ -n "${DISPLAY:-}" ] && command -v import >/dev/null; then
+    rviz -d "$config" __name:=demo_rviz >"$work/rviz.log" 2>&1 &
+    grab=(import -window root "$out/rviz.png")
+  else
+    echo "demo: no screenshot (WMM_DEMO_SCREENSHOT=1): neither xvfb-run (Debian package xvfb) nor"
+    echo "  \$DISPLAY with ImageMagick's import"
+    return 0
+  fi
+  viewer=$!
+  pids+=("$viewer")
+  for _ in $(seq 120); do
+    rostopic info /merger/markers 2>/dev/null | grep -q '/demo_rviz' && break
+    sleep 0.5
+  done
+  sleep 8  # rviz draws the latched map and markers
+  if "${grab[@]}"; then echo "rviz: $out/rviz.png"; else echo "demo: no screenshot (see $work/rviz.log)"; fi
+  # rviz first (under xvfb-run, its child), so that xvfb-run then stops its Xvfb.
+  kill -INT "$(pgrep -P "$viewer" -x rviz || echo "$viewer")" 2>/dev/null || true
+  wait "$viewer" 2>/dev/null || true
+}
 
 # The whole sensor chain (wmm simulate bags -> grid mapper SLAM and appearance mapper ->
 # vertices over LCM -> merger, launch_xml/demo.launch) when those front ends are built;
@@ -67,6 +103,7 @@ if [ "$chain" = bags ]; then
   echo "merger: receipt -> publication latency mean/max ms: ${status:-n/a}"
   echo "== 3. save_map to $out, the camera robot's graph, ground truth"
   rosservice call /merger/save_map "directory: '$out'" | sed 's/^/merger: /'
+  screenshot
   rosservice call /camera_robot/appearance_mapper/save "directory: '$work/eval/appearance_cam'" | sed 's/^/camera: /'
   cp -r "$work/sim/truth" "$work/eval/"
   mkdir -p "$work/eval/grid_a" && cp "$work/sim/grid_a/wifi.csv" "$work/eval/grid_a/"
@@ -181,6 +218,7 @@ echo "merger: grid map b ${alignment:-not estimated within 60 s}" | tr -d '"'
 
 echo "== 4. save_map to $out"
 rosservice call /merger/save_map "directory: '$out'" | sed 's/^/merger: /'
+screenshot
 kill "$sender" 2>/dev/null || true
 
 echo "== 5. against ground truth (wmm eval)"
