@@ -19,6 +19,7 @@
 #include <mutex>
 #include <optional>
 
+#include "ros_test_support.h"
 #include "wifi_map_merge/SaveMap.h"
 #include "wifi_map_merge/VertexPlacements.h"
 #include "wifi_map_merge/WifiScan.h"
@@ -33,36 +34,9 @@ namespace
 namespace app = wifi_map_merge::appearance;
 namespace ll = wifi_map_merge::lcm_link;
 
-/// Spins until `done` or the bound (a bound on a failing test, not a speed requirement).
-template <class Done>
-bool spinUntil(Done done, double bound_seconds = 120.0)
-{
-  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(bound_seconds);
-  while (!done() && ros::ok() && ros::WallTime::now() < end)
-  {
-    ros::spinOnce();
-    ros::WallDuration(0.02).sleep();
-  }
-  return done();
-}
-
-std::string valueOf(const diagnostic_msgs::DiagnosticStatus& status, const std::string& key)
-{
-  for (const auto& entry : status.values)
-    if (entry.key == key) return entry.value;
-  return "";
-}
-
-wifi_map_merge::WifiScan scanAt(double stamp, int i)
-{
-  wifi_map_merge::WifiScan scan;
-  scan.header.stamp = ros::Time(stamp);
-  wifi_map_merge::WifiAccessPoint access_point;
-  access_point.bssid = "a4:2b:8c:00:00:01";
-  access_point.rssi = -40.0f - static_cast<float>(i);
-  scan.access_points.push_back(access_point);
-  return scan;
-}
+using wifi_map_merge::test::scanAt;
+using wifi_map_merge::test::spinUntil;
+using wifi_map_merge::test::valueOf;
 }  // namespace
 
 namespace

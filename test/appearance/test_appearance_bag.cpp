@@ -19,6 +19,7 @@
 
 #include <tf2_msgs/TFMessage.h>
 
+#include "ros_test_support.h"
 #include "wifi_map_merge/WifiScan.h"
 #include "wifi_map_merge/appearance/ros/appearance_bag.h"
 #include "wifi_map_merge/appearance/synthetic_scenes.h"
@@ -36,17 +37,6 @@ struct Input
   cv::Mat pixels;  ///< as the builder must see it: a compressed frame decoded
   app::WifiScanSample scan;
 };
-
-wifi_map_merge::WifiScan scanMessage(double stamp, int i)
-{
-  wifi_map_merge::WifiScan scan;
-  scan.header.stamp = ros::Time(stamp);
-  wifi_map_merge::WifiAccessPoint access_point;
-  access_point.bssid = "a4:2b:8c:00:00:01";
-  access_point.rssi = -40.0f - static_cast<float>(i);
-  scan.access_points.push_back(access_point);
-  return scan;
-}
 
 tf2_msgs::TFMessage odometryAt(double stamp, double x)
 {
@@ -85,7 +75,7 @@ class AppearanceBag : public ::testing::Test
     for (std::size_t i = 0; i <= frames.size(); ++i)
     {
       const double t = 100.0 + static_cast<double>(i);
-      const auto scan = scanMessage(t - 0.1, static_cast<int>(i));
+      const auto scan = wifi_map_merge::test::scanAt(t - 0.1, static_cast<int>(i));
       bag.write("/wifi", scan.header.stamp, scan);
       inputs.push_back(Input{t - 0.1, cv::Mat(), app::toWifiScanSample(scan)});
       if (i == frames.size()) break;

@@ -5,6 +5,7 @@ multicast, ttl=0, a channel prefix of its own) through scripts/wmm_lcm_send_data
 import csv
 import importlib.machinery
 import importlib.util
+import math
 import pathlib
 import signal
 import subprocess
@@ -19,6 +20,7 @@ from nav_msgs.msg import OccupancyGrid
 from std_srvs.srv import Trigger
 from wifi_map_merge.msg import LocatedWifiScan, WifiAccessPoint, WifiMap
 from wifi_map_merge.srv import SaveMap
+from wmm_maps import load_map
 
 PKG = "wifi_map_merge"
 URL = "udpm://239.255.76.67:7667?ttl=0"
@@ -50,40 +52,17 @@ def read_edges(folder):
         return [(int(r["source"]), int(r["target"])) for r in csv.DictReader(f)]
 
 
-def grid_message(folder):
-    """grid_<name>/map.yaml + map.pgm as an OccupancyGrid (map_server's trinary reading)."""
-    meta = {}
-    for line in (folder / "map.yaml").read_text().splitlines():
-        key, _, value = line.partition(":")
-        meta[key.strip()] = value.strip()
-    data = (folder / "map.pgm").read_bytes()
-    fields, pos = [], 0
-    while len(fields) < 4:  # P5, width, height, maxval, skipping comments
-        while data[pos:pos + 1].isspace():
-            pos += 1
-        if data[pos:pos + 1] == b"#":
-            pos = data.index(b"\n", pos) + 1
-            continue
-        end = pos
-        while not data[end:end + 1].isspace():
-            end += 1
-        fields.append(data[pos:end])
-        pos = end
-    pixels = data[pos + 1:]
-    width, height = int(fields[1]), int(fields[2])
+def grid_message(folder, frame="grid_robot/map"):
+    """grid_<name>/map.yaml + its image as an OccupancyGrid, read as map_server reads it."""
+    grid_map = load_map(str(folder / "map.yaml"))
     grid = OccupancyGrid()
-    grid.header.frame_id = "grid_robot/map"
-    grid.info.resolution = float(meta["resolution"])
-    grid.info.width, grid.info.height = width, height
-    origin = [float(v) for v in meta["origin"].strip("[]").split(",")]
-    grid.info.origin.position.x, grid.info.origin.position.y = origin[0], origin[1]
-    grid.info.origin.orientation = Quaternion(0, 0, 0, 1)
-    cells = []
-    for row in range(height - 1, -1, -1):
-        for col in range(width):
-            p = pixels[row * width + col]
-            cells.append(100 if p < 50 else 0 if p > 250 else -1)
-    grid.data = cells
+    grid.header.frame_id = frame
+    grid.info.resolution = grid_map.resolution
+    grid.info.width, grid.info.height = grid_map.width, grid_map.height
+    grid.info.origin.position.x, grid.info.origin.position.y = grid_map.origin[:2]
+    grid.info.origin.orientation = Quaternion(0, 0, math.sin(grid_map.origin[2] / 2),
+                                              math.cos(grid_map.origin[2] / 2))
+    grid.data = grid_map.data
     return grid
 
 

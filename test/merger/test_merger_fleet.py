@@ -32,6 +32,7 @@ from wifi_map_merge.msg import LocatedWifiScan, WifiAccessPoint, WifiMap
 from wifi_map_merge.srv import SaveMap
 
 from merger_live_support import Latest, executable, wait_for, wmm
+from merger_live_support import grid_message as dataset_grid_message
 
 PKG = "wifi_map_merge"
 SIM_START = 100.0
@@ -86,39 +87,6 @@ def wifi_map_message(frame, name, bssid_base, bad_position=False):
         message.scans.append(LocatedWifiScan(stamp=rospy.Time.from_sec(1.0 + i), x=float("nan") if bad_position else x,
                                              y=y, access_points=aps))
     return message
-
-
-def dataset_grid_message(folder, frame):
-    """grid_<name>/map.yaml + map.pgm of `wmm gen` as an OccupancyGrid (trinary)."""
-    meta = {}
-    for line in (folder / "map.yaml").read_text().splitlines():
-        key, _, value = line.partition(":")
-        meta[key.strip()] = value.strip()
-    data = (folder / "map.pgm").read_bytes()
-    fields, pos = [], 0
-    while len(fields) < 4:  # P5, width, height, maxval, skipping comments
-        while data[pos:pos + 1].isspace():
-            pos += 1
-        if data[pos:pos + 1] == b"#":
-            pos = data.index(b"\n", pos) + 1
-            continue
-        end = pos
-        while not data[end:end + 1].isspace():
-            end += 1
-        fields.append(data[pos:end])
-        pos = end
-    pixels = data[pos + 1:]
-    width, height = int(fields[1]), int(fields[2])
-    grid = OccupancyGrid()
-    grid.header.frame_id = frame
-    grid.info.resolution = float(meta["resolution"])
-    grid.info.width, grid.info.height = width, height
-    origin = [float(v) for v in meta["origin"].strip("[]").split(",")]
-    grid.info.origin.position.x, grid.info.origin.position.y = origin[0], origin[1]
-    grid.info.origin.orientation = Quaternion(0, 0, 0, 1)
-    grid.data = [100 if p < 50 else 0 if p > 250 else -1
-                 for row in range(height - 1, -1, -1) for p in pixels[row * width:(row + 1) * width]]
-    return grid
 
 
 def dataset_wifi_message(path, frame):
