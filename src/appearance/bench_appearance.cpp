@@ -72,7 +72,7 @@ int main(int argc, char** argv)
     return 2;
   }
   cv::setNumThreads(options.threads);
-  app::AppearanceParams parameters;
+  app::AppearanceOptions parameters;
   parameters.selection = options.selection;
   parameters.image_format = "none";
   app::AppearanceGraphBuilder builder(parameters);

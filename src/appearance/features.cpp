@@ -44,7 +44,7 @@ std::size_t minimalSample(GeometricModel model)
 }
 }  // namespace
 
-void validate(const FeatureParams& p, const std::string& prefix)
+void validate(const ImageFeatureOptions& p, const std::string& prefix)
 {
   require(p.max_features >= 10, prefix + "max_features", "must be >= 10", p.max_features);
   require(p.contrast_threshold > 0.0, prefix + "contrast_threshold", "must be > 0",
@@ -56,7 +56,7 @@ void validate(const FeatureParams& p, const std::string& prefix)
           "must be in (0, 1)", p.ransac_confidence);
 }
 
-FeatureExtractor::FeatureExtractor(const FeatureParams& parameters)
+FeatureExtractor::FeatureExtractor(const ImageFeatureOptions& parameters)
     : sift_(cv::SIFT::create(parameters.max_features, 3, parameters.contrast_threshold, 10.0, 1.6,
                              CV_8U))
 {
@@ -72,7 +72,10 @@ ImageFeatures FeatureExtractor::extract(const cv::Mat& image) const
   return features;
 }
 
-SimilarityMeasure::SimilarityMeasure(const FeatureParams& parameters) : parameters_(parameters) {}
+SimilarityMeasure::SimilarityMeasure(const ImageFeatureOptions& parameters)
+    : parameters_(parameters)
+{
+}
 
 std::vector<cv::DMatch> SimilarityMeasure::ratioMatches(const ImageFeatures& a,
                                                         const ImageFeatures& b) const

@@ -23,7 +23,7 @@ CandidateSelection parseCandidateSelection(const std::string& text, const std::s
                               " must be 'vocabulary' or 'brute_force', got '" + text + "'");
 }
 
-void validate(const AppearanceParams& p, const std::string& prefix)
+void validate(const AppearanceOptions& p, const std::string& prefix)
 {
   validate(p.features, prefix);
   validate(p.vocabulary, prefix + "vocabulary_");
@@ -56,7 +56,7 @@ struct AppearanceGraphBuilder::Record
   std::vector<unsigned char> encoded;
 };
 
-AppearanceGraphBuilder::AppearanceGraphBuilder(const AppearanceParams& parameters)
+AppearanceGraphBuilder::AppearanceGraphBuilder(const AppearanceOptions& parameters)
     : parameters_((validate(parameters), parameters)),
       extractor_(parameters.features),
       similarity_(parameters.features),

@@ -7,7 +7,7 @@ namespace wifi_map_merge
 {
 namespace appearance
 {
-void validate(const KeyframeParams& p, const std::string& prefix)
+void validate(const KeyframeOptions& p, const std::string& prefix)
 {
   auto require = [&](bool ok, const std::string& name, const std::string& rule, double value)
   {
@@ -28,7 +28,7 @@ double angleDifference(double a, double b)
   return difference;
 }
 
-KeyframeSelector::KeyframeSelector(const KeyframeParams& parameters) : parameters_(parameters) {}
+KeyframeSelector::KeyframeSelector(const KeyframeOptions& parameters) : parameters_(parameters) {}
 
 bool KeyframeSelector::offer(double stamp, const std::optional<Pose2D>& pose)
 {

@@ -9,7 +9,7 @@ namespace wifi_map_merge
 {
 namespace appearance
 {
-void validate(const VocabularyParams& p, const std::string& prefix)
+void validate(const VocabularyOptions& p, const std::string& prefix)
 {
   auto require = [&](bool ok, const std::string& name, const std::string& rule, int value)
   {
@@ -39,7 +39,7 @@ cv::Mat asFloat(const cv::Mat& descriptors)
 }  // namespace
 
 void VocabularyTree::train(const std::vector<cv::Mat>& descriptors_per_image,
-                           const VocabularyParams& parameters)
+                           const VocabularyOptions& parameters)
 {
   cv::Mat samples;
   for (const cv::Mat& descriptors : descriptors_per_image)
@@ -59,7 +59,7 @@ void VocabularyTree::train(const std::vector<cv::Mat>& descriptors_per_image,
 }
 
 int VocabularyTree::build(const cv::Mat& samples, const std::vector<int>& rows, int level,
-                          const VocabularyParams& parameters)
+                          const VocabularyOptions& parameters)
 {
   const int node_index = static_cast<int>(nodes_.size());
   nodes_.emplace_back();

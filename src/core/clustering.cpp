@@ -63,7 +63,7 @@ double clusterDiameter(const std::vector<Eigen::Vector2d>& points,
 }
 
 std::vector<PositionCluster> binarySplitClustering(const std::vector<Eigen::Vector2d>& points,
-                                                   const ClusteringParams& params)
+                                                   const ClusteringOptions& params)
 {
   if (!(params.max_diameter > 0.0))
     throw std::invalid_argument("clustering: max_diameter (d_max) must be > 0");

@@ -24,10 +24,10 @@ std::string defaultOutputDirectory(const std::string& map_name)
 }
 }  // namespace
 
-RosParams readParams(const ros::NodeHandle& pnh)
+RosOptions readParams(const ros::NodeHandle& pnh)
 {
-  RosParams params;
-  PipelineParams& p = params.pipeline;
+  RosOptions params;
+  PipelineOptions& p = params.pipeline;
   p.map_name = readParameter(pnh, "map_name", p.map_name);
   p.map_frame = readParameter(pnh, "map_frame", p.map_frame);
   p.odom_frame = readParameter(pnh, "odom_frame", p.odom_frame);

@@ -13,7 +13,7 @@ namespace wifi_map_merge
 {
 namespace grid_mapper
 {
-void validate(const PipelineParams& params)
+void validate(const PipelineOptions& params)
 {
   auto require = [](bool ok, const std::string& message)
   {
@@ -78,8 +78,9 @@ std::string csvQuoted(const std::string& text)
   return quoted + "\"";
 }
 
-/// Splits one CSV line, honouring double quotes.
-std::vector<std::string> splitCsv(const std::string& line)
+/// Splits one line of the WiFi journal, honouring double quotes (SSIDs may hold commas; the
+/// core's splitCsv reads the contract's CSV, which has no quoted fields).
+std::vector<std::string> splitQuotedCsv(const std::string& line)
 {
   std::vector<std::string> fields(1);
   bool quoted = false;
@@ -161,7 +162,7 @@ void Journal::append(const SlamStep& step)
               << std::flush;
 }
 
-WifiLog readJournal(const std::string& directory, const WifiLogParams& params)
+WifiLog readJournal(const std::string& directory, const WifiLogOptions& params)
 {
   namespace fs = std::filesystem;
   WifiLog log(params);
@@ -173,7 +174,7 @@ WifiLog readJournal(const std::string& directory, const WifiLogParams& params)
   std::getline(trajectory, line);  // header
   for (std::size_t number = 2; std::getline(trajectory, line); ++number)
   {
-    const auto fields = splitCsv(line);
+    const auto fields = splitQuotedCsv(line);
     if (fields.size() < 4) throw InputError(trajectory_file, number, "needs stamp,x,y,yaw");
     const double stamp = parseNumber(fields[0], trajectory_file, number, "stamp");
     const Pose2D pose{parseNumber(fields[1], trajectory_file, number, "x"),
@@ -200,7 +201,7 @@ WifiLog readJournal(const std::string& directory, const WifiLogParams& params)
   };
   for (std::size_t number = 2; std::getline(wifi, line); ++number)
   {
-    const auto fields = splitCsv(line);
+    const auto fields = splitQuotedCsv(line);
     if (fields.size() < 5)
       throw InputError(wifi_file, number, "needs stamp,bssid,ssid,frequency,rssi");
     const double stamp = parseNumber(fields[0], wifi_file, number, "stamp");
@@ -216,7 +217,7 @@ WifiLog readJournal(const std::string& directory, const WifiLogParams& params)
 }
 
 // ---------------------------------------------------------------------------------------------
-GridMapperPipeline::GridMapperPipeline(const PipelineParams& params, const tf2::BufferCore& tf,
+GridMapperPipeline::GridMapperPipeline(const PipelineOptions& params, const tf2::BufferCore& tf,
                                        Reporter reporter)
     : params_((validate(params), params)),
       tf_(tf),

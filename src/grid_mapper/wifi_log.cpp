@@ -11,7 +11,7 @@ namespace wifi_map_merge
 {
 namespace grid_mapper
 {
-void validate(const WifiLogParams& params)
+void validate(const WifiLogOptions& params)
 {
   if (!(params.max_interpolation_gap > 0.0))
     throw std::invalid_argument("max_interpolation_gap must be > 0 seconds");
@@ -22,7 +22,7 @@ void validate(const WifiLogParams& params)
   if (params.clustering.min_size == 0) throw std::invalid_argument("cluster_min_size must be >= 1");
 }
 
-WifiLog::WifiLog(const WifiLogParams& params) : params_(params)
+WifiLog::WifiLog(const WifiLogOptions& params) : params_(params)
 {
   validate(params_);
 }
@@ -133,7 +133,7 @@ ScanPlacement WifiLog::poseAt(double stamp, bool final_pose) const
 
 WifiSnapshot placeScans(const std::vector<WifiScanRecord>& scans, const std::string& name,
                         const std::function<ScanPlacement(std::size_t)>& place,
-                        const ClusteringParams& clustering)
+                        const ClusteringOptions& clustering)
 {
   WifiSnapshot snap;
   snap.map.name = name;
@@ -162,7 +162,7 @@ WifiSnapshot placeScans(const std::vector<WifiScanRecord>& scans, const std::str
   return snap;
 }
 
-void clusterPositions(WifiSnapshot& snap, const ClusteringParams& clustering)
+void clusterPositions(WifiSnapshot& snap, const ClusteringOptions& clustering)
 {
   std::vector<Eigen::Vector2d> positions;
   positions.reserve(snap.map.scans.size());

@@ -1,4 +1,4 @@
-// MergerParams::load: every ~parameter of the merger read and checked in one place
+// MergerOptions::load: every ~parameter of the merger read and checked in one place
 // (docs/merger.md); a bad one is an std::invalid_argument naming it.
 #include <cctype>
 #include <cmath>
@@ -118,7 +118,7 @@ std::map<std::string, Pose2> loadGridPoses(const ros::NodeHandle& pnh)
 }
 
 /// The alignment, ~map and discovery parameters (docs/merger.md).
-void loadFleetParams(const ros::NodeHandle& pnh, MergerParams& p)
+void loadFleetParams(const ros::NodeHandle& pnh, MergerOptions& p)
 {
   p.root_map = readParameter<std::string>(pnh, "root_map", "");
   if (!p.root_map.empty() && !isValidMapName(p.root_map))
@@ -173,9 +173,9 @@ std::optional<Pose2> loadInitPose(const ros::NodeHandle& nh, const std::string& 
   return Pose2{values[0], values[1], wrapAngle(values[2])};
 }
 
-MergerParams MergerParams::load(const ros::NodeHandle& pnh)
+MergerOptions MergerOptions::load(const ros::NodeHandle& pnh)
 {
-  MergerParams p;
+  MergerOptions p;
   std::vector<std::string> robots;
   if (pnh.hasParam("grid_robots") && !pnh.getParam("grid_robots", robots))
     throw badParam("grid_robots", "must be a list of strings 'namespace' or 'namespace=map_name'");

@@ -33,7 +33,7 @@ GridRefiner gridRefiner()
 }  // namespace
 
 MergerRos::MergerRos(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : nh_(nh), pnh_(pnh), params_(MergerParams::load(pnh))
+    : nh_(nh), pnh_(pnh), params_(MergerOptions::load(pnh))
 {
   own_transport_ = std::make_unique<ll::LcmTransport>(params_.lcm_url);
   start(*own_transport_);
@@ -41,7 +41,7 @@ MergerRos::MergerRos(ros::NodeHandle nh, ros::NodeHandle pnh)
 }
 
 MergerRos::MergerRos(ros::NodeHandle nh, ros::NodeHandle pnh, ll::Transport& transport)
-    : nh_(nh), pnh_(pnh), params_(MergerParams::load(pnh))
+    : nh_(nh), pnh_(pnh), params_(MergerOptions::load(pnh))
 {
   start(transport);
 }

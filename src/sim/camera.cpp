@@ -57,7 +57,7 @@ double wallTexture(int texture, double along, double up)
   return base;
 }
 
-cv::Mat renderView(const World& world, const Pose2& camera, const CameraParams& params, Rng& rng)
+cv::Mat renderView(const World& world, const Pose2& camera, const CameraOptions& params, Rng& rng)
 {
   cv::Mat image(params.height, params.width, CV_8UC1);
   const double fx = params.fx();

@@ -31,7 +31,7 @@ std::string randomBssid(Rng& rng)
 
 }  // namespace
 
-RadioModel::RadioModel(const World& world, const RadioParams& params, std::uint64_t seed)
+RadioModel::RadioModel(const World& world, const RadioOptions& params, std::uint64_t seed)
     : world_(world), params_(params)
 {
   if (params.access_points < 1) throw std::invalid_argument("radio: access_points must be >= 1");

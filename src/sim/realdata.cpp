@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "wifi_map_merge/core/csv_reader.h"
 #include "wifi_map_merge/core/dataset_io.h"
 #include "wifi_map_merge/sim/grid_team.h"
 #include "wifi_map_merge/sim/rng.h"
@@ -21,16 +22,6 @@ namespace sim
 namespace
 {
 constexpr double kNotDetected = 100.0;
-
-std::vector<std::string> splitCsv(const std::string& line)
-{
-  std::vector<std::string> fields;
-  std::string field;
-  std::istringstream in(line);
-  while (std::getline(in, field, ',')) fields.push_back(field);
-  if (!line.empty() && line.back() == ',') fields.emplace_back();
-  return fields;
-}
 
 /// All lines of a gzip file (zlib reads plain files too).
 std::vector<std::string> readGzipLines(const std::string& path)

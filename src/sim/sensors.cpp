@@ -10,7 +10,7 @@ namespace wifi_map_merge
 namespace sim
 {
 
-std::vector<float> simulateLaser(const World& world, const Pose2& laser, const LaserParams& params,
+std::vector<float> simulateLaser(const World& world, const Pose2& laser, const LaserOptions& params,
                                  Rng& rng)
 {
   std::vector<float> ranges;
@@ -33,7 +33,7 @@ std::vector<float> simulateLaser(const World& world, const Pose2& laser, const L
   return ranges;
 }
 
-WheelOdometry::WheelOdometry(const Pose2& start, const OdometryParams& params, Rng& rng)
+WheelOdometry::WheelOdometry(const Pose2& start, const OdometryOptions& params, Rng& rng)
     : params_(params), previous_truth_(start), estimate_(start)
 {
   scale_ = 1.0 + rng.normal(0.0, params.scale_error);

@@ -309,7 +309,7 @@ SimulatedTeam simulateTeam(const TeamOptions& o)
   validate(o);
   const World world = makeWorld(o.world);
   Rng root(o.seed);
-  RadioParams params;
+  RadioOptions params;
   params.access_points = o.access_points;
   params.missed_probability = o.missed_probability;
   SimulatedTeam team{world, RadioModel(world, params, root.fork(1).next()), {}, {}};
@@ -433,7 +433,7 @@ std::vector<SurveyLocation> surveyLocations(const std::string& world, std::size_
                                             std::uint64_t seed)
 {
   Rng root(seed);
-  const RadioModel radio(makeWorld(world), RadioParams{}, root.fork(1).next());
+  const RadioModel radio(makeWorld(world), RadioOptions{}, root.fork(1).next());
   Rng scan_rng = root.fork(4);
   return surveyLocations(radio, Card{"survey", 0.0}, count, observations_per_location, scan_rng);
 }

@@ -7,9 +7,9 @@ namespace wifi_map_merge
 {
 namespace sim_ros
 {
-sensor_msgs::LaserScan toLaserScan(const std::vector<float>& ranges, const sim::LaserParams& params,
-                                   const ros::Time& stamp, const std::string& frame,
-                                   double scan_time)
+sensor_msgs::LaserScan toLaserScan(const std::vector<float>& ranges,
+                                   const sim::LaserOptions& params, const ros::Time& stamp,
+                                   const std::string& frame, double scan_time)
 {
   sensor_msgs::LaserScan scan;
   scan.header.stamp = stamp;
@@ -86,7 +86,7 @@ wifi_map_merge::WifiScan toWifiScan(const std::vector<sim::ApReading>& readings,
   return scan;
 }
 
-sensor_msgs::CameraInfo toCameraInfo(const sim::CameraParams& params, const ros::Time& stamp,
+sensor_msgs::CameraInfo toCameraInfo(const sim::CameraOptions& params, const ros::Time& stamp,
                                      const std::string& frame)
 {
   sensor_msgs::CameraInfo info;

@@ -19,9 +19,9 @@ namespace wifi_map_merge
 {
 namespace sim_ros
 {
-sensor_msgs::LaserScan toLaserScan(const std::vector<float>& ranges, const sim::LaserParams& params,
-                                   const ros::Time& stamp, const std::string& frame,
-                                   double scan_time);
+sensor_msgs::LaserScan toLaserScan(const std::vector<float>& ranges,
+                                   const sim::LaserOptions& params, const ros::Time& stamp,
+                                   const std::string& frame, double scan_time);
 
 /// Pose in `frame`, twist in `child_frame` (REP 105).
 nav_msgs::Odometry toOdometry(const sim::Pose2& pose, double forward_speed, double turn_rate,
@@ -36,7 +36,7 @@ wifi_map_merge::WifiScan toWifiScan(const std::vector<sim::ApReading>& readings,
                                     const sim::RadioModel& radio, const ros::Time& stamp,
                                     const std::string& frame);
 
-sensor_msgs::CameraInfo toCameraInfo(const sim::CameraParams& params, const ros::Time& stamp,
+sensor_msgs::CameraInfo toCameraInfo(const sim::CameraOptions& params, const ros::Time& stamp,
                                      const std::string& frame);
 
 }  // namespace sim_ros

@@ -287,7 +287,7 @@ class RobotRecorder
   sim::Rng rng_;
   const std::uint64_t image_seed_;
   const fs::path directory_;
-  sim::CameraParams camera_params_;
+  sim::CameraOptions camera_params_;
   rosbag::Bag bag_;
   BagSummary summary_;
   std::ostringstream poses_, stamps_, image_poses_;

@@ -29,11 +29,11 @@ struct BagOptions
 {
   double sensor_rate_hz = 10.0;  ///< laser, odometry and tf
   double camera_rate_hz = 1.0;   ///< images and camera info
-  sim::LaserParams laser;
-  sim::OdometryParams odometry;
-  sim::CameraParams camera;
+  sim::LaserOptions laser;
+  sim::OdometryOptions odometry;
+  sim::CameraOptions camera;
   Mount laser_mount{0.2, 0.0, 0.3, 0.0};
-  /// The camera looks along the robot's heading; z is CameraParams::mount_height.
+  /// The camera looks along the robot's heading; z is CameraOptions::mount_height.
   Mount camera_mount{0.1, 0.0, 1.0, 0.0};
   /// Also write the camera frames to DIR/camera/ and the views at the vertices to
   /// DIR/appearance_<name>/images/<id>.png.

@@ -36,7 +36,7 @@ std::string mapNameOf(const std::string& out)
 /// The graph builder's options; `model` and `selection` are read by name after parsing.
 struct AppearanceArguments
 {
-  app::AppearanceParams p;
+  app::AppearanceOptions p;
   std::string model = "fundamental", selection = "vocabulary";
 
   explicit AppearanceArguments(wifi_map_merge::tools::CommandLine& cli)
@@ -53,12 +53,12 @@ struct AppearanceArguments
     cli.option("--image-format", p.image_format, "png, jpg or none: the images kept");
   }
 
-  app::AppearanceParams parameters() const;
+  app::AppearanceOptions parameters() const;
 };
 
-app::AppearanceParams AppearanceArguments::parameters() const
+app::AppearanceOptions AppearanceArguments::parameters() const
 {
-  app::AppearanceParams p = this->p;
+  app::AppearanceOptions p = this->p;
   p.features.model = app::parseGeometricModel(model, "--model");
   p.selection = app::parseCandidateSelection(selection, "--selection");
   try
@@ -88,7 +88,7 @@ app::AppearanceParams AppearanceArguments::parameters() const
 /// The node's topics, frames and keyframe options for --bag, with the node's defaults.
 struct BagArguments
 {
-  app::AppearanceMapperParams node;
+  app::AppearanceMapperOptions node;
 
   explicit BagArguments(wifi_map_merge::tools::CommandLine& cli)
   {
@@ -107,9 +107,9 @@ struct BagArguments
   }
 
   /// The node's parameters for buildFromBag; throws UsageError naming a wrong option.
-  app::AppearanceMapperParams parameters(const app::AppearanceParams& builder) const
+  app::AppearanceMapperOptions parameters(const app::AppearanceOptions& builder) const
   {
-    app::AppearanceMapperParams p = node;
+    app::AppearanceMapperOptions p = node;
     p.builder = builder;
     if (p.image_topic.empty() || p.wifi_topic.empty())
       throw wifi_map_merge::tools::UsageError("--image-topic and --wifi-topic must not be empty");

@@ -49,7 +49,7 @@ struct SlamArguments
 {
   std::string bag, rawlog, journal, out, name = "a", config = defaultConfig(), robot;
   std::string scan_topic, wifi_topic, odom_frame, base_frame, map_frame = "map", wifi;
-  gm::PipelineParams defaults;
+  gm::PipelineOptions defaults;
 
   explicit SlamArguments(CommandLine& cli)
   {
@@ -80,9 +80,9 @@ struct SlamArguments
     return !given.empty() ? given : (robot.empty() ? "" : robot + "/") + name;
   }
 
-  gm::PipelineParams params() const
+  gm::PipelineOptions params() const
   {
-    gm::PipelineParams params = defaults;
+    gm::PipelineOptions params = defaults;
     params.map_name = name;
     params.slam_config = config;
     params.odom_frame = prefixed(odom_frame, defaults.odom_frame);
@@ -121,7 +121,7 @@ void addTf(tf2::BufferCore& tf, const tf2_msgs::TFMessage& msg, bool is_static)
 int runBag(const std::string& bag_path, const SlamArguments& options, ProgressReporter& progress)
 {
   const std::string& out = options.out;
-  gm::PipelineParams params = options.params();
+  gm::PipelineOptions params = options.params();
   params.journal_directory = out;
   // A cache long enough for any bag: tf is only looked up at scan stamps, in order.
   tf2::BufferCore tf(ros::Duration(3600.0));
@@ -192,7 +192,7 @@ sensor_msgs::LaserScan toLaserScan(const mrpt::obs::CObservation2DRangeScan& obs
 
 /// WiFi scans journaled by a live run (wifi_journal.csv), in the rawlog's time base.
 void addJournaledWifi(gm::GridMapperPipeline& pipeline, const std::string& journal_path,
-                      const gm::PipelineParams& params)
+                      const gm::PipelineOptions& params)
 {
   const gm::WifiLog journal = gm::readJournal(journal_path, params.wifi);
   for (const auto& scan : journal.scans())
@@ -211,7 +211,7 @@ int runRawlog(const std::string& rawlog_path, const SlamArguments& options,
               ProgressReporter& progress)
 {
   const std::string& out = options.out;
-  gm::PipelineParams params = options.params();
+  gm::PipelineOptions params = options.params();
   params.journal_directory = out;
   tf2::BufferCore tf(ros::Duration(3600.0));
   gm::GridMapperPipeline pipeline(params, tf, reportToStderr(progress));
@@ -285,7 +285,7 @@ int runRawlog(const std::string& rawlog_path, const SlamArguments& options,
 int runJournal(const std::string& journal, const SlamArguments& options)
 {
   const std::string& out = options.out;
-  const gm::PipelineParams params = options.params();
+  const gm::PipelineOptions params = options.params();
   const gm::WifiLog log = gm::readJournal(journal, params.wifi);
   std::filesystem::create_directories(out);
   log.writeCsv((std::filesystem::path(out) / "wifi.csv").string(), params.map_name);

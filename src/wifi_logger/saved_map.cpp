@@ -21,7 +21,7 @@ std::string mapNameOfFolder(const std::string& directory)
 }
 
 SavedMap readSavedMap(const std::string& directory, const std::string& name,
-                      const ClusteringParams& clustering)
+                      const ClusteringOptions& clustering)
 {
   if (!fs::is_directory(directory)) throw std::runtime_error(directory + ": not a folder");
   SavedMap saved;

@@ -8,7 +8,7 @@ namespace wifi_map_merge
 {
 namespace wifi_logger
 {
-void validate(const TfWifiLogParams& params)
+void validate(const TfWifiLogOptions& params)
 {
   if (!(params.jump_distance > 0.0) || !std::isfinite(params.jump_distance))
     throw std::invalid_argument("jump_distance must be > 0 metres");
@@ -21,7 +21,7 @@ void validate(const TfWifiLogParams& params)
   if (params.clustering.min_size == 0) throw std::invalid_argument("cluster_min_size must be >= 1");
 }
 
-TfWifiLog::TfWifiLog(const TfWifiLogParams& params) : params_(params)
+TfWifiLog::TfWifiLog(const TfWifiLogOptions& params) : params_(params)
 {
   validate(params_);
 }

@@ -30,7 +30,7 @@ void require(bool ok, const std::string& message)
   if (!ok) throw std::invalid_argument(message);
 }
 
-void validateFrames(const RosParams& p)
+void validateFrames(const RosOptions& p)
 {
   for (const auto& [name, frame] :
        {std::pair{"~map_frame", p.map_frame}, std::pair{"~odom_frame", p.odom_frame},
@@ -48,9 +48,9 @@ Pose2D toPose(const geometry_msgs::Transform& transform)
 }
 }  // namespace
 
-RosParams readParams(const ros::NodeHandle& pnh)
+RosOptions readParams(const ros::NodeHandle& pnh)
 {
-  RosParams p;
+  RosOptions p;
   p.map_name = readParameter(pnh, "map_name", p.map_name);
   p.map_frame = readParameter(pnh, "map_frame", p.map_frame);
   p.odom_frame = readParameter(pnh, "odom_frame", p.odom_frame);
@@ -89,7 +89,7 @@ RosParams readParams(const ros::NodeHandle& pnh)
 }
 
 // ---------------------------------------------------------------------------------------------
-TfBufferSource::TfBufferSource(const tf2_ros::Buffer& buffer, const RosParams& params)
+TfBufferSource::TfBufferSource(const tf2_ros::Buffer& buffer, const RosOptions& params)
     : buffer_(buffer), params_(params)
 {
 }

@@ -12,9 +12,9 @@ namespace wifi_map_merge
 {
 namespace wifi_logger
 {
-MapServerParams readServerParams(const ros::NodeHandle& pnh)
+MapServerOptions readServerParams(const ros::NodeHandle& pnh)
 {
-  MapServerParams p;
+  MapServerOptions p;
   p.directory = readParameter(pnh, "directory", p.directory);
   p.map_name = readParameter(pnh, "map_name", p.map_name);
   p.frame_id = readParameter(pnh, "frame_id", p.frame_id);

@@ -114,16 +114,16 @@ class AppearanceBag : public ::testing::Test
 };
 
 /// The node's defaults, every image a keyframe (the bag has no odometry).
-app::AppearanceMapperParams nodeParams()
+app::AppearanceMapperOptions nodeParams()
 {
-  app::AppearanceMapperParams p;
+  app::AppearanceMapperOptions p;
   p.keyframes.interval = 0.0;
   return p;
 }
 
 wifi_map_merge::AppearanceMap fedDirectly(const std::vector<Input>& inputs)
 {
-  app::AppearanceGraphBuilder builder(app::AppearanceParams{});
+  app::AppearanceGraphBuilder builder(app::AppearanceOptions{});
   for (const Input& input : inputs)
     if (input.pixels.empty())
       builder.addWifiScan(input.scan);
@@ -172,7 +172,7 @@ int runTool(const std::string& bag, const fs::path& out, const std::string& extr
 TEST_F(AppearanceBag, RawImagesGiveTheGraphOfTheFramesFedDirectly)
 {
   const auto inputs = writeBag(kRaw);
-  app::AppearanceGraphBuilder builder(app::AppearanceParams{});
+  app::AppearanceGraphBuilder builder(app::AppearanceOptions{});
   const app::BagCounters counters =
       app::buildFromBag(bag_path(), nodeParams(), builder, [](const std::string&) {});
   EXPECT_EQ(counters.images, 4u);
@@ -191,9 +191,9 @@ TEST_F(AppearanceBag, KeyframesAreSelectedByTheBagsOdometryAsTheNodeDoes)
   // poses come after them in the bag: the reader interpolates at the image's stamp (taking the
   // latest pose known when the image comes would lag a frame behind).
   auto inputs = writeBag(kRaw, 0.2);
-  app::AppearanceMapperParams p = nodeParams();
+  app::AppearanceMapperOptions p = nodeParams();
   p.keyframes.angle = 0.0;
-  app::AppearanceGraphBuilder builder(app::AppearanceParams{});
+  app::AppearanceGraphBuilder builder(app::AppearanceOptions{});
   const app::BagCounters counters =
       app::buildFromBag(bag_path(), p, builder, [](const std::string&) {});
   EXPECT_EQ(counters.images, 4u);
@@ -206,20 +206,20 @@ TEST_F(AppearanceBag, KeyframesAreSelectedByTheBagsOdometryAsTheNodeDoes)
   expectSameGraph(builder.map("cam"), fedDirectly(inputs));
 
   p.odom_frame = "map";  // no such tf in the bag: keyframes by interval only (0: every image)
-  app::AppearanceGraphBuilder every(app::AppearanceParams{});
+  app::AppearanceGraphBuilder every(app::AppearanceOptions{});
   EXPECT_EQ(app::buildFromBag(bag_path(), p, every, [](const std::string&) {}).keyframes, 4u);
 }
 
 TEST_F(AppearanceBag, CompressedImagesGiveTheGraphOfTheDecodedFramesAndACorruptOneIsRejected)
 {
   const auto inputs = writeBag(kCompressed);
-  app::AppearanceMapperParams by_transport = nodeParams();
+  app::AppearanceMapperOptions by_transport = nodeParams();
   by_transport.image_transport = "compressed";  // camera/image_raw + /compressed
-  app::AppearanceMapperParams by_topic = nodeParams();
+  app::AppearanceMapperOptions by_topic = nodeParams();
   by_topic.image_topic = "camera/image_raw/compressed";  // read by each message's type
-  for (const app::AppearanceMapperParams& p : {by_transport, by_topic})
+  for (const app::AppearanceMapperOptions& p : {by_transport, by_topic})
   {
-    app::AppearanceGraphBuilder builder(app::AppearanceParams{});
+    app::AppearanceGraphBuilder builder(app::AppearanceOptions{});
     std::vector<std::string> warnings;
     const app::BagCounters counters = app::buildFromBag(
         bag_path(), p, builder, [&](const std::string& w) { warnings.push_back(w); });
@@ -245,10 +245,10 @@ TEST_F(AppearanceBag, AWrongTopicNamesTheBagAndTheTopic)
                                                           ": no image on topic 'front/image'"},
         {"camera/image_raw", "scans", ": no wifi_map_merge/WifiScan on topic 'scans'"}})
   {
-    app::AppearanceMapperParams p = nodeParams();
+    app::AppearanceMapperOptions p = nodeParams();
     p.image_topic = image_topic;
     p.wifi_topic = wifi_topic;
-    app::AppearanceGraphBuilder builder(app::AppearanceParams{});
+    app::AppearanceGraphBuilder builder(app::AppearanceOptions{});
     try
     {
       app::buildFromBag(bag_path(), p, builder, [](const std::string&) {});

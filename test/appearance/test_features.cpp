@@ -8,7 +8,7 @@ namespace app = wifi_map_merge::appearance;
 
 namespace
 {
-int shared(const cv::Mat& a, const cv::Mat& b, const app::FeatureParams& parameters = {})
+int shared(const cv::Mat& a, const cv::Mat& b, const app::ImageFeatureOptions& parameters = {})
 {
   const app::FeatureExtractor extractor(parameters);
   return app::SimilarityMeasure(parameters)
@@ -43,7 +43,7 @@ TEST(Features, DifferentPlacesShareFewFeatures)
 
 TEST(Features, HomographyModelAgreesOnAPlanarScene)
 {
-  app::FeatureParams homography;
+  app::ImageFeatureOptions homography;
   homography.model = app::GeometricModel::kHomography;
   const app::SyntheticWorld world(11), other(12);
   EXPECT_GE(shared(world.view(300, 1), world.view(330, 2), homography), 100);
@@ -52,7 +52,7 @@ TEST(Features, HomographyModelAgreesOnAPlanarScene)
 
 TEST(Features, GeometricCheckRemovesRatioTestMatches)
 {
-  const app::FeatureParams parameters;
+  const app::ImageFeatureOptions parameters;
   const app::FeatureExtractor extractor(parameters);
   const app::SimilarityMeasure similarity(parameters);
   const app::SyntheticWorld first(11), second(12);
@@ -70,7 +70,7 @@ TEST(Features, ImageWithoutTextureHasNoSharedFeatures)
 
 TEST(Features, ParametersOutOfRangeNameTheParameter)
 {
-  app::FeatureParams parameters;
+  app::ImageFeatureOptions parameters;
   parameters.ratio = 1.5;
   try
   {

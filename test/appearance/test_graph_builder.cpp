@@ -31,9 +31,9 @@ EdgeSet edgesOf(const wifi_map_merge::AppearanceMap& map)
   return edges;
 }
 
-app::AppearanceParams smallParameters()
+app::AppearanceOptions smallParameters()
 {
-  app::AppearanceParams parameters;
+  app::AppearanceOptions parameters;
   parameters.vocabulary.training_images = 8;
   parameters.image_format = "png";
   return parameters;
@@ -88,9 +88,9 @@ TEST(AppearanceGraphBuilder, CandidateSelectionFindsTheStrongEdgesOfBruteForce)
   for (cv::Mat& frame : second.sequence(10, 50.0, 0.0, 100)) frames.push_back(frame);
   for (cv::Mat& frame : first.sequence(12, 50.0, 25.0, 200)) frames.push_back(frame);
 
-  app::AppearanceParams brute = smallParameters();
+  app::AppearanceOptions brute = smallParameters();
   brute.selection = app::CandidateSelection::kBruteForce;
-  app::AppearanceParams vocabulary = smallParameters();
+  app::AppearanceOptions vocabulary = smallParameters();
   vocabulary.candidates = 8;
   vocabulary.recent_candidates = 0;  // the index alone must find the loop closures
   app::AppearanceGraphBuilder reference(brute), fast(vocabulary);
@@ -215,7 +215,7 @@ TEST(AppearanceGraphBuilder, BadInputIsRejectedAndChangesNothing)
 
 TEST(AppearanceGraphBuilder, InvalidParametersNameTheParameter)
 {
-  app::AppearanceParams parameters;
+  app::AppearanceOptions parameters;
   parameters.similarity_threshold = 0;
   try
   {

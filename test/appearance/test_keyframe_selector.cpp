@@ -49,7 +49,7 @@ TEST(KeyframeSelector, ParametersOutOfRangeNameTheParameter)
 {
   try
   {
-    app::validate(app::KeyframeParams{0.5, 0.3, -1.0}, "~keyframe_");
+    app::validate(app::KeyframeOptions{0.5, 0.3, -1.0}, "~keyframe_");
     FAIL() << "negative interval accepted";
   }
   catch (const std::invalid_argument& error)

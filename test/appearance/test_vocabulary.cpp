@@ -54,7 +54,7 @@ TEST(VocabularyTree, SeparatedClustersGetTheirOwnWordsAndUnitVectors)
     }
     images.push_back(descriptors);
   }
-  app::VocabularyParams parameters;
+  app::VocabularyOptions parameters;
   parameters.branching = 4;
   parameters.depth = 1;
   parameters.training_images = 4;
@@ -80,7 +80,7 @@ TEST(VocabularyTree, SeparatedClustersGetTheirOwnWordsAndUnitVectors)
 
 TEST(VocabularyTree, ParametersOutOfRangeNameTheParameter)
 {
-  app::VocabularyParams parameters;
+  app::VocabularyOptions parameters;
   parameters.max_training_images = parameters.training_images - 1;
   try
   {

@@ -47,7 +47,7 @@ TEST(Clustering, PartitionsThePointsWithCentroidsAtTheMembersMean)
 TEST(Clustering, SplitsOnlyWhatIsWiderThanDmaxAndKeepsHalvesOfAtLeastSmin)
 {
   auto points = blob({0, 0}, 5.0, 300, 2);
-  const ClusteringParams params{1.0, 3, 0};
+  const ClusteringOptions params{1.0, 3, 0};
   const auto clusters = binarySplitClustering(points, params);
   EXPECT_GT(clusters.size(), 20u);  // a 10 m disc in ~1 m pieces
   for (const auto& c : clusters)

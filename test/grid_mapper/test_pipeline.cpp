@@ -27,14 +27,14 @@ struct Fixture : public ::testing::Test
 
   void TearDown() override { fs::remove_all(dir); }
 
-  PipelineParams params(double throttle = 0.0)
+  PipelineOptions params(double throttle = 0.0)
   {
-    PipelineParams p;
+    PipelineOptions p;
     p.slam_config = std::string(WMM_SOURCE_DIR) + "/config/grid_mapper.ini";
     p.log_throttle_period = throttle;
     return p;
   }
-  std::unique_ptr<GridMapperPipeline> make(const PipelineParams& p)
+  std::unique_ptr<GridMapperPipeline> make(const PipelineOptions& p)
   {
     return std::make_unique<GridMapperPipeline>(
         p, tf, [this](Severity, const std::string& line) { lines.push_back(line); });
@@ -214,7 +214,7 @@ TEST_F(Fixture, ThrottlesRepeatsOfOneKindAndCountsThem)
 
 TEST_F(Fixture, JournalsEveryScanAndSavesTheContractFiles)
 {
-  PipelineParams p = params();
+  PipelineOptions p = params();
   p.journal_directory = (dir / "journal").string();
   {
     auto pipeline = make(p);
@@ -245,7 +245,7 @@ TEST_F(Fixture, JournalsEveryScanAndSavesTheContractFiles)
 
 TEST_F(Fixture, ValidationNamesTheParameterToFix)
 {
-  auto message = [this](PipelineParams p)
+  auto message = [this](PipelineOptions p)
   {
     try
     {
@@ -257,7 +257,7 @@ TEST_F(Fixture, ValidationNamesTheParameterToFix)
     }
     return std::string();
   };
-  PipelineParams p = params();
+  PipelineOptions p = params();
   p.map_name = "Lab A";
   EXPECT_NE(message(p).find("~map_name"), std::string::npos);
   p = params();

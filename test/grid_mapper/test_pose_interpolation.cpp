@@ -79,7 +79,7 @@ TEST(PoseInterpolation, ScanAfterTheLastPoseWaitsThenIsPlaced)
 
 TEST(PoseInterpolation, ScansThatCannotBePlacedAreLeftOutWithAReason)
 {
-  WifiLogParams params;
+  WifiLogOptions params;
   params.max_interpolation_gap = 1.5;
   WifiLog log(params);
   log.setKeyframePose(0, {0, 0, 0});
@@ -106,7 +106,7 @@ TEST(PoseInterpolation, RefusesOutOfOrderInput)
   EXPECT_THROW(log.addTrajectoryPose(20.0, 3, {0, 0, 0}), std::invalid_argument);
   log.addScan(scanAt(10.5));
   EXPECT_THROW(log.addScan(scanAt(10.5)), std::invalid_argument);
-  EXPECT_THROW(WifiLog(WifiLogParams{0.0, 0.25, {}}), std::invalid_argument);
+  EXPECT_THROW(WifiLog(WifiLogOptions{0.0, 0.25, {}}), std::invalid_argument);
 }
 
 TEST(PoseInterpolation, ClustersAndWritesTheContractCsv)

@@ -31,9 +31,9 @@ World openWorld(bool with_wall)
   return world;
 }
 
-RadioParams quietParams()
+RadioOptions quietParams()
 {
-  RadioParams params;
+  RadioOptions params;
   params.access_points = 1;
   params.shadow_sigma_db = 0.0;
   return params;
@@ -78,7 +78,7 @@ TEST(SimRadio, EachWallCrossedCostsItsLoss)
 
 TEST(SimRadio, ShadowingIsCorrelatedWithTheConfiguredSpread)
 {
-  RadioParams params;
+  RadioOptions params;
   params.access_points = 20;
   const RadioModel radio(makeWorld("hall"), params, 2);
   Rng rng(9);
@@ -102,7 +102,7 @@ TEST(SimRadio, ShadowingIsCorrelatedWithTheConfiguredSpread)
 
 TEST(SimRadio, ScansLookLikeRealOnes)
 {
-  RadioParams params;
+  RadioOptions params;
   params.access_points = 60;
   const RadioModel radio(makeWorld("office"), params, 4);
   Rng rng(1);
@@ -132,7 +132,7 @@ TEST(SimRadio, ScansLookLikeRealOnes)
 
 TEST(SimRadio, MissedDetectionsAndCardOffsets)
 {
-  RadioParams params;
+  RadioOptions params;
   params.access_points = 40;
   params.detection_threshold_dbm = -200.0;  // everything is loud enough
   params.missed_probability = 0.0;

@@ -36,14 +36,14 @@ int siftMatches(const cv::Mat& a, const cv::Mat& b)
 cv::Mat view(const World& world, double x, double y, double heading, std::uint64_t seed)
 {
   Rng rng(seed);
-  return renderView(world, Pose2{{x, y}, heading}, CameraParams{}, rng);
+  return renderView(world, Pose2{{x, y}, heading}, CameraOptions{}, rng);
 }
 }  // namespace
 
 TEST(SimLaser, RangesMatchTheFloorPlan)
 {
   const World office = makeWorld("office");
-  LaserParams params;
+  LaserOptions params;
   params.range_sigma = 0.0;
   Rng rng(1);
   // In the corridor (y in [4, 6]) looking along +x from x = 10.5: the side walls are 1 m away.
@@ -82,7 +82,7 @@ TEST(SimLaser, RangesMatchTheFloorPlan)
 TEST(SimLaser, NoiseAndMaximumRange)
 {
   const World hall = makeWorld("hall");
-  LaserParams params;
+  LaserOptions params;
   params.range_max = 5.0;
   Rng rng(2);
   const std::vector<float> ranges = simulateLaser(hall, Pose2{{10.0, 10.0}, 0.0}, params, rng);
@@ -90,7 +90,7 @@ TEST(SimLaser, NoiseAndMaximumRange)
   for (const float r : ranges) infinite += std::isinf(r) ? 1 : 0;
   EXPECT_GT(infinite, 300) << "most of an open hall is beyond 5 m";
   params.range_max = 40.0;
-  LaserParams exact = params;
+  LaserOptions exact = params;
   exact.range_sigma = 0.0;
   Rng a(3), b(3);
   const auto noisy = simulateLaser(hall, Pose2{{10.0, 10.0}, 0.3}, params, a);
@@ -107,7 +107,7 @@ TEST(SimOdometry, DriftsSlowlyFromTheTruth)
   const World office = makeWorld("office");
   const Path path(office.camera_route);
   Rng rng(4);
-  WheelOdometry odometry(path.at(0.0), OdometryParams{}, rng);
+  WheelOdometry odometry(path.at(0.0), OdometryOptions{}, rng);
   double worst_step = 0.0;
   Pose2 previous_estimate = odometry.estimate();
   Pose2 previous_truth = path.at(0.0);

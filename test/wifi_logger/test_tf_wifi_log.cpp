@@ -182,7 +182,7 @@ TEST(TfWifiLog, RefusesStampsThatDoNotIncreaseAndBadParameters)
   wifi_logger::TfWifiLog log;
   log.addScan(scanAt(2.0));
   EXPECT_THROW(log.addScan(scanAt(2.0)), std::invalid_argument);
-  wifi_logger::TfWifiLogParams params;
+  wifi_logger::TfWifiLogOptions params;
   params.jump_distance = 0.0;
   try
   {

@@ -23,7 +23,7 @@ enum class GeometricModel
 GeometricModel parseGeometricModel(const std::string& text, const std::string& parameter);
 std::string toString(GeometricModel model);
 
-struct FeatureParams
+struct ImageFeatureOptions
 {
   int max_features = 500;            ///< SIFT keeps the strongest ones (cv::SIFT nfeatures)
   double contrast_threshold = 0.04;  ///< cv::SIFT contrastThreshold
@@ -34,7 +34,7 @@ struct FeatureParams
 };
 
 /// Throws std::invalid_argument naming the field (prefixed with `prefix`) that is out of range.
-void validate(const FeatureParams& parameters, const std::string& prefix);
+void validate(const ImageFeatureOptions& parameters, const std::string& prefix);
 
 /// What is kept of one image: keypoint positions and SIFT descriptors (CV_8U, one row each;
 /// bytes instead of floats keep 2,500 images in 160 MB instead of 640 MB).
@@ -48,7 +48,7 @@ struct ImageFeatures
 class FeatureExtractor
 {
  public:
-  explicit FeatureExtractor(const FeatureParams& parameters);
+  explicit FeatureExtractor(const ImageFeatureOptions& parameters);
   /// `image` is CV_8UC1 (grey), CV_8UC3 (BGR) or CV_8UC4 (BGRA), non-empty; checked by the caller.
   ImageFeatures extract(const cv::Mat& image) const;
 
@@ -61,13 +61,13 @@ class FeatureExtractor
 class SimilarityMeasure
 {
  public:
-  explicit SimilarityMeasure(const FeatureParams& parameters);
+  explicit SimilarityMeasure(const ImageFeatureOptions& parameters);
   int sharedFeatures(const ImageFeatures& a, const ImageFeatures& b) const;
   /// The ratio-test matches only, before the geometric check (for diagnostics and tests).
   std::vector<cv::DMatch> ratioMatches(const ImageFeatures& a, const ImageFeatures& b) const;
 
  private:
-  FeatureParams parameters_;
+  ImageFeatureOptions parameters_;
 };
 
 }  // namespace appearance

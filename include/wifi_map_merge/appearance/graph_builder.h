@@ -50,10 +50,10 @@ enum class CandidateSelection
 
 CandidateSelection parseCandidateSelection(const std::string& text, const std::string& parameter);
 
-struct AppearanceParams
+struct AppearanceOptions
 {
-  FeatureParams features;
-  VocabularyParams vocabulary;
+  ImageFeatureOptions features;
+  VocabularyOptions vocabulary;
   CandidateSelection selection = CandidateSelection::kVocabulary;
   int similarity_threshold = 20;     ///< shared features for an edge (> 0)
   int candidates = 8;                ///< top-K of the inverted index verified per image
@@ -64,7 +64,7 @@ struct AppearanceParams
 };
 
 /// Throws std::invalid_argument naming the parameter (prefixed with `prefix`) to fix.
-void validate(const AppearanceParams& parameters, const std::string& prefix = "");
+void validate(const AppearanceOptions& parameters, const std::string& prefix = "");
 
 /// One settled vertex and its edges to earlier vertices (source: earlier, target: this one).
 struct NewVertex
@@ -91,7 +91,7 @@ class AppearanceGraphBuilder
   /// addImage/addWifiScan/finish on the caller's thread.
   using VertexCallback = std::function<void(const NewVertex&)>;
 
-  explicit AppearanceGraphBuilder(const AppearanceParams& parameters);
+  explicit AppearanceGraphBuilder(const AppearanceOptions& parameters);
   ~AppearanceGraphBuilder();
   AppearanceGraphBuilder(const AppearanceGraphBuilder&) = delete;
   AppearanceGraphBuilder& operator=(const AppearanceGraphBuilder&) = delete;
@@ -114,7 +114,7 @@ class AppearanceGraphBuilder
   /// Edges of an accepted image to earlier images, settled or not.
   const std::vector<AppearanceEdge>& edgesOf(VertexId id) const;
   BuilderStatistics statistics() const;
-  const AppearanceParams& parameters() const { return parameters_; }
+  const AppearanceOptions& parameters() const { return parameters_; }
 
  private:
   struct Record;
@@ -126,7 +126,7 @@ class AppearanceGraphBuilder
   void trainVocabulary();
   void settle(const std::vector<WifiAssignment>& assignments);
 
-  AppearanceParams parameters_;
+  AppearanceOptions parameters_;
   FeatureExtractor extractor_;
   SimilarityMeasure similarity_;
   VocabularyTree vocabulary_;

@@ -15,7 +15,7 @@ namespace appearance
 {
 using ::wifi_map_merge::Pose2D;  // the package's one planar pose (core/pose2.h)
 
-struct KeyframeParams
+struct KeyframeOptions
 {
   double distance = 0.5;  ///< metres moved since the last keyframe (<= 0: not used)
   double angle = 0.35;    ///< radians turned since the last keyframe (<= 0: not used)
@@ -23,18 +23,18 @@ struct KeyframeParams
 };
 
 /// Throws std::invalid_argument naming the parameter (prefixed with `prefix`) to fix.
-void validate(const KeyframeParams& parameters, const std::string& prefix);
+void validate(const KeyframeOptions& parameters, const std::string& prefix);
 
 class KeyframeSelector
 {
  public:
-  explicit KeyframeSelector(const KeyframeParams& parameters);
+  explicit KeyframeSelector(const KeyframeOptions& parameters);
   /// True when the image at `stamp` (seen at `pose`, if known) is a keyframe; the selector
   /// then remembers it as the last keyframe. An image older than the last keyframe is refused.
   bool offer(double stamp, const std::optional<Pose2D>& pose);
 
  private:
-  KeyframeParams parameters_;
+  KeyframeOptions parameters_;
   bool has_last_ = false;
   double last_stamp_ = 0.0;
   std::optional<Pose2D> last_pose_;

@@ -23,7 +23,7 @@ namespace wifi_map_merge
 {
 namespace appearance
 {
-struct VocabularyParams
+struct VocabularyOptions
 {
   int branching = 8;          ///< children per node
   int depth = 4;              ///< levels: up to branching^depth words
@@ -34,7 +34,7 @@ struct VocabularyParams
   int max_training_images = 480;
 };
 
-void validate(const VocabularyParams& parameters, const std::string& prefix);
+void validate(const VocabularyOptions& parameters, const std::string& prefix);
 
 using WordId = std::uint32_t;
 
@@ -47,7 +47,8 @@ class VocabularyTree
   /// `descriptors_per_image`: CV_8U or CV_32F rows of each training image. Deterministic: the
   /// k-means seeds come from a fixed random state. Throws std::invalid_argument when there are
   /// fewer descriptors than `branching`.
-  void train(const std::vector<cv::Mat>& descriptors_per_image, const VocabularyParams& parameters);
+  void train(const std::vector<cv::Mat>& descriptors_per_image,
+             const VocabularyOptions& parameters);
   bool trained() const { return !nodes_.empty(); }
   std::size_t wordCount() const { return words_; }
 
@@ -63,7 +64,7 @@ class VocabularyTree
     std::vector<int> children;  ///< >= 0: node index; < 0: leaf word -(child + 1)
   };
   int build(const cv::Mat& samples, const std::vector<int>& rows, int level,
-            const VocabularyParams& parameters);
+            const VocabularyOptions& parameters);
   WordId quantizeRow(const float* row, int length) const;
 
   std::vector<Node> nodes_;

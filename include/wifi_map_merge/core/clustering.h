@@ -9,7 +9,7 @@
 
 namespace wifi_map_merge
 {
-struct ClusteringParams
+struct ClusteringOptions
 {
   double max_diameter = 1.0;  ///< d_max, metres
   std::size_t min_size = 3;   ///< s_min, scans
@@ -24,7 +24,7 @@ struct PositionCluster
 
 /// Throws std::invalid_argument when params are out of range (max_diameter <= 0, min_size 0).
 std::vector<PositionCluster> binarySplitClustering(const std::vector<Eigen::Vector2d>& points,
-                                                   const ClusteringParams& params = {});
+                                                   const ClusteringOptions& params = {});
 
 /// Diameter (largest pairwise distance) of the given members.
 double clusterDiameter(const std::vector<Eigen::Vector2d>& points,

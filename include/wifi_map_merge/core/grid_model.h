@@ -93,7 +93,7 @@ struct OverlapOptions
 
 struct EngineOptions
 {
-  ClusteringParams clustering;
+  ClusteringOptions clustering;
   FeatureOptions features;  ///< rssi_offset_db is set per map pair by the card estimate
   ForestOptions forest;
   OverlapOptions overlap;

@@ -22,9 +22,9 @@ namespace wifi_map_merge
 {
 namespace grid_mapper
 {
-struct RosParams
+struct RosOptions
 {
-  PipelineParams pipeline;
+  PipelineOptions pipeline;
   std::string output_directory;  ///< where save_map saves by default, and the journal
   bool journal = true;
   bool save_on_shutdown = true;
@@ -36,7 +36,7 @@ struct RosParams
 
 /// Reads every parameter from the private node handle; throws std::invalid_argument naming
 /// the parameter to fix.
-RosParams readParams(const ros::NodeHandle& private_nh);
+RosOptions readParams(const ros::NodeHandle& private_nh);
 
 class GridMapperRos
 {
@@ -58,7 +58,7 @@ class GridMapperRos
   void processQueued();
   void publishMapToOdom();
 
-  RosParams params_;
+  RosOptions params_;
   std::mutex mutex_;  ///< nodelet callbacks may run on several threads
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;

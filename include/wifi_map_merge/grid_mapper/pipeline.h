@@ -26,21 +26,21 @@ namespace wifi_map_merge
 {
 namespace grid_mapper
 {
-struct PipelineParams
+struct PipelineOptions
 {
   std::string map_name = "a";     ///< grid_<map_name>, [a-z0-9_]+
   std::string map_frame = "map";  ///< REP-105 frames
   std::string odom_frame = "odom";
   std::string base_frame = "base_link";
   std::string slam_config;  ///< MRPT .ini (config/grid_mapper.ini)
-  WifiLogParams wifi;
+  WifiLogOptions wifi;
   double tf_timeout = 1.0;           ///< s of message time a scan may wait for its tf
   double log_throttle_period = 5.0;  ///< s between two log lines of the same kind
   std::string journal_directory;     ///< empty: no journal
 };
 
 /// Throws std::invalid_argument naming the parameter (as the node calls it) to fix.
-void validate(const PipelineParams& params);
+void validate(const PipelineOptions& params);
 
 enum class Severity
 {
@@ -88,7 +88,7 @@ class Journal
 };
 
 /// Reads a journal back into a WiFi log (poses as journaled). Throws InputError.
-WifiLog readJournal(const std::string& directory, const WifiLogParams& params);
+WifiLog readJournal(const std::string& directory, const WifiLogOptions& params);
 
 struct PipelineCounters
 {
@@ -104,7 +104,7 @@ class GridMapperPipeline
 {
  public:
   /// Throws std::invalid_argument / std::runtime_error for bad parameters or configuration.
-  GridMapperPipeline(const PipelineParams& params, const tf2::BufferCore& tf, Reporter reporter);
+  GridMapperPipeline(const PipelineOptions& params, const tf2::BufferCore& tf, Reporter reporter);
 
   /// Checks and queues a scan until its odometry is in the tf buffer.
   void addLaserScan(const sensor_msgs::LaserScan& scan);
@@ -124,7 +124,7 @@ class GridMapperPipeline
   /// map.pgm, map.yaml, wifi.csv (scans after the last pose decided) and trajectory.csv.
   void save(const std::string& directory);
 
-  const PipelineParams& params() const { return params_; }
+  const PipelineOptions& params() const { return params_; }
   const PipelineCounters& counters() const { return counters_; }
   const WifiLog& wifiLog() const { return wifi_log_; }
   std::size_t queuedScans() const { return queue_.size(); }
@@ -139,7 +139,7 @@ class GridMapperPipeline
   bool tfReady(const QueuedScan& queued, std::string* error) const;
   SlamStep process(const QueuedScan& queued);
 
-  PipelineParams params_;
+  PipelineOptions params_;
   const tf2::BufferCore& tf_;
   ThrottledReporter log_;
   GridMapper mapper_;

@@ -18,7 +18,7 @@ namespace wifi_map_merge
 {
 namespace grid_mapper
 {
-struct WifiLogParams
+struct WifiLogOptions
 {
   /// Two SLAM poses further apart than this (seconds) do not bracket a scan: the robot's
   /// motion between them is unknown, so the scan is not placed.
@@ -26,11 +26,11 @@ struct WifiLogParams
   /// At the ends of the trajectory, a scan this close (seconds) to the first or last SLAM pose
   /// takes that pose; a scan after the last pose waits for the next one until finalize.
   double max_extrapolation = 0.25;
-  ClusteringParams clustering;
+  ClusteringOptions clustering;
 };
 
 /// Throws std::invalid_argument naming the parameter when one is out of range.
-void validate(const WifiLogParams& params);
+void validate(const WifiLogOptions& params);
 
 /// One SLAM pose of the trajectory as the log keeps it.
 struct TrajectoryNode
@@ -69,16 +69,16 @@ struct WifiSnapshot
 /// the one way every WiFi log of the package (grid_mapper's, wifi_logger's) builds its map.
 WifiSnapshot placeScans(const std::vector<WifiScanRecord>& scans, const std::string& name,
                         const std::function<ScanPlacement(std::size_t)>& place,
-                        const ClusteringParams& clustering);
+                        const ClusteringOptions& clustering);
 
 /// Clusters the positions of snapshot.map.scans (binarySplitClustering) into
 /// snapshot.clusters and snapshot.cluster_of.
-void clusterPositions(WifiSnapshot& snapshot, const ClusteringParams& clustering);
+void clusterPositions(WifiSnapshot& snapshot, const ClusteringOptions& clustering);
 
 class WifiLog
 {
  public:
-  explicit WifiLog(const WifiLogParams& params = {});
+  explicit WifiLog(const WifiLogOptions& params = {});
 
   /// A keyframe of the SLAM map: a new one (index == keyframeCount()) or a corrected one.
   void setKeyframePose(std::size_t keyframe, const Pose2D& pose);
@@ -98,7 +98,7 @@ class WifiLog
   std::vector<Pose2D> trajectory() const;  ///< current map-frame poses of every node
   const std::vector<TrajectoryNode>& nodes() const { return nodes_; }
   const std::vector<WifiScanRecord>& scans() const { return scans_; }
-  const WifiLogParams& params() const { return params_; }
+  const WifiLogOptions& params() const { return params_; }
 
   using Snapshot = WifiSnapshot;
   /// Places every scan with the current keyframe poses and clusters the placed positions.
@@ -110,7 +110,7 @@ class WifiLog
  private:
   Pose2D nodePose(const TrajectoryNode& node) const;
 
-  WifiLogParams params_;
+  WifiLogOptions params_;
   std::vector<Pose2D> keyframes_;
   std::vector<TrajectoryNode> nodes_;
   std::vector<WifiScanRecord> scans_;

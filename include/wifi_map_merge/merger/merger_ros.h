@@ -51,7 +51,7 @@ struct GridRobot
 };
 
 /// Every parameter of the merger, read and checked in one place (docs/merger.md).
-struct MergerParams
+struct MergerOptions
 {
   std::vector<GridRobot> grid_robots;
   std::string merged_frame = "merged_map";
@@ -90,7 +90,7 @@ struct MergerParams
   LiveMergerOptions live;
 
   /// Throws std::invalid_argument naming the parameter to fix.
-  static MergerParams load(const ros::NodeHandle& pnh);
+  static MergerOptions load(const ros::NodeHandle& pnh);
 };
 
 /// Conversions (free functions, tested alone). Bad entries are dropped and described in
@@ -182,7 +182,7 @@ class MergerRos
 
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_;
-  MergerParams params_;
+  MergerOptions params_;
   std::unique_ptr<MergerDiagnostics> diagnostics_;  ///< /diagnostics; outlives the engine
 
   std::unique_ptr<lcm_link::LcmTransport> own_transport_;

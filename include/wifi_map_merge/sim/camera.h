@@ -14,7 +14,7 @@ namespace sim
 {
 class Rng;
 
-struct CameraParams
+struct CameraOptions
 {
   int width = 320;
   int height = 240;
@@ -29,7 +29,7 @@ struct CameraParams
 };
 
 /// The image seen from `camera` (its pose in the world; it looks along the heading). CV_8UC1.
-cv::Mat renderView(const World& world, const Pose2& camera, const CameraParams& params, Rng& rng);
+cv::Mat renderView(const World& world, const Pose2& camera, const CameraOptions& params, Rng& rng);
 
 /// Gray level of a wall texture at `along` metres from the wall's first end and `up` metres
 /// above the floor.

@@ -17,7 +17,7 @@ namespace sim
 {
 class Rng;
 
-struct RadioParams
+struct RadioOptions
 {
   int access_points = 75;
   double p0_min_dbm = -45.0;  ///< received power at 1 m, drawn per access point
@@ -64,10 +64,10 @@ class RadioModel
 {
  public:
   /// Places params.access_points access points in the world's rooms and open areas.
-  RadioModel(const World& world, const RadioParams& params, std::uint64_t seed);
+  RadioModel(const World& world, const RadioOptions& params, std::uint64_t seed);
 
   const std::vector<AccessPoint>& accessPoints() const { return access_points_; }
-  const RadioParams& params() const { return params_; }
+  const RadioOptions& params() const { return params_; }
   const World& world() const { return world_; }
 
   /// Received power without noise, card offset, threshold or misses.
@@ -83,7 +83,7 @@ class RadioModel
 
  private:
   World world_;
-  RadioParams params_;
+  RadioOptions params_;
   std::vector<AccessPoint> access_points_;
   std::vector<double> wall_loss_db_;  ///< per wall of world_
 };

@@ -14,7 +14,7 @@ namespace sim
 {
 class Rng;
 
-struct LaserParams
+struct LaserOptions
 {
   double angle_min = -0.75 * M_PI;  ///< a 270-degree field, as common indoor scanners have
   double angle_max = 0.75 * M_PI;
@@ -27,10 +27,10 @@ struct LaserParams
 
 /// Ranges of one sweep from `laser` (the scanner's pose in the world); +inf where no wall lies
 /// within range_max (REP 117).
-std::vector<float> simulateLaser(const World& world, const Pose2& laser, const LaserParams& params,
+std::vector<float> simulateLaser(const World& world, const Pose2& laser, const LaserOptions& params,
                                  Rng& rng);
 
-struct OdometryParams
+struct OdometryOptions
 {
   double translation_noise = 0.02;    ///< relative sigma of each translation increment
   double rotation_noise = 0.02;       ///< relative sigma of each rotation increment
@@ -44,13 +44,13 @@ struct OdometryParams
 class WheelOdometry
 {
  public:
-  WheelOdometry(const Pose2& start, const OdometryParams& params, Rng& rng);
+  WheelOdometry(const Pose2& start, const OdometryOptions& params, Rng& rng);
   /// Moves the estimate by the motion from the previous true pose to `truth`; returns it.
   const Pose2& update(const Pose2& truth, Rng& rng);
   const Pose2& estimate() const { return estimate_; }
 
  private:
-  OdometryParams params_;
+  OdometryOptions params_;
   Pose2 previous_truth_;
   Pose2 estimate_;  ///< in the odom frame, which starts at the robot's start pose
   double scale_ = 1.0;

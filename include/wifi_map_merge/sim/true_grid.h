@@ -20,7 +20,7 @@ struct TrueGridOptions
 {
   double resolution = 0.05;  ///< metres per cell
   double spacing = 0.25;     ///< metres of driving between two noise-free sweeps
-  LaserParams laser;
+  LaserOptions laser;
 };
 
 /// A map_server trinary image (0 occupied, 254 free, else unknown; row 0 the top) as the

@@ -30,7 +30,7 @@ std::string mapNameOfFolder(const std::string& directory);
 /// readGridWifiCsv. Throws std::runtime_error (InputError for wifi.csv) naming the file and
 /// the key or line that is wrong.
 SavedMap readSavedMap(const std::string& directory, const std::string& name,
-                      const ClusteringParams& clustering);
+                      const ClusteringOptions& clustering);
 
 }  // namespace wifi_logger
 }  // namespace wifi_map_merge

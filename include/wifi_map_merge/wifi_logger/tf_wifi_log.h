@@ -62,23 +62,23 @@ class TransformSource
   virtual std::optional<std::pair<double, Pose2D>> latestOdomToBase() const = 0;
 };
 
-struct TfWifiLogParams
+struct TfWifiLogOptions
 {
   double jump_distance = 0.1;  ///< metres: a larger change of map -> odom is a map correction
   double jump_angle = 0.05;    ///< radians: likewise for the heading
   /// At save, a scan this close (seconds) after the newest odom -> base takes it, as grid_mapper
   /// takes its last SLAM pose; later ones are left out.
   double max_extrapolation = 0.25;
-  ClusteringParams clustering;
+  ClusteringOptions clustering;
 };
 
 /// Throws std::invalid_argument naming the parameter (without the node's "~").
-void validate(const TfWifiLogParams& params);
+void validate(const TfWifiLogOptions& params);
 
 class TfWifiLog
 {
  public:
-  explicit TfWifiLog(const TfWifiLogParams& params = {});
+  explicit TfWifiLog(const TfWifiLogOptions& params = {});
 
   /// A scan that passed checkWifiScan; stamps must increase (throws std::invalid_argument).
   void addScan(const WifiScanRecord& scan);
@@ -107,7 +107,7 @@ class TfWifiLog
   std::optional<Pose2D> odomPose(std::size_t i, const TransformSource& source,
                                  bool final_pose) const;
 
-  TfWifiLogParams params_;
+  TfWifiLogOptions params_;
   std::vector<WifiScanRecord> scans_;
   std::vector<Transforms> transforms_;
 };

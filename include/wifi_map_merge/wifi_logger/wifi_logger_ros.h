@@ -22,13 +22,13 @@ namespace wifi_map_merge
 {
 namespace wifi_logger
 {
-struct RosParams
+struct RosOptions
 {
   std::string map_name = "a";  ///< grid_<map_name>, [a-z0-9_]+
   std::string map_frame = "map";
   std::string odom_frame = "odom";
   std::string base_frame = "base_link";
-  TfWifiLogParams log;
+  TfWifiLogOptions log;
   double tf_cache_time = 3600.0;       ///< s of tf history kept to re-read the scans' poses
   double wifi_map_publish_rate = 1.0;  ///< Hz
   double log_throttle_period = 5.0;    ///< s between two log lines of the same kind
@@ -38,13 +38,13 @@ struct RosParams
 
 /// Reads and validates every ~parameter (ros_parameter.h); throws std::invalid_argument naming
 /// the parameter to fix.
-RosParams readParams(const ros::NodeHandle& private_nh);
+RosOptions readParams(const ros::NodeHandle& private_nh);
 
 /// The running SLAM's transforms from a tf2 buffer.
 class TfBufferSource : public TransformSource
 {
  public:
-  TfBufferSource(const tf2_ros::Buffer& buffer, const RosParams& params);
+  TfBufferSource(const tf2_ros::Buffer& buffer, const RosOptions& params);
   Lookup odomToBase(double stamp) const override;
   Lookup mapToOdom(double stamp) const override;
   std::optional<std::pair<double, Pose2D>> latestMapToOdom() const override;
@@ -55,7 +55,7 @@ class TfBufferSource : public TransformSource
                                                   const std::string& source) const;
   Lookup lookup(const std::string& target, const std::string& source, double stamp) const;
   const tf2_ros::Buffer& buffer_;
-  const RosParams& params_;
+  const RosOptions& params_;
 };
 
 class WifiLoggerRos
@@ -72,7 +72,7 @@ class WifiLoggerRos
   void onPublishTimer(const ros::TimerEvent&);
   bool onSaveMap(SaveMap::Request& request, SaveMap::Response& response);
 
-  RosParams params_;
+  RosOptions params_;
   std::mutex mutex_;  ///< nodelet callbacks may run on several threads
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;

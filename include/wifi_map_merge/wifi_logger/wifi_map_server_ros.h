@@ -13,16 +13,16 @@ namespace wifi_map_merge
 {
 namespace wifi_logger
 {
-struct MapServerParams
+struct MapServerOptions
 {
   std::string directory;  ///< the grid_<name>/ folder; required
   std::string map_name;   ///< empty: the folder's name without "grid_"
   std::string frame_id = "map";
-  ClusteringParams clustering;
+  ClusteringOptions clustering;
 };
 
 /// Reads and validates every ~parameter; throws std::invalid_argument naming the parameter.
-MapServerParams readServerParams(const ros::NodeHandle& private_nh);
+MapServerOptions readServerParams(const ros::NodeHandle& private_nh);
 
 class WifiMapServerRos
 {
@@ -32,7 +32,7 @@ class WifiMapServerRos
   WifiMapServerRos(ros::NodeHandle nh, ros::NodeHandle private_nh);
 
  private:
-  MapServerParams params_;
+  MapServerOptions params_;
   ros::Publisher map_pub_, wifi_map_pub_;
 };
 

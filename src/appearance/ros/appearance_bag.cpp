@@ -37,7 +37,7 @@ class BagReader
 {
  public:
   /// `duration`: the bag's, so that the whole /tf fits in the buffer.
-  BagReader(const std::string& bag_path, const AppearanceMapperParams& parameters,
+  BagReader(const std::string& bag_path, const AppearanceMapperOptions& parameters,
             AppearanceGraphBuilder& builder, const std::function<void(const std::string&)>& warn,
             const ros::Duration& duration)
       : bag_path_(bag_path),
@@ -63,7 +63,7 @@ class BagReader
   void reject(const std::string& topic, double stamp, const std::string& reason);
 
   const std::string& bag_path_;
-  const AppearanceMapperParams& parameters_;
+  const AppearanceMapperOptions& parameters_;
   AppearanceGraphBuilder& builder_;
   const std::function<void(const std::string&)>& warn_;
   KeyframeSelector selector_;
@@ -178,7 +178,7 @@ void BagReader::reject(const std::string& topic, double stamp, const std::string
 }
 }  // namespace
 
-BagCounters buildFromBag(const std::string& bag_path, const AppearanceMapperParams& parameters,
+BagCounters buildFromBag(const std::string& bag_path, const AppearanceMapperOptions& parameters,
                          AppearanceGraphBuilder& builder,
                          const std::function<void(const std::string&)>& warn)
 {

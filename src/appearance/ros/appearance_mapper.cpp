@@ -15,7 +15,7 @@ namespace wifi_map_merge
 namespace appearance
 {
 AppearanceMapper::AppearanceMapper(ros::NodeHandle nh, ros::NodeHandle private_nh)
-    : parameters_(AppearanceMapperParams::read(private_nh)),
+    : parameters_(AppearanceMapperOptions::read(private_nh)),
       nh_(nh),
       private_nh_(private_nh),
       selector_(parameters_.keyframes),

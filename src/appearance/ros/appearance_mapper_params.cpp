@@ -1,4 +1,4 @@
-// AppearanceMapperParams::read: every ~parameter of the camera robot's node read with the
+// AppearanceMapperOptions::read: every ~parameter of the camera robot's node read with the
 // strict readParameter and checked in one place; a bad one is an std::invalid_argument naming it.
 #include <map>
 #include <stdexcept>
@@ -48,7 +48,7 @@ std::map<std::string, std::string> readGridMapFrames(const ros::NodeHandle& nh)
 }
 
 /// The LCM link's parameters, once ~map_name is checked (~lcm_robot_id defaults to it).
-void readLinkParameters(const ros::NodeHandle& nh, AppearanceMapperParams& p)
+void readLinkParameters(const ros::NodeHandle& nh, AppearanceMapperOptions& p)
 {
   readInto(nh, "lcm_url", p.lcm_url);
   readInto(nh, "lcm_robot_id", p.lcm_robot_id);
@@ -78,9 +78,9 @@ void readLinkParameters(const ros::NodeHandle& nh, AppearanceMapperParams& p)
 }
 }  // namespace
 
-AppearanceMapperParams AppearanceMapperParams::read(const ros::NodeHandle& nh)
+AppearanceMapperOptions AppearanceMapperOptions::read(const ros::NodeHandle& nh)
 {
-  AppearanceMapperParams p;
+  AppearanceMapperOptions p;
   readInto(nh, "image_topic", p.image_topic);
   readInto(nh, "image_transport", p.image_transport);
   readInto(nh, "wifi_topic", p.wifi_topic);
@@ -95,7 +95,7 @@ AppearanceMapperParams AppearanceMapperParams::read(const ros::NodeHandle& nh)
   readInto(nh, "queue_size", p.queue_size);
   readInto(nh, "status_period", p.status_period);
 
-  AppearanceParams& b = p.builder;
+  AppearanceOptions& b = p.builder;
   readInto(nh, "similarity_threshold", b.similarity_threshold);
   readInto(nh, "candidates", b.candidates);
   readInto(nh, "max_candidates", b.max_candidates);
@@ -137,12 +137,12 @@ AppearanceMapperParams AppearanceMapperParams::read(const ros::NodeHandle& nh)
   return p;
 }
 
-std::string AppearanceMapperParams::outputDirectory() const
+std::string AppearanceMapperOptions::outputDirectory() const
 {
   return output_directory.empty() ? "appearance_" + map_name : output_directory;
 }
 
-std::string AppearanceMapperParams::imageTopic() const
+std::string AppearanceMapperOptions::imageTopic() const
 {
   return image_transport == "compressed" ? image_topic + "/compressed" : image_topic;
 }

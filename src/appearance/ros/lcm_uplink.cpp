@@ -11,7 +11,7 @@ namespace appearance
 {
 namespace
 {
-lcm_link::SenderOptions senderOptions(const AppearanceMapperParams& p)
+lcm_link::SenderOptions senderOptions(const AppearanceMapperOptions& p)
 {
   lcm_link::SenderOptions options;
   options.robot_id = p.lcm_robot_id;
@@ -50,7 +50,7 @@ std::unique_ptr<lcm_link::LcmTransport> openTransport(const std::string& url)
 }
 }  // namespace
 
-AppearanceMapper::LcmUplink::LcmUplink(const AppearanceMapperParams& p, ros::NodeHandle private_nh)
+AppearanceMapper::LcmUplink::LcmUplink(const AppearanceMapperOptions& p, ros::NodeHandle private_nh)
     : parameters_(p),
       placements_publisher_(private_nh.advertise<VertexPlacements>("placements", 1, true)),
       poses_publisher_(private_nh.advertise<geometry_msgs::PoseArray>("placement_poses", 1, true)),

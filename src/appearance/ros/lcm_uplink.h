@@ -26,7 +26,7 @@ struct AppearanceMapper::LcmUplink
 #ifdef WMM_APPEARANCE_WITH_LCM
   /// Throws std::invalid_argument naming ~lcm_url or ~lcm_key_file. Advertises the
   /// placement topics in `private_nh`.
-  LcmUplink(const AppearanceMapperParams& p, ros::NodeHandle private_nh);
+  LcmUplink(const AppearanceMapperOptions& p, ros::NodeHandle private_nh);
   void publish(const NewVertex& vertex, const std::vector<unsigned char>& thumbnail);
   std::string summary() const;
 
@@ -34,7 +34,7 @@ struct AppearanceMapper::LcmUplink
   void onResult(const lcm_link::MergeResult& result);
   void onSilenceTimer(const ros::WallTimerEvent& event);
 
-  const AppearanceMapperParams& parameters_;
+  const AppearanceMapperOptions& parameters_;
   ros::Publisher placements_publisher_, poses_publisher_, markers_publisher_;
   ros::WallTimer silence_timer_;
   std::atomic<bool> sent_any_{false};
@@ -43,7 +43,7 @@ struct AppearanceMapper::LcmUplink
   lcm_link::VertexSender sender_;
   lcm_link::LcmLoop loop_;  ///< last: its thread stops first
 #else
-  LcmUplink(const AppearanceMapperParams&, ros::NodeHandle) {}
+  LcmUplink(const AppearanceMapperOptions&, ros::NodeHandle) {}
   void publish(const NewVertex&, const std::vector<unsigned char>&) {}
   std::string summary() const
   {

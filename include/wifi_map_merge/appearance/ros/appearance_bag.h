@@ -4,7 +4,7 @@
 // first), keyframe selection, then the same AppearanceGraphBuilder; so replaying the bag to the
 // node and reading it here give the same graph. Images: sensor_msgs/Image or
 // sensor_msgs/CompressedImage (cv::imdecode), by each message's type, on
-// AppearanceMapperParams::imageTopic(); WiFi: wifi_map_merge/WifiScan.
+// AppearanceMapperOptions::imageTopic(); WiFi: wifi_map_merge/WifiScan.
 #pragma once
 
 #include <functional>
@@ -30,7 +30,7 @@ struct BagCounters
 /// reported to `warn` ("<bag>: <topic> at <stamp>: <reason>"), counted and skipped, as the node
 /// does. Throws std::runtime_error naming the bag when it cannot be read, and naming the topic,
 /// with the bag's topics and types listed, when no image or no WiFi scan is on its topic.
-BagCounters buildFromBag(const std::string& bag_path, const AppearanceMapperParams& parameters,
+BagCounters buildFromBag(const std::string& bag_path, const AppearanceMapperOptions& parameters,
                          AppearanceGraphBuilder& builder,
                          const std::function<void(const std::string&)>& warn);
 

@@ -48,7 +48,7 @@ namespace wifi_map_merge
 {
 namespace appearance
 {
-struct AppearanceMapperParams
+struct AppearanceMapperOptions
 {
   std::string image_topic = "camera/image_raw";
   std::string image_transport = "raw";  ///< "raw" or "compressed" (<image_topic>/compressed)
@@ -58,10 +58,10 @@ struct AppearanceMapperParams
   bool save_on_shutdown = true;
   std::string odom_frame = "odom";  ///< empty: no odometry, keyframes by interval only
   std::string base_frame = "base_link";
-  KeyframeParams keyframes;
+  KeyframeOptions keyframes;
   int queue_size = 20;         ///< keyframes waiting for the worker before the oldest is dropped
   double status_period = 1.0;  ///< seconds between ~status / ~graph_markers while busy
-  AppearanceParams builder;
+  AppearanceOptions builder;
   std::string lcm_url;             ///< empty: no LCM; e.g. udpm://239.255.76.67:7667?ttl=1
   std::string lcm_robot_id;        ///< empty: map_name
   std::string lcm_channel_prefix;  ///< prepended to WMM_VERTEX, WMM_HEARTBEAT, ...
@@ -76,7 +76,7 @@ struct AppearanceMapperParams
   double placement_marker_scale = 0.25;  ///< metres
 
   /// Reads and validates every ~parameter; throws std::invalid_argument naming the one to fix.
-  static AppearanceMapperParams read(const ros::NodeHandle& private_nh);
+  static AppearanceMapperOptions read(const ros::NodeHandle& private_nh);
   std::string outputDirectory() const;
   /// The topic images come on: image_topic, or image_topic/compressed.
   std::string imageTopic() const;
@@ -163,7 +163,7 @@ class AppearanceMapper
   void publish();
   diagnostic_msgs::DiagnosticStatus status() const;
 
-  AppearanceMapperParams parameters_;
+  AppearanceMapperOptions parameters_;
   ros::NodeHandle nh_, private_nh_;
   tf2_ros::Buffer tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
