@@ -31,36 +31,31 @@ void check(const std::string& name, double value, bool ok, const std::string& ra
                                 number(value));
 }
 
+/// A knob: its name, its field among the knobs and in the generated MergerConfig.
 struct Knob
 {
   const char* name;
   double RuntimeKnobs::*field;
+  double MergerConfig::*config;
 };
-constexpr Knob kKnobs[] = {{"min_merge_interval", &RuntimeKnobs::min_merge_interval},
-                           {"min_train_interval", &RuntimeKnobs::min_train_interval},
-                           {"smoothing_strength", &RuntimeKnobs::smoothing_strength},
-                           {"boundary_quantile", &RuntimeKnobs::boundary_quantile},
-                           {"vertex_scale", &RuntimeKnobs::vertex_scale}};
+constexpr Knob kKnobs[] = {
+    {"min_merge_interval", &RuntimeKnobs::min_merge_interval, &MergerConfig::min_merge_interval},
+    {"min_train_interval", &RuntimeKnobs::min_train_interval, &MergerConfig::min_train_interval},
+    {"smoothing_strength", &RuntimeKnobs::smoothing_strength, &MergerConfig::smoothing_strength},
+    {"boundary_quantile", &RuntimeKnobs::boundary_quantile, &MergerConfig::boundary_quantile},
+    {"vertex_scale", &RuntimeKnobs::vertex_scale, &MergerConfig::vertex_scale}};
 
 MergerConfig toConfig(const RuntimeKnobs& knobs)
 {
   MergerConfig config = MergerConfig::__getDefault__();
-  config.min_merge_interval = knobs.min_merge_interval;
-  config.min_train_interval = knobs.min_train_interval;
-  config.smoothing_strength = knobs.smoothing_strength;
-  config.boundary_quantile = knobs.boundary_quantile;
-  config.vertex_scale = knobs.vertex_scale;
+  for (const Knob& knob : kKnobs) config.*knob.config = knobs.*knob.field;
   return config;
 }
 
 RuntimeKnobs fromConfig(const MergerConfig& config)
 {
   RuntimeKnobs knobs;
-  knobs.min_merge_interval = config.min_merge_interval;
-  knobs.min_train_interval = config.min_train_interval;
-  knobs.smoothing_strength = config.smoothing_strength;
-  knobs.boundary_quantile = config.boundary_quantile;
-  knobs.vertex_scale = config.vertex_scale;
+  for (const Knob& knob : kKnobs) knobs.*knob.field = config.*knob.config;
   return knobs;
 }
 }  // namespace
