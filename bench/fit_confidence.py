@@ -1,10 +1,19 @@
 #!/usr/bin/env python3
 """Fits the overlap confidence (ConfidenceCalibration in core/grid_model.h) on the sweep's
-tuning part: P(label right) = logistic(intercept + gap_slope * gap + inside_share_slope *
-inside_share), gap the decision's cost gap and inside_share the share of the appearance map's
-vertices put inside, from each split's evidence.csv (written by bench/sweep.sh) and its truth.
-Prints the constants and the expected calibration error, in-sample and leaving each tuning
-database out in turn. usage: fit_confidence.py SWEEP_DIR --parts bench/sweep_parts.txt
+tuning part: P(label right) = logistic(intercept + gap_slope * gap + margin_slope * strength),
+gap the decision's cost gap after graph smoothing and strength the vertex's own evidence, the
+clipped margin's size in its label's grid map (for a vertex put outside: in the grid map it
+came closest to), from each split's evidence.csv (written by bench/sweep.sh) and its truth.
+
+The tuning part of bench/sweep_parts.txt holds three hard real databases and the office world;
+a calibration fit on them alone is pessimistic wherever the evidence separates better. So the
+fit also takes a fit sweep: simulated worlds at seeds the sweep never reports,
+  SWEEP_DBS=" " SWEEP_SEEDS="101 102 103 104 105" SWEEP_MODES=default \
+    BENCH_OUT=out/fit bash bench/sweep.sh
+every split of which counts as tuning. Prints the constants and the expected calibration error,
+in-sample and leaving each tuning database or world out in turn (the criterion the form was
+chosen by).
+usage: fit_confidence.py SWEEP_DIR --parts bench/sweep_parts.txt [--fit-sweep out/fit/sweep]
 """
 import argparse
 import csv
@@ -16,18 +25,24 @@ from scipy.optimize import minimize
 from sweep_report import part_of, read_parts, split_key
 
 
+MARGIN_CLIP = 3.0  # kMarginClip in src/core/merger_state.h
+
+
 def split_rows(folder):
-    """(gap, inside_share, right) per vertex of one split."""
+    """(gap, strength, right) per vertex of one split."""
     with open(os.path.join(folder, "truth", "appearance_cam.csv"), newline="") as f:
         truth = {r["id"]: r["map"] for r in csv.DictReader(f)}
-    vertices = {}
+    vertices = {}  # id -> (gap, label, {grid map: clipped margin})
     with open(os.path.join(folder, "evidence.csv"), newline="") as f:
         for r in csv.DictReader(f):
-            vertices[r["id"]] = (float(r["gap"]), r["label"])
-    if not vertices:
-        return []
-    share = sum(1 for _, label in vertices.values() if label) / len(vertices)
-    return [(gap, share, float(label == truth.get(i, ""))) for i, (gap, label) in vertices.items()]
+            margin = max(-MARGIN_CLIP, min(MARGIN_CLIP, float(r["margin"])))
+            vertex = vertices.setdefault(r["id"], (float(r["gap"]), r["label"], {}))
+            vertex[2][r["map"]] = margin
+    rows = []
+    for i, (gap, label, margins) in vertices.items():
+        strength = abs(margins[label]) if label else abs(max(margins.values()))
+        rows.append((gap, strength, float(label == truth.get(i, ""))))
+    return rows
 
 
 def features(rows):
@@ -56,19 +71,29 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("sweep_dir")
     parser.add_argument("--parts", required=True)
+    parser.add_argument("--fit-sweep", help="a sweep folder whose every split is tuning")
     args = parser.parse_args()
     parts = read_parts(args.parts)
+    folders = {}  # split name -> folder, tuning splits only
     with open(os.path.join(args.sweep_dir, "splits.txt")) as f:
-        names = [n.strip() for n in f if n.strip() and part_of(n.strip(), parts) == "tuning"]
-    per_split = {n: split_rows(os.path.join(args.sweep_dir, n)) for n in names}
-    x, y = features([r for n in names for r in per_split[n]])
+        for n in (n.strip() for n in f):
+            if n and part_of(n, parts) == "tuning":
+                folders[n] = os.path.join(args.sweep_dir, n)
+    if args.fit_sweep:
+        with open(os.path.join(args.fit_sweep, "splits.txt")) as f:
+            for n in (n.strip() for n in f):
+                if n:
+                    folders[n + " (fit)"] = os.path.join(args.fit_sweep, n)
+    per_split = {n: split_rows(d) for n, d in folders.items()}
+    x, y = features([r for rows in per_split.values() for r in rows])
     w = fit(x, y)
     p = 1.0 / (1.0 + np.exp(-(x @ w)))
-    print("intercept %.3f gap_slope %.3f inside_share_slope %.3f" % tuple(w))
+    print("intercept %.3f gap_slope %.3f margin_slope %.3f (%d splits)" % (*w, len(folders)))
     print("in-sample ECE %.3f, wrong at >= 0.9: %.3f of %d" % (ece(p, y), np.mean((p >= 0.9) & (y == 0)), len(y)))
-    for held in sorted({split_key(n)[1] for n in names}):
-        train = [r for n in names if split_key(n)[1] != held for r in per_split[n]]
-        test = [r for n in names if split_key(n)[1] == held for r in per_split[n]]
+    set_of = {n: split_key(n.split(" ")[0])[1] for n in folders}
+    for held in sorted(set(set_of.values())):
+        train = [r for n, rows in per_split.items() if set_of[n] != held for r in rows]
+        test = [r for n, rows in per_split.items() if set_of[n] == held for r in rows]
         xt, yt = features(test)
         wt = fit(*features(train))
         pt = 1.0 / (1.0 + np.exp(-(xt @ wt)))

@@ -61,9 +61,9 @@ void EngineOptions::validate() const
   if (overlap.method != "calibrated") makeOneClassClassifier(overlap.method);  // throws if unknown
 }
 
-double ConfidenceCalibration::probability(double gap, double inside_share) const
+double ConfidenceCalibration::probability(double gap, double margin_strength) const
 {
-  return 1.0 / (1.0 + std::exp(-(intercept + gap_slope * gap + inside_share_slope * inside_share)));
+  return 1.0 / (1.0 + std::exp(-(intercept + gap_slope * gap + margin_slope * margin_strength)));
 }
 
 EngineOptions EngineOptions::paper()

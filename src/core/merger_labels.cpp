@@ -61,7 +61,6 @@ class LabelSmoother
       }
       if (!changed) break;
     }
-    measureInsideShare(labels);
     for (std::size_t v = 0; v < count; ++v) settle(v, labels);
   }
 
@@ -99,7 +98,6 @@ class LabelSmoother
       for (const auto& [n, w] : state_.adjacency[v]) enqueue(static_cast<std::size_t>(n));
     }
     for (const int d : state_.unsettled) touched[static_cast<std::size_t>(d)] = 1;
-    measureInsideShare(labels);
     for (std::size_t v = 0; v < count; ++v)
       if (touched[v])
       {
@@ -142,13 +140,14 @@ class LabelSmoother
       if (cost(v, l, labels) < cost(v, best, labels) - 1e-12) best = l;
     return best;
   }
-  /// The share of the labels inside a grid map: the confidence's context.
-  void measureInsideShare(const std::vector<int>& labels)
+  /// The size of the vertex's own clipped margin in its label's grid map, or for a vertex
+  /// outside, in the grid map it came closest to: the confidence's own-evidence term.
+  double marginStrength(std::size_t v, int label) const
   {
-    std::size_t inside = 0;
-    for (const int label : labels) inside += label >= 0;
-    inside_share_ =
-        labels.empty() ? 0.0 : static_cast<double>(inside) / static_cast<double>(labels.size());
+    if (label >= 0) return std::abs(unary(v, label));
+    double closest = -kMarginClip;
+    for (int m = 0; m < maps_; ++m) closest = std::max(closest, -unary(v, m));
+    return std::abs(closest);
   }
   /// Takes the vertex's label with its gap (the cost of the best other label less its own)
   /// and the calibrated confidence.
@@ -160,7 +159,7 @@ class LabelSmoother
     const double gap =
         std::isfinite(alternative) ? alternative - cost(v, labels[v], labels) : kMarginClip;
     state_.gap[v] = gap;
-    state_.confidence[v] = options_.confidence.probability(gap, inside_share_);
+    state_.confidence[v] = options_.confidence.probability(gap, marginStrength(v, labels[v]));
     if (labels[v] != state_.label[v])
     {
       state_.label[v] = labels[v];
@@ -175,7 +174,6 @@ class LabelSmoother
   const double median_;
   std::vector<std::vector<PlacementEdge>> weights_;
   std::vector<char> weighed_;
-  double inside_share_ = 0.0;
 };
 
 void Merger::smoothLabels(AppearanceState& state, bool everything)

@@ -389,18 +389,39 @@ TEST(Merger, PaperModeRunsTheOneClassSvm)
 
 // The confidence is a probability of being right: it grows with the decision's cost gap and
 // falls as the share of vertices put inside grows (a map put all inside is more often wrong).
-TEST(Merger, ConfidenceGrowsWithTheGapAndFallsWithTheShareInside)
+TEST(Merger, ConfidenceGrowsWithTheGapAndWithTheVertexsOwnEvidence)
 {
   const ConfidenceCalibration calibration;
-  EXPECT_LT(calibration.probability(0.5, 0.3), calibration.probability(3.0, 0.3));
-  EXPECT_GT(calibration.probability(3.0, 0.1), calibration.probability(3.0, 0.95));
+  EXPECT_LT(calibration.probability(0.5, 1.0), calibration.probability(3.0, 1.0));
+  EXPECT_LT(calibration.probability(3.0, 0.2), calibration.probability(3.0, 2.5))
+      << "a label the neighbours carry against weak own evidence is less sure";
   for (const double gap : {-3.0, 0.0, 6.0})
-    for (const double share : {0.0, 1.0})
+    for (const double strength : {0.0, 3.0})
     {
-      const double p = calibration.probability(gap, share);
+      const double p = calibration.probability(gap, strength);
       EXPECT_GT(p, 0.0);
       EXPECT_LT(p, 1.0);
     }
+}
+
+// Where the evidence separates the sides cleanly (the Fig. 5 walk), the verdict is a clean
+// one: the confidence must not call every merge uncertain, or the warning says nothing.
+TEST(Merger, AClearlySeparatedMergeIsNotReportedUncertain)
+{
+  test::SyntheticRadio radio(-5, 75, -5, 8, 5.0, 7);
+  Merger merger(fastOptions());
+  merger.setGridMap(radio.gridMap("a", 0, 20, 0, 3));
+  auto points = segment({2, 1.5}, {18, 1.5}, 40);
+  const auto far = segment({45, 1.5}, {70, 1.5}, 40);
+  points.insert(points.end(), far.begin(), far.end());
+  merger.addAppearanceMap(radio.chain("cam", points, 3.0));
+  merger.merge();
+  int right = 0;
+  for (const VertexPlacement& p : merger.placements()) right += p.placed() == (p.id < 40);
+  ASSERT_GE(right, 76) << "of 80 vertices: the premise, a clean decision";
+  const OverlapSummary summary = merger.overlapSummaries().at(0);
+  EXPECT_FALSE(summary.uncertain()) << summary.verdict();
+  EXPECT_GE(summary.mean_confidence, 0.8);
 }
 
 // An appearance map of one vertex (or none) is no error: its verdict says so.

@@ -18,17 +18,19 @@ namespace wifi_map_merge
 {
 /// The overlap confidence: the probability that a vertex's label is right, from the
 /// decision's cost gap (the cost of the best other label less that of the chosen one, after
-/// graph smoothing) and the share of the appearance map's vertices put inside a grid map: a
-/// map put nearly all inside is more often a map whose outside vertices look inside than one
-/// truly inside, so its labels deserve less trust. Logistic in both; the constants are fit on
-/// the sweep's tuning part (bench/fit_confidence.py) and checked on its reporting part.
+/// graph smoothing) and the strength of the vertex's own evidence (its clipped margin's size in
+/// its label's grid map; for a vertex put outside, in the grid map it came closest to). A
+/// label carried by the neighbours against weak own evidence is less sure, and where the
+/// evidence does not separate the sides every margin sits near zero, so a whole map is then
+/// reported uncertain. Logistic in both; the constants are fit on the sweep's tuning part and
+/// the fit sweep (bench/fit_confidence.py) and checked on its reporting part.
 struct ConfidenceCalibration
 {
-  // bench/fit_confidence.py on the tuning part of bench/sweep_parts.txt.
-  double intercept = 0.061;
-  double gap_slope = 0.348;
-  double inside_share_slope = -0.288;
-  double probability(double gap, double inside_share) const;
+  // bench/fit_confidence.py: the tuning part of bench/sweep_parts.txt and the fit sweep.
+  double intercept = -0.235;
+  double gap_slope = 0.135;
+  double margin_slope = 0.526;
+  double probability(double gap, double margin_strength) const;
 };
 
 struct OverlapOptions
