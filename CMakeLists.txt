@@ -50,9 +50,9 @@ target_link_libraries(wmm_core PUBLIC opencv_core opencv_imgproc opencv_ml)
 set_target_properties(wmm_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The command line of the offline tool (tools/command.h over CLI11, which only
-# command_line.cpp includes) and the engine's options on it.
-add_library(wmm_cli STATIC src/tools/command_line.cpp src/tools/engine_options.cpp
-  src/tools/progress_bar.cpp)
+# command_line.cpp includes) and the engine's and the grid alignment's options on it.
+add_library(wmm_cli STATIC src/tools/command_line.cpp src/tools/option_arguments.cpp
+  src/tools/engine_options.cpp src/tools/alignment_arguments.cpp src/tools/progress_bar.cpp)
 target_link_libraries(wmm_cli PUBLIC wmm_core PRIVATE CLI11::CLI11)
 set_target_properties(wmm_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -117,9 +117,10 @@ if(CATKIN_ENABLE_TESTING)
     WMM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     WMM_TOOL_PATH="$<TARGET_FILE:wmm>")
   add_dependencies(wmm_core_test wmm)
-  # The command line (CLI11 behind tools/command.h) and the engine options' one schema.
+  # The command line (CLI11 behind tools/command.h), the engine's and the alignment's schemas.
   catkin_add_gtest(wmm_tools_test test/test_main.cpp test/tools/test_command_line.cpp
-    test/tools/test_engine_option_schema.cpp test/tools/test_progress_bar.cpp
+    test/tools/test_engine_option_schema.cpp test/tools/test_alignment_option_schema.cpp
+    test/tools/test_progress_bar.cpp
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(wmm_tools_test wmm_cli)
   target_compile_definitions(wmm_tools_test PRIVATE WMM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

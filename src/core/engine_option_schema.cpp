@@ -1,11 +1,8 @@
 // The engine's options, declared once (engine_option_schema.h).
 #include "wifi_map_merge/core/engine_option_schema.h"
 
-#include <algorithm>
-#include <cmath>
-#include <filesystem>
-#include <sstream>
-#include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace wifi_map_merge
 {
@@ -13,78 +10,15 @@ namespace
 {
 using Type = EngineOptionType;
 
-EngineOptionValue toValue(bool v)
-{
-  return v;
-}
-EngineOptionValue toValue(int v)
-{
-  return static_cast<long>(v);
-}
-EngineOptionValue toValue(std::size_t v)
-{
-  return static_cast<long>(v);
-}
-EngineOptionValue toValue(double v)
-{
-  return v;
-}
-EngineOptionValue toValue(const std::string& v)
-{
-  return v;
-}
-
-void fromValue(const EngineOptionValue& v, bool& field)
-{
-  field = std::get<bool>(v);
-}
-void fromValue(const EngineOptionValue& v, int& field)
-{
-  field = static_cast<int>(std::get<long>(v));
-}
-void fromValue(const EngineOptionValue& v, std::size_t& field)
-{
-  field = static_cast<std::size_t>(std::get<long>(v));
-}
-void fromValue(const EngineOptionValue& v, double& field)
-{
-  field = std::holds_alternative<long>(v) ? static_cast<double>(std::get<long>(v))
-                                          : std::get<double>(v);
-}
-void fromValue(const EngineOptionValue& v, std::string& field)
-{
-  field = std::get<std::string>(v);
-}
-
 /// An entry reading and writing one field of EngineOptions through `access`.
 template <typename Access>
 EngineOptionSpec field(const std::string& name, Type type, const std::string& help, Access access)
 {
-  EngineOptionSpec spec;
-  spec.name = name;
-  spec.type = type;
-  spec.help = help;
-  spec.get = [access](const EngineOptions& e)
-  { return toValue(access(const_cast<EngineOptions&>(e))); };
-  spec.set = [access](EngineOptions& e, const EngineOptionValue& v) { fromValue(v, access(e)); };
-  return spec;
+  return option_fields::field<EngineOptions>(name, type, help, access);
 }
 
-EngineOptionSpec range(EngineOptionSpec spec, double min, bool min_open, double max = 1e300,
-                       bool max_open = false)
-{
-  spec.min = min;
-  spec.min_open = min_open;
-  spec.max = max;
-  spec.max_open = max_open;
-  return spec;
-}
-
-EngineOptionSpec choices(EngineOptionSpec spec, std::vector<std::string> values)
-{
-  spec.choices = std::move(values);
-  return spec;
-}
+using option_fields::choices;
+using option_fields::range;
 
 EngineOptionSpec modeOption()
 {
@@ -261,72 +195,7 @@ std::vector<EngineOptionSpec> makeSchema()
   return all;
 }
 
-std::string number(double value)
-{
-  std::ostringstream text;
-  text << value;
-  return text.str();
-}
-
-bool isNumber(const EngineOptionValue& value)
-{
-  return std::holds_alternative<long>(value) || std::holds_alternative<double>(value);
-}
-
-double asNumber(const EngineOptionValue& value)
-{
-  return std::holds_alternative<long>(value) ? static_cast<double>(std::get<long>(value))
-                                             : std::get<double>(value);
-}
-
-bool inRange(const EngineOptionSpec& spec, double v)
-{
-  const bool above = spec.min_open ? v > spec.min : v >= spec.min;
-  const bool below = spec.max_open ? v < spec.max : v <= spec.max;
-  return std::isfinite(v) && above && below;
-}
-
-std::string joined(const std::vector<std::string>& words, const std::string& separator)
-{
-  std::string text;
-  for (const std::string& word : words) text += (text.empty() ? "" : separator) + word;
-  return text;
-}
 }  // namespace
-
-std::string EngineOptionSpec::cliName() const
-{
-  std::string cli = name;
-  std::replace(cli.begin(), cli.end(), '_', '-');
-  return cli;
-}
-
-std::string EngineOptionSpec::typeName() const
-{
-  switch (type)
-  {
-    case Type::kBool:
-      return "bool";
-    case Type::kInt:
-      return "int";
-    case Type::kReal:
-      return "real";
-    case Type::kChoice:
-      return "choice";
-    case Type::kFile:
-      return "file";
-  }
-  return "";
-}
-
-std::string EngineOptionSpec::allowedText() const
-{
-  if (type == Type::kChoice) return joined(choices, ", ");
-  if (type != Type::kInt && type != Type::kReal) return "";
-  const bool has_max = max < 1e300;
-  if (!has_max) return std::string(min_open ? "> " : ">= ") + number(min);
-  return (min_open ? "(" : "[") + number(min) + ", " + number(max) + (max_open ? ")" : "]");
-}
 
 const std::vector<EngineOptionSpec>& engineOptionSchema()
 {
@@ -336,80 +205,29 @@ const std::vector<EngineOptionSpec>& engineOptionSchema()
 
 const EngineOptionSpec& engineOption(const std::string& name)
 {
-  for (const EngineOptionSpec& spec : engineOptionSchema())
-    if (spec.name == name) return spec;
-  throw std::out_of_range("no engine option '" + name + "'");
-}
-
-void checkEngineOptionValue(const EngineOptionSpec& spec, const EngineOptionValue& value,
-                            const std::string& label)
-{
-  const std::string got = ", got " + formatEngineOptionValue(value);
-  switch (spec.type)
-  {
-    case Type::kBool:
-      if (!std::holds_alternative<bool>(value))
-        throw std::invalid_argument(label + " must be true or false" + got);
-      return;
-    case Type::kInt:
-    case Type::kReal:
-      if (!isNumber(value) || (spec.type == Type::kInt && !std::holds_alternative<long>(value)))
-        throw std::invalid_argument(
-            label + " must be " + (spec.type == Type::kInt ? "a whole number" : "a number") + got);
-      if (!inRange(spec, asNumber(value)))
-        throw std::invalid_argument(label + " must be " + spec.allowedText() + got);
-      return;
-    case Type::kChoice:
-    case Type::kFile:
-      break;
-  }
-  if (!std::holds_alternative<std::string>(value))
-    throw std::invalid_argument(label + " must be a string" + got);
-  const std::string& text = std::get<std::string>(value);
-  if (spec.type == Type::kChoice &&
-      std::find(spec.choices.begin(), spec.choices.end(), text) == spec.choices.end())
-    throw std::invalid_argument(label + " must be one of " + spec.allowedText() + got);
-  // A given file that is not there is an error here, not a silent fallback to the defaults.
-  if (spec.type == Type::kFile && !text.empty() && !std::filesystem::is_regular_file(text))
-    throw std::invalid_argument(label + ": no such file '" + text + "'");
+  return findOption(engineOptionSchema(), name, "engine");
 }
 
 EngineOptions makeEngineOptions(const EngineOptionValues& given, const EngineOptionLabel& label)
 {
-  for (const auto& [name, value] : given) engineOption(name);  // throws for a name not declared
   std::string mode = "improved";
   const auto mode_value = given.find(kEngineModeOption);
   if (mode_value != given.end())
   {
-    checkEngineOptionValue(engineOption(kEngineModeOption), mode_value->second,
-                           label(engineOption(kEngineModeOption)));
+    checkOptionValue(engineOption(kEngineModeOption), mode_value->second,
+                     label(engineOption(kEngineModeOption)));
     mode = std::get<std::string>(mode_value->second);
   }
   EngineOptions options = mode == "paper" ? EngineOptions::paper() : EngineOptions();
-  for (const EngineOptionSpec& spec : engineOptionSchema())
-  {
-    const auto value = given.find(spec.name);
-    if (value == given.end() || !spec.set) continue;
-    checkEngineOptionValue(spec, value->second, label(spec));
-    spec.set(options, value->second);
-  }
+  applyOptionValues(engineOptionSchema(), given, label, "engine", options);
   options.validate();
   return options;
-}
-
-std::string formatEngineOptionValue(const EngineOptionValue& value)
-{
-  if (const bool* b = std::get_if<bool>(&value)) return *b ? "true" : "false";
-  if (const long* l = std::get_if<long>(&value)) return std::to_string(*l);
-  if (const double* d = std::get_if<double>(&value)) return number(*d);
-  const std::string& text = std::get<std::string>(value);
-  return text.empty() ? "\"\"" : text;
 }
 
 std::string engineOptionDefaultText(const EngineOptionSpec& spec)
 {
   if (!spec.get) return "improved";  // mode
-  return formatEngineOptionValue(spec.get(EngineOptions()));
+  return formatOptionValue(spec.get(EngineOptions()));
 }
 
 std::string engineOptionsMarkdown()
@@ -418,14 +236,7 @@ std::string engineOptionsMarkdown()
       "| `wmm merge` | ROS parameter | type | default | allowed | meaning |\n"
       "| --- | --- | --- | --- | --- | --- |\n";
   for (const EngineOptionSpec& spec : engineOptionSchema())
-  {
-    std::string cli = "`--" + spec.cliName() + "`";
-    if (spec.type == Type::kBool) cli += ", `--no-" + spec.cliName() + "`";
-    if (!spec.cli_false_alias.empty()) cli += " (`--" + spec.cli_false_alias + "`: off)";
-    table += "| " + cli + " | `~engine/" + spec.name + "` | " + spec.typeName() + " | " +
-             engineOptionDefaultText(spec) + " | " + spec.allowedText() + " | " + spec.help +
-             " |\n";
-  }
+    table += optionMarkdownRow(spec, "", "~engine/", engineOptionDefaultText(spec));
   return table;
 }
 

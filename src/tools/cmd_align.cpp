@@ -18,58 +18,6 @@ GridRefinementFactory& gridRefinementFactory()
   return factory;
 }
 
-AlignmentArguments::AlignmentArguments(CommandLine& cli)
-    : neighbours_(options_.neighbours),
-      iterations_(options_.ransac_iterations),
-      min_inliers_(static_cast<long>(options_.min_inliers)),
-      seed_(static_cast<long>(options_.seed))
-{
-  GridAlignmentOptions& o = options_;
-  cli.option("--root", root_, "the map the others are put in (default: the best connected)");
-  cli.flag("--no-grid-refine", no_grid_refine_, "keep the WiFi estimate (no ICP on the grids)");
-  cli.option("--align-neighbours", neighbours_, "signal-space nearest scans per scan (>= 1)");
-  cli.option("--align-inlier", o.inlier_distance, "metres: inlier distance; 0: from the data");
-  cli.option("--align-inlier-scale", o.inlier_scale, "inlier distance from the data, scale (> 0)");
-  cli.option("--align-fit-scale", o.fit_scale, "Cauchy loss scale, share of the inlier distance");
-  cli.option("--align-min-span", o.min_sample_span, "metres between a sample's two scans (>= 0)");
-  cli.option("--align-min-inliers", min_inliers_, "fewer: no common ground (>= 3)");
-  cli.option("--align-min-confidence", o.min_confidence, "least confidence to align, in [0, 1]");
-  cli.flag("--align-signal-matches", signal_matches_,
-           "plain signal matches instead of the engine's correspondences");
-  cli.option("--align-same-radius", o.same_place_radius, "metres: one place (> 0)");
-  cli.option("--align-same-quantile", o.same_place_quantile, "quantile, in (0, 1]");
-  cli.option("--align-iterations", iterations_, "RANSAC iterations (>= 1)");
-  if (!cli.declared("--seed")) cli.option("--seed", seed_, "seed of the RANSAC");
-}
-
-GridAlignmentOptions AlignmentArguments::options() const
-{
-  GridAlignmentOptions o = options_;
-  if (neighbours_ < 1) throw std::invalid_argument("option --align-neighbours must be >= 1");
-  if (!(o.inlier_distance >= 0.0))
-    throw std::invalid_argument("option --align-inlier must be >= 0");
-  if (!(o.inlier_scale > 0.0))
-    throw std::invalid_argument("option --align-inlier-scale must be > 0");
-  if (!(o.fit_scale > 0.0)) throw std::invalid_argument("option --align-fit-scale must be > 0");
-  if (!(o.min_sample_span >= 0.0))
-    throw std::invalid_argument("option --align-min-span must be >= 0");
-  if (min_inliers_ < 3) throw std::invalid_argument("option --align-min-inliers must be >= 3");
-  if (!(o.min_confidence >= 0.0 && o.min_confidence <= 1.0))
-    throw std::invalid_argument("option --align-min-confidence must be in [0, 1]");
-  if (!(o.same_place_radius > 0.0))
-    throw std::invalid_argument("option --align-same-radius must be > 0");
-  if (!(o.same_place_quantile > 0.0) || o.same_place_quantile > 1.0)
-    throw std::invalid_argument("option --align-same-quantile must be in (0, 1]");
-  if (iterations_ < 1) throw std::invalid_argument("option --align-iterations must be >= 1");
-  if (seed_ < 0) throw std::invalid_argument("option --seed must not be negative");
-  o.neighbours = static_cast<int>(neighbours_);
-  o.ransac_iterations = static_cast<int>(iterations_);
-  o.min_inliers = static_cast<std::size_t>(min_inliers_);
-  o.engine_correspondences = !signal_matches_;
-  o.seed = static_cast<std::uint64_t>(seed_);
-  return o;
-}
-
 std::vector<MapTransform> alignDatasetGrids(const std::vector<GridWifiMap>& maps,
                                             const std::string& dataset_directory,
                                             const AlignmentArguments& arguments,

@@ -3,11 +3,9 @@
 // for an on/off one), the same names, defaults and checks as the merger's ~engine/<name>.
 #pragma once
 
-#include <map>
-#include <string>
-
 #include "wifi_map_merge/core/engine_option_schema.h"
 #include "wifi_map_merge/tools/command.h"
+#include "wifi_map_merge/tools/option_arguments.h"
 
 namespace wifi_map_merge
 {
@@ -25,12 +23,7 @@ class EngineArguments
   EngineOptions options() const;
 
  private:
-  CommandLine& cli_;
-  // The values CLI11 writes into, one per option (a std::map never moves its values).
-  std::map<std::string, bool> flags_;
-  std::map<std::string, long> whole_;
-  std::map<std::string, double> reals_;
-  std::map<std::string, std::string> texts_;
+  OptionArguments arguments_;
 };
 
 /// `args` (engine options only) as `wmm merge` reads them; for tests and `wmm options`.

@@ -7,8 +7,10 @@
 #include <string>
 #include <vector>
 
+#include "wifi_map_merge/core/alignment_option_schema.h"
 #include "wifi_map_merge/core/grid_alignment.h"
 #include "wifi_map_merge/tools/command.h"
+#include "wifi_map_merge/tools/option_arguments.h"
 
 namespace wifi_map_merge
 {
@@ -18,26 +20,31 @@ namespace tools
 using GridRefinementFactory = std::function<GridRefinement(const std::string& dataset_directory)>;
 GridRefinementFactory& gridRefinementFactory();
 
-/// The alignment's options on a command line: --root NAME, --no-grid-refine, --align-*, and
-/// --seed unless the command line has one already (the engine's, for `wmm merge --transforms`).
+/// The alignment's options on a command line: --root NAME, --no-grid-refine, --align-<name> for
+/// each option of core/alignment_option_schema.h, and --seed unless the command line has one
+/// already (the engine's, for `wmm merge --transforms`).
 class AlignmentArguments
 {
  public:
   explicit AlignmentArguments(CommandLine& cli);
   /// The seed of a --seed declared by someone else, when it was given.
   void useSeed(long seed) { seed_ = seed; }
+  /// After parsing: the values given, by option name (the schema's options only).
+  OptionValues given() const { return arguments_.given(); }
   /// After parsing; throws std::invalid_argument naming the option out of range.
   GridAlignmentOptions options() const;
   const std::string& root() const { return root_; }
   bool refineOnGrids() const { return !no_grid_refine_; }
 
  private:
-  GridAlignmentOptions options_;
-  long neighbours_, iterations_, min_inliers_, seed_;
+  OptionArguments arguments_;
+  long seed_;
   std::string root_;
   bool no_grid_refine_ = false;
-  bool signal_matches_ = false;
 };
+
+/// `args` (alignment options only) as `wmm align` reads them; for tests.
+GridAlignmentOptions alignmentOptionsFromArguments(const CommandArgs& args);
 
 /// Every grid map of the dataset aligned (refined on its grids unless --no-grid-refine, when
 /// the refinement is built in); --root NAME picks the root.
