@@ -89,3 +89,11 @@ engine:
   distance_power: 4.0    # regression: scans weighed by (signal distance)^-power, 0 = paper
   dbm_neighbours: true   # a robot that does not match the grid robot: also the dBm k nearest
   smoothing: true
+
+# The WiFi alignment of grid maps: the options of `wmm align --align-<name>`, with the same
+# defaults and checks, declared once (core/alignment_option_schema.h; the table in
+# docs/merger.md, `wmm options --alignment`). An option not listed keeps its default; a name
+# that is no option stops the node. For example:
+# alignment:
+#   min_confidence: 0.7  # below: no common ground, never published
+#   min_inliers: 12      # fewer consistent scan matches: no common ground

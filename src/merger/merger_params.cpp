@@ -128,6 +128,7 @@ void loadFleetParams(const ros::NodeHandle& pnh, MergerOptions& p)
                                    "' must have a pose in ~grid_poses when ~grid_poses is given "
                                    "(the estimates hang off it)");
   p.align_grid_maps = readParameter(pnh, "align_grid_maps", p.align_grid_maps);
+  p.alignment = readAlignmentParameters(pnh);
   p.map_publish_period = positiveParam(pnh, "map_publish_period", p.map_publish_period);
   p.merged_map_resolution =
       positiveParam(pnh, "merged_map_resolution", p.merged_map_resolution, true);

@@ -90,7 +90,7 @@ void MergerRos::start(ll::Transport& transport)
   alignment_ = FleetAlignment(params_.root_map);
   if (params_.align_grid_maps)
     estimator_ = std::make_unique<GridPoseEstimator>(
-        GridAlignmentOptions(), gridRefiner(), [this](const GridEstimate& e) { onEstimate(e); });
+        params_.alignment, gridRefiner(), [this](const GridEstimate& e) { onEstimate(e); });
   for (const auto& [name, pose] : params_.grid_poses)
     alignment_.setGiven(name, pose, "~grid_poses");
   subscribeGridRobots();

@@ -3,11 +3,12 @@
 // naming it. The ROS side reads a fake parameter server with ros::NodeHandle's interface.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
-#include <iomanip>
-#include <sstream>
 
+#include "option_parameters_support.h"
 #include "wifi_map_merge/merger/engine_parameters.h"
 #include "wifi_map_merge/tools/engine_options.h"
 
@@ -15,87 +16,13 @@ using namespace wifi_map_merge;
 
 namespace
 {
-/// Parameters by their names relative to the node ("engine/k"), as a private NodeHandle
-/// sees them; a name that is a prefix ("engine") reads as the dictionary of its children.
-class FakeParameters
-{
- public:
-  void set(const std::string& name, XmlRpc::XmlRpcValue value) { values_[name] = value; }
+using merger::test::FakeParameters;
+using merger::test::toArguments;
+using merger::test::toXmlRpc;
 
-  bool hasParam(const std::string& name) const
-  {
-    for (const auto& [key, value] : values_)
-      if (key == name || key.rfind(name + "/", 0) == 0) return true;
-    return false;
-  }
-
-  bool getParam(const std::string& name, XmlRpc::XmlRpcValue& out) const
-  {
-    const auto exact = values_.find(name);
-    if (exact != values_.end())
-    {
-      out = exact->second;
-      return true;
-    }
-    XmlRpc::XmlRpcValue children;
-    for (const auto& [key, value] : values_)
-      if (key.rfind(name + "/", 0) == 0) children[key.substr(name.size() + 1)] = value;
-    out = children;
-    return children.valid();
-  }
-
- private:
-  std::map<std::string, XmlRpc::XmlRpcValue> values_;
-};
-
-/// For each option a value that is not its default: the other boolean, the next integer, a
-/// number between the default and the top of the range, another choice, an existing file.
 EngineOptionValue otherValue(const EngineOptionSpec& spec, const std::string& file)
 {
-  const EngineOptionValue fallback = spec.get(EngineOptions());
-  switch (spec.type)
-  {
-    case EngineOptionType::kBool:
-      return !std::get<bool>(fallback);
-    case EngineOptionType::kInt:
-      return std::get<long>(fallback) + 1;
-    case EngineOptionType::kReal:
-    {
-      const double d = std::get<double>(fallback);
-      return spec.max < 1e300 ? (d + spec.max) / 2 : d + 0.75;
-    }
-    case EngineOptionType::kChoice:
-      for (const std::string& choice : spec.choices)
-        if (EngineOptionValue(choice) != fallback) return choice;
-      break;
-    case EngineOptionType::kFile:
-      return file;
-  }
-  return fallback;
-}
-
-std::string exact(double value)
-{
-  std::ostringstream text;
-  text << std::setprecision(17) << value;
-  return text.str();
-}
-
-XmlRpc::XmlRpcValue toXmlRpc(const EngineOptionValue& value)
-{
-  if (const bool* b = std::get_if<bool>(&value)) return XmlRpc::XmlRpcValue(*b);
-  if (const long* l = std::get_if<long>(&value)) return XmlRpc::XmlRpcValue(static_cast<int>(*l));
-  if (const double* d = std::get_if<double>(&value)) return XmlRpc::XmlRpcValue(*d);
-  return XmlRpc::XmlRpcValue(std::get<std::string>(value));
-}
-
-std::vector<std::string> toArguments(const EngineOptionSpec& spec, const EngineOptionValue& value)
-{
-  const std::string name = "--" + spec.cliName();
-  if (const bool* b = std::get_if<bool>(&value)) return {*b ? name : "--no-" + spec.cliName()};
-  if (const long* l = std::get_if<long>(&value)) return {name, std::to_string(*l)};
-  if (const double* d = std::get_if<double>(&value)) return {name, exact(*d)};
-  return {name, std::get<std::string>(value)};
+  return merger::test::otherValue(spec, spec.get(EngineOptions()), file);
 }
 
 std::string rosError(const FakeParameters& parameters)

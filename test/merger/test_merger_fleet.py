@@ -280,15 +280,20 @@ class MergerFleetTest(unittest.TestCase):
         self.assertEqual(cell(merged.message, 8.05, 1.05), 100)
 
     def test_0_a_bad_parameter_stops_the_node_naming_it(self):
-        for name, value, why in (("map_publish_period", -1.0, "must be a number > 0"),
-                                 ("wifi_map_topic", "/abs", "must be a relative topic name")):
-            node = "bad_%s" % name
+        for name, value, said in (
+                ("map_publish_period", -1.0, "parameter ~map_publish_period: must be a number > 0"),
+                ("wifi_map_topic", "/abs", "parameter ~wifi_map_topic: must be a relative topic name"),
+                # The WiFi alignment's options (core/alignment_option_schema.h).
+                ("alignment/min_inliers", 2, "parameter ~alignment/min_inliers must be >= 3, got 2"),
+                ("alignment/neighbors", 4, "parameter ~alignment/neighbors is no alignment option; "
+                                           "did you mean ~alignment/neighbours?")):
+            node = "bad_%s" % name.replace("/", "_")
             rospy.set_param("/%s/%s" % (node, name), value)
             rospy.set_param("/%s/journal" % node, str(self.tmp / (node + ".journal")))
             run = subprocess.run([executable("merger_node"), "__name:=" + node], capture_output=True, text=True,
                                  timeout=60)
             self.assertNotEqual(run.returncode, 0)
-            self.assertIn("parameter ~%s: %s" % (name, why), run.stdout + run.stderr)
+            self.assertIn(said, run.stdout + run.stderr)
 
     def test_2_a_third_robot_mid_run_is_estimated_and_in_the_map_within_10_s(self):
         team = self.tmp / "team"

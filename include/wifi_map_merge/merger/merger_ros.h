@@ -59,7 +59,9 @@ struct MergerOptions
   /// The map the WiFi alignment estimates the others against; empty: the first of grid_poses,
   /// else the first grid map received.
   std::string root_map;
-  bool align_grid_maps = true;       ///< estimate unknown poses from the WiFi maps
+  bool align_grid_maps = true;  ///< estimate unknown poses from the WiFi maps
+  /// The WiFi alignment's options: ~alignment/<name> (core/alignment_option_schema.h).
+  GridAlignmentOptions alignment;
   double map_publish_period = 2.0;   ///< seconds, at least, between two ~map
   double merged_map_resolution = 0;  ///< metres per cell of ~map; 0: the finest grid's
   /// Discovery (m-explore's map_merge): every `discovery_period` s (0: off), each topic
