@@ -7,7 +7,9 @@ wall clock so that a loaded machine keeps up), one merger per fleet:
   malformed maps is refused by name and does not stop the others;
 - /team: `wmm gen --grid-robots 3` robots without poses, aligned through WiFi; the third,
   appearing mid-run, is estimated, on tf and composed into ~map within 10 simulated s;
-- /apart: two robots with no common ground (`--grid-overlap 0`) never get a tf for the second."""
+- /apart: two robots with no common ground (`--grid-overlap 0`) never get a tf for the second,
+  the alignment's reason following its ~alignment/min_inliers;
+- a bad parameter (~alignment/<name> among them) stops merger_node at start-up, named."""
 
 import csv
 import math
@@ -336,6 +338,8 @@ class MergerFleetTest(unittest.TestCase):
     def test_3_a_pair_without_common_ground_never_gets_a_tf(self):
         apart = self.tmp / "apart"
         wmm("gen", "--world", "office", "--seed", "2", "--grid-robots", "2", "--grid-overlap", "0", "--out", apart)
+        # An alignment option as a ROS parameter reaches the merger's alignment (its reason).
+        rospy.set_param("/apart_merger/alignment/min_inliers", 40)
         merger = self.start_merger("apart_merger", "/apart")
         robots = [DatasetRobot("/apart/a", apart / "grid_a"), DatasetRobot("/apart/b", apart / "grid_b")]
 
@@ -348,6 +352,7 @@ class MergerFleetTest(unittest.TestCase):
         self.assertIn("root of the merged frame", statuses[root].message)
         self.assertEqual(statuses[other].level, DiagnosticStatus.WARN)
         self.assertIn("not on tf", statuses[other].message)
+        self.assertIn("(at least 40 needed)", statuses[other].message)
         self.assertIsNotNone(transform_of(self.tf_static, "apart/%s/map" % root))
         self.assertIsNone(transform_of(self.tf_static, "apart/%s/map" % other))
         # Nor in ~map: only the root's cells.
