@@ -7,7 +7,9 @@ wall clock so that a loaded machine keeps up), one merger per fleet:
   malformed maps is refused by name and does not stop the others;
 - /team: `wmm gen --grid-robots 3` robots without poses, aligned through WiFi; the third,
   appearing mid-run, is estimated, on tf and composed into ~map within 10 simulated s;
-- /apart: two robots with no common ground (`--grid-overlap 0`) never get a tf for the second."""
+- /apart: two robots with no common ground (`--grid-overlap 0`) never get a tf for the second,
+  the alignment's reason following its ~alignment/min_inliers;
+- a bad parameter (~alignment/<name> among them) stops merger_node at start-up, named."""
 
 import csv
 import math
@@ -280,15 +282,20 @@ class MergerFleetTest(unittest.TestCase):
         self.assertEqual(cell(merged.message, 8.05, 1.05), 100)
 
     def test_0_a_bad_parameter_stops_the_node_naming_it(self):
-        for name, value, why in (("map_publish_period", -1.0, "must be a number > 0"),
-                                 ("wifi_map_topic", "/abs", "must be a relative topic name")):
-            node = "bad_%s" % name
+        for name, value, said in (
+                ("map_publish_period", -1.0, "parameter ~map_publish_period: must be a number > 0"),
+                ("wifi_map_topic", "/abs", "parameter ~wifi_map_topic: must be a relative topic name"),
+                # The WiFi alignment's options (core/alignment_option_schema.h).
+                ("alignment/min_inliers", 2, "parameter ~alignment/min_inliers must be >= 3, got 2"),
+                ("alignment/neighbors", 4, "parameter ~alignment/neighbors is no alignment option; "
+                                           "did you mean ~alignment/neighbours?")):
+            node = "bad_%s" % name.replace("/", "_")
             rospy.set_param("/%s/%s" % (node, name), value)
             rospy.set_param("/%s/journal" % node, str(self.tmp / (node + ".journal")))
             run = subprocess.run([executable("merger_node"), "__name:=" + node], capture_output=True, text=True,
                                  timeout=60)
             self.assertNotEqual(run.returncode, 0)
-            self.assertIn("parameter ~%s: %s" % (name, why), run.stdout + run.stderr)
+            self.assertIn(said, run.stdout + run.stderr)
 
     def test_2_a_third_robot_mid_run_is_estimated_and_in_the_map_within_10_s(self):
         team = self.tmp / "team"
@@ -331,6 +338,8 @@ class MergerFleetTest(unittest.TestCase):
     def test_3_a_pair_without_common_ground_never_gets_a_tf(self):
         apart = self.tmp / "apart"
         wmm("gen", "--world", "office", "--seed", "2", "--grid-robots", "2", "--grid-overlap", "0", "--out", apart)
+        # An alignment option as a ROS parameter reaches the merger's alignment (its reason).
+        rospy.set_param("/apart_merger/alignment/min_inliers", 40)
         merger = self.start_merger("apart_merger", "/apart")
         robots = [DatasetRobot("/apart/a", apart / "grid_a"), DatasetRobot("/apart/b", apart / "grid_b")]
 
@@ -343,6 +352,7 @@ class MergerFleetTest(unittest.TestCase):
         self.assertIn("root of the merged frame", statuses[root].message)
         self.assertEqual(statuses[other].level, DiagnosticStatus.WARN)
         self.assertIn("not on tf", statuses[other].message)
+        self.assertIn("(at least 40 needed)", statuses[other].message)
         self.assertIsNotNone(transform_of(self.tf_static, "apart/%s/map" % root))
         self.assertIsNone(transform_of(self.tf_static, "apart/%s/map" % other))
         # Nor in ~map: only the root's cells.
