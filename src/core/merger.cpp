@@ -38,25 +38,27 @@ void Merger::setGridModel(std::shared_ptr<const GridModel> model)
     throw std::invalid_argument("grid map name '" + model->name() + "' is not [a-z0-9_]+");
   const auto same = std::find_if(grid_models_.begin(), grid_models_.end(),
                                  [&](const auto& m) { return m->name() == model->name(); });
-  if (same != grid_models_.end())
-    *same = std::move(model);
-  else
-    grid_models_.push_back(std::move(model));
-  for (auto& [name, state] : appearance_) state->invalidateAll();
+  if (same == grid_models_.end())
+  {
+    grid_models_.push_back(std::move(model));  // each state appends its column (syncColumns)
+    return;
+  }
+  *same = std::move(model);
+  // Only this grid map's estimates and column are read again (evaluate).
+  const auto m = static_cast<std::size_t>(same - grid_models_.begin());
+  for (auto& [name, state] : appearance_)
+    if (m < state->estimates_stale.size()) state->estimates_stale[m] = 1;
 }
 
 void Merger::removeGridMap(const std::string& name)
 {
-  const auto before = grid_models_.size();
-  grid_models_.erase(std::remove_if(grid_models_.begin(), grid_models_.end(),
-                                    [&](const auto& m) { return m->name() == name; }),
-                     grid_models_.end());
-  if (grid_models_.size() == before) return;
-  for (auto& [appearance, state] : appearance_)
-  {
-    state->invalidateAll();
-    std::fill(state->label.begin(), state->label.end(), -1);
-  }
+  const auto found = std::find_if(grid_models_.begin(), grid_models_.end(),
+                                  [&](const auto& m) { return m->name() == name; });
+  if (found == grid_models_.end()) return;
+  const auto m = static_cast<std::size_t>(found - grid_models_.begin());
+  grid_models_.erase(found);
+  // The other grid maps' evidence stands; their labels are decided again over everything.
+  for (auto& [appearance, state] : appearance_) state->eraseColumn(m);
 }
 
 namespace
@@ -109,7 +111,7 @@ void Merger::addVertices(const std::string& appearance_map,
     {
       index = found->second;
       state.vertices[static_cast<std::size_t>(index)] = vertex;
-      state.evaluated[static_cast<std::size_t>(index)] = 0;
+      state.invalidateRow(static_cast<std::size_t>(index));
     }
     else
     {
@@ -118,7 +120,6 @@ void Merger::addVertices(const std::string& appearance_map,
       state.vertices.push_back(vertex);
       state.adjacency.emplace_back();
       state.evidence.emplace_back();
-      state.evaluated.push_back(0);
       state.label.push_back(-1);
       state.confidence.push_back(0.0);
       state.gap.push_back(0.0);
@@ -158,80 +159,93 @@ void Merger::addVertices(const std::string& appearance_map,
 bool Merger::evaluate(AppearanceState& state)
 {
   const std::size_t count = state.vertices.size();
-  const bool grew = count >= state.offsets_vertex_count +
-                                 std::max<std::size_t>(8, state.offsets_vertex_count / 2);
-  if (state.offsets_stale || grew || state.offsets.size() != grid_models_.size())
+  const std::size_t maps = grid_models_.size();
+  state.syncColumns(maps);
+  // A grid map new or replaced is read again whole; one whose vertex count grew by half since
+  // its estimates were read is read again only where those estimates changed.
+  for (std::size_t m = 0; m < maps; ++m)
   {
-    estimateCardOffsets(state);
-    estimateNewAccessPoints(state);
-    estimateDistanceWeights(state);
-    std::fill(state.evaluated.begin(), state.evaluated.end(), 0);
+    const std::size_t at = state.estimated_at_count[m];
+    const bool grew = count >= at + std::max<std::size_t>(8, at / 2);
+    if (!state.estimates_stale[m] && !grew) continue;
+    MapEstimates fresh = estimateMap(state, m);
+    if (state.estimates_stale[m] || !(fresh == state.estimates(m)))
+    {
+      state.setEstimates(m, std::move(fresh));
+      state.invalidateColumn(m);
+    }
+    state.estimates_stale[m] = 0;
+    state.estimated_at_count[m] = count;
   }
-  std::vector<std::size_t> pending;
+  std::vector<std::pair<std::size_t, std::size_t>> pending;  // (vertex, grid map)
+  std::vector<std::size_t> vertices;                         // those with a pending pair
   for (std::size_t v = 0; v < count; ++v)
-    if (!state.evaluated[v]) pending.push_back(v);
-  ProgressStage stage(&progress_, "evaluate " + state.name, pending.size());
+  {
+    const std::size_t before = pending.size();
+    for (std::size_t m = 0; m < maps; ++m)
+      if (!state.evidence[v][m].evaluated) pending.emplace_back(v, m);
+    if (pending.size() > before) vertices.push_back(v);
+  }
+  ProgressStage stage(&progress_, "evaluate " + state.name, vertices.size());
   parallelFor(pending.size(),
               [&](std::size_t i)
               {
-                evaluateVertex(state, pending[i]);
-                stage.advance();
+                evaluateVertex(state, pending[i].first, pending[i].second);
+                if (i + 1 == pending.size() || pending[i + 1].first != pending[i].first)
+                  stage.advance();  // the vertex's last pair
               });
   stage.finish();
-  for (const std::size_t v : pending)
-  {
-    state.evaluated[v] = 1;
-    state.markStale(static_cast<int>(v));
-  }
-  return pending.size() == count;
+  for (const auto& [v, m] : pending) state.evidence[v][m].evaluated = true;
+  times_.evaluations += pending.size();
+  for (const std::size_t v : vertices) state.markStale(static_cast<int>(v));
+  const bool everything = state.resmooth || vertices.size() == count;
+  if (state.resmooth) std::fill(state.placement_stale.begin(), state.placement_stale.end(), 1);
+  state.resmooth = false;
+  return everything;
 }
 
-void Merger::evaluateVertex(AppearanceState& state, std::size_t v) const
+void Merger::evaluateVertex(AppearanceState& state, std::size_t v, std::size_t m) const
 {
-  state.evidence[v].assign(grid_models_.size(), MapEvidence());
-  for (std::size_t m = 0; m < grid_models_.size(); ++m)
+  const GridModel& model = *grid_models_[m];
+  FeatureOptions features = model.options().features;
+  features.rssi_offset_db = state.offsets[m];
+  MapEvidence& e = state.evidence[v][m];
+  e = MapEvidence();
+  std::vector<WifiReading> buffer;
+  const std::vector<WifiReading>& readings = readingsFor(state, v, m, buffer);
+  e.row = featureRow(readings, model.accessPoints(), features, &e.outside_energy);
+  // One k-NN search serves the overlap score and the regression.
+  Neighbours nearest =
+      model.nearest(e.row, e.outside_energy,
+                    std::max({options_.regression_neighbours, options_.overlap.neighbours,
+                              options_.overlap.dispersion_neighbours}));
+  if (model.usesClassifier())
+    e.margin = model.classifierDecision(e.row);
+  else
   {
-    const GridModel& model = *grid_models_[m];
-    FeatureOptions features = model.options().features;
-    features.rssi_offset_db = state.offsets[m];
-    MapEvidence& e = state.evidence[v][m];
-    std::vector<WifiReading> buffer;
-    const std::vector<WifiReading>& readings = readingsFor(state, v, m, buffer);
-    e.row = featureRow(readings, model.accessPoints(), features, &e.outside_energy);
-    // One k-NN search serves the overlap score and the regression.
-    Neighbours nearest =
-        model.nearest(e.row, e.outside_energy,
-                      std::max({options_.regression_neighbours, options_.overlap.neighbours,
-                                options_.overlap.dispersion_neighbours}));
-    if (model.usesClassifier())
-      e.margin = model.classifierDecision(e.row);
-    else
-    {
-      e.parts = model.overlapParts(nearest, readings, state.offsets[m]);
-      e.margin = model.combinedMargin(e.parts, state.distance_weights[m]);
-    }
-    nearest.scans.resize(std::min<std::size_t>(
-        nearest.scans.size(), static_cast<std::size_t>(options_.regression_neighbours)));
-    nearest.distances.resize(nearest.scans.size());
-    if (options_.dbm_neighbours_on_mismatch && state.distance_weights[m] < 0.5)
-    {
-      FeatureOptions dbm;
-      dbm.representation = Representation::kDbm;
-      dbm.rssi_offset_db = state.offsets[m];
-      const FeatureVector dbm_row = featureRow(readings, model.accessPoints(), dbm);
-      nearest =
-          unionOfNeighbours(nearest, model.nearestInDbm(dbm_row, options_.regression_neighbours));
-    }
-    e.placement.neighbours = std::move(nearest);
-    FeatureMatrix one(1, e.row.size());
-    one.row(0) = e.row;
-    const Eigen::MatrixXf votes = model.forest().voteDistribution(one);
-    e.placement.gmm = buildGmm(votes.row(0).transpose(), model.centroids(), model.gmmSigma());
-    e.placement.own.reset();
-    if (options_.refine_method !=
-        "mixture")  // cached: adding a vertex then costs its neighbourhood
-      e.placement.own = ownEstimate(e.placement, model, options_.regression_distance_power);
+    e.parts = model.overlapParts(nearest, readings, state.offsets[m]);
+    e.margin = model.combinedMargin(e.parts, state.distance_weights[m]);
   }
+  nearest.scans.resize(std::min<std::size_t>(
+      nearest.scans.size(), static_cast<std::size_t>(options_.regression_neighbours)));
+  nearest.distances.resize(nearest.scans.size());
+  if (options_.dbm_neighbours_on_mismatch && state.distance_weights[m] < 0.5)
+  {
+    FeatureOptions dbm;
+    dbm.representation = Representation::kDbm;
+    dbm.rssi_offset_db = state.offsets[m];
+    const FeatureVector dbm_row = featureRow(readings, model.accessPoints(), dbm);
+    nearest =
+        unionOfNeighbours(nearest, model.nearestInDbm(dbm_row, options_.regression_neighbours));
+  }
+  e.placement.neighbours = std::move(nearest);
+  FeatureMatrix one(1, e.row.size());
+  one.row(0) = e.row;
+  const Eigen::MatrixXf votes = model.forest().voteDistribution(one);
+  e.placement.gmm = buildGmm(votes.row(0).transpose(), model.centroids(), model.gmmSigma());
+  e.placement.own.reset();
+  if (options_.refine_method != "mixture")  // cached: adding a vertex then costs its neighbourhood
+    e.placement.own = ownEstimate(e.placement, model, options_.regression_distance_power);
 }
 
 void Merger::decideOverlap()
@@ -417,7 +431,7 @@ std::vector<EvidenceRow> Merger::evidenceRows() const
     for (std::size_t v = 0; v < state->vertices.size(); ++v)
       for (std::size_t m = 0; m < state->evidence[v].size() && m < grid_models_.size(); ++m)
       {
-        if (!state->evaluated[v] || grid_models_[m]->usesClassifier()) continue;
+        if (!state->evidence[v][m].evaluated || grid_models_[m]->usesClassifier()) continue;
         EvidenceRow row;
         row.appearance_map = name;
         row.id = state->vertices[v].id;

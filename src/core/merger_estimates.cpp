@@ -11,7 +11,16 @@ namespace wifi_map_merge
 {
 using merger_detail::medianOf;
 
-void Merger::estimateCardOffsets(AppearanceState& state)
+MapEstimates Merger::estimateMap(const AppearanceState& state, std::size_t m) const
+{
+  MapEstimates e;
+  e.offset = estimateCardOffset(state, m);
+  e.new_access_points = estimateNewAccessPoints(state, m, e.offset);
+  e.distance_weight = estimateDistanceWeight(state, m, e.offset, e.new_access_points);
+  return e;
+}
+
+double Merger::estimateCardOffset(const AppearanceState& state, std::size_t m) const
 {
   // Cards differ by a few dB (Sec. II's hardware differences); a constant shift moves every
   // reading of one robot and defeats distance-based overlap tests. Estimate it from the
@@ -22,10 +31,7 @@ void Merger::estimateCardOffsets(AppearanceState& state)
   // map's access points weaker by amounts that vary with the access point, does not drag the
   // offset towards its own weakness (the median over the better-matching half of the vertices
   // did, and outside vertices then looked inside).
-  state.offsets.assign(grid_models_.size(), 0.0);
-  state.offsets_vertex_count = state.vertices.size();
-  state.offsets_stale = false;
-  if (!options_.overlap.estimate_card_offset) return;
+  if (!options_.overlap.estimate_card_offset) return 0.0;
   constexpr std::size_t kMinShared = 4;  // differences a vertex needs to vote
   constexpr std::size_t kMinVoters = 5;
   constexpr double kVotingShare = 0.25;  // of the vertices with enough shared access points
@@ -36,60 +42,58 @@ void Merger::estimateCardOffsets(AppearanceState& state)
     double spread = std::nan("");
     double median = 0.0;
   };
-  for (std::size_t m = 0; m < grid_models_.size(); ++m)
+  const GridModel& model = *grid_models_[m];
+  FeatureOptions features = model.options().features;
+  double offset = 0.0;
+  for (int iteration = 0; iteration < 3; ++iteration)
   {
-    const GridModel& model = *grid_models_[m];
-    FeatureOptions features = model.options().features;
-    double offset = 0.0;
-    for (int iteration = 0; iteration < 3; ++iteration)
-    {
-      features.rssi_offset_db = offset;
-      const std::size_t sampled = (state.vertices.size() + stride - 1) / stride;
-      std::vector<Vote> votes(sampled);
-      parallelFor(sampled,
-                  [&](std::size_t s)
+    features.rssi_offset_db = offset;
+    const std::size_t sampled = (state.vertices.size() + stride - 1) / stride;
+    std::vector<Vote> votes(sampled);
+    parallelFor(sampled,
+                [&](std::size_t s)
+                {
+                  const auto& readings = state.vertices[s * stride].readings;
+                  float outside = 0.0f;
+                  const FeatureVector row =
+                      featureRow(readings, model.accessPoints(), features, &outside);
+                  const Neighbours nearest = model.nearest(row, outside, 3);
+                  std::vector<double> differences;
+                  for (const WifiReading& reading : readings)
                   {
-                    const auto& readings = state.vertices[s * stride].readings;
-                    float outside = 0.0f;
-                    const FeatureVector row =
-                        featureRow(readings, model.accessPoints(), features, &outside);
-                    const Neighbours nearest = model.nearest(row, outside, 3);
-                    std::vector<double> differences;
-                    for (const WifiReading& reading : readings)
+                    const int column = model.accessPoints().find(reading.bssid);
+                    if (column < 0) continue;
+                    for (const int scan : nearest.scans)
                     {
-                      const int column = model.accessPoints().find(reading.bssid);
-                      if (column < 0) continue;
-                      for (const int scan : nearest.scans)
-                      {
-                        const float heard = model.rssiAt(scan, column);
-                        if (heard > static_cast<float>(kUnheardRssi))
-                          differences.push_back(reading.rssi + offset - heard);
-                      }
+                      const float heard = model.rssiAt(scan, column);
+                      if (heard > static_cast<float>(kUnheardRssi))
+                        differences.push_back(reading.rssi + offset - heard);
                     }
-                    if (differences.size() < kMinShared * nearest.scans.size()) return;
-                    Vote& vote = votes[s];
-                    vote.median = medianOf(differences);
-                    for (double& d : differences) d = std::abs(d - vote.median);
-                    vote.spread = medianOf(differences);
-                  });
-      std::vector<std::pair<double, double>> candidates;
-      for (const Vote& vote : votes)
-        if (!std::isnan(vote.spread)) candidates.emplace_back(vote.spread, vote.median);
-      const std::size_t voters =
-          std::max(kMinVoters,
-                   static_cast<std::size_t>(kVotingShare * static_cast<double>(candidates.size())));
-      if (candidates.size() < voters) break;
-      std::nth_element(candidates.begin(), candidates.begin() + static_cast<long>(voters - 1),
-                       candidates.end());
-      std::vector<double> residuals;
-      for (std::size_t i = 0; i < voters; ++i) residuals.push_back(candidates[i].second);
-      offset -= medianOf(residuals);
-    }
-    state.offsets[m] = offset;
+                  }
+                  if (differences.size() < kMinShared * nearest.scans.size()) return;
+                  Vote& vote = votes[s];
+                  vote.median = medianOf(differences);
+                  for (double& d : differences) d = std::abs(d - vote.median);
+                  vote.spread = medianOf(differences);
+                });
+    std::vector<std::pair<double, double>> candidates;
+    for (const Vote& vote : votes)
+      if (!std::isnan(vote.spread)) candidates.emplace_back(vote.spread, vote.median);
+    const std::size_t voters =
+        std::max(kMinVoters,
+                 static_cast<std::size_t>(kVotingShare * static_cast<double>(candidates.size())));
+    if (candidates.size() < voters) break;
+    std::nth_element(candidates.begin(), candidates.begin() + static_cast<long>(voters - 1),
+                     candidates.end());
+    std::vector<double> residuals;
+    for (std::size_t i = 0; i < voters; ++i) residuals.push_back(candidates[i].second);
+    offset -= medianOf(residuals);
   }
+  return offset;
 }
 
-void Merger::estimateNewAccessPoints(AppearanceState& state) const
+std::unordered_set<std::string> Merger::estimateNewAccessPoints(const AppearanceState& state,
+                                                                std::size_t m, double offset) const
 {
   // A grid map is a survey of its day: access points installed since (or filtered out by the
   // grid robot's scanner) are heard by the camera robot wherever the two overlap, and would
@@ -97,47 +101,55 @@ void Merger::estimateNewAccessPoints(AppearanceState& state) const
   // heard only near that area, by few of the vertices the map's own access points call inside.
   constexpr std::size_t kMinQuiet = 20;
   constexpr double kNewShare = 0.3;
-  state.new_access_points.assign(grid_models_.size(), {});
-  if (!options_.overlap.ignore_new_access_points) return;
+  std::unordered_set<std::string> fresh;
+  const GridModel& model = *grid_models_[m];
+  if (!options_.overlap.ignore_new_access_points || model.usesClassifier()) return fresh;
   const std::size_t stride = std::max<std::size_t>(1, state.vertices.size() / 300);
-  for (std::size_t m = 0; m < grid_models_.size(); ++m)
+  std::size_t quiet = 0;
+  std::unordered_map<std::string, std::size_t> heard_when_quiet;
+  for (std::size_t v = 0; v < state.vertices.size(); v += stride)
   {
-    const GridModel& model = *grid_models_[m];
-    if (model.usesClassifier()) continue;
-    std::size_t quiet = 0;
-    std::unordered_map<std::string, std::size_t> heard_when_quiet;
-    for (std::size_t v = 0; v < state.vertices.size(); v += stride)
-    {
-      std::vector<WifiReading> known, unknown;
-      for (const WifiReading& reading : state.vertices[v].readings)
-        (model.accessPoints().find(reading.bssid) >= 0 ? known : unknown).push_back(reading);
-      // Far from the map a vertex hears few of its access points, all faint: "quiet" also
-      // needs most of what it hears to be known to the map.
-      if (known.size() <= unknown.size() || model.excessMargin(known, state.offsets[m]) <= 0.0)
-        continue;
-      ++quiet;
-      for (const WifiReading& reading : unknown) ++heard_when_quiet[reading.bssid];
-    }
-    if (quiet < kMinQuiet) continue;
-    for (const auto& [bssid, count] : heard_when_quiet)
-      if (static_cast<double>(count) >= kNewShare * static_cast<double>(quiet))
-        state.new_access_points[m].insert(bssid);
+    std::vector<WifiReading> known, unknown;
+    for (const WifiReading& reading : state.vertices[v].readings)
+      (model.accessPoints().find(reading.bssid) >= 0 ? known : unknown).push_back(reading);
+    // Far from the map a vertex hears few of its access points, all faint: "quiet" also
+    // needs most of what it hears to be known to the map.
+    if (known.size() <= unknown.size() || model.excessMargin(known, offset) <= 0.0) continue;
+    ++quiet;
+    for (const WifiReading& reading : unknown) ++heard_when_quiet[reading.bssid];
   }
+  if (quiet < kMinQuiet) return fresh;
+  for (const auto& [bssid, count] : heard_when_quiet)
+    if (static_cast<double>(count) >= kNewShare * static_cast<double>(quiet)) fresh.insert(bssid);
+  return fresh;
 }
+
+namespace
+{
+const std::vector<WifiReading>& withoutNew(const std::vector<WifiReading>& readings,
+                                           const std::unordered_set<std::string>& new_access_points,
+                                           std::vector<WifiReading>& buffer)
+{
+  if (new_access_points.empty()) return readings;
+  buffer.clear();
+  for (const WifiReading& reading : readings)
+    if (!new_access_points.count(reading.bssid)) buffer.push_back(reading);
+  return buffer;
+}
+}  // namespace
 
 const std::vector<WifiReading>& Merger::readingsFor(const AppearanceState& state, std::size_t v,
                                                     std::size_t m,
                                                     std::vector<WifiReading>& buffer) const
 {
   const std::vector<WifiReading>& readings = state.vertices[v].readings;
-  if (m >= state.new_access_points.size() || state.new_access_points[m].empty()) return readings;
-  buffer.clear();
-  for (const WifiReading& reading : readings)
-    if (!state.new_access_points[m].count(reading.bssid)) buffer.push_back(reading);
-  return buffer;
+  if (m >= state.new_access_points.size()) return readings;
+  return withoutNew(readings, state.new_access_points[m], buffer);
 }
 
-void Merger::estimateDistanceWeights(AppearanceState& state) const
+double Merger::estimateDistanceWeight(
+    const AppearanceState& state, std::size_t m, double offset,
+    const std::unordered_set<std::string>& new_access_points) const
 {
   // Signal distance and excess strength are two views of one question. On a robot whose
   // readings differ from the grid robot's (another phone, another day, access points gone)
@@ -146,69 +158,65 @@ void Merger::estimateDistanceWeights(AppearanceState& state) const
   // Excess is blind where a robot hears the map's access points only weaker (behind walls, in
   // rooms without access points of their own): such a vertex, called inside by excess alone,
   // whose graph neighbours both parts call outside is that blind spot, not a broken distance.
-  state.distance_weights.assign(grid_models_.size(), 1.0);
-  if (!options_.overlap.adapt_distance_weight || options_.overlap.score != "combined") return;
+  if (!options_.overlap.adapt_distance_weight || options_.overlap.score != "combined") return 1.0;
+  const GridModel& model = *grid_models_[m];
+  if (model.usesClassifier()) return 1.0;
   constexpr std::size_t kMinContested = 10;
   const std::size_t count = state.vertices.size();
   const std::size_t stride = std::max<std::size_t>(1, count / 300);
-  for (std::size_t m = 0; m < grid_models_.size(); ++m)
+  FeatureOptions features = model.options().features;
+  features.rssi_offset_db = offset;
+  // Per vertex: bit 0 the distance calls it inside, bit 1 the excess does; -1 not yet read.
+  std::vector<signed char> parts(count, -1);
+  auto readParts = [&](const std::vector<std::size_t>& vertices)
   {
-    const GridModel& model = *grid_models_[m];
-    if (model.usesClassifier()) continue;
-    FeatureOptions features = model.options().features;
-    features.rssi_offset_db = state.offsets[m];
-    // Per vertex: bit 0 the distance calls it inside, bit 1 the excess does; -1 not yet read.
-    std::vector<signed char> parts(count, -1);
-    auto readParts = [&](const std::vector<std::size_t>& vertices)
-    {
-      parallelFor(vertices.size(),
-                  [&](std::size_t i)
-                  {
-                    const std::size_t v = vertices[i];
-                    std::vector<WifiReading> buffer;
-                    const auto& readings = readingsFor(state, v, m, buffer);
-                    float outside = 0.0f;
-                    const FeatureVector row =
-                        featureRow(readings, model.accessPoints(), features, &outside);
-                    const bool near = model.distanceMargin(model.nearest(
-                                          row, outside, options_.overlap.neighbours)) > 0.0;
-                    const bool quiet = model.excessMargin(readings, state.offsets[m]) > 0.0;
-                    parts[v] = static_cast<signed char>((near ? 1 : 0) | (quiet ? 2 : 0));
-                  });
-    };
-    constexpr signed char kNeither = 0, kNearOnly = 1, kQuietOnly = 2, kBoth = 3;
-    std::vector<std::size_t> sampled, unread_neighbours;
-    for (std::size_t v = 0; v < count; v += stride) sampled.push_back(v);
-    readParts(sampled);
-    for (const std::size_t v : sampled)
-      if (parts[v] == kQuietOnly)
-        for (const auto& [n, w] : state.adjacency[v])
-          if (parts[static_cast<std::size_t>(n)] < 0)
-          {
-            parts[static_cast<std::size_t>(n)] = kNeither;  // placeholder: read just below
-            unread_neighbours.push_back(static_cast<std::size_t>(n));
-          }
-    readParts(unread_neighbours);
-    std::size_t contested = 0, disagreeing = 0;
-    for (const std::size_t v : sampled)
-    {
-      if (parts[v] == kQuietOnly)
-      {
-        std::size_t inside = 0, outside = 0;
-        for (const auto& [n, w] : state.adjacency[v])
+    parallelFor(
+        vertices.size(),
+        [&](std::size_t i)
         {
-          inside += parts[static_cast<std::size_t>(n)] == kBoth;
-          outside += parts[static_cast<std::size_t>(n)] == kNeither;
+          const std::size_t v = vertices[i];
+          std::vector<WifiReading> buffer;
+          const auto& readings = withoutNew(state.vertices[v].readings, new_access_points, buffer);
+          float outside = 0.0f;
+          const FeatureVector row = featureRow(readings, model.accessPoints(), features, &outside);
+          const bool near =
+              model.distanceMargin(model.nearest(row, outside, options_.overlap.neighbours)) > 0.0;
+          const bool quiet = model.excessMargin(readings, offset) > 0.0;
+          parts[v] = static_cast<signed char>((near ? 1 : 0) | (quiet ? 2 : 0));
+        });
+  };
+  constexpr signed char kNeither = 0, kNearOnly = 1, kQuietOnly = 2, kBoth = 3;
+  std::vector<std::size_t> sampled, unread_neighbours;
+  for (std::size_t v = 0; v < count; v += stride) sampled.push_back(v);
+  readParts(sampled);
+  for (const std::size_t v : sampled)
+    if (parts[v] == kQuietOnly)
+      for (const auto& [n, w] : state.adjacency[v])
+        if (parts[static_cast<std::size_t>(n)] < 0)
+        {
+          parts[static_cast<std::size_t>(n)] = kNeither;  // placeholder: read just below
+          unread_neighbours.push_back(static_cast<std::size_t>(n));
         }
-        if (outside > inside) continue;  // the excess's blind spot
+  readParts(unread_neighbours);
+  std::size_t contested = 0, disagreeing = 0;
+  for (const std::size_t v : sampled)
+  {
+    if (parts[v] == kQuietOnly)
+    {
+      std::size_t inside = 0, outside = 0;
+      for (const auto& [n, w] : state.adjacency[v])
+      {
+        inside += parts[static_cast<std::size_t>(n)] == kBoth;
+        outside += parts[static_cast<std::size_t>(n)] == kNeither;
       }
-      contested += parts[v] != kNeither;
-      disagreeing += parts[v] == kNearOnly || parts[v] == kQuietOnly;
+      if (outside > inside) continue;  // the excess's blind spot
     }
-    if (contested >= kMinContested)
-      state.distance_weights[m] = GridModel::distanceWeight(static_cast<double>(disagreeing) /
-                                                            static_cast<double>(contested));
+    contested += parts[v] != kNeither;
+    disagreeing += parts[v] == kNearOnly || parts[v] == kQuietOnly;
   }
+  if (contested < kMinContested) return 1.0;
+  return GridModel::distanceWeight(static_cast<double>(disagreeing) /
+                                   static_cast<double>(contested));
 }
 
 }  // namespace wifi_map_merge

@@ -44,6 +44,22 @@ struct MapEvidence
   OverlapParts parts;
   double margin = -std::numeric_limits<double>::infinity();
   VertexEvidence placement;
+  bool evaluated = false;  ///< false: to be read (again) against the grid map
+};
+
+/// One appearance map's estimates against one grid map, read from a sample of its vertices.
+struct MapEstimates
+{
+  double offset = 0.0;           ///< dB added to this robot's readings
+  double distance_weight = 1.0;  ///< GridModel::distanceWeight
+  /// access points the grid map never heard that this robot hears where the two overlap
+  std::unordered_set<std::string> new_access_points;
+
+  bool operator==(const MapEstimates& other) const
+  {
+    return offset == other.offset && distance_weight == other.distance_weight &&
+           new_access_points == other.new_access_points;
+  }
 };
 
 struct Merger::AppearanceState
@@ -53,18 +69,20 @@ struct Merger::AppearanceState
   std::unordered_map<VertexId, int> index_of;
   std::vector<std::vector<std::pair<int, double>>> adjacency;  ///< raw similarity weights
   std::vector<std::vector<MapEvidence>> evidence;              ///< [vertex][grid map]
-  std::vector<char> evaluated;
   std::vector<int> label;  ///< -1: the null label; else an index into grid_models_
   std::vector<double> confidence;
   std::vector<double> gap;  ///< cost of the best other label less that of the chosen one
   std::vector<PlacementResult> placement;
   std::vector<char> placement_stale;
-  std::vector<double> offsets;           ///< per grid map: dB added to this robot's readings
-  std::vector<double> distance_weights;  ///< per grid map: GridModel::distanceWeight
-  /// per grid map: access points it never heard that this robot hears where the two overlap
+  // Per grid map (a column of `evidence`); columns of maps added since the last evaluation are
+  // appended there (syncColumns).
+  std::vector<double> offsets;           ///< MapEstimates::offset
+  std::vector<double> distance_weights;  ///< MapEstimates::distance_weight
   std::vector<std::unordered_set<std::string>> new_access_points;
-  std::size_t offsets_vertex_count = 0;
-  bool offsets_stale = true;
+  std::vector<char> estimates_stale;            ///< the grid map is new or was replaced
+  std::vector<std::size_t> estimated_at_count;  ///< vertices when its estimates were read
+  /// A whole column was read again (or dropped): the labels are smoothed over everything.
+  bool resmooth = false;
   std::vector<int>
       unsettled;  ///< added or re-read vertices and ends of new edges since the last decision
 
@@ -74,11 +92,58 @@ struct Merger::AppearanceState
     for (const auto& [n, w] : adjacency[static_cast<std::size_t>(v)])
       placement_stale[static_cast<std::size_t>(n)] = 1;
   }
-  void invalidateAll()
+  /// Every vertex is read again against every grid map (a vertex replaced: its row only).
+  void invalidateRow(std::size_t v)
   {
-    std::fill(evaluated.begin(), evaluated.end(), 0);
-    std::fill(placement_stale.begin(), placement_stale.end(), 1);
-    offsets_stale = true;
+    for (MapEvidence& e : evidence[v]) e.evaluated = false;
+  }
+  /// Every vertex is read again against grid map m.
+  void invalidateColumn(std::size_t m)
+  {
+    for (auto& row : evidence)
+      if (m < row.size()) row[m].evaluated = false;
+    resmooth = true;
+  }
+  /// Grid maps up to `maps`: new columns are appended, their estimates to be read.
+  void syncColumns(std::size_t maps)
+  {
+    offsets.resize(maps, 0.0);
+    distance_weights.resize(maps, 1.0);
+    new_access_points.resize(maps);
+    estimates_stale.resize(maps, 1);
+    estimated_at_count.resize(maps, 0);
+    for (auto& row : evidence) row.resize(maps);
+  }
+  MapEstimates estimates(std::size_t m) const
+  {
+    return {offsets[m], distance_weights[m], new_access_points[m]};
+  }
+  void setEstimates(std::size_t m, MapEstimates e)
+  {
+    offsets[m] = e.offset;
+    distance_weights[m] = e.distance_weight;
+    new_access_points[m] = std::move(e.new_access_points);
+  }
+  /// Grid map m is gone: its column leaves, later maps move down one index, its vertices take
+  /// the null label until the next decision.
+  void eraseColumn(std::size_t m)
+  {
+    const auto at = [m](auto& column)
+    {
+      if (m < column.size()) column.erase(column.begin() + static_cast<long>(m));
+    };
+    at(offsets);
+    at(distance_weights);
+    at(new_access_points);
+    at(estimates_stale);
+    at(estimated_at_count);
+    for (auto& row : evidence) at(row);
+    for (int& l : label)
+      if (l == static_cast<int>(m))
+        l = -1;
+      else if (l > static_cast<int>(m))
+        --l;
+    resmooth = true;
   }
 };
 

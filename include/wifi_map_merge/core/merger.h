@@ -1,11 +1,13 @@
 // The merging API (after multirobot_map_merge's small verb set): feed grid maps and
 // appearance maps, decide overlap, place, refine, read the placements. Incremental: adding
-// vertices to a merged appearance map re-evaluates only them and their neighbourhoods.
+// vertices to a merged appearance map re-evaluates only them and their neighbourhoods; adding
+// or replacing one grid map re-evaluates the vertices against that grid map only.
 #pragma once
 
 #include <map>
 #include <memory>
 #include <string>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -62,7 +64,12 @@ struct StageTimes
   double evaluate = 0.0;   ///< per-vertex features, overlap margins, votes, neighbours
   double overlap = 0.0;
   double place = 0.0;
+  /// (vertex, grid map) pairs evaluated: a new vertex costs one a grid map, a new or retrained
+  /// grid map one a vertex.
+  std::size_t evaluations = 0;
 };
+
+struct MapEstimates;  // src/core/merger_state.h
 
 class Merger
 {
@@ -113,17 +120,24 @@ class Merger
   /// One appearance map's vertices, evidence and labels (src/core/merger_state.h).
   struct AppearanceState;
   friend class LabelSmoother;  // merger_labels.cpp
-  /// Evaluates the vertices not evaluated yet; true when that was all of them.
+  /// Reads the estimates of the grid maps that are new, replaced or due (the vertex count grew
+  /// by half since they were read) and evaluates the (vertex, grid map) pairs not evaluated
+  /// yet: a grid map whose estimates changed, all its vertices. True when the labels need
+  /// smoothing over everything (a whole column or every vertex was evaluated).
   bool evaluate(AppearanceState& state);
-  void estimateCardOffsets(AppearanceState& state);
-  void estimateNewAccessPoints(AppearanceState& state) const;
-  void estimateDistanceWeights(AppearanceState& state) const;
+  /// Grid map m's estimates for the appearance map (merger_estimates.cpp).
+  MapEstimates estimateMap(const AppearanceState& state, std::size_t m) const;
+  double estimateCardOffset(const AppearanceState& state, std::size_t m) const;
+  std::unordered_set<std::string> estimateNewAccessPoints(const AppearanceState& state,
+                                                          std::size_t m, double offset) const;
+  double estimateDistanceWeight(const AppearanceState& state, std::size_t m, double offset,
+                                const std::unordered_set<std::string>& new_access_points) const;
   /// A vertex's readings as grid map m judges them: without the access points new to it.
   const std::vector<WifiReading>& readingsFor(const AppearanceState& state, std::size_t v,
                                               std::size_t m,
                                               std::vector<WifiReading>& buffer) const;
-  /// One vertex's evidence in every grid map; safe to run for several vertices at once.
-  void evaluateVertex(AppearanceState& state, std::size_t v) const;
+  /// One vertex's evidence in grid map m; safe to run for several pairs at once.
+  void evaluateVertex(AppearanceState& state, std::size_t v, std::size_t m) const;
   /// The labels by ICM: over everything, or from the unsettled vertices outwards.
   void smoothLabels(AppearanceState& state, bool everything);
   void placeInMap(AppearanceState& state, std::size_t map);

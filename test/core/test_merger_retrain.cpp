@@ -1,0 +1,209 @@
+// The Merger when grid maps change under merged appearance maps: a grid map retrained, added
+// or removed is evaluated again alone, and the result is the one a fresh Merger gives.
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "synthetic_radio.h"
+#include "wifi_map_merge/core/merger.h"
+
+using namespace wifi_map_merge;
+using test::segment;
+
+namespace
+{
+EngineOptions fastOptions()
+{
+  EngineOptions options;
+  options.forest.trees = 40;
+  return options;
+}
+
+/// Three grid maps along a corridor, a partial first survey of the middle one, and a camera
+/// robot (card 3 dB hotter) crossing all three and the gaps between them.
+struct World
+{
+  std::shared_ptr<const GridModel> a, b_first, b, c;
+  AppearanceMap camera;
+
+  World()
+  {
+    test::SyntheticRadio radio(-5, 85, -5, 8, 5.0, 21);
+    const EngineOptions options = fastOptions();
+    a = GridModel::train(radio.gridMap("a", 0, 20, 0, 3), options);
+    // The first survey of b: its western part, by a scanner that read 2 dB weaker, so that
+    // the camera robot's card offset against b changes with the retraining.
+    GridWifiMap first = radio.gridMap("b", 30, 42, 0, 3, 1.0);
+    for (GridScan& scan : first.scans)
+      for (WifiReading& reading : scan.readings) reading.rssi -= 2.0;
+    b_first = GridModel::train(first, options);
+    b = GridModel::train(radio.gridMap("b", 30, 50, 0, 3), options);
+    c = GridModel::train(radio.gridMap("c", 60, 80, 0, 3), options);
+    camera = radio.chain("cam", segment({2, 1.5}, {78, 1.5}, 120), 3.0);
+  }
+
+  /// Vertices [begin, end) and the chain edges that reach them from earlier vertices.
+  void addBatch(Merger& merger, std::size_t begin, std::size_t end) const
+  {
+    const std::vector<AppearanceVertex> vertices(camera.vertices.begin() + begin,
+                                                 camera.vertices.begin() + end);
+    const std::vector<AppearanceEdge> edges(camera.edges.begin() + (begin ? begin - 1 : 0),
+                                            camera.edges.begin() + (end - 1));
+    merger.addVertices(camera.name, vertices, edges);
+  }
+  /// Every vertex in batches ending at each of `ends`, merged after each.
+  void addInBatches(Merger& merger, const std::vector<std::size_t>& ends) const
+  {
+    std::size_t begin = 0;
+    for (const std::size_t end : ends)
+    {
+      addBatch(merger, begin, end);
+      merger.merge();
+      begin = end;
+    }
+  }
+};
+
+const World& world()
+{
+  static const World w;
+  return w;
+}
+
+std::unique_ptr<Merger> freshMerger(const std::vector<std::shared_ptr<const GridModel>>& models)
+{
+  auto merger = std::make_unique<Merger>(fastOptions());
+  for (const auto& model : models) merger->setGridModel(model);
+  merger->addAppearanceMap(world().camera);
+  merger->merge();
+  return merger;
+}
+
+void expectSameParts(const OverlapParts& got, const OverlapParts& expected, const std::string& at)
+{
+  EXPECT_EQ(got.distance, expected.distance) << at;
+  EXPECT_EQ(got.excess, expected.excess) << at;
+  EXPECT_EQ(got.deficit, expected.deficit) << at;
+  EXPECT_EQ(got.dispersion, expected.dispersion) << at;
+  EXPECT_EQ(got.known_share, expected.known_share) << at;
+}
+
+/// Exact equality of everything a Merger reports.
+void expectSameResults(const Merger& got, const Merger& expected)
+{
+  ASSERT_EQ(got.gridMapNames(), expected.gridMapNames());
+  const auto placements = got.placements(), expected_placements = expected.placements();
+  ASSERT_EQ(placements.size(), expected_placements.size());
+  std::size_t placed = 0;
+  for (std::size_t i = 0; i < placements.size(); ++i)
+  {
+    const VertexPlacement &p = placements[i], &e = expected_placements[i];
+    const std::string at = "vertex " + std::to_string(e.id);
+    ASSERT_EQ(p.id, e.id);
+    EXPECT_EQ(p.grid_map, e.grid_map) << at;
+    EXPECT_EQ(p.overlap_confidence, e.overlap_confidence) << at;
+    EXPECT_EQ(p.position, e.position) << at;
+    EXPECT_EQ(p.position_sigma, e.position_sigma) << at;
+    placed += e.placed();
+  }
+  EXPECT_GT(placed, placements.size() / 3) << "the world should put many vertices in maps";
+  const auto summaries = got.overlapSummaries(), expected_summaries = expected.overlapSummaries();
+  ASSERT_EQ(summaries.size(), expected_summaries.size());
+  for (std::size_t i = 0; i < summaries.size(); ++i)
+  {
+    EXPECT_EQ(summaries[i].vertices_in, expected_summaries[i].vertices_in);
+    EXPECT_EQ(summaries[i].vertices_outside, expected_summaries[i].vertices_outside);
+    EXPECT_EQ(summaries[i].card_offset_db, expected_summaries[i].card_offset_db);
+    EXPECT_EQ(summaries[i].distance_weight, expected_summaries[i].distance_weight);
+    EXPECT_EQ(summaries[i].new_access_points, expected_summaries[i].new_access_points);
+    EXPECT_EQ(summaries[i].mean_confidence, expected_summaries[i].mean_confidence);
+  }
+  const auto rows = got.evidenceRows(), expected_rows = expected.evidenceRows();
+  ASSERT_EQ(rows.size(), expected_rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i)
+  {
+    const EvidenceRow &r = rows[i], &e = expected_rows[i];
+    const std::string at = "vertex " + std::to_string(e.id) + " in " + e.grid_map;
+    ASSERT_EQ(r.id, e.id);
+    ASSERT_EQ(r.grid_map, e.grid_map);
+    expectSameParts(r.parts, e.parts, at);
+    EXPECT_EQ(r.margin, e.margin) << at;
+    EXPECT_EQ(r.offset_db, e.offset_db) << at;
+    EXPECT_EQ(r.label, e.label) << at;
+    EXPECT_EQ(r.gap, e.gap) << at;
+  }
+}
+}  // namespace
+
+// The live merger's case: one of three grid maps retrained on a fuller survey. Its card offset,
+// new access points and distance weight are read again and its column evaluated again; the
+// other two columns stand. The answer is the fresh Merger's to the last bit.
+TEST(MergerRetrain, ReplacingOneOfThreeGridMapsGivesTheFreshMerge)
+{
+  const World& w = world();
+  Merger live(fastOptions());
+  for (const auto& model : {w.a, w.b_first, w.c}) live.setGridModel(model);
+  w.addInBatches(live, {60, 120});  // 120 >= 60 + 60 / 2: the estimates are read at 120
+  const std::size_t before = live.stageTimes().evaluations;
+  live.setGridModel(w.b);
+  live.merge();
+  EXPECT_EQ(live.stageTimes().evaluations - before, w.camera.vertices.size())
+      << "one column, not every grid map, is evaluated again";
+  EXPECT_EQ(live.gridModel("b"), w.b);
+  expectSameResults(live, *freshMerger({w.a, w.b, w.c}));
+  // The retrained survey must matter, or the comparison above proves nothing.
+  EXPECT_NE(freshMerger({w.a, w.b_first, w.c})->overlapSummaries()[0].card_offset_db.at("b"),
+            live.overlapSummaries()[0].card_offset_db.at("b"));
+}
+
+TEST(MergerRetrain, AGridMapAddedAfterTheVerticesGivesTheFreshMerge)
+{
+  const World& w = world();
+  Merger live(fastOptions());
+  live.setGridModel(w.a);
+  live.setGridModel(w.b);
+  w.addInBatches(live, {60, 120});
+  const std::size_t before = live.stageTimes().evaluations;
+  live.setGridModel(w.c);
+  live.merge();
+  EXPECT_EQ(live.stageTimes().evaluations - before, w.camera.vertices.size());
+  expectSameResults(live, *freshMerger({w.a, w.b, w.c}));
+}
+
+// The maps after the removed one move down an index; the rest's evidence stands and the
+// labels are decided again over everything.
+TEST(MergerRetrain, RemovingAGridMapGivesTheFreshMerge)
+{
+  const World& w = world();
+  Merger live(fastOptions());
+  for (const auto& model : {w.a, w.b, w.c}) live.setGridModel(model);
+  w.addInBatches(live, {60, 120});
+  const std::size_t before = live.stageTimes().evaluations;
+  live.removeGridMap("b");
+  live.merge();
+  EXPECT_EQ(live.stageTimes().evaluations, before) << "removing a map evaluates nothing";
+  expectSameResults(live, *freshMerger({w.a, w.c}));
+}
+
+// Batches below the growth threshold (40 -> 55: estimates kept) and across it (55 -> 120:
+// estimates read again; only the maps whose estimates changed are evaluated again), then a
+// retrained grid map.
+TEST(MergerRetrain, BatchesAcrossTheEstimateThresholdThenARetrainGiveTheFreshMerge)
+{
+  const World& w = world();
+  Merger live(fastOptions());
+  for (const auto& model : {w.a, w.b_first, w.c}) live.setGridModel(model);
+  w.addInBatches(live, {40, 55});
+  const std::size_t below = live.stageTimes().evaluations;
+  EXPECT_EQ(below, 55u * 3) << "below the threshold every pair is evaluated once";
+  w.addInBatches(live, {120});
+  const std::size_t across = live.stageTimes().evaluations - below;
+  EXPECT_GE(across, 65u * 3);
+  EXPECT_LE(across, 65u * 3 + 55u * 3);
+  EXPECT_EQ((across - 65u * 3) % 55u, 0u) << "old vertices are evaluated again by whole columns";
+  live.setGridModel(w.b);
+  live.merge();
+  expectSameResults(live, *freshMerger({w.a, w.b, w.c}));
+}
