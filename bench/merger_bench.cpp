@@ -2,14 +2,25 @@
 // first --preload vertices of its first appearance map are merged, then every further vertex
 // is added alone and timed until the snapshot that holds it is handed to the publisher.
 //   wmm_merger_bench DATASET_DIR [--preload 250] [--count 50]
+// --retrain: the merge thread's work when one grid map is retrained: a core Merger holds every
+// grid map (the first one trained on the first two thirds of its scans) and every vertex of the
+// dataset's appearance maps, then the first grid map's model is replaced by one trained on all
+// its scans and the merge that follows is timed.
+// For comparison it also times handing every grid map over again (what one retraining cost when
+// it re-evaluated every vertex against every grid map).
+//   wmm_merger_bench DATASET_DIR --retrain [--repeat 3]
 #include <algorithm>
+#include <chrono>
 #include <condition_variable>
 #include <cstdlib>
 #include <iostream>
+#include <memory>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 
 #include "wifi_map_merge/core/dataset_io.h"
+#include "wifi_map_merge/core/merger.h"
 #include "wifi_map_merge/merger/live_merger.h"
 
 namespace mm = wifi_map_merge::merger;
@@ -31,6 +42,61 @@ std::vector<AppearanceEdge> edgesArrivingWith(const wifi_map_merge::AppearanceMa
   return edges;
 }
 
+double secondsSince(std::chrono::steady_clock::time_point start)
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+int retrainBench(const wifi_map_merge::Dataset& dataset, std::size_t repeat)
+{
+  using wifi_map_merge::GridModel;
+  const wifi_map_merge::EngineOptions engine;
+  std::vector<std::shared_ptr<const GridModel>> models;
+  for (const auto& grid : dataset.grid_maps) models.push_back(GridModel::train(grid, engine));
+  wifi_map_merge::GridWifiMap first = dataset.grid_maps.front();
+  first.scans.resize(first.scans.size() * 2 / 3);
+  const auto first_survey = GridModel::train(first, engine);
+  wifi_map_merge::Merger merger(engine);
+  merger.setGridModel(first_survey);
+  for (std::size_t m = 1; m < models.size(); ++m) merger.setGridModel(models[m]);
+  std::size_t vertices = 0;
+  for (const auto& map : dataset.appearance_maps)
+  {
+    merger.addAppearanceMap(map);
+    vertices += map.vertices.size();
+  }
+  auto start = std::chrono::steady_clock::now();
+  merger.merge();
+  std::cout << "merger_bench --retrain: " << models.size() << " grid maps, " << vertices
+            << " vertices in " << dataset.appearance_maps.size() << " appearance maps; first merge "
+            << secondsSince(start) << " s\n";
+  // Each round: the first map retrained alone, then every map handed over again, which is the
+  // work each retraining cost before grid maps were evaluated one column at a time.
+  const auto timed = [&](const std::string& what, const std::vector<std::size_t>& replaced)
+  {
+    const wifi_map_merge::StageTimes before = merger.stageTimes();
+    start = std::chrono::steady_clock::now();
+    for (const std::size_t m : replaced) merger.setGridModel(models[m]);
+    merger.merge();
+    const double total = secondsSince(start);
+    const wifi_map_merge::StageTimes& t = merger.stageTimes();
+    std::cout << "  " << what << " then merge: " << 1e3 * total << " ms (evaluate "
+              << 1e3 * (t.evaluate - before.evaluate) << ", overlap "
+              << 1e3 * (t.overlap - before.overlap) << ", place " << 1e3 * (t.place - before.place)
+              << ")\n";
+  };
+  std::vector<std::size_t> all(models.size());
+  for (std::size_t m = 0; m < all.size(); ++m) all[m] = m;
+  for (std::size_t r = 0; r < repeat; ++r)
+  {
+    merger.setGridModel(first_survey);
+    merger.merge();
+    timed("replace '" + models.front()->name() + "'", {0});
+    timed("hand over all " + std::to_string(models.size()) + " maps again", all);
+  }
+  return 0;
+}
+
 void printLatencies(std::vector<double> latencies, std::size_t preload)
 {
   std::sort(latencies.begin(), latencies.end());
@@ -42,30 +108,63 @@ void printLatencies(std::vector<double> latencies, std::size_t preload)
             << latencies[std::min(latencies.size() - 1, latencies.size() * 95 / 100)] << " max "
             << latencies.back() << " (target <= 100)\n";
 }
+
+struct BenchOptions
+{
+  std::size_t preload = 250, count = 50, repeat = 3;
+  bool retrain = false;
+};
+
+/// Throws std::invalid_argument naming a bad option.
+BenchOptions parseOptions(int argc, char** argv)
+{
+  BenchOptions o;
+  for (int i = 2; i < argc; ++i)
+  {
+    const std::string option = argv[i];
+    if (option == "--retrain")
+    {
+      o.retrain = true;
+      continue;
+    }
+    if (i + 1 >= argc) throw std::invalid_argument(option + " needs a value");
+    const std::size_t value = std::strtoul(argv[++i], nullptr, 10);
+    if (option == "--preload")
+      o.preload = value;
+    else if (option == "--count")
+      o.count = value;
+    else if (option == "--repeat")
+      o.repeat = value;
+    else
+      throw std::invalid_argument("unknown option " + option);
+  }
+  return o;
+}
 }  // namespace
 
 int main(int argc, char** argv)
 {
-  if (argc < 2)
+  BenchOptions bench;
+  try
   {
-    std::cerr << "usage: wmm_merger_bench DATASET_DIR [--preload N] [--count N]\n";
+    if (argc < 2) throw std::invalid_argument("no dataset");
+    bench = parseOptions(argc, argv);
+  }
+  catch (const std::invalid_argument& e)
+  {
+    std::cerr << "wmm_merger_bench: " << e.what()
+              << "\nusage: wmm_merger_bench DATASET_DIR [--preload N] [--count N] | --retrain "
+                 "[--repeat N]\n";
     return 2;
   }
-  std::size_t preload = 250, count = 50;
-  for (int i = 2; i + 1 < argc; i += 2)
-  {
-    const std::string option = argv[i];
-    if (option == "--preload")
-      preload = std::strtoul(argv[i + 1], nullptr, 10);
-    else if (option == "--count")
-      count = std::strtoul(argv[i + 1], nullptr, 10);
-  }
+  std::size_t preload = bench.preload, count = bench.count;
   const wifi_map_merge::Dataset dataset = wifi_map_merge::readDataset(argv[1]);
   if (dataset.appearance_maps.empty() || dataset.grid_maps.empty())
   {
     std::cerr << "wmm_merger_bench: " << argv[1] << " needs a grid map and an appearance map\n";
     return 1;
   }
+  if (bench.retrain) return retrainBench(dataset, bench.repeat);
   mm::LiveMergerOptions options;
   options.idle_full_merge_delay = 0.0;  // time the incremental path only
   std::mutex mutex;
