@@ -126,18 +126,27 @@ class LabelSmoother
     weighed_[v] = 1;
     return weights_[v];
   }
-  double cost(std::size_t v, int label, const std::vector<int>& labels)
+  /// Every label's cost at v (label l at [l + 1]) in one pass over v's edges: each label's sum
+  /// takes the same terms in the same order as when summed alone, so the costs are exact.
+  const std::vector<double>& costs(std::size_t v, const std::vector<int>& labels)
   {
-    double c = unary(v, label);
+    costs_.resize(static_cast<std::size_t>(maps_) + 1);
+    for (int l = -1; l < maps_; ++l) costs_[static_cast<std::size_t>(l + 1)] = unary(v, l);
     for (const PlacementEdge& edge : edgesOf(v))
-      c += lambda_ * edge.weight * (labels[static_cast<std::size_t>(edge.neighbour)] != label);
-    return c;
+    {
+      const int theirs = labels[static_cast<std::size_t>(edge.neighbour)];
+      for (int l = -1; l < maps_; ++l)
+        costs_[static_cast<std::size_t>(l + 1)] += lambda_ * edge.weight * (theirs != l);
+    }
+    return costs_;
   }
   int bestLabel(std::size_t v, const std::vector<int>& labels)
   {
+    const std::vector<double>& c = costs(v, labels);
     int best = labels[v];
     for (int l = -1; l < maps_; ++l)
-      if (cost(v, l, labels) < cost(v, best, labels) - 1e-12) best = l;
+      if (c[static_cast<std::size_t>(l + 1)] < c[static_cast<std::size_t>(best + 1)] - 1e-12)
+        best = l;
     return best;
   }
   /// The size of the vertex's own clipped margin in its label's grid map, or for a vertex
@@ -153,11 +162,13 @@ class LabelSmoother
   /// and the calibrated confidence.
   void settle(std::size_t v, const std::vector<int>& labels)
   {
+    const std::vector<double>& c = costs(v, labels);
     double alternative = std::numeric_limits<double>::infinity();
     for (int l = -1; l < maps_; ++l)
-      if (l != labels[v]) alternative = std::min(alternative, cost(v, l, labels));
-    const double gap =
-        std::isfinite(alternative) ? alternative - cost(v, labels[v], labels) : kMarginClip;
+      if (l != labels[v]) alternative = std::min(alternative, c[static_cast<std::size_t>(l + 1)]);
+    const double gap = std::isfinite(alternative)
+                           ? alternative - c[static_cast<std::size_t>(labels[v] + 1)]
+                           : kMarginClip;
     state_.gap[v] = gap;
     state_.confidence[v] = options_.confidence.probability(gap, marginStrength(v, labels[v]));
     if (labels[v] != state_.label[v])
@@ -174,6 +185,7 @@ class LabelSmoother
   const double median_;
   std::vector<std::vector<PlacementEdge>> weights_;
   std::vector<char> weighed_;
+  std::vector<double> costs_;  ///< costs()'s answer
 };
 
 void Merger::smoothLabels(AppearanceState& state, bool everything)
