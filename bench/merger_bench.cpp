@@ -13,6 +13,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdlib>
+#include <ctime>
 #include <iostream>
 #include <memory>
 #include <mutex>
@@ -76,12 +77,14 @@ int retrainBench(const wifi_map_merge::Dataset& dataset, std::size_t repeat)
   {
     const wifi_map_merge::StageTimes before = merger.stageTimes();
     start = std::chrono::steady_clock::now();
+    const std::clock_t cpu = std::clock();  // every thread's: steadier than wall on a busy host
     for (const std::size_t m : replaced) merger.setGridModel(models[m]);
     merger.merge();
     const double total = secondsSince(start);
+    const double cpu_ms = 1e3 * static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC;
     const wifi_map_merge::StageTimes& t = merger.stageTimes();
-    std::cout << "  " << what << " then merge: " << 1e3 * total << " ms (evaluate "
-              << 1e3 * (t.evaluate - before.evaluate) << ", overlap "
+    std::cout << "  " << what << " then merge: " << 1e3 * total << " ms wall, " << cpu_ms
+              << " ms CPU (wall: evaluate " << 1e3 * (t.evaluate - before.evaluate) << ", overlap "
               << 1e3 * (t.overlap - before.overlap) << ", place " << 1e3 * (t.place - before.place)
               << ")\n";
   };
