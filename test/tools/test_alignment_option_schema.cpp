@@ -3,12 +3,13 @@
 // defaults, and every check names the option.
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <set>
 #include <sstream>
 
 #include "wifi_map_merge/core/alignment_option_schema.h"
 #include "wifi_map_merge/tools/grid_alignment_tool.h"
+
+#include "doc_section.h"
 
 using namespace wifi_map_merge;
 
@@ -19,15 +20,7 @@ const char* const kTableEnd = "<!-- end of alignment options -->";
 
 std::string docTable()
 {
-  std::ifstream file(std::string(WMM_SOURCE_DIR) + "/docs/merger.md");
-  std::stringstream text;
-  text << file.rdbuf();
-  const std::string doc = text.str();
-  const std::size_t start = doc.find(kTableStart);
-  const std::size_t end = doc.find(kTableEnd);
-  if (start == std::string::npos || end == std::string::npos || end < start) return "";
-  const std::size_t first = doc.find('\n', start) + 1;
-  return doc.substr(first, end - first);
+  return test::docSection("docs/merger.md", kTableStart, kTableEnd);
 }
 
 std::string errorOf(const tools::CommandArgs& args)

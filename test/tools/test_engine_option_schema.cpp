@@ -2,11 +2,12 @@
 // every entry reads back what it writes, and its checks name the option as the reader does.
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <set>
 #include <sstream>
 
 #include "wifi_map_merge/core/engine_option_schema.h"
+
+#include "doc_section.h"
 
 using namespace wifi_map_merge;
 
@@ -17,15 +18,7 @@ const char* const kTableEnd = "<!-- end of engine options -->";
 
 std::string docTable()
 {
-  std::ifstream file(std::string(WMM_SOURCE_DIR) + "/docs/merger.md");
-  std::stringstream text;
-  text << file.rdbuf();
-  const std::string doc = text.str();
-  const std::size_t start = doc.find(kTableStart);
-  const std::size_t end = doc.find(kTableEnd);
-  if (start == std::string::npos || end == std::string::npos || end < start) return "";
-  const std::size_t first = doc.find('\n', start) + 1;
-  return doc.substr(first, end - first);
+  return test::docSection("docs/merger.md", kTableStart, kTableEnd);
 }
 }  // namespace
 
