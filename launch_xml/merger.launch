@@ -8,6 +8,9 @@
 
   <!-- Grid robots, a YAML list of "namespace" or "namespace=map_name". -->
   <arg name="grid_robots" default="['grid_robot=a']"/>
+  <!-- The root of the merged frame (a map name; empty: config/merger.yaml's root_map, else the
+       first grid map received). -->
+  <arg name="root_map" default=""/>
   <!-- Grid robots are also discovered by topic (<ns>/wifi_map with <ns> under this prefix;
        empty: any namespace), as m-explore's map_merge does; discovery_period 0 turns it off. -->
   <arg name="robot_namespace" default=""/>
@@ -51,6 +54,7 @@
       <param name="lcm_channel_prefix" value="$(arg lcm_channel_prefix)"/>
       <param name="lcm_key_file" value="$(arg lcm_key_file)"/>
       <param if="$(eval journal != '')" name="journal" value="$(arg journal)"/>
+      <param if="$(eval root_map != '')" name="root_map" value="$(arg root_map)"/>
       <param name="save_directory" value="$(arg save_directory)"/>
       <param name="merged_frame" value="$(arg merged_frame)"/>
       <param name="robot_namespace" value="$(arg robot_namespace)"/>
@@ -72,6 +76,7 @@
       <param name="lcm_channel_prefix" value="$(arg lcm_channel_prefix)"/>
       <param name="lcm_key_file" value="$(arg lcm_key_file)"/>
       <param if="$(eval journal != '')" name="journal" value="$(arg journal)"/>
+      <param if="$(eval root_map != '')" name="root_map" value="$(arg root_map)"/>
       <param name="save_directory" value="$(arg save_directory)"/>
       <param name="merged_frame" value="$(arg merged_frame)"/>
       <param name="robot_namespace" value="$(arg robot_namespace)"/>

@@ -67,6 +67,24 @@ def test_demo_sets_the_global_clock():
     assert [p for p in config.params if p.endswith("/use_sim_time") and p != "/use_sim_time"] == []
 
 
+@pytest.mark.parametrize("robots", [1, 2, 3])
+def test_demo_runs_one_grid_mapper_per_laser_robot_and_the_merger_lists_them(robots):
+    args = ["sim_dir:=/tmp/sim", "headless:=true"] + (["grid_robots:=%d" % robots] if robots > 1 else [])
+    config = load(open(os.path.join(LAUNCH, "demo.launch")).read(), args)
+    names = ["grid_robot", "grid_robot_b", "grid_robot_c"][:robots]
+    mappers = sorted(n.namespace + n.name for n in config.nodes if n.type == "grid_mapper")
+    assert mappers == sorted("/%s/grid_mapper" % ns for ns in names)
+    for ns, map_name in zip(names, "abc"):
+        assert config.params["/%s/grid_mapper/map_name" % ns].value == map_name
+        for frame in ("map", "odom", "base"):
+            value = config.params["/%s/grid_mapper/%s_frame" % (ns, frame)].value
+            assert value == "%s/%s" % (ns, "base_link" if frame == "base" else frame)
+    bags = next(n for n in config.nodes if n.name == "bags").args.split()
+    assert bags[bags.index("-r") + 2:] == ["/tmp/sim/bags/%s.bag" % ns for ns in names + ["camera_robot"]]
+    assert config.params["/merger/grid_robots"].value == ["%s=%s" % p for p in zip(names, "abc")]
+    assert config.params["/merger/root_map"].value == "a"
+
+
 @pytest.mark.parametrize("nodelet", ["false", "true"])
 def test_merger_nodelet_loads_into_its_manager(nodelet):
     config = included("merger.launch", "fleet", [("nodelet", nodelet)])
