@@ -57,7 +57,13 @@ endif()
 if(TARGET grid_mapper AND TARGET appearance_mapper AND TARGET merger_node)
   wmm_launch_checks(demo.launch
     CASES "sim_dir:=/tmp/sim" "sim_dir:=/tmp/sim|headless:=true"
+          "sim_dir:=/tmp/sim|headless:=true|grid_robots:=2"
     DEPENDENCIES grid_mapper appearance_mapper merger_node)
+endif()
+
+if(TARGET grid_mapper)
+  wmm_launch_checks(demo_grid_robot.launch
+    CASES "robot:=grid_robot_b|map_name:=b" DEPENDENCIES grid_mapper)
 endif()
 
 if(TARGET wifi_logger AND TARGET wmm_wifi_logger_nodelet)

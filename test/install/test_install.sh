@@ -90,7 +90,7 @@ check "nodes and tools installed" files_present "$bin"/{merger_node,grid_mapper,
 check "nodelet libraries and plugin description installed" files_present \
   "$prefix"/lib/libwmm_{merger,grid_mapper,wifi_logger,appearance}_nodelet.so "$share/nodelet_plugins.xml"
 check "launch files, rviz config, maps, parameters installed" files_present \
-  "$share"/launch_xml/{grid_robot,wifi_logger,wifi_map_server,camera_robot,merger,demo}.launch "$share/rviz/merger.rviz" \
+  "$share"/launch_xml/{grid_robot,wifi_logger,wifi_map_server,camera_robot,merger,demo,demo_grid_robot}.launch "$share/rviz/merger.rviz" \
   "$share"/maps/office.{pgm,yaml} "$share"/config/{merger.yaml,grid_mapper.yaml,grid_mapper.ini,wifi_logger.yaml}
 check "LCM types installed" files_present "$share"/lcm/{header_t,vertex_t,heartbeat_t,resend_request_t,placement_t,result_t}.lcm
 check "Python modules installed" files_present "$python"/{wifi_scanner,wmm_lcm,wmm_maps}/__init__.py \
