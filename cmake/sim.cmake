@@ -40,6 +40,7 @@ if(CATKIN_ENABLE_TESTING)
 
   # The bags read back with rosbag::View.
   catkin_add_gtest(wmm_sim_ros_test test/test_main.cpp test/sim/test_sim_bags.cpp
+    test/sim/test_sim_bags_team.cpp
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   target_include_directories(wmm_sim_ros_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(wmm_sim_ros_test wmm_sim_ros)

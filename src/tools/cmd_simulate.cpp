@@ -21,7 +21,8 @@ int runSimulate(const wifi_map_merge::tools::CommandArgs& args)
 {
   wifi_map_merge::tools::CommandLine cli(
       "simulate",
-      "A simulated team recorded as real robots record: DIR/bags/<robot>.bag, the dataset of "
+      "A simulated team recorded as real robots record: DIR/bags/<robot>.bag (one per grid "
+      "robot, also with --grid-robots, and the camera robot's), the dataset of "
       "`wmm gen`, DIR/truth/poses_<robot>.csv and (unless --no-images) DIR/camera/ and "
       "DIR/appearance_<name>/images/ (docs/sim.md). With --relabel DIR: rewrites "
       "DIR/truth/appearance_<name>.csv for appearance maps built from DIR/camera/ by the "
@@ -50,10 +51,6 @@ int runSimulate(const wifi_map_merge::tools::CommandArgs& args)
   const sim::TeamOptions team_options = team_arguments.options();
   if (team_options.grid_coverage < 1.0)
     throw std::invalid_argument("option --grid-coverage is for wmm gen: the bags keep whole runs");
-  if (team_options.grid_robots > 0)
-    throw std::invalid_argument(
-        "option --grid-robots is for wmm gen: the bags have one grid robot "
-        "per world route");
   bags.write_images = !no_images;
   bags.validate();
 
@@ -72,6 +69,8 @@ int runSimulate(const wifi_map_merge::tools::CommandArgs& args)
   for (const sim_ros::BagSummary& bag : written)
     std::cout << "wrote " << bag.path << ": " << bag.laser_scans << " scans, " << bag.odometry
               << " odometry, " << bag.wifi_scans << " WiFi scans, " << bag.images << " images\n";
+  for (const sim::GridOverlapTruth& g : team.data.grid_overlaps)
+    std::cout << "overlap " << g.map << "-" << g.other << ": " << g.overlap << "\n";
   return 0;
 }
 }  // namespace

@@ -35,7 +35,7 @@ class TeamArguments
              "inside by distance alone, walls ignored");
     cli.option("--grid-coverage", team_.grid_coverage,
                "share of the grid robot's log kept (wmm gen only)");
-    cli.option("--grid-robots", grid_robots_, "2..4 grid robots (wmm gen only)");
+    cli.option("--grid-robots", grid_robots_, "2..4 grid robots along the whole building");
     cli.option("--grid-overlap", team_.grid_overlap,
                "shared share of the grid robots' routes, in [0, 0.9]");
   }
