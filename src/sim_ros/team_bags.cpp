@@ -167,12 +167,15 @@ class RobotRecorder
       message.transforms.push_back(
           toTransform(m.x, m.y, m.z, 0.0, 0.0, m.yaw, time, frames_.base, frames_.laser));
     }
-    // A connection header of our own replaces rosbag's: it must carry the type as well.
+    // A connection header of our own replaces rosbag's: it must carry the type as well. The
+    // caller id is the robot's own: rosbag play keeps one latched publisher per caller id and
+    // topic, so the bags of a team played together latch every robot's static transforms, not
+    // only the last bag's (a node that subscribes late would miss the others' sensor frames).
     auto header = boost::make_shared<ros::M_string>();
     (*header)["type"] = ros::message_traits::datatype(message);
     (*header)["md5sum"] = ros::message_traits::md5sum(message);
     (*header)["message_definition"] = ros::message_traits::definition(message);
-    (*header)["callerid"] = "/wmm_simulate";
+    (*header)["callerid"] = "/" + ns_ + "/wmm_simulate";
     (*header)["latching"] = "1";
     bag_.write("/tf_static", time, message, header);
   }

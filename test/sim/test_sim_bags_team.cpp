@@ -175,6 +175,12 @@ TEST_F(SimTeamBags, EachBagHasItsRobotsTopicsFramesAndCounts)
     EXPECT_EQ(counts["/" + ns + "/odom"], ticks) << ns;
     EXPECT_EQ(counts["/tf"], ticks) << ns;
     EXPECT_EQ(counts["/tf_static"], 1u) << ns;
+    // Latched under the robot's own caller id: `rosbag play` of the team's bags keeps one
+    // latched /tf_static per caller id, so a late subscriber gets every robot's sensor frame.
+    rosbag::View statics(bag, rosbag::TopicQuery("/tf_static"));
+    ASSERT_EQ(statics.size(), 1u);
+    EXPECT_EQ(statics.begin()->getConnectionHeader()->at("latching"), "1");
+    EXPECT_EQ(statics.begin()->getCallerId(), "/" + ns + "/wmm_simulate");
     EXPECT_EQ(counts["/" + ns + "/wifi"], run->scans.size()) << ns;
     EXPECT_EQ(csvRows(out() / "truth" / ("poses_" + ns + ".csv")).size(), ticks) << ns;
   }
