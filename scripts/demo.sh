@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # `make demo` (docs/merger.md): the live merger end to end, headless, on the built-in office
 # team, then its overlap accuracy and placement error against ground truth (`wmm eval`), and
-# (dataset chain) the alignment of its two laser robots' maps (`wmm eval --transforms`).
+# the alignment of its two laser robots' maps (`wmm eval --transforms`).
 #   [WMM_DEMO=bags|dataset] [WMM_DEMO_RATE=4] [WMM_DEMO_SCREENSHOT=1] scripts/demo.sh OUT_DIR
 #   (devel/setup.bash sourced). WMM_DEMO_SCREENSHOT=1: rviz/merger.rviz on the merger once it
 #   saved, as OUT_DIR/rviz.png (under xvfb-run, or on $DISPLAY with ImageMagick's import).
@@ -12,7 +12,9 @@
 # camera helper's sender (scripts/wmm_lcm_send_dataset); save_map writes
 # OUT_DIR/{merged.csv,merged.graphml,merged.png,merged_map.yaml,merged_map.pgm,transforms.csv,grid_a/,grid_b/}.
 # With the sensor front ends built (grid_mapper, appearance_mapper), the bag chain of
-# launch_xml/demo.launch (one laser robot through SLAM) runs instead.
+# launch_xml/demo.launch runs instead: `wmm simulate` records the same team as rosbags and each
+# laser robot's map is built by SLAM from its bag, in its own frame, before the merger aligns
+# them; save_map writes the same files.
 set -euo pipefail
 out=${1:?usage: scripts/demo.sh OUT_DIR}
 root=$(cd "$(dirname "$(readlink -f "$0")")/.." && pwd)
@@ -36,6 +38,31 @@ cleanup() {
   for pid in "${pids[@]}"; do wait "$pid" 2>/dev/null || true; done
 }
 trap cleanup EXIT
+
+# The team of both chains: two laser robots sharing 30 % of their ground, each in its own frame,
+# and a camera robot.
+team=(--world office --seed 1 --grid-robots 2 --grid-overlap 0.3)
+
+# The second laser robot's map: aligned through WiFi on the merger's own thread, or refused
+# (its ~status entry), waited for up to 60 s.
+report_alignment() {
+  local alignment=
+  for _ in $(seq 60); do
+    alignment=$(rostopic echo -n1 /merger/status 2>/dev/null | grep -o '"\(aligned\|not aligned\): [^"]*' | grep -v 'not estimated yet\|root of' | head -1 || true)
+    [ -n "$alignment" ] && break
+    sleep 1
+  done
+  echo "merger: grid map b ${alignment:-not estimated within 60 s}" | tr -d '"'
+}
+
+# The saved transforms.csv against the truth of dataset $1 (truth/frames.csv, grid_<map>/wifi.csv).
+eval_transforms() {
+  if [ -f "$out/transforms.csv" ]; then
+    "$wmm" eval "$1" --transforms "$out/transforms.csv" | tee -a "$out/eval.txt"
+  else
+    echo "demo: no $out/transforms.csv (no grid map aligned)"
+  fi
+}
 
 # WMM_DEMO_SCREENSHOT=1: rviz with rviz/merger.rviz on the running /merger, its screen saved as
 # $out/rviz.png once rviz subscribed ~markers and drew a few seconds: under Xvfb (xvfb-run; -fbdir
@@ -83,39 +110,44 @@ if [ "$chain" = bags ]; then
   for tool in grid_mapper appearance_mapper; do
     [ -n "$(find_tool $tool)" ] || { echo "demo: $tool is not built" >&2; exit 1; }
   done
-  echo "== 1. the simulated team's bags (wmm simulate --world office --seed 1)"
-  "$wmm" simulate --world office --seed 1 --grid-scans 600 --vertices 150 --out "$work/sim" >/dev/null
+  echo "== 1. the simulated team's bags (wmm simulate ${team[*]})"
+  "$wmm" simulate "${team[@]}" --grid-scans 600 --vertices 150 --out "$work/sim" | { grep '^overlap' || true; }
+  robots=$(ls "$work/sim"/bags/grid_robot*.bag | wc -l)
   port=$((20000 + RANDOM % 20000))
   export ROS_MASTER_URI=http://localhost:$port
   echo "== 2. bags -> grid mapper + appearance mapper -> LCM -> merger (rate ${WMM_DEMO_RATE:-4}x)"
-  roslaunch -p "$port" "$root/launch_xml/demo.launch" sim_dir:="$work/sim" headless:=true \
+  roslaunch -p "$port" "$root/launch_xml/demo.launch" sim_dir:="$work/sim" grid_robots:="$robots" headless:=true \
     rate:="${WMM_DEMO_RATE:-4}" lcm_channel_prefix:="DEMO$$_" journal:="$work/merger.journal" \
     save_directory:="$out" camera_output:="$work/eval/appearance_cam" >"$work/launch.log" 2>&1 &
   pids+=($!)
   for _ in $(seq 100); do rostopic list >/dev/null 2>&1 && break; sleep 0.2; done
   # Until the bags played to the end (their length at the playback rate), then a little more.
-  length=$(rosbag info --yaml --key=duration "$work/sim/bags/grid_robot.bag")
-  length=$(awk -v a="$length" -v b="$(rosbag info --yaml --key=duration "$work/sim/bags/camera_robot.bag")" \
-    -v r="${WMM_DEMO_RATE:-4}" 'BEGIN { print int((a > b ? a : b) / r) + 10 }')
+  length=$(for bag in "$work/sim"/bags/*.bag; do rosbag info --yaml --key=duration "$bag"; done |
+    awk -v r="${WMM_DEMO_RATE:-4}" '$1 > m { m = $1 } END { print int(m / r) + 10 }')
   echo "   (about $length s)"
   sleep "$length"
   status=$(rostopic echo -n1 /merger/status 2>/dev/null | grep -A1 -E 'key: "latency (mean|max) ms"' | grep value | tr -d ' "' | cut -d: -f2 | paste -sd/ || true)
   echo "merger: receipt -> publication latency mean/max ms: ${status:-n/a}"
+  report_alignment
   echo "== 3. save_map to $out, the camera robot's graph, ground truth"
   rosservice call /merger/save_map "directory: '$out'" | sed 's/^/merger: /'
   screenshot
   rosservice call /camera_robot/appearance_mapper/save "directory: '$work/eval/appearance_cam'" | sed 's/^/camera: /'
   cp -r "$work/sim/truth" "$work/eval/"
-  mkdir -p "$work/eval/grid_a" && cp "$work/sim/grid_a/wifi.csv" "$work/eval/grid_a/"
+  for grid in "$work/sim"/grid_*; do
+    mkdir -p "$work/eval/${grid##*/}" && cp "$grid/wifi.csv" "$work/eval/${grid##*/}/"
+  done
   "$wmm" simulate --relabel "$work/eval" >/dev/null
   echo "== 4. against ground truth (wmm eval)"
   "$wmm" eval "$work/eval" "$out/merged.csv" | tee "$out/eval.txt"
-  echo "merged map: $out/merged.csv, $out/merged.graphml, $out/merged.png, $out/grid_a/map.yaml"
+  eval_transforms "$work/eval"
+  echo "merged map: $out/merged.csv, $out/merged.graphml, $out/merged.png, $out/merged_map.yaml,"
+  echo "  $out/transforms.csv, $out/grid_a/map.yaml (SLAM), $out/grid_b/map.yaml (SLAM)"
   exit 0
 fi
 
-echo "== 1. the simulated team's data (wmm gen --world office --seed 1 --grid-robots 2)"
-"$wmm" gen --world office --seed 1 --grid-robots 2 --grid-overlap 0.3 --out "$work/office"
+echo "== 1. the simulated team's data (wmm gen ${team[*]})"
+"$wmm" gen "${team[@]}" --out "$work/office"
 
 echo "== 2. a ROS master of our own, the two laser robots, the merger"
 port=$((20000 + RANDOM % 20000))
@@ -208,13 +240,7 @@ EOF
 status=$(rostopic echo -n1 /merger/status 2>/dev/null | grep -A1 -E 'key: "latency (mean|max) ms"' | grep value | tr -d ' "' | cut -d: -f2 | paste -sd/ || true)
 echo "merger: receipt -> publication latency mean/max ms: ${status:-n/a}"
 
-# The second laser robot's map: aligned through WiFi on the merger's own thread, or refused.
-for _ in $(seq 60); do
-  alignment=$(rostopic echo -n1 /merger/status 2>/dev/null | grep -o '"\(aligned\|not aligned\): [^"]*' | grep -v 'not estimated yet\|root of' | head -1 || true)
-  [ -n "$alignment" ] && break
-  sleep 1
-done
-echo "merger: grid map b ${alignment:-not estimated within 60 s}" | tr -d '"'
+report_alignment
 
 echo "== 4. save_map to $out"
 rosservice call /merger/save_map "directory: '$out'" | sed 's/^/merger: /'
@@ -223,9 +249,7 @@ kill "$sender" 2>/dev/null || true
 
 echo "== 5. against ground truth (wmm eval)"
 "$wmm" eval "$work/office" "$out/merged.csv" | tee "$out/eval.txt"
-if [ -f "$out/transforms.csv" ]; then
-  "$wmm" eval "$work/office" --transforms "$out/transforms.csv" | tee -a "$out/eval.txt"
-fi
+eval_transforms "$work/office"
 "$wmm" merge "$work/office" --out "$work/offline.csv" 2>/dev/null
 if cmp -s "$work/offline.csv" "$out/merged.csv"; then
   echo "live merged.csv is identical to the offline \`wmm merge\` of the same data"
