@@ -207,3 +207,44 @@ TEST(MergerRetrain, BatchesAcrossTheEstimateThresholdThenARetrainGiveTheFreshMer
   live.merge();
   expectSameResults(live, *freshMerger({w.a, w.b, w.c}));
 }
+
+// The live merger's way: the retrained model evaluated against a snapshot away from the
+// merger, then handed in with its column. Nothing is left to evaluate, and the answer is the
+// fresh Merger's to the last bit.
+TEST(MergerRetrain, AGridModelPreparedOnASnapshotGivesTheFreshMerge)
+{
+  const World& w = world();
+  Merger live(fastOptions());
+  for (const auto& model : {w.a, w.b_first, w.c}) live.setGridModel(model);
+  w.addInBatches(live, {60, 120});
+  PreparedGridModel prepared = Merger::prepareGridModel(w.b, live.snapshot(), fastOptions());
+  live.setGridModel(std::move(prepared));
+  const std::size_t before = live.stageTimes().evaluations;
+  live.merge();
+  EXPECT_EQ(live.stageTimes().evaluations, before) << "the column came evaluated";
+  EXPECT_EQ(live.gridModel("b"), w.b);
+  expectSameResults(live, *freshMerger({w.a, w.b, w.c}));
+}
+
+// Vertices that arrive while the model is prepared, and one replaced meanwhile, are the only
+// ones the merger evaluates against it when it comes in.
+TEST(MergerRetrain, OnlyVerticesNewOrChangedSinceTheSnapshotAreEvaluated)
+{
+  const World& w = world();
+  Merger live(fastOptions());
+  for (const auto& model : {w.a, w.b_first, w.c}) live.setGridModel(model);
+  w.addInBatches(live, {100});
+  const std::vector<AppearanceSnapshot> snapshot = live.snapshot();
+  w.addBatch(live, 100, 120);  // fewer than half again: no estimate is read again
+  AppearanceVertex changed = w.camera.vertices[5];
+  for (WifiReading& reading : changed.readings) reading.rssi -= 1.0;
+  live.addVertices(w.camera.name, {changed}, {});
+  live.merge();
+  live.setGridModel(Merger::prepareGridModel(w.b, snapshot, fastOptions()));
+  const std::size_t before = live.stageTimes().evaluations;
+  live.merge();
+  EXPECT_EQ(live.stageTimes().evaluations - before, 21u) << "20 new vertices and 1 changed";
+  std::size_t in_b = 0;
+  for (const EvidenceRow& row : live.evidenceRows()) in_b += row.grid_map == "b";
+  EXPECT_EQ(in_b, w.camera.vertices.size());
+}

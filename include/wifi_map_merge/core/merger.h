@@ -70,6 +70,33 @@ struct StageTimes
 };
 
 struct MapEstimates;  // src/core/merger_state.h
+class Merger;
+
+/// An appearance map as the merger holds it, copied: vertices in its order, edges once each.
+struct AppearanceSnapshot
+{
+  std::string name;
+  std::vector<AppearanceVertex> vertices;
+  std::vector<AppearanceEdge> edges;
+};
+
+/// A grid model with a snapshot of the merger's appearance maps evaluated against it, made
+/// away from the merger (Merger::prepareGridModel, on any thread) so that handing it in
+/// (Merger::setGridModel) leaves only the vertices that came since to evaluate.
+class PreparedGridModel
+{
+ public:
+  PreparedGridModel();
+  PreparedGridModel(PreparedGridModel&&) noexcept;
+  PreparedGridModel& operator=(PreparedGridModel&&) noexcept;
+  ~PreparedGridModel();
+  const std::shared_ptr<const GridModel>& model() const { return model_; }
+
+ private:
+  friend class Merger;
+  std::shared_ptr<const GridModel> model_;
+  std::unique_ptr<Merger> evaluated_;  ///< a merger of the snapshot and this one model
+};
 
 class Merger
 {
@@ -82,6 +109,17 @@ class Merger
   void setGridMap(const GridWifiMap& map);
   /// Adds or replaces a grid map whose model was trained elsewhere (e.g. in a worker thread).
   void setGridModel(std::shared_ptr<const GridModel> model);
+  /// The same with its evaluations of the snapshot's vertices: those still here with the
+  /// same readings keep them; the rest (and appearance maps new since) are evaluated by the
+  /// next merge. Its estimates (card offset, ...) are the snapshot's.
+  void setGridModel(PreparedGridModel&& prepared);
+  /// Every appearance map copied, for prepareGridModel.
+  std::vector<AppearanceSnapshot> snapshot() const;
+  /// `model` with `maps` evaluated against it as setGridModel's next merge would; touches no
+  /// merger, so it may run on another thread while this one merges on.
+  static PreparedGridModel prepareGridModel(std::shared_ptr<const GridModel> model,
+                                            const std::vector<AppearanceSnapshot>& maps,
+                                            const EngineOptions& options);
   void removeGridMap(const std::string& name);
   /// Tells `sink` (empty: nobody) the stages of the calls that follow: GridModel::train's in
   /// setGridMap, "evaluate <appearance map>" (one item a vertex), "overlap <appearance map>",
