@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <set>
 #include <stdexcept>
+#include <utility>
 
 namespace wifi_map_merge::merger
 {
@@ -51,6 +52,7 @@ LiveMerger::LiveMerger(const LiveMergerOptions& options, SnapshotCallback on_sna
   for (std::size_t i = 0; i < options_.training_threads; ++i)
     train_threads_.emplace_back([this] { trainLoop(); });
   merge_thread_ = std::thread([this] { mergeLoop(); });
+  prepare_thread_ = std::thread([this] { prepareLoop(); });
 }
 
 LiveMerger::~LiveMerger()
@@ -64,6 +66,7 @@ LiveMerger::~LiveMerger()
   idle_.notify_all();
   for (std::thread& thread : train_threads_) thread.join();
   merge_thread_.join();
+  prepare_thread_.join();
 }
 
 void LiveMerger::setGridMap(const GridWifiMap& map)
@@ -163,14 +166,9 @@ bool LiveMerger::waitForFullMerge(double timeout_seconds)
   merge_wake_.notify_one();
   while (true)
   {
-    const bool quiet = idle_.wait_until(
-        lock, deadline,
-        [&]
-        {
-          return stopping_ || (!merging_ && pending_.empty() && to_train_.empty() &&
-                               training_ == 0 && new_models_.empty() && !full_requested_);
-        });
-    if (!quiet || stopping_) return false;
+    const bool settled = idle_.wait_until(
+        lock, deadline, [&] { return stopping_ || (quiet() && !full_requested_); });
+    if (!settled || stopping_) return false;
     if (stats_.full_merges > before && !dirty_) return true;
     // Input arrived after the full merge (merged incrementally): merge from scratch again.
     full_requested_ = true;
@@ -322,14 +320,27 @@ std::unique_ptr<Merger> LiveMerger::buildFromScratch(
 
 bool LiveMerger::mergeOnce(
     bool full, const std::vector<Pending>& pending,
-    const std::map<std::string, std::shared_ptr<const GridModel>>& new_models)
+    const std::map<std::string, std::shared_ptr<const GridModel>>& new_models,
+    std::map<std::string, Prepared> prepared)
 {
   std::vector<SteadyTime> receipts;
   for (const Pending& p : pending) receipts.push_back(p.receipt);
+  // A prepared model is swapped in when it is still the newest of its map and was evaluated
+  // on this merger; a retrained one goes to the prepare thread with a snapshot of it.
+  for (auto& [name, p] : prepared)
+    if (merger_ && !full && p.generation == generation_ && models_[name] == p.model.model())
+    {
+      merger_->setGridModel(std::move(p.model));
+      ++adopted_;
+    }
   for (const auto& [name, model] : new_models)
   {
     models_[name] = model;
-    if (merger_ && !full) merger_->setGridModel(model);
+    if (!merger_ || full) continue;
+    PrepareJob job{model, merger_->snapshot(), merger_->options(), generation_};
+    std::lock_guard<std::mutex> lock(mutex_);
+    to_prepare_.push_back(std::move(job));
+    train_wake_.notify_all();
   }
   bool merged_fully = false;
   try
@@ -337,6 +348,7 @@ bool LiveMerger::mergeOnce(
     if (full || !merger_)
     {
       merger_ = buildFromScratch(models_);  // holds every pending vertex already
+      ++generation_;
       merged_fully = full;
     }
     else
@@ -366,14 +378,13 @@ void LiveMerger::mergeLoop()
   {
     const auto idle_due = [&]
     {
-      return dirty_ && options_.idle_full_merge_delay > 0.0 && pending_.empty() &&
-             to_train_.empty() && training_ == 0 &&
+      return dirty_ && options_.idle_full_merge_delay > 0.0 && quiet() &&
              secondsSince(last_input_) >= options_.idle_full_merge_delay;
     };
     const auto rate_ok = [&] { return secondsSince(last_merge) >= options_.min_merge_interval; };
     const auto ready = [&]
     {
-      return stopping_ || full_requested_ || !new_models_.empty() ||
+      return stopping_ || full_requested_ || !new_models_.empty() || !prepared_.empty() ||
              (!pending_.empty() && rate_ok()) || idle_due();
     };
     while (!ready())
@@ -393,14 +404,17 @@ void LiveMerger::mergeLoop()
     pending_.clear();
     std::map<std::string, std::shared_ptr<const GridModel>> new_models = std::move(new_models_);
     new_models_.clear();
+    std::map<std::string, Prepared> prepared = std::move(prepared_);
+    prepared_.clear();
     merging_ = true;
     lock.unlock();
 
-    const bool merged_fully = mergeOnce(full, pending, new_models);
+    const bool merged_fully = mergeOnce(full, pending, new_models, std::move(prepared));
     last_merge = std::chrono::steady_clock::now();
     lock.lock();
     merging_ = false;
     ++stats_.merges;
+    stats_.prepared_models += std::exchange(adopted_, 0);
     if (merged_fully)
     {
       ++stats_.full_merges;

@@ -141,6 +141,50 @@ TEST(LiveMergerTest, TheFullMergeOfVerticesFedOneByOneEqualsTheBatchMerge)
   EXPECT_EQ(live.stats().trainings, 1u);
 }
 
+// A retrained grid map is evaluated off the merge thread against a snapshot and swapped in
+// with its column; with nothing arriving meanwhile the merge that takes it in is the batch
+// merge of the final map, though no merge from scratch ran.
+TEST(LiveMergerTest, ARetrainedMapIsEvaluatedOffTheMergeThreadAndGivesTheBatchMerge)
+{
+  Sink sink;
+  LiveMergerOptions options;
+  options.idle_full_merge_delay = 0.0;  // no merge from scratch when idle
+  LiveMerger live(options, sink.snapshot(), sink.error());
+  const GridWifiMap& full = office().grid_maps.front();
+  GridWifiMap first = full;  // the first survey: its first 60 %
+  first.scans.resize(full.scans.size() * 6 / 10);
+  live.setGridMap(first);
+  ASSERT_TRUE(live.waitForFullMerge(60.0));
+  feedOneByOne(live, office().appearance_maps.front());
+  ASSERT_TRUE(
+      sink.waitForSnapshot([](const MergeSnapshot& s) { return s.placements.size() == 250; }));
+  const std::uint64_t full_merges = live.stats().full_merges;
+  live.setGridMap(full);
+  Dataset final_dataset = office();
+  final_dataset.grid_maps = {full};
+  const std::vector<VertexPlacement> expected = batchMerge(final_dataset);
+  const auto same = [&](const std::vector<VertexPlacement>& got)
+  {
+    return got.size() == expected.size() &&
+           std::equal(got.begin(), got.end(), expected.begin(),
+                      [](const VertexPlacement& a, const VertexPlacement& b)
+                      {
+                        return a.id == b.id && a.grid_map == b.grid_map &&
+                               a.position == b.position &&
+                               a.overlap_confidence == b.overlap_confidence;
+                      });
+  };
+  // Until the retrained model is in (the bound fails a broken test, it is no speed target).
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!(live.stats().trainings == 2 && same(live.latest()->placements)) &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_TRUE(same(live.latest()->placements)) << "the batch merge of the final map";
+  EXPECT_EQ(live.stats().full_merges, full_merges) << "the swap needs no merge from scratch";
+  EXPECT_GE(live.stats().prepared_models, 1u);
+  EXPECT_TRUE(sink.errorList().empty());
+}
+
 TEST(LiveMergerTest, IncrementalSnapshotsPublishEveryVertexAndThenConvergeWhenIdle)
 {
   Sink sink;

@@ -71,6 +71,9 @@ struct LiveMergerStats
   std::uint64_t full_merges = 0;
   std::uint64_t trainings = 0;
   std::uint64_t trainings_skipped = 0;  ///< WiFi maps equal to the one already trained
+  /// Retrained models swapped in with their column evaluated off the merge thread (counted
+  /// once the merge that took them in has published).
+  std::uint64_t prepared_models = 0;
   std::uint64_t errors = 0;
 };
 
@@ -122,7 +125,26 @@ class LiveMerger
     SteadyTime receipt;
   };
 
+  /// A retrained model to evaluate against a snapshot of the merger, off the merge thread.
+  struct PrepareJob
+  {
+    std::shared_ptr<const GridModel> model;
+    std::vector<AppearanceSnapshot> maps;
+    EngineOptions engine;
+    std::uint64_t generation = 0;  ///< of the merger the snapshot is of
+  };
+  struct Prepared
+  {
+    PreparedGridModel model;
+    std::uint64_t generation = 0;
+  };
+
   void trainLoop();
+  /// Evaluates queued retrained models against their snapshots and hands them to the merge
+  /// thread (prepared_), which meanwhile merges on with the old models.
+  void prepareLoop();
+  /// Nothing queued, trained, prepared or merged is waiting (under the lock).
+  bool quiet() const;
   /// The queued map whose turn comes first and that no other thread trains, and when it is due
   /// (to_train_.end() when none; under the lock).
   std::map<std::string, GridWifiMap>::iterator nextToTrain(SteadyTime& due);
@@ -130,7 +152,8 @@ class LiveMerger
   /// One merge outside the lock: the new models in, then a full merge from scratch (`full`,
   /// or no engine yet) or the pending vertices added; publishes. True when it merged fully.
   bool mergeOnce(bool full, const std::vector<Pending>& pending,
-                 const std::map<std::string, std::shared_ptr<const GridModel>>& new_models);
+                 const std::map<std::string, std::shared_ptr<const GridModel>>& new_models,
+                 std::map<std::string, Prepared> prepared);
   std::unique_ptr<Merger> buildFromScratch(
       const std::map<std::string, std::shared_ptr<const GridModel>>& models);
   void publish(Merger& merger, bool full, std::vector<SteadyTime> receipts);
@@ -150,6 +173,9 @@ class LiveMerger
   std::size_t training_ = 0;
   std::set<std::string> in_training_;  ///< maps a training thread works on
   std::map<std::string, std::shared_ptr<const GridModel>> new_models_;
+  std::vector<PrepareJob> to_prepare_;
+  std::size_t preparing_ = 0;
+  std::map<std::string, Prepared> prepared_;
   std::vector<Pending> pending_;
   bool full_requested_ = false;
   bool merging_ = false;  ///< the merge thread works outside the lock
@@ -162,10 +188,13 @@ class LiveMerger
 
   // Owned by the merge thread only.
   std::unique_ptr<Merger> merger_;
+  std::uint64_t generation_ = 0;  ///< merger_ rebuilt from scratch so many times
+  std::uint64_t adopted_ = 0;     ///< prepared models swapped in by the last mergeOnce
   std::map<std::string, std::shared_ptr<const GridModel>> models_;
 
   std::vector<std::thread> train_threads_;
   std::thread merge_thread_;
+  std::thread prepare_thread_;
 };
 
 }  // namespace wifi_map_merge::merger
