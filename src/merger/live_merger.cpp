@@ -63,6 +63,7 @@ LiveMerger::~LiveMerger()
   }
   train_wake_.notify_all();
   merge_wake_.notify_all();
+  prepare_wake_.notify_all();
   idle_.notify_all();
   for (std::thread& thread : train_threads_) thread.join();
   merge_thread_.join();
@@ -340,7 +341,7 @@ bool LiveMerger::mergeOnce(
     PrepareJob job{model, merger_->snapshot(), merger_->options(), generation_};
     std::lock_guard<std::mutex> lock(mutex_);
     to_prepare_.push_back(std::move(job));
-    train_wake_.notify_all();
+    prepare_wake_.notify_one();
   }
   bool merged_fully = false;
   try

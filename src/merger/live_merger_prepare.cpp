@@ -19,7 +19,7 @@ void LiveMerger::prepareLoop()
   std::unique_lock<std::mutex> lock(mutex_);
   while (true)
   {
-    train_wake_.wait(lock, [&] { return stopping_ || !to_prepare_.empty(); });
+    prepare_wake_.wait(lock, [&] { return stopping_ || !to_prepare_.empty(); });
     if (stopping_) return;
     PrepareJob job = std::move(to_prepare_.front());
     to_prepare_.erase(to_prepare_.begin());

@@ -165,6 +165,8 @@ class LiveMerger
   mutable std::mutex mutex_;
   std::condition_variable train_wake_;
   std::condition_variable merge_wake_;
+  /// The prepare thread's own: a notify_one of train_wake_ must reach a training thread.
+  std::condition_variable prepare_wake_;
   std::condition_variable idle_;
   bool stopping_ = false;
   std::map<std::string, GridWifiMap> to_train_;
