@@ -334,11 +334,13 @@ bool LiveMerger::mergeOnce(
       merger_->setGridModel(std::move(p.model));
       ++adopted_;
     }
+  std::shared_ptr<const std::vector<AppearanceSnapshot>> maps;
   for (const auto& [name, model] : new_models)
   {
     models_[name] = model;
     if (!merger_ || full) continue;
-    PrepareJob job{model, merger_->snapshot(), merger_->options(), generation_};
+    if (!maps) maps = std::make_shared<const std::vector<AppearanceSnapshot>>(merger_->snapshot());
+    PrepareJob job{model, maps, merger_->options(), generation_};
     std::lock_guard<std::mutex> lock(mutex_);
     to_prepare_.push_back(std::move(job));
     prepare_wake_.notify_one();

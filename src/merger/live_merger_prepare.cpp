@@ -28,7 +28,7 @@ void LiveMerger::prepareLoop()
     std::optional<PreparedGridModel> model;
     try
     {
-      model = Merger::prepareGridModel(job.model, job.maps, job.engine);
+      model = Merger::prepareGridModel(job.model, *job.maps, job.engine);
     }
     catch (const std::exception& e)
     {

@@ -129,7 +129,8 @@ class LiveMerger
   struct PrepareJob
   {
     std::shared_ptr<const GridModel> model;
-    std::vector<AppearanceSnapshot> maps;
+    /// Shared by the models that reach one merge: one copy of the merger, not one each.
+    std::shared_ptr<const std::vector<AppearanceSnapshot>> maps;
     EngineOptions engine;
     std::uint64_t generation = 0;  ///< of the merger the snapshot is of
   };
