@@ -229,16 +229,36 @@ void Merger::evaluateVertex(AppearanceState& state, std::size_t v, std::size_t m
   nearest.scans.resize(std::min<std::size_t>(
       nearest.scans.size(), static_cast<std::size_t>(options_.regression_neighbours)));
   nearest.distances.resize(nearest.scans.size());
+  e.placement.neighbours = std::move(nearest);
+}
+
+void Merger::readPlacementEvidence(AppearanceState& state, const std::vector<int>& vertices,
+                                   std::size_t m)
+{
+  std::vector<std::size_t> unread;
+  for (const int v : vertices)
+    if (!state.evidence[static_cast<std::size_t>(v)][m].placement_read)
+      unread.push_back(static_cast<std::size_t>(v));
+  parallelFor(unread.size(), [&](std::size_t i) { readPlacementEvidence(state, unread[i], m); });
+  times_.placement_reads += unread.size();
+}
+
+void Merger::readPlacementEvidence(AppearanceState& state, std::size_t v, std::size_t m) const
+{
+  const GridModel& model = *grid_models_[m];
+  MapEvidence& e = state.evidence[v][m];
+  e.placement_read = true;
   if (options_.dbm_neighbours_on_mismatch && state.distance_weights[m] < 0.5)
   {
     FeatureOptions dbm;
     dbm.representation = Representation::kDbm;
     dbm.rssi_offset_db = state.offsets[m];
-    const FeatureVector dbm_row = featureRow(readings, model.accessPoints(), dbm);
-    nearest =
-        unionOfNeighbours(nearest, model.nearestInDbm(dbm_row, options_.regression_neighbours));
+    std::vector<WifiReading> buffer;
+    const FeatureVector dbm_row =
+        featureRow(readingsFor(state, v, m, buffer), model.accessPoints(), dbm);
+    e.placement.neighbours = unionOfNeighbours(
+        e.placement.neighbours, model.nearestInDbm(dbm_row, options_.regression_neighbours));
   }
-  e.placement.neighbours = std::move(nearest);
   FeatureMatrix one(1, e.row.size());
   one.row(0) = e.row;
   const Eigen::MatrixXf votes = model.forest().voteDistribution(one);
@@ -275,7 +295,11 @@ void Merger::placeInMap(AppearanceState& state, std::size_t map)
       local[v] = static_cast<int>(members.size());
       members.push_back(static_cast<int>(v));
     }
-  if (members.empty()) return;
+  if (members.empty() ||
+      std::none_of(members.begin(), members.end(),
+                   [&](int v) { return state.placement_stale[static_cast<std::size_t>(v)]; }))
+    return;
+  if (options_.placement != "knn") readPlacementEvidence(state, members, map);
   // The members' evidence is moved out of the state and back when done (copying every
   // member's mixture made adding one vertex to a large map cost milliseconds); the guard
   // moves it back on every way out.

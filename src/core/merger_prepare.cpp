@@ -32,6 +32,10 @@ std::vector<AppearanceSnapshot> Merger::snapshot() const
     AppearanceSnapshot& map = maps.emplace_back();
     map.name = name;
     map.vertices = state->vertices;
+    for (const int label : state->label)
+      map.placed_in.push_back(label >= 0 && static_cast<std::size_t>(label) < grid_models_.size()
+                                  ? grid_models_[static_cast<std::size_t>(label)]->name()
+                                  : std::string());
     for (std::size_t v = 0; v < state->adjacency.size(); ++v)
       for (const auto& [n, weight] : state->adjacency[v])
         if (static_cast<std::size_t>(n) > v)
@@ -51,7 +55,17 @@ PreparedGridModel Merger::prepareGridModel(std::shared_ptr<const GridModel> mode
   Merger& merger = *prepared.evaluated_;
   merger.setGridModel(std::move(model));
   for (const AppearanceSnapshot& map : maps) merger.addVertices(map.name, map.vertices, map.edges);
-  for (auto& [name, state] : merger.appearance_) merger.evaluate(*state);
+  for (const AppearanceSnapshot& map : maps)
+  {
+    AppearanceState& state = *merger.appearance_.at(map.name);
+    merger.evaluate(state);
+    // Those placed in this map with its old model are likely placed in it again.
+    std::vector<int> placed;
+    for (std::size_t v = 0; v < map.placed_in.size() && v < map.vertices.size(); ++v)
+      if (map.placed_in[v] == prepared.model_->name())
+        placed.push_back(state.index_of.at(map.vertices[v].id));
+    if (options.placement != "knn") merger.readPlacementEvidence(state, placed, 0);
+  }
   return prepared;
 }
 

@@ -43,8 +43,11 @@ struct MapEvidence
   float outside_energy = 0.0f;
   OverlapParts parts;
   double margin = -std::numeric_limits<double>::infinity();
+  /// Its neighbours are the overlap search's; the rest (mixture, own estimate) is read only
+  /// when the vertex is placed in this grid map (Merger::readPlacementEvidence).
   VertexEvidence placement;
   bool evaluated = false;  ///< false: to be read (again) against the grid map
+  bool placement_read = false;
 };
 
 /// One appearance map's estimates against one grid map, read from a sample of its vertices.

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -223,6 +224,46 @@ TEST(MergerRetrain, AGridModelPreparedOnASnapshotGivesTheFreshMerge)
   live.merge();
   EXPECT_EQ(live.stageTimes().evaluations, before) << "the column came evaluated";
   EXPECT_EQ(live.gridModel("b"), w.b);
+  expectSameResults(live, *freshMerger({w.a, w.b, w.c}));
+}
+
+std::set<VertexId> placedIn(const Merger& merger, const std::string& grid_map)
+{
+  std::set<VertexId> ids;
+  for (const VertexPlacement& p : merger.placements())
+    if (p.grid_map == grid_map) ids.insert(p.id);
+  return ids;
+}
+
+// The forest's mixture and the own estimate cost most of an evaluation and serve only
+// placement: a vertex reads them in the grid map it is placed in, not in every one.
+TEST(MergerRetrain, PlacementEvidenceIsReadOnlyWhereAVertexIsPlaced)
+{
+  const auto merger = freshMerger({world().a, world().b, world().c});
+  std::size_t placed = 0;
+  for (const VertexPlacement& p : merger->placements()) placed += !p.grid_map.empty();
+  ASSERT_GT(placed, 0u);
+  EXPECT_EQ(merger->stageTimes().placement_reads, placed);
+  EXPECT_EQ(merger->stageTimes().evaluations, 3 * world().camera.vertices.size());
+}
+
+// A prepared model comes with the placement evidence of the vertices placed in its map
+// before: the merger reads it only for those that move into the map with the new model.
+TEST(MergerRetrain, APreparedModelBringsThePlacementEvidenceOfItsVertices)
+{
+  const World& w = world();
+  Merger live(fastOptions());
+  for (const auto& model : {w.a, w.b_first, w.c}) live.setGridModel(model);
+  w.addInBatches(live, {60, 120});
+  const std::set<VertexId> before = placedIn(live, "b");
+  live.setGridModel(Merger::prepareGridModel(w.b, live.snapshot(), fastOptions()));
+  const std::size_t reads = live.stageTimes().placement_reads;
+  live.merge();
+  const std::set<VertexId> after = placedIn(live, "b");
+  std::size_t moved_in = 0;
+  for (const VertexId id : after) moved_in += !before.count(id);
+  ASSERT_GT(after.size(), moved_in) << "the retrained map keeps some of its vertices";
+  EXPECT_EQ(live.stageTimes().placement_reads - reads, moved_in);
   expectSameResults(live, *freshMerger({w.a, w.b, w.c}));
 }
 

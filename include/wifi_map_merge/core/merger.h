@@ -67,6 +67,9 @@ struct StageTimes
   /// (vertex, grid map) pairs evaluated: a new vertex costs one a grid map, a new or retrained
   /// grid map one a vertex.
   std::size_t evaluations = 0;
+  /// (vertex, grid map) pairs whose placement evidence (the forest's mixture, the own
+  /// estimate) was read: only vertices placed in a grid map need it there.
+  std::size_t placement_reads = 0;
 };
 
 struct MapEstimates;  // src/core/merger_state.h
@@ -78,6 +81,9 @@ struct AppearanceSnapshot
   std::string name;
   std::vector<AppearanceVertex> vertices;
   std::vector<AppearanceEdge> edges;
+  /// Per vertex, the grid map it is placed in ("" outside): a retrained grid model reads the
+  /// placement evidence of these in advance.
+  std::vector<std::string> placed_in;
 };
 
 /// A grid model with a snapshot of the merger's appearance maps evaluated against it, made
@@ -176,6 +182,12 @@ class Merger
                                               std::vector<WifiReading>& buffer) const;
   /// One vertex's evidence in grid map m; safe to run for several pairs at once.
   void evaluateVertex(AppearanceState& state, std::size_t v, std::size_t m) const;
+  /// The forest's mixture and the own estimate of `vertices` in grid map `m`, those not read
+  /// since their evaluation: only vertices placed there need them, and they cost most of an
+  /// evaluation (a vertex outside every map but one would pay them in each).
+  void readPlacementEvidence(AppearanceState& state, const std::vector<int>& vertices,
+                             std::size_t m);
+  void readPlacementEvidence(AppearanceState& state, std::size_t v, std::size_t m) const;
   /// The labels by ICM: over everything, or from the unsettled vertices outwards.
   void smoothLabels(AppearanceState& state, bool everything);
   void placeInMap(AppearanceState& state, std::size_t map);
