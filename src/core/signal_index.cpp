@@ -15,8 +15,33 @@ SignalIndex::SignalIndex(const FeatureMatrix& rows, float unheard)
 }
 
 SignalIndex::SignalIndex(int columns, float unheard)
-    : unheard_(unheard), postings_(static_cast<std::size_t>(columns))
+    : unheard_(unheard),
+      postings_(static_cast<std::size_t>(columns)),
+      dense_of_(static_cast<std::size_t>(columns), -1)
 {
+}
+
+namespace
+{
+// A column is dense when a quarter of the rows heard it: its dense copy then costs at most
+// twice its postings (8 bytes a posting), and a contiguous pass beats the scattered adds.
+constexpr std::size_t kDenseShare = 4;
+constexpr std::size_t kMinRowsForDense = 64;
+}  // namespace
+
+void SignalIndex::chooseDenseColumns()
+{
+  const std::size_t rows = rows_.size();
+  dense_.clear();
+  std::fill(dense_of_.begin(), dense_of_.end(), -1);
+  for (std::size_t c = 0; c < postings_.size(); ++c)
+  {
+    if (postings_[c].size() * kDenseShare < rows) continue;
+    dense_of_[c] = static_cast<int>(dense_.size());
+    std::vector<float>& column = dense_.emplace_back(rows, 0.0f);
+    for (const auto& [r, value] : postings_[c]) column[static_cast<std::size_t>(r)] = value;
+  }
+  dense_chosen_at_ = rows;
 }
 
 void SignalIndex::addRow(const FeatureVector& row)
@@ -32,6 +57,12 @@ void SignalIndex::addRow(const FeatureVector& row)
     entries.emplace_back(static_cast<int>(c), value);
     squared_norm += value * value;
   }
+  for (std::vector<float>& column : dense_) column.push_back(0.0f);
+  for (const auto& [c, value] : entries)
+    if (dense_of_[static_cast<std::size_t>(c)] >= 0)
+      dense_[static_cast<std::size_t>(dense_of_[static_cast<std::size_t>(c)])].back() = value;
+  if (rows_.size() >= kMinRowsForDense && rows_.size() >= 2 * dense_chosen_at_)
+    chooseDenseColumns();
 }
 
 SparseQuery SignalIndex::query(const FeatureVector& row) const
@@ -59,9 +90,19 @@ void SignalIndex::squaredDistances(const SparseQuery& query, float extra_energy,
                                    std::vector<float>& out) const
 {
   out.assign(squared_norms_.size(), 0.0f);
+  float* sums = out.data();
   for (const auto& [column, value] : query.entries)
-    for (const auto& [row, stored] : postings_[static_cast<std::size_t>(column)])
-      out[static_cast<std::size_t>(row)] += value * stored;
+  {
+    const int dense = dense_of_[static_cast<std::size_t>(column)];
+    if (dense >= 0)
+    {
+      const float* stored = dense_[static_cast<std::size_t>(dense)].data();
+      for (std::size_t r = 0; r < out.size(); ++r) sums[r] += value * stored[r];
+    }
+    else
+      for (const auto& [row, stored] : postings_[static_cast<std::size_t>(column)])
+        sums[static_cast<std::size_t>(row)] += value * stored;
+  }
   const float base = query.squared_norm + extra_energy;
   for (std::size_t r = 0; r < out.size(); ++r)
     out[r] = std::max(0.0f, base + squared_norms_[r] - 2.0f * out[r]);

@@ -125,3 +125,43 @@ TEST(Forest, RanksAColumnWithMoreDistinctValuesThanSixteenBitsHold)
   for (int q = 0; q < 7; ++q)
     EXPECT_EQ(votes(q, 1), q < 3 ? 0.0f : 1.0f) << "query " << queries(q, 0);
 }
+
+// Columns most rows heard are also kept dense (chosen again as rows are added one at a time);
+// the distances through them are the postings' sums exactly, before and after the choice.
+TEST(SignalIndex, DenseColumnsGiveThePostingsDistancesExactly)
+{
+  std::mt19937 random(11);
+  std::uniform_real_distribution<float> value(0.05f, 1.0f);
+  std::bernoulli_distribution rare(0.05), common(0.9);
+  const int columns = 6;
+  SignalIndex index(columns, 0.0f);
+  std::vector<FeatureVector> rows;
+  FeatureVector query = FeatureVector::Zero(columns);
+  for (int c = 0; c < columns; ++c) query[c] = value(random);
+  for (int r = 0; r < 300; ++r)
+  {
+    FeatureVector row = FeatureVector::Zero(columns);
+    for (int c = 0; c < columns; ++c)
+      if (c < 2 ? common(random) : rare(random)) row[c] = value(random);
+    rows.push_back(row);
+    index.addRow(row);
+    if (r != 10 && r != 63 && r != 64 && r != 299) continue;
+    std::vector<float> d2;
+    index.squaredDistances(index.query(query), 0.25f, d2);
+    ASSERT_EQ(d2.size(), rows.size());
+    for (std::size_t i = 0; i < rows.size(); ++i)
+    {
+      // The index's expansion, summed in the query's column order.
+      float dot = 0.0f, norm = 0.0f, query_norm = 0.0f;
+      for (int c = 0; c < columns; ++c)
+      {
+        if (query[c] != 0.0f) dot += query[c] * rows[i][c];
+        norm += rows[i][c] * rows[i][c];
+        query_norm += query[c] * query[c];
+      }
+      EXPECT_EQ(d2[i], std::max(0.0f, query_norm + 0.25f + norm - 2.0f * dot))
+          << "row " << i << " of " << rows.size();
+      EXPECT_NEAR(d2[i], 0.25f + (rows[i] - query).squaredNorm(), 1e-4f);
+    }
+  }
+}

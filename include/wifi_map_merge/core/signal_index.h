@@ -3,7 +3,9 @@
 // |q - s|^2 = |q|^2 + |s|^2 - 2 q.s needs q.s only over the access points both heard; with
 // values shifted so that "unheard" is 0, a query costs the postings of its access points plus
 // one pass over the scans, instead of scans x access points. Neither OpenCV's FLANN nor Eigen
-// offers an exact sparse k-NN of this kind, hence the hand-written index.
+// offers an exact sparse k-NN of this kind, hence the hand-written index. Columns most rows
+// heard (one building's strong access points) are kept dense as well: a contiguous pass over
+// them vectorises, where their postings cost a scattered add per row. The sums are the same.
 #pragma once
 
 #include <Eigen/Core>
@@ -61,6 +63,13 @@ class SignalIndex
   std::vector<std::vector<std::pair<int, float>>> postings_;  ///< per column: (row, value)
   std::vector<std::vector<std::pair<int, float>>> rows_;      ///< per row: (column, value)
   std::vector<float> squared_norms_;
+  /// Per column: its index in dense_, or -1. Chosen again each time the rows double, so a
+  /// dense column holds at most 8 times its postings' values.
+  std::vector<int> dense_of_;
+  std::vector<std::vector<float>> dense_;  ///< a shifted value per row, 0 where unheard
+  std::size_t dense_chosen_at_ = 0;        ///< rows when dense_ was chosen
+
+  void chooseDenseColumns();
 };
 
 }  // namespace wifi_map_merge
