@@ -111,6 +111,9 @@ def start_merger(args, work, lcm_url, prefix):
     rospy.set_param(ns + "/align_grid_maps", False)  # the load is the camera path and training
     rospy.set_param(ns + "/lcm_url", lcm_url)
     rospy.set_param(ns + "/lcm_channel_prefix", prefix)
+    # A journal left by an earlier run into the same folder would be replayed and counted.
+    for old in work.glob("merger.journal*"):
+        old.unlink()
     rospy.set_param(ns + "/journal", str(work / "merger.journal"))
     rospy.set_param(ns + "/diagnostics_period", 0.25)
     for assignment in args.param:  # NAME=VALUE, as YAML
