@@ -106,8 +106,14 @@ class MergerDiagnosticsTest(unittest.TestCase):
         return self.diagnostics.get(task)
 
     def test_1_statuses_on_diagnostics(self):
-        # Each appearance map as on ~overlap, once its 250 vertices are decided.
-        live.wait_for(lambda: live.decided(self.overlap.message, "cam", 250), 60, "cam decided")
+        # Each appearance map as on ~overlap, once its 250 vertices are decided. The hall's map
+        # may train first: until the office's does, the decision is "none", so wait for one that
+        # names a grid map.
+        def decided_in_a_map():
+            status = live.status_of(self.overlap.message, "cam")
+            return (live.decided(self.overlap.message, "cam", 250)
+                    and live.value(status, "decision") != "none")
+        live.wait_for(decided_in_a_map, 60, "cam decided inside a grid map")
         # The updater reports at its own period: wait for a report of a decided map (the
         # undecided one, before a grid map trains, also counts 250 vertices) that says what
         # ~overlap says now.
