@@ -64,7 +64,7 @@ class SignalIndex
   std::vector<std::vector<std::pair<int, float>>> rows_;      ///< per row: (column, value)
   std::vector<float> squared_norms_;
   /// Per column: its index in dense_, or -1. Chosen again each time the rows double, so a
-  /// dense column holds at most 8 times its postings' values.
+  /// dense copy holds at most 8 values per posting: 4 times the postings' own memory.
   std::vector<int> dense_of_;
   std::vector<std::vector<float>> dense_;  ///< a shifted value per row, 0 where unheard
   std::size_t dense_chosen_at_ = 0;        ///< rows when dense_ was chosen
