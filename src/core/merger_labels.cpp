@@ -190,6 +190,9 @@ class LabelSmoother
 
 void Merger::smoothLabels(AppearanceState& state, bool everything)
 {
+  // A map nothing new reached keeps its labels; building the smoother (the median edge weight
+  // of the whole map) for it cost every merge the size of every appearance map.
+  if (!everything && state.unsettled.empty()) return;
   LabelSmoother smoother(state, static_cast<int>(grid_models_.size()), options_.overlap);
   if (everything)
     smoother.sweepAll();
