@@ -69,9 +69,11 @@ training_threads: 2
 idle_full_merge_delay: 1.0
 # Seconds merge_now and save_map wait for the engine.
 service_timeout: 60.0
-# Seconds between two ~status messages; marker size (m).
+# Seconds between two ~status messages; marker size (m); least seconds between two ~markers
+# (drawing every vertex is the dearest publication; wall time).
 diagnostics_period: 1.0
 vertex_scale: 0.25
+marker_publish_period: 0.5
 
 # The engine: the options of `wmm merge --<name>`, with the same defaults and checks, declared
 # once (core/engine_option_schema.h; the table in docs/merger.md, `wmm options`). An option not

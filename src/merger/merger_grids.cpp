@@ -75,7 +75,8 @@ void MergerRos::onGridMap(const GridRobot& robot, const nav_msgs::OccupancyGrid:
   republisher.publish(copy);
   if (estimator_) estimator_->setGrid(grid);
   publishAlignedTf();
-  if (const auto snapshot = live_->latest()) publishMarkers(*snapshot);
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  markers_dirty_ = true;
 }
 
 std::map<std::string, Pose2> MergerRos::alignedPoses() const
@@ -84,9 +85,8 @@ std::map<std::string, Pose2> MergerRos::alignedPoses() const
   return alignment_.alignedPoses();
 }
 
-std::string MergerRos::gridFrame(const std::string& name) const
+std::string MergerRos::gridFrameLocked(const std::string& name) const
 {
-  std::lock_guard<std::mutex> lock(state_mutex_);
   const auto grid = grids_.find(name);
   return grid != grids_.end() ? grid->second.frame : name + "/map";
 }
@@ -135,7 +135,8 @@ void MergerRos::onEstimate(const GridEstimate& estimate)
   }
   for (const std::string& line : news) ROS_INFO("merger: grid map %s", line.c_str());
   publishAlignedTf();
-  if (const auto snapshot = live_->latest()) publishMarkers(*snapshot);
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  markers_dirty_ = true;
 }
 
 GridImage MergerRos::composedGrid() const

@@ -20,11 +20,6 @@ inline std::string joined(const std::vector<std::string>& items)
   return out.empty() ? "none" : out;
 }
 
-inline std::string vertexKey(const std::string& map, VertexId id)
-{
-  return map + "/" + std::to_string(id);
-}
-
 inline geometry_msgs::Point point(const Eigen::Vector2d& p)
 {
   geometry_msgs::Point out;

@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
+#include <unordered_map>
 
 #include "merger_helpers.h"
 #include "wifi_map_merge/merger/merger_ros.h"
@@ -100,22 +101,31 @@ struct MarkerFactory
   }
 };
 
-using DrawnVertices = std::map<std::string, std::pair<geometry_msgs::Point, std_msgs::ColorRGBA>>;
+/// Appearance map -> vertex -> where it was drawn and in which colour: one lookup per map,
+/// then by id (a string key per vertex and edge end cost more than the drawing).
+using DrawnVertices =
+    std::map<std::string,
+             std::unordered_map<VertexId, std::pair<geometry_msgs::Point, std_msgs::ColorRGBA>>>;
 
 /// The edges whose two ends were drawn, coloured by their ends.
-void appendEdges(const MergeSnapshot& snapshot, const DrawnVertices& drawn,
+void appendEdges(const MergeSnapshot& snapshot, const DrawnVertices& drawn_maps,
                  visualization_msgs::Marker& edges)
 {
   for (const auto& [map, list] : snapshot.edges)
+  {
+    const auto found = drawn_maps.find(map);
+    if (found == drawn_maps.end()) continue;
+    const auto& drawn = found->second;
     for (const AppearanceEdge& e : list)
     {
-      const auto a = drawn.find(vertexKey(map, e.source)), b = drawn.find(vertexKey(map, e.target));
+      const auto a = drawn.find(e.source), b = drawn.find(e.target);
       if (a == drawn.end() || b == drawn.end()) continue;
       edges.points.push_back(a->second.first);
       edges.colors.push_back(a->second.second);
       edges.points.push_back(b->second.first);
       edges.colors.push_back(b->second.second);
     }
+  }
 }
 
 /// The name of each aligned grid map as text at the centre of its grid in the merged frame
@@ -194,7 +204,7 @@ visualization_msgs::MarkerArray toMarkers(const MergeSnapshot& snapshot,
       const std_msgs::ColorRGBA c = colour(mapColour(index), p.overlap_confidence);
       it->second.points.push_back(at);
       it->second.colors.push_back(c);
-      if (aligned) drawn[vertexKey(p.appearance_map, p.id)] = {at, c};
+      if (aligned) drawn[p.appearance_map][p.id] = {at, c};
     }
     else if (decided)
     {

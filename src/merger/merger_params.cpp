@@ -212,6 +212,7 @@ MergerOptions MergerOptions::load(const ros::NodeHandle& pnh)
   p.diagnostics_period = positiveParam(pnh, "diagnostics_period", p.diagnostics_period);
   p.service_timeout = positiveParam(pnh, "service_timeout", p.service_timeout);
   p.vertex_scale = positiveParam(pnh, "vertex_scale", p.vertex_scale);
+  p.marker_publish_period = positiveParam(pnh, "marker_publish_period", p.marker_publish_period);
   p.live.min_merge_interval =
       positiveParam(pnh, "min_merge_interval", p.live.min_merge_interval, true);
   p.live.min_train_interval = positiveParam(pnh, "min_train_interval", 2.0, true);

@@ -15,47 +15,85 @@ namespace wifi_map_merge::merger
 {
 namespace ll = lcm_link;
 
+namespace
+{
+VertexPose toVertexPose(const VertexPlacement& p, const std::string& frame, const ros::Time& stamp)
+{
+  VertexPose pose;
+  pose.header.stamp = stamp;
+  pose.header.frame_id = frame;
+  pose.appearance_map = p.appearance_map;
+  pose.vertex_id = p.id;
+  pose.grid_map = p.grid_map;
+  pose.confidence = p.overlap_confidence;
+  pose.pose.pose.position = point(p.position);
+  pose.pose.pose.orientation.w = 1.0;
+  const double variance = p.position_sigma * p.position_sigma;
+  pose.pose.covariance[0] = pose.pose.covariance[7] = variance;
+  // z, roll, pitch and yaw are not estimated: a huge variance says so (REP 103 practice).
+  pose.pose.covariance[14] = pose.pose.covariance[21] = pose.pose.covariance[28] =
+      pose.pose.covariance[35] = 1e6;
+  return pose;
+}
+}  // namespace
+
 void MergerRos::publishMarkers(const MergeSnapshot& snapshot)
 {
+  // Drawn outside state_mutex_, which the merge thread's publications need meanwhile.
+  std::lock_guard<std::mutex> drawing(markers_mutex_);
   const std::map<std::string, Pose2> poses = alignedPoses();
-  std::lock_guard<std::mutex> lock(state_mutex_);
   std::vector<GridImage> grids;
-  for (const auto& [name, grid] : grids_) grids.push_back(grid);
-  markers_pub_.publish(toMarkers(snapshot, grids, poses, params_.merged_frame, params_.vertex_scale,
+  double scale = 0.0;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    for (const auto& [name, grid] : grids_) grids.push_back(grid);
+    scale = params_.vertex_scale;
+  }
+  markers_pub_.publish(toMarkers(snapshot, grids, poses, params_.merged_frame, scale,
                                  ros::Time::now(), live_markers_));
+}
+
+void MergerRos::onMarkerTimer(const ros::WallTimerEvent&)
+{
+  const std::shared_ptr<const MergeSnapshot> snapshot = live_->latest();
+  if (!snapshot) return;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    if (!markers_dirty_ && markers_revision_ == snapshot->revision &&
+        markers_scale_ == params_.vertex_scale)
+      return;
+    markers_dirty_ = false;
+    markers_revision_ = snapshot->revision;
+    markers_scale_ = params_.vertex_scale;
+  }
+  publishMarkers(*snapshot);
 }
 
 void MergerRos::publishPoses(const MergeSnapshot& snapshot)
 {
-  for (const VertexPlacement& p : snapshot.placements)
+  std::vector<VertexPose> changed;
+  const ros::Time stamp = ros::Time::now();
   {
-    if (!p.placed()) continue;
-    const std::string key = vertexKey(p.appearance_map, p.id);
-    const Eigen::Vector3d state(p.position.x(), p.position.y(), p.position_sigma);
+    // One lock and one map lookup per appearance map: placements come grouped by map.
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    const std::string* map = nullptr;
+    std::unordered_map<VertexId, std::pair<std::string, Eigen::Vector3d>>* published = nullptr;
+    for (const VertexPlacement& p : snapshot.placements)
     {
-      std::lock_guard<std::mutex> lock(state_mutex_);
-      const auto old = published_poses_.find(key);
-      if (old != published_poses_.end() && old->second.first == p.grid_map &&
-          old->second.second == state)
-        continue;
-      published_poses_[key] = {p.grid_map, state};
+      if (!p.placed()) continue;
+      if (!map || *map != p.appearance_map)
+      {
+        map = &p.appearance_map;
+        published = &published_poses_[p.appearance_map];
+      }
+      const Eigen::Vector3d state(p.position.x(), p.position.y(), p.position_sigma);
+      auto [old, added] = published->try_emplace(p.id, p.grid_map, state);
+      if (!added && old->second.first == p.grid_map && old->second.second == state) continue;
+      old->second = {p.grid_map, state};
+      changed.push_back(toVertexPose(p, gridFrameLocked(p.grid_map), stamp));
     }
-    VertexPose pose;
-    pose.header.stamp = ros::Time::now();
-    pose.header.frame_id = gridFrame(p.grid_map);
-    pose.appearance_map = p.appearance_map;
-    pose.vertex_id = p.id;
-    pose.grid_map = p.grid_map;
-    pose.confidence = p.overlap_confidence;
-    pose.pose.pose.position = point(p.position);
-    pose.pose.pose.orientation.w = 1.0;
-    const double variance = p.position_sigma * p.position_sigma;
-    pose.pose.covariance[0] = pose.pose.covariance[7] = variance;
-    // z, roll, pitch and yaw are not estimated: a huge variance says so (REP 103 practice).
-    pose.pose.covariance[14] = pose.pose.covariance[21] = pose.pose.covariance[28] =
-        pose.pose.covariance[35] = 1e6;
-    poses_pub_.publish(pose);
   }
+  for (const VertexPose& pose : changed) poses_pub_.publish(pose);
 }
 
 void MergerRos::publishOverlap(const MergeSnapshot& snapshot)
@@ -63,7 +101,13 @@ void MergerRos::publishOverlap(const MergeSnapshot& snapshot)
   diagnostic_msgs::DiagnosticArray array;
   array.header.stamp = ros::Time::now();
   std::map<std::string, std::size_t> counts;
-  for (const VertexPlacement& p : snapshot.placements) ++counts[p.appearance_map];
+  auto run = counts.end();  // placements come grouped by map: one lookup per map
+  for (const VertexPlacement& p : snapshot.placements)
+  {
+    if (run == counts.end() || run->first != p.appearance_map)
+      run = counts.try_emplace(p.appearance_map, 0).first;
+    ++run->second;
+  }
   for (const auto& [map, count] : counts)
   {
     if (snapshot.grid_maps.empty())

@@ -103,6 +103,8 @@ void MergerRos::start(ll::Transport& transport)
                                       &MergerRos::onResultTimer, this);
   diagnostics_timer_ = nh_.createWallTimer(ros::WallDuration(params_.diagnostics_period),
                                            &MergerRos::onDiagnosticsTimer, this);
+  marker_timer_ = nh_.createWallTimer(ros::WallDuration(params_.marker_publish_period),
+                                      &MergerRos::onMarkerTimer, this);
   startReceiver(transport);
   startReconfigure();
 }
@@ -215,7 +217,7 @@ void MergerRos::onError(const std::string& error)
 
 void MergerRos::onSnapshot(std::shared_ptr<const MergeSnapshot> snapshot)
 {
-  publishMarkers(*snapshot);
+  // ~markers follow on their own timer (onMarkerTimer), off the merge thread.
   publishPoses(*snapshot);
   publishOverlap(*snapshot);
   diagnostics_->onSnapshot(*snapshot);

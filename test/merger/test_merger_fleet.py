@@ -284,6 +284,7 @@ class MergerFleetTest(unittest.TestCase):
     def test_0_a_bad_parameter_stops_the_node_naming_it(self):
         for name, value, said in (
                 ("map_publish_period", -1.0, "parameter ~map_publish_period: must be a number > 0"),
+                ("marker_publish_period", 0.0, "parameter ~marker_publish_period: must be a number > 0"),
                 ("wifi_map_topic", "/abs", "parameter ~wifi_map_topic: must be a relative topic name"),
                 # The WiFi alignment's options (core/alignment_option_schema.h).
                 ("alignment/min_inliers", 2, "parameter ~alignment/min_inliers must be >= 3, got 2"),

@@ -17,6 +17,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "wifi_map_merge/SaveMap.h"
@@ -85,6 +86,9 @@ struct MergerOptions
   double diagnostics_period = 1.0;
   double service_timeout = 60.0;  ///< seconds merge_now and save_map wait for the engine
   double vertex_scale = 0.25;     ///< marker size, metres
+  /// Seconds, at least, between two ~markers (wall time): drawing every vertex is the dearest
+  /// publication, and rviz needs no more than a few a second.
+  double marker_publish_period = 0.5;
   /// Bounds of the LCM receiver: lcm_max_held_per_stream, lcm_max_held_per_robot,
   /// lcm_max_held_total, lcm_max_streams_without_key (the rest keep Limits' defaults).
   lcm_link::Limits lcm_limits;
@@ -157,6 +161,8 @@ class MergerRos
   bool onReset(std_srvs::Trigger::Request& request, std_srvs::Trigger::Response& response);
   void onResultTimer(const ros::WallTimerEvent& event);
   void onDiagnosticsTimer(const ros::WallTimerEvent& event);
+  /// `~markers` of the latest snapshot, when it, the grids, the poses or the scale changed.
+  void onMarkerTimer(const ros::WallTimerEvent& event);
 
   void publishMarkers(const MergeSnapshot& snapshot);
   void publishPoses(const MergeSnapshot& snapshot);
@@ -176,7 +182,8 @@ class MergerRos
   std::map<std::string, Pose2> alignedPoses() const;
   /// One `~status` entry per grid map: aligned (how) or not (why), its frame, its robot.
   std::vector<diagnostic_msgs::DiagnosticStatus> gridStatuses() const;
-  std::string gridFrame(const std::string& name) const;
+  /// A grid map's frame (its name + "/map" before its map arrives); state_mutex_ held.
+  std::string gridFrameLocked(const std::string& name) const;
   /// dynamic_reconfigure (merger_reconfigure.cpp): the server, and a requested change applied
   /// (empty) or refused (why, naming the parameter).
   void startReconfigure();
@@ -202,9 +209,16 @@ class MergerRos
   std::map<std::string, Pose2> tf_sent_;           ///< grid map -> pose last on tf
   bool map_dirty_ = false;                         ///< ~map is behind the grids or poses
   std::map<std::string, ros::Publisher> grid_pubs_;
+  std::mutex markers_mutex_;  ///< one drawing of ~markers at a time; guards live_markers_
   std::set<std::pair<std::string, int>> live_markers_;
+  bool markers_dirty_ = true;           ///< a grid or an alignment changed since ~markers
+  std::uint64_t markers_revision_ = 0;  ///< the snapshot ~markers last drew
+  double markers_scale_ = 0.0;          ///< the vertex_scale it drew with
   std::map<std::string, std::string> overlap_decisions_;
-  std::map<std::string, std::pair<std::string, Eigen::Vector3d>> published_poses_;
+  /// What ~vertex_poses last said of each vertex: appearance map -> vertex -> (grid map,
+  /// x, y, sigma). Keyed by map, then id: one lookup per map, not a string per vertex.
+  std::map<std::string, std::unordered_map<VertexId, std::pair<std::string, Eigen::Vector3d>>>
+      published_poses_;
   std::map<std::string, std::uint64_t> results_sent_;  ///< appearance map -> snapshot revision
   std::vector<double> latencies_;  ///< seconds, receipt -> publication, newest last
   std::atomic<std::uint64_t> ros_input_errors_{0};  ///< grid and WiFi maps refused or cut
@@ -223,6 +237,7 @@ class MergerRos
   ros::ServiceServer reset_srv_;
   ros::WallTimer result_timer_;
   ros::WallTimer diagnostics_timer_;
+  ros::WallTimer marker_timer_;
   ros::Timer discovery_timer_;  ///< ROS time, like map_timer_
   ros::Timer map_timer_;        ///< ROS time: ~map follows simulated time in a replay
   std::mutex tf_mutex_;
