@@ -35,6 +35,18 @@ VertexPose toVertexPose(const VertexPlacement& p, const std::string& frame, cons
       pose.pose.covariance[35] = 1e6;
   return pose;
 }
+
+/// Everything a camera robot's result says of its vertices is equal.
+bool samePlacements(const std::vector<VertexPlacement>& a, const std::vector<VertexPlacement>& b)
+{
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(),
+                    [](const VertexPlacement& x, const VertexPlacement& y)
+                    {
+                      return x.id == y.id && x.grid_map == y.grid_map && x.position == y.position &&
+                             x.overlap_confidence == y.overlap_confidence &&
+                             x.position_sigma == y.position_sigma;
+                    });
+}
 }  // namespace
 
 void MergerRos::publishMarkers(const MergeSnapshot& snapshot)
@@ -168,13 +180,16 @@ void MergerRos::onResultTimer(const ros::WallTimerEvent&)
     if (!key || !heard.count({key->robot_id, key->session_id})) continue;
     {
       std::lock_guard<std::mutex> lock(state_mutex_);
-      if (results_sent_[map] >= snapshot->revision) continue;
+      const auto sent = results_sent_.find(map);
+      if (sent != results_sent_.end() && sent->second.first == key->str() &&
+          samePlacements(sent->second.second, placements))
+        continue;
     }
     try
     {
       receiver_->publishResult(*key, placements);
       std::lock_guard<std::mutex> lock(state_mutex_);
-      results_sent_[map] = snapshot->revision;
+      results_sent_[map] = {key->str(), std::move(placements)};
     }
     catch (const std::exception& error)
     {

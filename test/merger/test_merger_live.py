@@ -10,6 +10,7 @@ import pathlib
 import shutil
 import subprocess
 import tempfile
+import time
 import unittest
 
 import rospy
@@ -88,6 +89,15 @@ class MergerLiveTest(unittest.TestCase):
                                                            abs(result[v][2] - p[2]) <= 6e-4))
                     for v, p in live.items())
             wait_for(same_as_saved, 20, "the saved merge as the result on the camera robot")
+            # A merge that moves none of its vertices sends the camera robot nothing new
+            # (result_period is 0.3 s: five periods pass). The first merge from scratch lets
+            # any result still owed go out.
+            merger.merge_now()
+            time.sleep(1.5)
+            result_id = camera.result_id()
+            merger.merge_now()
+            time.sleep(1.5)
+            self.assertEqual(camera.result_id(), result_id)
         finally:
             camera.stop()
         # ~vertex_poses names each vertex: the newest pose of every placed vertex is its saved one.
@@ -209,17 +219,16 @@ class MergerLiveTest(unittest.TestCase):
         name, prefix = "result_merger", self.prefix + "S_"
         status_topic = Latest("/%s/overlap" % name, DiagnosticArray)
         merger = self.start_merger(name, prefix)
-        # The camera robot runs through the merger's restart: half its vertices before it.
-        camera = Camera(self.office / "appearance_cam", prefix, session=555, held_back_from=125)
+        # The camera robot runs through the merger's restart: half its vertices before it, one
+        # every 80 ms, so that the first merger sends many results (one per result_period while
+        # they change): its ids run ahead of what the next one will send.
+        camera = Camera(self.office / "appearance_cam", prefix, session=555, interval=0.08,
+                        held_back_from=125)
         try:
-            wait_for(lambda: decided(status_topic.message, "cam", 125), 30, "the first 125 vertices")
-            # Many results of the first merger: its ids run ahead of what the next one will send.
-            for _ in range(10):
-                before = camera.result_id()
-                merger.merge_now()
-                wait_for(lambda: camera.result_id() > before, 20, "a new result on the camera robot")
+            wait_for(lambda: decided(status_topic.message, "cam", 125), 60, "the first 125 vertices")
+            wait_for(lambda: camera.result() is not None and len(camera.result()) == 125, 30,
+                     "the first merger's result of 125 vertices")
             self.assertGreaterEqual(camera.result_id(), 10)
-            self.assertEqual(len(camera.result()), 125)
             merger.kill()
             status_topic.message = None
             merger.start()

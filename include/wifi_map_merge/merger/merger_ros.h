@@ -219,7 +219,9 @@ class MergerRos
   /// x, y, sigma). Keyed by map, then id: one lookup per map, not a string per vertex.
   std::map<std::string, std::unordered_map<VertexId, std::pair<std::string, Eigen::Vector3d>>>
       published_poses_;
-  std::map<std::string, std::uint64_t> results_sent_;  ///< appearance map -> snapshot revision
+  /// Appearance map -> its camera robot's stream and the placements last sent to it: a
+  /// result goes out again only when they changed (or the robot restarted its stream).
+  std::map<std::string, std::pair<std::string, std::vector<VertexPlacement>>> results_sent_;
   std::vector<double> latencies_;  ///< seconds, receipt -> publication, newest last
   std::atomic<std::uint64_t> ros_input_errors_{0};  ///< grid and WiFi maps refused or cut
 
