@@ -165,9 +165,7 @@ bool Merger::evaluate(AppearanceState& state)
   // its estimates were read is read again only where those estimates changed.
   for (std::size_t m = 0; m < maps; ++m)
   {
-    const std::size_t at = state.estimated_at_count[m];
-    const bool grew = count >= at + std::max<std::size_t>(8, at / 2);
-    if (!state.estimates_stale[m] && !grew) continue;
+    if (!state.estimates_stale[m] && (!state.grown(m) || state.reread_deferred[m])) continue;
     MapEstimates fresh = estimateMap(state, m);
     if (state.estimates_stale[m] || !(fresh == state.estimates(m)))
     {
@@ -271,6 +269,7 @@ void Merger::readPlacementEvidence(AppearanceState& state, std::size_t v, std::s
 void Merger::decideOverlap()
 {
   auto start = Clock::now();
+  deferGrowthRereads();
   std::map<std::string, bool> everything;
   for (auto& [name, state] : appearance_) everything[name] = evaluate(*state);
   times_.evaluate += secondsSince(start);

@@ -2,6 +2,7 @@
 // since the survey, the (optional) adaptive distance weight.
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 #include <unordered_map>
 
 #include "merger_state.h"
@@ -217,6 +218,35 @@ double Merger::estimateDistanceWeight(
   if (contested < kMinContested) return 1.0;
   return GridModel::distanceWeight(static_cast<double>(disagreeing) /
                                    static_cast<double>(contested));
+}
+
+void Merger::deferGrowthRereads()
+{
+  // (overdue, state, grid map): the share the count is past its threshold orders them.
+  std::vector<std::tuple<double, AppearanceState*, std::size_t>> due;
+  for (auto& [name, state] : appearance_)
+  {
+    state->syncColumns(grid_models_.size());
+    for (std::size_t m = 0; m < grid_models_.size(); ++m)
+    {
+      state->reread_deferred[m] = 0;
+      if (state->estimates_stale[m] || !state->grown(m)) continue;
+      const std::size_t at = state->estimated_at_count[m];
+      due.emplace_back(static_cast<double>(state->vertices.size()) /
+                           static_cast<double>(at + std::max<std::size_t>(8, at / 2)),
+                       state.get(), m);
+    }
+  }
+  growth_rereads_due_ = 0;
+  if (growth_rereads_per_merge_ == 0 || due.size() <= growth_rereads_per_merge_) return;
+  // Stable: equally overdue ones keep the maps' order, so the choice is deterministic.
+  std::stable_sort(due.begin(), due.end(),
+                   [](const auto& a, const auto& b) { return std::get<0>(a) > std::get<0>(b); });
+  for (std::size_t i = growth_rereads_per_merge_; i < due.size(); ++i)
+  {
+    std::get<1>(due[i])->reread_deferred[std::get<2>(due[i])] = 1;
+    ++growth_rereads_due_;
+  }
 }
 
 }  // namespace wifi_map_merge

@@ -84,6 +84,7 @@ struct Merger::AppearanceState
   std::vector<std::unordered_set<std::string>> new_access_points;
   std::vector<char> estimates_stale;            ///< the grid map is new or was replaced
   std::vector<std::size_t> estimated_at_count;  ///< vertices when its estimates were read
+  std::vector<char> reread_deferred;  ///< grown, but left for a later merge (deferGrowthRereads)
   /// A whole column was read again (or dropped): the labels are smoothed over everything.
   bool resmooth = false;
   std::vector<int>
@@ -115,7 +116,14 @@ struct Merger::AppearanceState
     new_access_points.resize(maps);
     estimates_stale.resize(maps, 1);
     estimated_at_count.resize(maps, 0);
+    reread_deferred.resize(maps, 0);
     for (auto& row : evidence) row.resize(maps);
+  }
+  /// The vertex count grew by half (at least 8) since grid map m's estimates were read.
+  bool grown(std::size_t m) const
+  {
+    const std::size_t at = estimated_at_count[m];
+    return vertices.size() >= at + std::max<std::size_t>(8, at / 2);
   }
   MapEstimates estimates(std::size_t m) const
   {
@@ -140,6 +148,7 @@ struct Merger::AppearanceState
     at(new_access_points);
     at(estimates_stale);
     at(estimated_at_count);
+    at(reread_deferred);
     for (auto& row : evidence) at(row);
     for (int& l : label)
       if (l == static_cast<int>(m))

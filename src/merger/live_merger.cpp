@@ -9,6 +9,8 @@ namespace wifi_map_merge::merger
 {
 namespace
 {
+constexpr std::size_t kGrowthRereadsPerMerge = 2;
+
 bool sameScans(const GridWifiMap& a, const GridWifiMap& b)
 {
   if (a.scans.size() != b.scans.size()) return false;
@@ -303,6 +305,10 @@ std::unique_ptr<Merger> LiveMerger::buildFromScratch(
     engine = options_.engine;
   }
   auto merger = std::make_unique<Merger>(engine);
+  // A grown appearance map's estimates are re-read a couple of grid maps at a time: each
+  // re-read may evaluate its whole column again, and the vertices of every other robot wait
+  // for the merge that does it.
+  merger->setGrowthRereadsPerMerge(kGrowthRereadsPerMerge);
   for (const auto& [name, model] : models) merger->setGridModel(model);
   // The order `wmm merge` reads a dataset in: vertices by id, edges as (smaller, larger) id.
   for (auto& [name, graph] : graphs)
@@ -359,6 +365,7 @@ bool LiveMerger::mergeOnce(
       for (const Pending& p : pending) merger_->addVertices(p.map, p.vertices, p.edges);
     }
     if (!models_.empty()) merger_->merge();
+    rereads_due_ = merger_->growthRereadsDue();
     publish(*merger_, merged_fully, std::move(receipts));
   }
   catch (const std::exception& e)
@@ -388,13 +395,13 @@ void LiveMerger::mergeLoop()
     const auto ready = [&]
     {
       return stopping_ || full_requested_ || !new_models_.empty() || !prepared_.empty() ||
-             (!pending_.empty() && rate_ok()) || idle_due();
+             ((!pending_.empty() || rereads_due_) && rate_ok()) || idle_due();
     };
     while (!ready())
     {
       // Wake for the rate limit or the idle delay, whichever comes first.
       double wait = 1.0;
-      if (!pending_.empty())
+      if (!pending_.empty() || rereads_due_)
         wait = std::min(wait, options_.min_merge_interval - secondsSince(last_merge));
       if (dirty_ && options_.idle_full_merge_delay > 0.0)
         wait = std::min(wait, options_.idle_full_merge_delay - secondsSince(last_input_));

@@ -289,3 +289,27 @@ TEST(MergerRetrain, OnlyVerticesNewOrChangedSinceTheSnapshotAreEvaluated)
   for (const EvidenceRow& row : live.evidenceRows()) in_b += row.grid_map == "b";
   EXPECT_EQ(in_b, w.camera.vertices.size());
 }
+
+// A live merger bounds the re-reads of grown estimates per merge: all three grid maps are due
+// at 120 vertices, one is read, the others in the next merges, and the answer is then the
+// unbounded merger's to the last bit.
+TEST(MergerRetrain, GrowthRereadsBeyondTheBoundWaitForTheNextMergesAndGiveTheSameMerge)
+{
+  const World& w = world();
+  Merger bounded(fastOptions()), unbounded(fastOptions());
+  bounded.setGrowthRereadsPerMerge(1);
+  for (const auto& model : {w.a, w.b_first, w.c})
+  {
+    bounded.setGridModel(model);
+    unbounded.setGridModel(model);
+  }
+  w.addInBatches(bounded, {60, 120});  // 120 >= 60 + 60 / 2: every map's estimates are due
+  w.addInBatches(unbounded, {60, 120});
+  EXPECT_FALSE(unbounded.growthRereadsDue());
+  EXPECT_TRUE(bounded.growthRereadsDue()) << "two of the three re-reads wait";
+  bounded.merge();
+  EXPECT_TRUE(bounded.growthRereadsDue()) << "one still waits";
+  bounded.merge();
+  EXPECT_FALSE(bounded.growthRereadsDue());
+  expectSameResults(bounded, unbounded);
+}

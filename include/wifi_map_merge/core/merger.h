@@ -141,6 +141,14 @@ class Merger
     addVertices(map.name, map.vertices, map.edges);
   }
 
+  /// At most `n` re-reads of grown estimates per decideOverlap (a grid map's estimates for an
+  /// appearance map whose vertex count grew by half since they were read), the most overdue
+  /// first; the rest stay due for the next call. 0 (the default, as `wmm merge`): all. A live
+  /// merger bounds so the time of one merge: each re-read may evaluate a whole column again.
+  void setGrowthRereadsPerMerge(std::size_t n) { growth_rereads_per_merge_ = n; }
+  /// Re-reads the last decideOverlap left due under that bound.
+  bool growthRereadsDue() const { return growth_rereads_due_ > 0; }
+
   // --- verbs (each does only what changed since the last call)
   void decideOverlap();
   void place();
@@ -169,6 +177,8 @@ class Merger
   /// yet: a grid map whose estimates changed, all its vertices. True when the labels need
   /// smoothing over everything (a whole column or every vertex was evaluated).
   bool evaluate(AppearanceState& state);
+  /// Marks the grown re-reads beyond growth_rereads_per_merge_ deferred (merger_estimates.cpp).
+  void deferGrowthRereads();
   /// Grid map m's estimates for the appearance map (merger_estimates.cpp).
   MapEstimates estimateMap(const AppearanceState& state, std::size_t m) const;
   double estimateCardOffset(const AppearanceState& state, std::size_t m) const;
@@ -199,6 +209,8 @@ class Merger
   std::map<std::string, std::unique_ptr<AppearanceState>> appearance_;
   StageTimes times_;
   ProgressSink progress_;
+  std::size_t growth_rereads_per_merge_ = 0;
+  std::size_t growth_rereads_due_ = 0;
 };
 
 }  // namespace wifi_map_merge

@@ -193,6 +193,7 @@ class LiveMerger
   std::unique_ptr<Merger> merger_;
   std::uint64_t generation_ = 0;  ///< merger_ rebuilt from scratch so many times
   std::uint64_t adopted_ = 0;     ///< prepared models swapped in by the last mergeOnce
+  bool rereads_due_ = false;      ///< merger_ left grown estimates for the next merge
   std::map<std::string, std::shared_ptr<const GridModel>> models_;
 
   std::vector<std::thread> train_threads_;
