@@ -88,7 +88,10 @@ double Merger::estimateCardOffset(const AppearanceState& state, std::size_t m) c
                      candidates.end());
     std::vector<double> residuals;
     for (std::size_t i = 0; i < voters; ++i) residuals.push_back(candidates[i].second);
-    offset -= medianOf(residuals);
+    const double correction = medianOf(residuals);
+    offset -= correction;
+    // Unchanged, the next pass would find the same neighbours, votes and correction.
+    if (correction == 0.0) break;
   }
   return offset;
 }
