@@ -234,9 +234,8 @@ void Merger::deferGrowthRereads()
     {
       state->reread_deferred[m] = 0;
       if (state->estimates_stale[m] || !state->grown(m)) continue;
-      const std::size_t at = state->estimated_at_count[m];
       due.emplace_back(static_cast<double>(state->vertices.size()) /
-                           static_cast<double>(at + std::max<std::size_t>(8, at / 2)),
+                           static_cast<double>(state->growthThreshold(m)),
                        state.get(), m);
     }
   }

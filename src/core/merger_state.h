@@ -119,12 +119,14 @@ struct Merger::AppearanceState
     reread_deferred.resize(maps, 0);
     for (auto& row : evidence) row.resize(maps);
   }
-  /// The vertex count grew by half (at least 8) since grid map m's estimates were read.
-  bool grown(std::size_t m) const
+  /// The vertex count at which grid map m's estimates are due again: grown by half (at least
+  /// 8) since they were read.
+  std::size_t growthThreshold(std::size_t m) const
   {
     const std::size_t at = estimated_at_count[m];
-    return vertices.size() >= at + std::max<std::size_t>(8, at / 2);
+    return at + std::max<std::size_t>(8, at / 2);
   }
+  bool grown(std::size_t m) const { return vertices.size() >= growthThreshold(m); }
   MapEstimates estimates(std::size_t m) const
   {
     return {offsets[m], distance_weights[m], new_access_points[m]};

@@ -23,8 +23,9 @@ SignalIndex::SignalIndex(int columns, float unheard)
 
 namespace
 {
-// A column is dense when a quarter of the rows heard it: its dense copy then costs at most
-// twice its postings (8 bytes a posting), and a contiguous pass beats the scattered adds.
+// A column is dense when a quarter of the rows heard it: when chosen, its dense copy costs at
+// most twice its postings (8 bytes a posting), four times once the rows have doubled and the
+// choice is made again (signal_index.h); a contiguous pass beats the scattered adds.
 constexpr std::size_t kDenseShare = 4;
 constexpr std::size_t kMinRowsForDense = 64;
 }  // namespace
