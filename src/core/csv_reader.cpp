@@ -12,11 +12,25 @@ namespace wifi_map_merge
 std::vector<std::string> splitCsv(const std::string& line)
 {
   std::vector<std::string> fields;
+  splitCsvInto(line, fields);
+  return fields;
+}
+
+void splitCsvInto(const std::string& line, std::vector<std::string>& fields)
+{
+  // Assigned in place: the fields keep their capacity from line to line, so a long file is
+  // read without a string allocation per field (they were most of reading a WiFi log).
+  std::size_t count = 0;
+  auto put = [&](std::size_t begin, std::size_t length)
+  {
+    if (count == fields.size()) fields.emplace_back();
+    fields[count++].assign(line, begin, length);
+  };
   std::size_t begin = 0;
   for (std::size_t comma; (comma = line.find(',', begin)) != std::string::npos; begin = comma + 1)
-    fields.emplace_back(line, begin, comma - begin);
-  fields.emplace_back(line, begin);
-  return fields;
+    put(begin, comma - begin);
+  put(begin, std::string::npos);
+  fields.resize(count);
 }
 
 // Character checks by hand: libstdc++'s std::regex costs microseconds a match, which made
@@ -77,13 +91,13 @@ CsvReader::CsvReader(const std::string& path, const std::vector<std::string>& co
 
 bool CsvReader::next(std::vector<std::string>& fields)
 {
-  std::string line;
+  std::string& line = line_;
   while (std::getline(in_, line))
   {
     ++line_number_;
-    line = stripCr(line);
+    if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.find_first_not_of(" \t") == std::string::npos) continue;
-    fields = splitCsv(line);
+    splitCsvInto(line, fields);
     if (fields.size() < columns_.size())
       fail("expected " + std::to_string(columns_.size()) + " columns, found " +
            std::to_string(fields.size()));

@@ -2,6 +2,7 @@
 
 #include "wifi_map_merge/core/csv_reader.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -68,13 +69,23 @@ bool isValidMapName(const std::string& name)
   return isPlainName(name, true);
 }
 
+namespace
+{
+/// A linear search: a scan holds a few dozen readings, and a set of names per scan cost an
+/// allocation per reading (a third of reading a WiFi log).
+bool hasReading(const std::vector<WifiReading>& readings, const std::string& bssid)
+{
+  return std::any_of(readings.begin(), readings.end(),
+                     [&](const WifiReading& r) { return r.bssid == bssid; });
+}
+}  // namespace
+
 GridWifiMap readGridWifiCsv(const std::string& path, const std::string& name)
 {
   CsvReader csv(path, {"stamp", "x", "y", "bssid", "rssi"});
   GridWifiMap map;
   map.name = name;
   std::vector<std::string> f;
-  std::set<std::string> bssids_of_scan;
   while (csv.next(f))
   {
     const double stamp = csv.number(f[0], "stamp");
@@ -84,12 +95,8 @@ GridWifiMap readGridWifiCsv(const std::string& path, const std::string& name)
     const bool same_scan = !map.scans.empty() && map.scans.back().stamp == stamp;
     if (same_scan && map.scans.back().position != position)
       csv.fail("rows of scan " + f[0] + " disagree on x,y");
-    if (!same_scan)
-    {
-      map.scans.push_back(GridScan{stamp, position, {}});
-      bssids_of_scan.clear();
-    }
-    if (!bssids_of_scan.insert(f[3]).second)
+    if (!same_scan) map.scans.push_back(GridScan{stamp, position, {}});
+    if (hasReading(map.scans.back().readings, f[3]))
       csv.fail("bssid " + f[3] + " appears twice in scan " + f[0]);
     map.scans.back().readings.push_back(WifiReading{f[3], rssi});
   }
@@ -104,7 +111,6 @@ AppearanceMap readAppearanceMap(const std::string& directory, const std::string&
   const std::string vertices_path = directory + "/vertices.csv";
   CsvReader vertices(vertices_path, {"id", "stamp", "bssid", "rssi"});
   std::map<VertexId, std::size_t> index_of;
-  std::set<std::string> bssids_of_vertex;
   std::vector<std::string> f;
   while (vertices.next(f))
   {
@@ -115,14 +121,13 @@ AppearanceMap readAppearanceMap(const std::string& directory, const std::string&
     {
       found = index_of.emplace(id, map.vertices.size()).first;
       map.vertices.push_back(AppearanceVertex{id, stamp, {}});
-      bssids_of_vertex.clear();
     }
     else if (found->second + 1 != map.vertices.size())
       vertices.fail("rows of vertex " + f[0] + " are not contiguous");
     AppearanceVertex& vertex = map.vertices[found->second];
     if (f[2].empty() && f[3].empty()) continue;  // a vertex that heard no access point
     vertices.checkBssid(f[2]);
-    if (!bssids_of_vertex.insert(f[2]).second)
+    if (hasReading(vertex.readings, f[2]))
       vertices.fail("bssid " + f[2] + " appears twice in vertex " + f[0]);
     vertex.readings.push_back(WifiReading{f[2], vertices.rssi(f[3])});
   }

@@ -13,6 +13,8 @@ namespace wifi_map_merge
 {
 /// Splits one CSV line on commas.
 std::vector<std::string> splitCsv(const std::string& line);
+/// The same into `fields`, reusing its strings' storage.
+void splitCsvInto(const std::string& line, std::vector<std::string>& fields);
 /// Six lower-case hex pairs joined by ':'.
 bool isMacAddress(const std::string& text);
 /// [a-z0-9_]+, or with `lower_case_only` false also [A-Z.-].
@@ -41,6 +43,7 @@ class CsvReader
   std::ifstream in_;
   std::vector<std::string> columns_;
   std::size_t line_number_ = 0;
+  std::string line_;  ///< the line being read, its storage kept from line to line
 };
 
 }  // namespace wifi_map_merge
