@@ -28,8 +28,8 @@ EngineOptionSpec modeOption()
   mode.choices = {"paper", "improved"};
   mode.help =
       "the defaults of every other option: improved (this package's pipeline) or paper (dBm "
-      "features, one-class SVM, no card offset, no new-access-point rule, deficit, dispersion "
-      "or smoothing, distance_power 0, refine_method mixture, dbm_neighbours off)";
+      "features, 250 trees, one-class SVM, no card offset, no new-access-point rule, deficit, "
+      "dispersion or smoothing, distance_power 0, refine_method mixture, dbm_neighbours off)";
   return mode;
 }
 

@@ -70,6 +70,7 @@ EngineOptions EngineOptions::paper()
 {
   EngineOptions options;
   options.features.representation = Representation::kDbm;
+  options.forest.trees = 250;  // the paper's
   options.overlap.method = "svm";
   options.overlap.estimate_card_offset = false;
   options.overlap.ignore_new_access_points = false;

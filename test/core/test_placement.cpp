@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include "synthetic_radio.h"
+#include "wifi_map_merge/core/merger.h"
 #include "wifi_map_merge/core/placement.h"
 
 using namespace wifi_map_merge;
@@ -218,4 +219,41 @@ TEST(Placement, NeighbourWeightIsCappedPerVertex)
   EXPECT_NEAR(capped[0][0].weight, 0.25, 1e-12);
   EXPECT_NEAR(capped[0][2].weight, 0.5, 1e-12);
   EXPECT_NEAR(capped[1][0].weight, 0.5, 1e-12) << "below the cap: unchanged";
+}
+
+// The forest serves placement only: its size (250 trees in paper mode, fewer in the improved
+// mode, which trains five times faster) never changes an overlap decision or its confidence.
+TEST(Merger, TheForestsSizeChangesPlacementsOnlyNeverDecisions)
+{
+  EXPECT_EQ(EngineOptions::paper().forest.trees, 250);
+  EXPECT_LT(EngineOptions().forest.trees, EngineOptions::paper().forest.trees);
+  test::SyntheticRadio radio(-5, 75, -5, 8, 5.0, 7);
+  auto points = test::segment({2, 1.5}, {18, 1.5}, 30);
+  const auto outside = test::segment({29, 1.5}, {41, 1.5}, 20);
+  points.insert(points.end(), outside.begin(), outside.end());
+  const auto grid = radio.gridMap("a", 0, 20, 0, 3);  // drawn once: each draw is new noise
+  const auto chain = radio.chain("cam", points, 3.0);
+  auto mergeWith = [&](int trees)
+  {
+    EngineOptions options;
+    options.forest.trees = trees;
+    Merger merger(options);
+    merger.setGridMap(grid);
+    merger.addAppearanceMap(chain);
+    merger.merge();
+    return merger.placements();
+  };
+  const auto few = mergeWith(EngineOptions().forest.trees);
+  const auto many = mergeWith(250);
+  ASSERT_EQ(few.size(), many.size());
+  int placed = 0;
+  for (std::size_t i = 0; i < few.size(); ++i)
+  {
+    ASSERT_EQ(few[i].id, many[i].id);
+    EXPECT_EQ(few[i].grid_map, many[i].grid_map) << "vertex " << few[i].id;
+    EXPECT_DOUBLE_EQ(few[i].overlap_confidence, many[i].overlap_confidence)
+        << "vertex " << few[i].id;
+    placed += few[i].placed();
+  }
+  EXPECT_GT(placed, 20);
 }

@@ -93,11 +93,17 @@ struct OverlapOptions
   ConfidenceCalibration confidence;
 };
 
+constexpr int kImprovedTrees = 50;
+
 struct EngineOptions
 {
   ClusteringOptions clustering;
   FeatureOptions features;  ///< rssi_offset_db is set per map pair by the card estimate
-  ForestOptions forest;
+  /// 50 trees, not the paper's 250 (paper() has those): on the sweep's tuning part the
+  /// placements of 50 and 250 trees agree within 0.005 of the error against plain k-NN, far
+  /// within the forest seed's own scatter (0.03), and 50 train in a fifth of the time. The
+  /// forest serves only placement (its mixture), never the overlap decision.
+  ForestOptions forest{kImprovedTrees};
   OverlapOptions overlap;
   double gmm_sigma = 0.0;         ///< 0: from the spacing of neighbouring centroids
   int regression_neighbours = 8;  ///< k of Algorithm 2
