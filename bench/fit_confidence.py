@@ -1,9 +1,12 @@
 #!/usr/bin/env python3
 """Fits the overlap confidence (ConfidenceCalibration in core/grid_model.h) on the sweep's
 tuning part: P(label right) = logistic(intercept + gap_slope * gap + margin_slope * strength),
-gap the decision's cost gap after graph smoothing and strength the vertex's own evidence, the
-clipped margin's size in its label's grid map (for a vertex put outside: in the grid map it
-came closest to), from each split's evidence.csv (written by bench/sweep.sh) and its truth.
+gap the decision's cost gap after graph smoothing and strength the vertex's own evidence,
+log(1 + |margin|) of its unclipped margin in its label's grid map (for a vertex put outside: in
+the grid map it came closest to), from each split's evidence.csv (written by bench/sweep.sh)
+and its truth. The log replaced the margin clipped at the decision's 3 (kMarginClip): clipped,
+the confidence could not exceed 0.87, where nearly half of all vertices sat at 0.93 (real) and
+0.97 (simulated) accuracy; mean leave-one-set-out ECE on the tuning sets 0.093 against 0.105.
 
 The tuning part of bench/sweep_parts.txt holds three hard real databases and the office world;
 a calibration fit on them alone is pessimistic wherever the evidence separates better. So the
@@ -25,22 +28,26 @@ from scipy.optimize import minimize
 from sweep_report import part_of, read_parts, split_key
 
 
-MARGIN_CLIP = 3.0  # kMarginClip in src/core/merger_state.h
+STRENGTH_CAP = 1000.0  # kStrengthCap in src/core/merger_labels.cpp
+
+
+def strength_of(margin):
+    return float(np.log1p(min(abs(margin), STRENGTH_CAP)))
 
 
 def split_rows(folder):
     """(gap, strength, right) per vertex of one split."""
     with open(os.path.join(folder, "truth", "appearance_cam.csv"), newline="") as f:
         truth = {r["id"]: r["map"] for r in csv.DictReader(f)}
-    vertices = {}  # id -> (gap, label, {grid map: clipped margin})
+    vertices = {}  # id -> (gap, label, {grid map: margin})
     with open(os.path.join(folder, "evidence.csv"), newline="") as f:
         for r in csv.DictReader(f):
-            margin = max(-MARGIN_CLIP, min(MARGIN_CLIP, float(r["margin"])))
+            margin = float(r["margin"])
             vertex = vertices.setdefault(r["id"], (float(r["gap"]), r["label"], {}))
             vertex[2][r["map"]] = margin
     rows = []
     for i, (gap, label, margins) in vertices.items():
-        strength = abs(margins[label]) if label else abs(max(margins.values()))
+        strength = strength_of(margins[label] if label else max(margins.values()))
         rows.append((gap, strength, float(label == truth.get(i, ""))))
     return rows
 
@@ -88,7 +95,7 @@ def main():
     x, y = features([r for rows in per_split.values() for r in rows])
     w = fit(x, y)
     p = 1.0 / (1.0 + np.exp(-(x @ w)))
-    print("intercept %.3f gap_slope %.3f margin_slope %.3f (%d splits)" % (*w, len(folders)))
+    print("intercept %.4f gap_slope %.4f margin_slope %.4f (%d splits)" % (*w, len(folders)))
     print("in-sample ECE %.3f, wrong at >= 0.9: %.3f of %d" % (ece(p, y), np.mean((p >= 0.9) & (y == 0)), len(y)))
     set_of = {n: split_key(n.split(" ")[0])[1] for n in folders}
     for held in sorted(set(set_of.values())):

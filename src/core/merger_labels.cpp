@@ -12,6 +12,10 @@ using merger_detail::kMarginClip;
 
 namespace
 {
+/// Margins beyond it are as sure as it (bench/fit_confidence.py's STRENGTH_CAP): an infinite
+/// margin must not give a certainty no data was fit on.
+constexpr double kStrengthCap = 1000.0;
+
 /// Each vertex's smoothing weights sum to one: an image similar to ten others (repeated
 /// textures, long corridors) must not be outvoted ten times over, so disagreeing with all of
 /// its neighbours costs at most smoothing_strength, whatever its degree.
@@ -149,14 +153,23 @@ class LabelSmoother
         best = l;
     return best;
   }
-  /// The size of the vertex's own clipped margin in its label's grid map, or for a vertex
-  /// outside, in the grid map it came closest to: the confidence's own-evidence term.
+  /// log(1 + |margin|) of the vertex's own margin in its label's grid map, or for a vertex
+  /// outside, in the grid map it came closest to: the confidence's own-evidence term. Unclipped
+  /// (the decision's clip at kMarginClip capped the confidence at 0.87 where nearly half of the
+  /// vertices were right 93-97 % of the time); the log keeps a margin of -50 from counting
+  /// seventeen times one of -3.
   double marginStrength(std::size_t v, int label) const
   {
-    if (label >= 0) return std::abs(unary(v, label));
-    double closest = -kMarginClip;
-    for (int m = 0; m < maps_; ++m) closest = std::max(closest, -unary(v, m));
-    return std::abs(closest);
+    double margin = -kMarginClip;  // no grid map: as far as the clip
+    if (label >= 0)
+      margin = state_.evidence[v][static_cast<std::size_t>(label)].margin;
+    else if (maps_ > 0)
+    {
+      margin = -std::numeric_limits<double>::infinity();
+      for (int m = 0; m < maps_; ++m)
+        margin = std::max(margin, state_.evidence[v][static_cast<std::size_t>(m)].margin);
+    }
+    return std::log1p(std::min(std::abs(margin), kStrengthCap));
   }
   /// Takes the vertex's label with its gap (the cost of the best other label less its own)
   /// and the calibrated confidence.

@@ -416,9 +416,15 @@ TEST(Merger, AClearlySeparatedMergeIsNotReportedUncertain)
   points.insert(points.end(), far.begin(), far.end());
   merger.addAppearanceMap(radio.chain("cam", points, 3.0));
   merger.merge();
-  int right = 0;
-  for (const VertexPlacement& p : merger.placements()) right += p.placed() == (p.id < 40);
+  int right = 0, sure_far = 0;
+  for (const VertexPlacement& p : merger.placements())
+  {
+    right += p.placed() == (p.id < 40);
+    sure_far += p.id >= 40 && !p.placed() && p.overlap_confidence >= 0.9;
+  }
   ASSERT_GE(right, 76) << "of 80 vertices: the premise, a clean decision";
+  // 25-50 m from the map, far beyond the decision's clipped margin: sure, not capped at 0.87.
+  EXPECT_GE(sure_far, 30) << "of 40 vertices far outside";
   const OverlapSummary summary = merger.overlapSummaries().at(0);
   EXPECT_FALSE(summary.uncertain()) << summary.verdict();
   EXPECT_GE(summary.mean_confidence, 0.8);

@@ -18,8 +18,9 @@ namespace wifi_map_merge
 {
 /// The overlap confidence: the probability that a vertex's label is right, from the
 /// decision's cost gap (the cost of the best other label less that of the chosen one, after
-/// graph smoothing) and the strength of the vertex's own evidence (its clipped margin's size in
-/// its label's grid map; for a vertex put outside, in the grid map it came closest to). A
+/// graph smoothing) and the strength of the vertex's own evidence (log(1 + |margin|) of its
+/// unclipped margin in its label's grid map; for a vertex put outside, in the grid map it came
+/// closest to). A
 /// label carried by the neighbours against weak own evidence is less sure, and where the
 /// evidence does not separate the sides every margin sits near zero, so a whole map is then
 /// reported uncertain. Logistic in both; the constants are fit on the sweep's tuning part and
@@ -27,9 +28,9 @@ namespace wifi_map_merge
 struct ConfidenceCalibration
 {
   // bench/fit_confidence.py: the tuning part of bench/sweep_parts.txt and the fit sweep.
-  double intercept = -0.235;
-  double gap_slope = 0.135;
-  double margin_slope = 0.526;
+  double intercept = -0.2005;
+  double gap_slope = 0.0708;
+  double margin_slope = 0.8719;  ///< of log(1 + |margin|)
   double probability(double gap, double margin_strength) const;
 };
 
