@@ -106,7 +106,6 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map,
   model->name_ = map.name;
   model->options_ = options;
   model->options_.features.rssi_offset_db = 0.0;  // the grid robot's card is the reference
-  model->scans_ = map.scans;
   ProgressStage indexing(progress, stage + "index", 1);
   model->indexScans(map);
   indexing.finish();
@@ -145,7 +144,13 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map,
 
 void GridModel::indexScans(const GridWifiMap& map)
 {
-  access_points_ = indexAccessPoints(map.scans);
+  // Each reading's column looked up once for both indexes (the columns are numbered in
+  // reading order, as indexAccessPoints numbers them).
+  access_points_ = AccessPointIndex();
+  std::vector<std::vector<int>> columns_of(map.scans.size());
+  for (std::size_t s = 0; s < map.scans.size(); ++s)
+    for (const WifiReading& reading : map.scans[s].readings)
+      columns_of[s].push_back(access_points_.insert(reading.bssid));
   FeatureOptions dbm;
   dbm.representation = Representation::kDbm;
   // Sparse only: a dense matrix is 3 GB at 100x the paper's size (100k scans, 7.5k access
@@ -153,10 +158,11 @@ void GridModel::indexScans(const GridWifiMap& map)
   const int columns = static_cast<int>(access_points_.size());
   feature_index_ = SignalIndex(columns, unheardFeatureValue(options_.features));
   rssi_index_ = SignalIndex(columns, static_cast<float>(kUnheardRssi));
-  for (const GridScan& scan : map.scans)
+  for (std::size_t s = 0; s < map.scans.size(); ++s)
   {
-    feature_index_.addRow(featureRow(scan.readings, access_points_, options_.features));
-    rssi_index_.addRow(featureRow(scan.readings, access_points_, dbm));
+    const auto& readings = map.scans[s].readings;
+    feature_index_.addRow(sparseFeatureRow(readings, columns_of[s], options_.features));
+    rssi_index_.addRow(sparseFeatureRow(readings, columns_of[s], dbm));
   }
   loudest_.resize(columns);
   for (int c = 0; c < columns; ++c)

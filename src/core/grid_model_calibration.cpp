@@ -52,7 +52,7 @@ void GridModel::calibrate(const ProgressSink* progress)
   // the scans farther than boundary_radius from it. The threshold is a quantile of those
   // scores, the spread their median absolute deviation.
   const int k = options_.overlap.neighbours;
-  const std::size_t count = scans_.size();
+  const std::size_t count = positions_.size();
   const std::size_t stride = std::max<std::size_t>(1, count / 250);
   std::vector<std::size_t> samples;
   for (std::size_t i = 0; i < count; i += stride) samples.push_back(i);
@@ -111,7 +111,7 @@ GridModel::BoundarySample GridModel::boundarySample(std::size_t i) const
   std::vector<float> d2;
   feature_index_.squaredDistances(feature_index_.queryOfRow(static_cast<int>(i)), 0.0f, d2);
   std::vector<std::pair<float, int>> far;
-  for (std::size_t j = 0; j < scans_.size(); ++j)
+  for (std::size_t j = 0; j < positions_.size(); ++j)
     if ((positions_[j] - positions_[i]).squaredNorm() >= radius2)
       far.emplace_back(d2[j], static_cast<int>(j));
   BoundarySample sample;

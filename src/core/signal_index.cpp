@@ -47,23 +47,53 @@ void SignalIndex::chooseDenseColumns()
 
 void SignalIndex::addRow(const FeatureVector& row)
 {
+  addRow(query(row));
+}
+
+void SignalIndex::addRow(const SparseQuery& row)
+{
   const int r = static_cast<int>(rows_.size());
-  auto& entries = rows_.emplace_back();
-  float& squared_norm = squared_norms_.emplace_back(0.0f);
-  for (Eigen::Index c = 0; c < row.size(); ++c)
-  {
-    const float value = row[c] - unheard_;
-    if (value == 0.0f) continue;
+  rows_.push_back(row.entries);
+  squared_norms_.push_back(row.squared_norm);
+  for (const auto& [c, value] : row.entries)
     postings_[static_cast<std::size_t>(c)].emplace_back(r, value);
-    entries.emplace_back(static_cast<int>(c), value);
-    squared_norm += value * value;
-  }
   for (std::vector<float>& column : dense_) column.push_back(0.0f);
-  for (const auto& [c, value] : entries)
+  for (const auto& [c, value] : row.entries)
     if (dense_of_[static_cast<std::size_t>(c)] >= 0)
       dense_[static_cast<std::size_t>(dense_of_[static_cast<std::size_t>(c)])].back() = value;
   if (rows_.size() >= kMinRowsForDense && rows_.size() >= 2 * dense_chosen_at_)
     chooseDenseColumns();
+}
+
+SparseQuery sparseFeatureRow(const std::vector<WifiReading>& readings,
+                             const AccessPointIndex& index, const FeatureOptions& options)
+{
+  std::vector<int> columns;
+  columns.reserve(readings.size());
+  for (const WifiReading& reading : readings) columns.push_back(index.find(reading.bssid));
+  return sparseFeatureRow(readings, columns, options);
+}
+
+SparseQuery sparseFeatureRow(const std::vector<WifiReading>& readings,
+                             const std::vector<int>& columns, const FeatureOptions& options)
+{
+  std::vector<std::pair<int, float>> heard;  // in reading order: a repeated one's last wins
+  heard.reserve(readings.size());
+  for (std::size_t i = 0; i < readings.size(); ++i)
+    if (columns[i] >= 0) heard.emplace_back(columns[i], featureValue(readings[i].rssi, options));
+  std::stable_sort(heard.begin(), heard.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  const float unheard = unheardFeatureValue(options);
+  SparseQuery q;
+  for (std::size_t i = 0; i < heard.size(); ++i)
+  {
+    if (i + 1 < heard.size() && heard[i + 1].first == heard[i].first) continue;
+    const float value = heard[i].second - unheard;  // as query() shifts a dense row's value
+    if (value == 0.0f) continue;
+    q.entries.emplace_back(heard[i].first, value);
+    q.squared_norm += value * value;  // in ascending column order, as query() sums
+  }
+  return q;
 }
 
 SparseQuery SignalIndex::query(const FeatureVector& row) const

@@ -165,3 +165,34 @@ TEST(SignalIndex, DenseColumnsGiveThePostingsDistancesExactly)
     }
   }
 }
+
+// A scan's row built from its readings alone is the dense row's query, bit for bit: unknown
+// access points left out, a repeated one's last reading kept, "unheard" readings dropped.
+TEST(SignalIndex, ASparseRowFromReadingsIsTheDenseRowsQuery)
+{
+  AccessPointIndex aps;
+  for (const char* name : {"ap0", "ap1", "ap2", "ap3", "ap4"}) aps.insert(name);
+  const std::vector<WifiReading> readings = {{"ap3", -61.5},  {"ap0", -48.0},  {"new", -40.0},
+                                             {"ap3", -70.25}, {"ap1", -100.0}, {"ap4", -130.0},
+                                             {"ap2", -33.0}};
+  for (const Representation representation : {Representation::kPowed, Representation::kDbm})
+  {
+    FeatureOptions options;
+    options.representation = representation;
+    options.rssi_offset_db = 2.5;
+    SignalIndex dense_built(5, unheardFeatureValue(options));
+    const SparseQuery dense = dense_built.query(featureRow(readings, aps, options));
+    const SparseQuery sparse = sparseFeatureRow(readings, aps, options);
+    EXPECT_EQ(sparse.entries, dense.entries);
+    EXPECT_EQ(sparse.squared_norm, dense.squared_norm);
+    ASSERT_EQ(sparse.entries.size(), 4u) << "ap4 at -130 dBm is unheard, 'new' is not the map's";
+    EXPECT_EQ(sparse.entries[3].first, 3);
+    EXPECT_EQ(sparse.entries[3].second,
+              featureValue(-70.25, options) - unheardFeatureValue(options))
+        << "the last of two readings of one access point";
+    SignalIndex from_sparse(5, unheardFeatureValue(options));
+    from_sparse.addRow(sparse);
+    dense_built.addRow(featureRow(readings, aps, options));
+    EXPECT_EQ(from_sparse.row(0), dense_built.row(0));
+  }
+}

@@ -185,7 +185,6 @@ class GridModel
   const std::vector<Eigen::Vector2d>& centroids() const { return centroids_; }
   const WifiForest& forest() const { return forest_; }
   double gmmSigma() const { return gmm_sigma_; }
-  const std::vector<GridScan>& scans() const { return scans_; }
   /// Scan `scan`'s reading of access point `column` in dBm, kUnheardRssi when not heard.
   float rssiAt(int scan, int column) const;
   const EngineOptions& options() const { return options_; }
@@ -268,7 +267,6 @@ class GridModel
 
   std::string name_;
   EngineOptions options_;
-  std::vector<GridScan> scans_;
   AccessPointIndex access_points_;
   SignalIndex feature_index_;
   SignalIndex rssi_index_;

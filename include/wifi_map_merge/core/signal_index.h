@@ -29,6 +29,16 @@ struct SparseQuery
   float squared_norm = 0.0f;
 };
 
+/// query() of featureRow(readings, index, options) for an index whose unheard value is
+/// unheardFeatureValue(options), built from the readings alone: a dense row has a column per
+/// access point of the map (7,500 at 100x the paper's size) for the few dozen a scan heard, and
+/// filling and scanning those rows was most of indexing a large map.
+SparseQuery sparseFeatureRow(const std::vector<WifiReading>& readings,
+                             const AccessPointIndex& index, const FeatureOptions& options);
+/// The same with each reading's column already looked up (-1: not the map's).
+SparseQuery sparseFeatureRow(const std::vector<WifiReading>& readings,
+                             const std::vector<int>& columns, const FeatureOptions& options);
+
 class SignalIndex
 {
  public:
@@ -38,6 +48,8 @@ class SignalIndex
   /// An empty index of rows with `columns` columns, filled by addRow (no dense matrix kept).
   SignalIndex(int columns, float unheard);
   void addRow(const FeatureVector& row);
+  /// The same row as its heard entries (query() of it, or sparseFeatureRow).
+  void addRow(const SparseQuery& row);
 
   SparseQuery query(const FeatureVector& row) const;
   /// The query of indexed row `row`.
