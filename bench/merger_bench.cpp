@@ -9,6 +9,12 @@
 // For comparison it also times handing every grid map over again (what one retraining cost when
 // it re-evaluated every vertex against every grid map).
 //   wmm_merger_bench DATASET_DIR --retrain [--repeat 3]
+// --growth: the merge thread's re-read of grown estimates and the prepare thread's snapshot: a
+// core Merger holds every grid map and the first two thirds of the first appearance map, merged;
+// then the rest is added a vertex at a time, each merged, and the merge at which the map has
+// grown by half (its estimates are read again) is timed beside the median of the others. Last,
+// --copies more copies of the appearance map are added and Merger::snapshot() is timed.
+//   wmm_merger_bench DATASET_DIR --growth [--repeat 3] [--copies 49]
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
@@ -100,6 +106,76 @@ int retrainBench(const wifi_map_merge::Dataset& dataset, std::size_t repeat)
   return 0;
 }
 
+struct MergeTimes
+{
+  std::vector<double> wall_ms, cpu_ms;
+};
+
+/// One merge's wall and CPU (every thread's) milliseconds.
+void timeMerge(wifi_map_merge::Merger& merger, MergeTimes& times)
+{
+  const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu = std::clock();
+  merger.merge();
+  times.wall_ms.push_back(1e3 * secondsSince(start));
+  times.cpu_ms.push_back(1e3 * static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC);
+}
+
+double medianMs(std::vector<double> ms)
+{
+  if (ms.empty()) return 0.0;
+  std::nth_element(ms.begin(), ms.begin() + static_cast<long>(ms.size() / 2), ms.end());
+  return ms[ms.size() / 2];
+}
+
+int growthBench(const wifi_map_merge::Dataset& dataset, std::size_t repeat, std::size_t copies)
+{
+  using wifi_map_merge::GridModel;
+  const wifi_map_merge::EngineOptions engine;
+  std::vector<std::shared_ptr<const GridModel>> models;
+  for (const auto& grid : dataset.grid_maps) models.push_back(GridModel::train(grid, engine));
+  const auto& map = dataset.appearance_maps.front();
+  std::vector<AppearanceVertex> vertices = map.vertices;
+  std::sort(vertices.begin(), vertices.end(),
+            [](const auto& a, const auto& b) { return a.id < b.id; });
+  const std::size_t preload = vertices.size() * 2 / 3;
+  // Merger::AppearanceState::growthThreshold: grown by half (at least 8) since the last read.
+  const std::size_t reread_at = preload + std::max<std::size_t>(8, preload / 2);
+  MergeTimes reread, others;
+  std::vector<double> snapshot_ms;
+  for (std::size_t r = 0; r < repeat; ++r)
+  {
+    wifi_map_merge::Merger merger(engine);
+    for (const auto& model : models) merger.setGridModel(model);
+    std::vector<AppearanceEdge> edges;
+    for (std::size_t i = 0; i < preload; ++i)
+      for (const AppearanceEdge& e : edgesArrivingWith(map, vertices[i].id)) edges.push_back(e);
+    merger.addVertices(map.name, {vertices.begin(), vertices.begin() + preload}, edges);
+    merger.merge();
+    for (std::size_t i = preload; i < vertices.size(); ++i)
+    {
+      merger.addVertices(map.name, {vertices[i]}, edgesArrivingWith(map, vertices[i].id));
+      timeMerge(merger, i + 1 == reread_at ? reread : others);
+    }
+    for (std::size_t c = 0; c < copies; ++c)
+      merger.addVertices(map.name + "_copy" + std::to_string(c), vertices, map.edges);
+    const auto start = std::chrono::steady_clock::now();
+    const auto maps = merger.snapshot();
+    snapshot_ms.push_back(1e3 * secondsSince(start));
+  }
+  std::cout << "merger_bench --growth: " << models.size() << " grid maps, " << preload << " + "
+            << vertices.size() - preload << " vertices, " << repeat << " rounds\n";
+  for (std::size_t r = 0; r < reread.wall_ms.size(); ++r)
+    std::cout << "  re-read merge at " << reread_at << " vertices: " << reread.wall_ms[r]
+              << " ms wall, " << reread.cpu_ms[r] << " ms CPU\n";
+  std::cout << "  other merges: median " << medianMs(others.wall_ms) << " ms wall, "
+            << medianMs(others.cpu_ms) << " ms CPU\n";
+  std::cout << "  snapshot of " << copies + 1 << " maps: best "
+            << *std::min_element(snapshot_ms.begin(), snapshot_ms.end()) << " ms, median "
+            << medianMs(snapshot_ms) << " ms\n";
+  return 0;
+}
+
 void printLatencies(std::vector<double> latencies, std::size_t preload)
 {
   std::sort(latencies.begin(), latencies.end());
@@ -114,8 +190,8 @@ void printLatencies(std::vector<double> latencies, std::size_t preload)
 
 struct BenchOptions
 {
-  std::size_t preload = 250, count = 50, repeat = 3;
-  bool retrain = false;
+  std::size_t preload = 250, count = 50, repeat = 3, copies = 49;
+  bool retrain = false, growth = false;
 };
 
 /// Throws std::invalid_argument naming a bad option.
@@ -130,6 +206,11 @@ BenchOptions parseOptions(int argc, char** argv)
       o.retrain = true;
       continue;
     }
+    if (option == "--growth")
+    {
+      o.growth = true;
+      continue;
+    }
     if (i + 1 >= argc) throw std::invalid_argument(option + " needs a value");
     const std::size_t value = std::strtoul(argv[++i], nullptr, 10);
     if (option == "--preload")
@@ -138,6 +219,8 @@ BenchOptions parseOptions(int argc, char** argv)
       o.count = value;
     else if (option == "--repeat")
       o.repeat = value;
+    else if (option == "--copies")
+      o.copies = value;
     else
       throw std::invalid_argument("unknown option " + option);
   }
@@ -157,7 +240,7 @@ int main(int argc, char** argv)
   {
     std::cerr << "wmm_merger_bench: " << e.what()
               << "\nusage: wmm_merger_bench DATASET_DIR [--preload N] [--count N] | --retrain "
-                 "[--repeat N]\n";
+                 "[--repeat N] | --growth [--repeat N] [--copies N]\n";
     return 2;
   }
   std::size_t preload = bench.preload, count = bench.count;
@@ -168,6 +251,8 @@ int main(int argc, char** argv)
     return 1;
   }
   if (bench.retrain) return retrainBench(dataset, bench.repeat);
+  if (bench.growth)
+    return growthBench(dataset, std::max<std::size_t>(1, bench.repeat), bench.copies);
   mm::LiveMergerOptions options;
   options.idle_full_merge_delay = 0.0;  // time the incremental path only
   std::mutex mutex;
