@@ -109,6 +109,7 @@ int retrainBench(const wifi_map_merge::Dataset& dataset, std::size_t repeat)
 struct MergeTimes
 {
   std::vector<double> wall_ms, cpu_ms;
+  std::vector<std::size_t> evaluations, offset_votes;  ///< StageTimes' counts, this merge's
 };
 
 /// One merge's wall and CPU (every thread's) milliseconds.
@@ -116,9 +117,12 @@ void timeMerge(wifi_map_merge::Merger& merger, MergeTimes& times)
 {
   const auto start = std::chrono::steady_clock::now();
   const std::clock_t cpu = std::clock();
+  const wifi_map_merge::StageTimes before = merger.stageTimes();
   merger.merge();
   times.wall_ms.push_back(1e3 * secondsSince(start));
   times.cpu_ms.push_back(1e3 * static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC);
+  times.evaluations.push_back(merger.stageTimes().evaluations - before.evaluations);
+  times.offset_votes.push_back(merger.stageTimes().offset_votes - before.offset_votes);
 }
 
 double medianMs(std::vector<double> ms)
@@ -167,7 +171,8 @@ int growthBench(const wifi_map_merge::Dataset& dataset, std::size_t repeat, std:
             << vertices.size() - preload << " vertices, " << repeat << " rounds\n";
   for (std::size_t r = 0; r < reread.wall_ms.size(); ++r)
     std::cout << "  re-read merge at " << reread_at << " vertices: " << reread.wall_ms[r]
-              << " ms wall, " << reread.cpu_ms[r] << " ms CPU\n";
+              << " ms wall, " << reread.cpu_ms[r] << " ms CPU; " << reread.evaluations[r]
+              << " evaluations, " << reread.offset_votes[r] << " card-offset votes read\n";
   std::cout << "  other merges: median " << medianMs(others.wall_ms) << " ms wall, "
             << medianMs(others.cpu_ms) << " ms CPU\n";
   std::cout << "  snapshot of " << copies + 1 << " maps: best "

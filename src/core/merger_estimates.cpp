@@ -12,7 +12,7 @@ namespace wifi_map_merge
 {
 using merger_detail::medianOf;
 
-MapEstimates Merger::estimateMap(const AppearanceState& state, std::size_t m) const
+MapEstimates Merger::estimateMap(AppearanceState& state, std::size_t m)
 {
   MapEstimates e;
   e.offset = estimateCardOffset(state, m);
@@ -21,7 +21,54 @@ MapEstimates Merger::estimateMap(const AppearanceState& state, std::size_t m) co
   return e;
 }
 
-double Merger::estimateCardOffset(const AppearanceState& state, std::size_t m) const
+namespace
+{
+/// One vertex's vote (estimateCardOffset): the differences between its readings, shifted by
+/// `offset`, and those of the 3 grid scans nearest to it, over the access points both heard.
+CardOffsetVote readCardOffsetVote(const std::vector<WifiReading>& readings, const GridModel& model,
+                                  FeatureOptions features, double offset)
+{
+  constexpr std::size_t kMinShared = 4;  // differences a vertex needs to vote
+  features.rssi_offset_db = offset;
+  CardOffsetVote vote;
+  vote.offset = offset;
+  float outside = 0.0f;
+  const FeatureVector row = featureRow(readings, model.accessPoints(), features, &outside);
+  const Neighbours nearest = model.nearest(row, outside, 3);
+  std::vector<double> differences;
+  for (const WifiReading& reading : readings)
+  {
+    const int column = model.accessPoints().find(reading.bssid);
+    if (column < 0) continue;
+    for (const int scan : nearest.scans)
+    {
+      const float heard = model.rssiAt(scan, column);
+      if (heard > static_cast<float>(kUnheardRssi))
+        differences.push_back(reading.rssi + offset - heard);
+    }
+  }
+  if (differences.size() < kMinShared * nearest.scans.size()) return vote;
+  vote.median = medianOf(differences);
+  for (double& d : differences) d = std::abs(d - vote.median);
+  vote.spread = medianOf(differences);
+  return vote;
+}
+
+/// Keeps of each vertex's votes those read at one of `offsets` (the last estimate's passes).
+void keepVotesAt(std::vector<std::vector<CardOffsetVote>>& votes,
+                 const std::vector<double>& offsets)
+{
+  for (auto& of_vertex : votes)
+    of_vertex.erase(std::remove_if(of_vertex.begin(), of_vertex.end(),
+                                   [&](const CardOffsetVote& vote) {
+                                     return std::find(offsets.begin(), offsets.end(),
+                                                      vote.offset) == offsets.end();
+                                   }),
+                    of_vertex.end());
+}
+}  // namespace
+
+double Merger::estimateCardOffset(AppearanceState& state, std::size_t m)
 {
   // Cards differ by a few dB (Sec. II's hardware differences); a constant shift moves every
   // reading of one robot and defeats distance-based overlap tests. Estimate it from the
@@ -33,52 +80,45 @@ double Merger::estimateCardOffset(const AppearanceState& state, std::size_t m) c
   // offset towards its own weakness (the median over the better-matching half of the vertices
   // did, and outside vertices then looked inside).
   if (!options_.overlap.estimate_card_offset) return 0.0;
-  constexpr std::size_t kMinShared = 4;  // differences a vertex needs to vote
   constexpr std::size_t kMinVoters = 5;
   constexpr double kVotingShare = 0.25;  // of the vertices with enough shared access points
   const std::size_t stride = std::max<std::size_t>(1, state.vertices.size() / 300);
-  // A sampled vertex's vote: the spread of its differences about their median, and the median.
-  struct Vote
+  const auto& model = grid_models_[m];
+  auto& kept = state.offset_votes[m];  // [vertex]: the votes of the last estimate
+  if (state.offset_votes_model[m].lock() != model)
   {
-    double spread = std::nan("");
-    double median = 0.0;
-  };
-  const GridModel& model = *grid_models_[m];
-  FeatureOptions features = model.options().features;
+    kept.clear();
+    state.offset_votes_model[m] = model;
+  }
+  kept.resize(state.vertices.size());
   double offset = 0.0;
+  std::vector<double> passes;  // the offsets read at
   for (int iteration = 0; iteration < 3; ++iteration)
   {
-    features.rssi_offset_db = offset;
+    passes.push_back(offset);
     const std::size_t sampled = (state.vertices.size() + stride - 1) / stride;
-    std::vector<Vote> votes(sampled);
+    std::vector<CardOffsetVote> votes(sampled);
+    std::vector<char> read(sampled, 0);
     parallelFor(sampled,
                 [&](std::size_t s)
                 {
-                  const auto& readings = state.vertices[s * stride].readings;
-                  float outside = 0.0f;
-                  const FeatureVector row =
-                      featureRow(readings, model.accessPoints(), features, &outside);
-                  const Neighbours nearest = model.nearest(row, outside, 3);
-                  std::vector<double> differences;
-                  for (const WifiReading& reading : readings)
+                  auto& of_vertex = kept[s * stride];
+                  const auto found =
+                      std::find_if(of_vertex.begin(), of_vertex.end(),
+                                   [&](const auto& v) { return v.offset == offset; });
+                  if (found != of_vertex.end())
+                    votes[s] = *found;
+                  else
                   {
-                    const int column = model.accessPoints().find(reading.bssid);
-                    if (column < 0) continue;
-                    for (const int scan : nearest.scans)
-                    {
-                      const float heard = model.rssiAt(scan, column);
-                      if (heard > static_cast<float>(kUnheardRssi))
-                        differences.push_back(reading.rssi + offset - heard);
-                    }
+                    votes[s] = readCardOffsetVote(state.vertices[s * stride].readings, *model,
+                                                  model->options().features, offset);
+                    of_vertex.push_back(votes[s]);
+                    read[s] = 1;
                   }
-                  if (differences.size() < kMinShared * nearest.scans.size()) return;
-                  Vote& vote = votes[s];
-                  vote.median = medianOf(differences);
-                  for (double& d : differences) d = std::abs(d - vote.median);
-                  vote.spread = medianOf(differences);
                 });
+    times_.offset_votes += static_cast<std::size_t>(std::count(read.begin(), read.end(), 1));
     std::vector<std::pair<double, double>> candidates;
-    for (const Vote& vote : votes)
+    for (const CardOffsetVote& vote : votes)
       if (!std::isnan(vote.spread)) candidates.emplace_back(vote.spread, vote.median);
     const std::size_t voters =
         std::max(kMinVoters,
@@ -93,6 +133,7 @@ double Merger::estimateCardOffset(const AppearanceState& state, std::size_t m) c
     // Unchanged, the next pass would find the same neighbours, votes and correction.
     if (correction == 0.0) break;
   }
+  keepVotesAt(kept, passes);
   return offset;
 }
 

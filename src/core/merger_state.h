@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
@@ -65,6 +67,14 @@ struct MapEstimates
   }
 };
 
+/// One vertex's vote on the card offset (Merger::estimateCardOffset) read at one pass's offset.
+struct CardOffsetVote
+{
+  double offset = 0.0;           ///< the offset its readings were shifted by
+  double spread = std::nan("");  ///< of its differences about their median; NaN: no vote
+  double median = 0.0;
+};
+
 struct Merger::AppearanceState
 {
   std::string name;
@@ -85,6 +95,12 @@ struct Merger::AppearanceState
   std::vector<char> estimates_stale;            ///< the grid map is new or was replaced
   std::vector<std::size_t> estimated_at_count;  ///< vertices when its estimates were read
   std::vector<char> reread_deferred;  ///< grown, but left for a later merge (deferGrowthRereads)
+  /// [grid map][vertex]: the card-offset votes of the last estimate, by the offset each was read
+  /// at: a vote depends only on the vertex, the model and that offset, so a re-read of a grown
+  /// map reads those of its new vertices (and of offsets not met before) only.
+  std::vector<std::vector<std::vector<CardOffsetVote>>> offset_votes;
+  /// The model the column's votes were read against: another one drops them.
+  std::vector<std::weak_ptr<const GridModel>> offset_votes_model;
   /// A whole column was read again (or dropped): the labels are smoothed over everything.
   bool resmooth = false;
   std::vector<int>
@@ -100,6 +116,8 @@ struct Merger::AppearanceState
   void invalidateRow(std::size_t v)
   {
     for (MapEvidence& e : evidence[v]) e.evaluated = false;
+    for (auto& column : offset_votes)
+      if (v < column.size()) column[v].clear();
   }
   /// Every vertex is read again against grid map m.
   void invalidateColumn(std::size_t m)
@@ -117,6 +135,8 @@ struct Merger::AppearanceState
     estimates_stale.resize(maps, 1);
     estimated_at_count.resize(maps, 0);
     reread_deferred.resize(maps, 0);
+    offset_votes.resize(maps);
+    offset_votes_model.resize(maps);
     for (auto& row : evidence) row.resize(maps);
   }
   /// The vertex count at which grid map m's estimates are due again: grown by half (at least
@@ -151,6 +171,8 @@ struct Merger::AppearanceState
     at(estimates_stale);
     at(estimated_at_count);
     at(reread_deferred);
+    at(offset_votes);
+    at(offset_votes_model);
     for (auto& row : evidence) at(row);
     for (int& l : label)
       if (l == static_cast<int>(m))

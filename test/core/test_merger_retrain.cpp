@@ -313,3 +313,43 @@ TEST(MergerRetrain, GrowthRereadsBeyondTheBoundWaitForTheNextMergesAndGiveTheSam
   EXPECT_FALSE(bounded.growthRereadsDue());
   expectSameResults(bounded, unbounded);
 }
+
+// A card-offset vote depends only on the vertex, the model and the pass's offset: the re-read
+// of a grown map keeps the old vertices' votes (each estimate's first pass is at 0 dB) and
+// reads fewer than a fresh Merger of the same vertices, with the same estimates to the bit.
+TEST(MergerRetrain, AGrownMapsReReadKeepsTheOldVerticesCardOffsetVotes)
+{
+  const World& w = world();
+  Merger live(fastOptions());
+  for (const auto& model : {w.a, w.b_first, w.c}) live.setGridModel(model);
+  w.addInBatches(live, {60});
+  const std::size_t at_60 = live.stageTimes().offset_votes;
+  w.addBatch(live, 60, 120);  // 120 >= 60 + 60 / 2: every map's estimates are read again
+  live.merge();
+  const auto fresh = freshMerger({w.a, w.b_first, w.c});
+  EXPECT_LE(live.stageTimes().offset_votes - at_60, fresh->stageTimes().offset_votes - 3 * 60)
+      << "the 60 old vertices' first-pass votes in each of the three maps are kept";
+  expectSameResults(live, *fresh);
+}
+
+// A vertex replaced with other readings votes again: its kept votes go with its old readings.
+TEST(MergerRetrain, AReplacedVertexReadsItsCardOffsetVotesAgain)
+{
+  const World& w = world();
+  Merger live(fastOptions());
+  for (const auto& model : {w.a, w.b_first, w.c}) live.setGridModel(model);
+  w.addInBatches(live, {60});
+  AppearanceMap louder = w.camera;
+  std::vector<AppearanceVertex> replaced(louder.vertices.begin(), louder.vertices.begin() + 60);
+  for (AppearanceVertex& vertex : replaced)
+    for (WifiReading& reading : vertex.readings) reading.rssi += 4.0;
+  std::copy(replaced.begin(), replaced.end(), louder.vertices.begin());
+  live.addVertices(w.camera.name, replaced, {});
+  w.addBatch(live, 60, 120);
+  live.merge();
+  Merger fresh(fastOptions());
+  for (const auto& model : {w.a, w.b_first, w.c}) fresh.setGridModel(model);
+  fresh.addAppearanceMap(louder);
+  fresh.merge();
+  expectSameResults(live, fresh);
+}

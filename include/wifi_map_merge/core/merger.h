@@ -70,6 +70,9 @@ struct StageTimes
   /// (vertex, grid map) pairs whose placement evidence (the forest's mixture, the own
   /// estimate) was read: only vertices placed in a grid map need it there.
   std::size_t placement_reads = 0;
+  /// Card-offset votes read (a sampled vertex at one pass's offset): a re-read of a grown map
+  /// reads those of the vertices new since, the rest are kept from the last read.
+  std::size_t offset_votes = 0;
 };
 
 struct MapEstimates;  // src/core/merger_state.h
@@ -180,8 +183,9 @@ class Merger
   /// Marks the grown re-reads beyond growth_rereads_per_merge_ deferred (merger_estimates.cpp).
   void deferGrowthRereads();
   /// Grid map m's estimates for the appearance map (merger_estimates.cpp).
-  MapEstimates estimateMap(const AppearanceState& state, std::size_t m) const;
-  double estimateCardOffset(const AppearanceState& state, std::size_t m) const;
+  /// Non-const: they keep the card-offset votes for the next read (AppearanceState::offset_votes).
+  MapEstimates estimateMap(AppearanceState& state, std::size_t m);
+  double estimateCardOffset(AppearanceState& state, std::size_t m);
   std::unordered_set<std::string> estimateNewAccessPoints(const AppearanceState& state,
                                                           std::size_t m, double offset) const;
   double estimateDistanceWeight(const AppearanceState& state, std::size_t m, double offset,
