@@ -65,12 +65,12 @@ namespace
 {
 /// Throws std::invalid_argument naming the map and the edge: an end that is neither among
 /// `vertices` nor already known, a weight that is not positive, or a loop.
-void checkEdges(const std::string& appearance_map, const std::vector<AppearanceVertex>& vertices,
+void checkEdges(const std::string& appearance_map, const std::vector<SharedVertex>& vertices,
                 const std::vector<AppearanceEdge>& edges,
                 const std::unordered_map<VertexId, int>& index_of)
 {
   std::set<VertexId> known;
-  for (const auto& v : vertices) known.insert(v.id);
+  for (const auto& v : vertices) known.insert(v->id);
   for (const AppearanceEdge& e : edges)
   {
     for (const VertexId end : {e.source, e.target})
@@ -94,6 +94,17 @@ void Merger::addVertices(const std::string& appearance_map,
                          const std::vector<AppearanceVertex>& vertices,
                          const std::vector<AppearanceEdge>& edges)
 {
+  std::vector<SharedVertex> shared;
+  shared.reserve(vertices.size());
+  for (const AppearanceVertex& vertex : vertices)
+    shared.push_back(std::make_shared<const AppearanceVertex>(vertex));
+  addSharedVertices(appearance_map, shared, edges);
+}
+
+void Merger::addSharedVertices(const std::string& appearance_map,
+                               const std::vector<SharedVertex>& vertices,
+                               const std::vector<AppearanceEdge>& edges)
+{
   auto& slot = appearance_[appearance_map];
   if (!slot)
   {
@@ -103,9 +114,9 @@ void Merger::addVertices(const std::string& appearance_map,
   AppearanceState& state = *slot;
   // Validate the whole call first so a bad edge adds nothing.
   checkEdges(appearance_map, vertices, edges, state.index_of);
-  for (const AppearanceVertex& vertex : vertices)
+  for (const SharedVertex& vertex : vertices)
   {
-    const auto found = state.index_of.find(vertex.id);
+    const auto found = state.index_of.find(vertex->id);
     int index = 0;
     if (found != state.index_of.end())
     {
@@ -116,7 +127,7 @@ void Merger::addVertices(const std::string& appearance_map,
     else
     {
       index = static_cast<int>(state.vertices.size());
-      state.index_of.emplace(vertex.id, index);
+      state.index_of.emplace(vertex->id, index);
       state.vertices.push_back(vertex);
       state.adjacency.emplace_back();
       state.evidence.emplace_back();
@@ -361,8 +372,8 @@ void Merger::placeByFingerprinting(AppearanceState& state, const std::vector<int
   dbm.representation = Representation::kDbm;
   for (const int v : members)
   {
-    const FeatureVector row =
-        featureRow(state.vertices[static_cast<std::size_t>(v)].readings, model.accessPoints(), dbm);
+    const FeatureVector row = featureRow(state.vertices[static_cast<std::size_t>(v)]->readings,
+                                         model.accessPoints(), dbm);
     const Gmm empty;  // no mixture: regressPosition falls back to inverse-distance weights
     state.placement[static_cast<std::size_t>(v)] =
         regressPosition(empty, model.nearestInDbm(row, options_.baseline_neighbours), model);
@@ -394,7 +405,7 @@ std::vector<VertexPlacement> Merger::placements() const
     {
       VertexPlacement p;
       p.appearance_map = name;
-      p.id = state->vertices[v].id;
+      p.id = state->vertices[v]->id;
       p.overlap_confidence = state->confidence[v];
       const int label = state->label[v];
       if (label >= 0 && static_cast<std::size_t>(label) < grid_models_.size())
@@ -457,7 +468,7 @@ std::vector<EvidenceRow> Merger::evidenceRows() const
         if (!state->evidence[v][m].evaluated || grid_models_[m]->usesClassifier()) continue;
         EvidenceRow row;
         row.appearance_map = name;
-        row.id = state->vertices[v].id;
+        row.id = state->vertices[v]->id;
         row.grid_map = grid_models_[m]->name();
         row.parts = state->evidence[v][m].parts.clipped();
         row.margin = state->evidence[v][m].margin;

@@ -110,7 +110,7 @@ double Merger::estimateCardOffset(AppearanceState& state, std::size_t m)
                     votes[s] = *found;
                   else
                   {
-                    votes[s] = readCardOffsetVote(state.vertices[s * stride].readings, *model,
+                    votes[s] = readCardOffsetVote(state.vertices[s * stride]->readings, *model,
                                                   model->options().features, offset);
                     of_vertex.push_back(votes[s]);
                     read[s] = 1;
@@ -155,7 +155,7 @@ std::unordered_set<std::string> Merger::estimateNewAccessPoints(const Appearance
   for (std::size_t v = 0; v < state.vertices.size(); v += stride)
   {
     std::vector<WifiReading> known, unknown;
-    for (const WifiReading& reading : state.vertices[v].readings)
+    for (const WifiReading& reading : state.vertices[v]->readings)
       (model.accessPoints().find(reading.bssid) >= 0 ? known : unknown).push_back(reading);
     // Far from the map a vertex hears few of its access points, all faint: "quiet" also
     // needs most of what it hears to be known to the map.
@@ -187,7 +187,7 @@ const std::vector<WifiReading>& Merger::readingsFor(const AppearanceState& state
                                                     std::size_t m,
                                                     std::vector<WifiReading>& buffer) const
 {
-  const std::vector<WifiReading>& readings = state.vertices[v].readings;
+  const std::vector<WifiReading>& readings = state.vertices[v]->readings;
   if (m >= state.new_access_points.size()) return readings;
   return withoutNew(readings, state.new_access_points[m], buffer);
 }
@@ -221,7 +221,7 @@ double Merger::estimateDistanceWeight(
         {
           const std::size_t v = vertices[i];
           std::vector<WifiReading> buffer;
-          const auto& readings = withoutNew(state.vertices[v].readings, new_access_points, buffer);
+          const auto& readings = withoutNew(state.vertices[v]->readings, new_access_points, buffer);
           float outside = 0.0f;
           const FeatureVector row = featureRow(readings, model.accessPoints(), features, &outside);
           const bool near =

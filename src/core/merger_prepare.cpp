@@ -15,12 +15,13 @@ PreparedGridModel::~PreparedGridModel() = default;
 
 namespace
 {
-bool sameReadings(const AppearanceVertex& a, const AppearanceVertex& b)
+/// The same vertex (as it was at the snapshot, not replaced since) or one with the same readings.
+bool sameReadings(const SharedVertex& a, const SharedVertex& b)
 {
-  return a.readings.size() == b.readings.size() &&
-         std::equal(a.readings.begin(), a.readings.end(), b.readings.begin(),
-                    [](const WifiReading& x, const WifiReading& y)
-                    { return x.bssid == y.bssid && x.rssi == y.rssi; });
+  return a == b || (a->readings.size() == b->readings.size() &&
+                    std::equal(a->readings.begin(), a->readings.end(), b->readings.begin(),
+                               [](const WifiReading& x, const WifiReading& y)
+                               { return x.bssid == y.bssid && x.rssi == y.rssi; }));
 }
 }  // namespace
 
@@ -40,7 +41,7 @@ std::vector<AppearanceSnapshot> Merger::snapshot() const
       for (const auto& [n, weight] : state->adjacency[v])
         if (static_cast<std::size_t>(n) > v)
           map.edges.push_back(
-              {state->vertices[v].id, state->vertices[static_cast<std::size_t>(n)].id, weight});
+              {state->vertices[v]->id, state->vertices[static_cast<std::size_t>(n)]->id, weight});
   }
   return maps;
 }
@@ -54,7 +55,8 @@ PreparedGridModel Merger::prepareGridModel(std::shared_ptr<const GridModel> mode
   prepared.evaluated_ = std::make_unique<Merger>(options);
   Merger& merger = *prepared.evaluated_;
   merger.setGridModel(std::move(model));
-  for (const AppearanceSnapshot& map : maps) merger.addVertices(map.name, map.vertices, map.edges);
+  for (const AppearanceSnapshot& map : maps)
+    merger.addSharedVertices(map.name, map.vertices, map.edges);
   for (const AppearanceSnapshot& map : maps)
   {
     AppearanceState& state = *merger.appearance_.at(map.name);
@@ -63,7 +65,7 @@ PreparedGridModel Merger::prepareGridModel(std::shared_ptr<const GridModel> mode
     std::vector<int> placed;
     for (std::size_t v = 0; v < map.placed_in.size() && v < map.vertices.size(); ++v)
       if (map.placed_in[v] == prepared.model_->name())
-        placed.push_back(state.index_of.at(map.vertices[v].id));
+        placed.push_back(state.index_of.at(map.vertices[v]->id));
     if (options.placement != "knn") merger.readPlacementEvidence(state, placed, 0);
   }
   return prepared;
@@ -88,7 +90,7 @@ void Merger::setGridModel(PreparedGridModel&& prepared)
     state->invalidateColumn(m);
     for (std::size_t v = 0; v < state->vertices.size(); ++v)
     {
-      const auto index = from.index_of.find(state->vertices[v].id);
+      const auto index = from.index_of.find(state->vertices[v]->id);
       if (index == from.index_of.end()) continue;
       const auto w = static_cast<std::size_t>(index->second);
       if (!from.evidence[w][0].evaluated || !sameReadings(from.vertices[w], state->vertices[v]))

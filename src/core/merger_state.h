@@ -78,7 +78,7 @@ struct CardOffsetVote
 struct Merger::AppearanceState
 {
   std::string name;
-  std::vector<AppearanceVertex> vertices;
+  std::vector<SharedVertex> vertices;  ///< never null
   std::unordered_map<VertexId, int> index_of;
   std::vector<std::vector<std::pair<int, double>>> adjacency;  ///< raw similarity weights
   std::vector<std::vector<MapEvidence>> evidence;              ///< [vertex][grid map]

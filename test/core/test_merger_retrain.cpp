@@ -353,3 +353,26 @@ TEST(MergerRetrain, AReplacedVertexReadsItsCardOffsetVotesAgain)
   fresh.merge();
   expectSameResults(live, fresh);
 }
+
+// A snapshot shares the merger's vertices instead of copying their readings; a vertex replaced
+// after it is a new one, and the snapshot's stays as it was.
+TEST(MergerRetrain, ASnapshotSharesTheVerticesAndKeepsThoseReplacedSinceAsTheyWere)
+{
+  const World& w = world();
+  Merger live(fastOptions());
+  live.setGridModel(w.a);
+  w.addInBatches(live, {60});
+  const std::vector<AppearanceSnapshot> first = live.snapshot(), second = live.snapshot();
+  ASSERT_EQ(first.size(), 1u);
+  ASSERT_EQ(first[0].vertices.size(), 60u);
+  for (std::size_t v = 0; v < 60; ++v)
+    EXPECT_EQ(first[0].vertices[v], second[0].vertices[v]) << "vertex " << v << " copied";
+  AppearanceVertex changed = w.camera.vertices[5];
+  for (WifiReading& reading : changed.readings) reading.rssi -= 1.0;
+  live.addVertices(w.camera.name, {changed}, {});
+  const std::vector<AppearanceSnapshot> third = live.snapshot();
+  EXPECT_EQ(third[0].vertices[4], first[0].vertices[4]);
+  ASSERT_NE(third[0].vertices[5], first[0].vertices[5]);
+  EXPECT_EQ(first[0].vertices[5]->readings[0].rssi, w.camera.vertices[5].readings[0].rssi);
+  EXPECT_EQ(third[0].vertices[5]->readings[0].rssi, changed.readings[0].rssi);
+}

@@ -78,11 +78,16 @@ struct StageTimes
 struct MapEstimates;  // src/core/merger_state.h
 class Merger;
 
-/// An appearance map as the merger holds it, copied: vertices in its order, edges once each.
+/// A vertex as the merger holds it: never changed once added (replacing a vertex puts a new one
+/// in its place), so snapshots share it instead of copying its readings.
+using SharedVertex = std::shared_ptr<const AppearanceVertex>;
+
+/// An appearance map as the merger holds it: vertices in its order (shared with the merger),
+/// edges once each.
 struct AppearanceSnapshot
 {
   std::string name;
-  std::vector<AppearanceVertex> vertices;
+  std::vector<SharedVertex> vertices;
   std::vector<AppearanceEdge> edges;
   /// Per vertex, the grid map it is placed in ("" outside): a retrained grid model reads the
   /// placement evidence of these in advance.
@@ -122,7 +127,7 @@ class Merger
   /// same readings keep them; the rest (and appearance maps new since) are evaluated by the
   /// next merge. Its estimates (card offset, ...) are the snapshot's.
   void setGridModel(PreparedGridModel&& prepared);
-  /// Every appearance map copied, for prepareGridModel.
+  /// Every appearance map, for prepareGridModel: the vertices are shared, not copied.
   std::vector<AppearanceSnapshot> snapshot() const;
   /// `model` with `maps` evaluated against it as setGridModel's next merge would; touches no
   /// merger, so it may run on another thread while this one merges on.
@@ -175,6 +180,10 @@ class Merger
   /// One appearance map's vertices, evidence and labels (src/core/merger_state.h).
   struct AppearanceState;
   friend class LabelSmoother;  // merger_labels.cpp
+  /// addVertices with the vertices already shared (a snapshot's, on the prepare thread).
+  void addSharedVertices(const std::string& appearance_map,
+                         const std::vector<SharedVertex>& vertices,
+                         const std::vector<AppearanceEdge>& edges);
   /// Reads the estimates of the grid maps that are new, replaced or due (the vertex count grew
   /// by half since they were read) and evaluates the (vertex, grid map) pairs not evaluated
   /// yet: a grid map whose estimates changed, all its vertices. True when the labels need
