@@ -88,14 +88,19 @@ void Merger::setGridModel(PreparedGridModel&& prepared)
     state->estimates_stale[m] = 0;
     state->estimated_at_count[m] = from.estimated_at_count[0];
     state->invalidateColumn(m);
+    // The card-offset votes too were read against this model: the next re-read keeps them.
+    auto& votes = state->offset_votes[m];
+    votes.assign(state->vertices.size(), {});
+    state->offset_votes_model[m] = model;
+    const bool with_votes = !from.offset_votes[0].empty();
     for (std::size_t v = 0; v < state->vertices.size(); ++v)
     {
       const auto index = from.index_of.find(state->vertices[v]->id);
       if (index == from.index_of.end()) continue;
       const auto w = static_cast<std::size_t>(index->second);
-      if (!from.evidence[w][0].evaluated || !sameReadings(from.vertices[w], state->vertices[v]))
-        continue;
-      state->evidence[v][m] = std::move(from.evidence[w][0]);
+      if (!sameReadings(from.vertices[w], state->vertices[v])) continue;
+      if (with_votes) votes[v] = std::move(from.offset_votes[0][w]);
+      if (from.evidence[w][0].evaluated) state->evidence[v][m] = std::move(from.evidence[w][0]);
     }
   }
 }

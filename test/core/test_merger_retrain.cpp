@@ -376,3 +376,29 @@ TEST(MergerRetrain, ASnapshotSharesTheVerticesAndKeepsThoseReplacedSinceAsTheyWe
   EXPECT_EQ(first[0].vertices[5]->readings[0].rssi, w.camera.vertices[5].readings[0].rssi);
   EXPECT_EQ(third[0].vertices[5]->readings[0].rssi, changed.readings[0].rssi);
 }
+
+// A prepared model brings the card-offset votes its snapshot's vertices cast against it: the
+// next re-read of the grown map keeps them, as it keeps those of a model read on the merger.
+TEST(MergerRetrain, APreparedModelBringsItsCardOffsetVotes)
+{
+  const World& w = world();
+  Merger prepared(fastOptions()), plain(fastOptions());
+  for (Merger* live : {&prepared, &plain})
+  {
+    for (const auto& model : {w.a, w.b_first, w.c}) live->setGridModel(model);
+    w.addInBatches(*live, {60});
+  }
+  prepared.setGridModel(Merger::prepareGridModel(w.b, prepared.snapshot(), fastOptions()));
+  plain.setGridModel(w.b);
+  std::vector<std::size_t> reread;  // votes read by the re-read at 120 vertices
+  for (Merger* live : {&prepared, &plain})
+  {
+    live->merge();
+    const std::size_t at_60 = live->stageTimes().offset_votes;
+    w.addBatch(*live, 60, 120);
+    live->merge();
+    reread.push_back(live->stageTimes().offset_votes - at_60);
+  }
+  EXPECT_EQ(reread[0], reread[1]);
+  expectSameResults(prepared, *freshMerger({w.a, w.b, w.c}));
+}
