@@ -286,12 +286,14 @@ double GridModel::deficitMargin(const Neighbours& nearest, const std::vector<Wif
   return (deficit_threshold_ - deficitStrength(nearest, readings, offset_db)) / deficit_spread_;
 }
 
-double GridModel::excessStrength(const std::vector<WifiReading>& readings, double offset_db) const
+double GridModel::excessStrength(const std::vector<WifiReading>& readings, double offset_db,
+                                 bool heard_only) const
 {
   double excess = 0.0;
   for (const WifiReading& reading : readings)
   {
     const int column = access_points_.find(reading.bssid);
+    if (column < 0 && heard_only) continue;
     const double loudest = column >= 0 ? loudest_[column] : kUnheardRssi;
     excess += excessTerm(reading.rssi + offset_db - loudest);
   }
@@ -315,9 +317,10 @@ double GridModel::distanceMargin(const Neighbours& nearest) const
   return (threshold_ - distanceScore(nearest)) / spread_;
 }
 
-double GridModel::excessMargin(const std::vector<WifiReading>& readings, double offset_db) const
+double GridModel::excessMargin(const std::vector<WifiReading>& readings, double offset_db,
+                               bool heard_only) const
 {
-  return (excess_threshold_ - excessStrength(readings, offset_db)) / excess_spread_;
+  return (excess_threshold_ - excessStrength(readings, offset_db, heard_only)) / excess_spread_;
 }
 
 double GridModel::overlapMargin(const Neighbours& nearest, const std::vector<WifiReading>& readings,

@@ -152,16 +152,21 @@ std::unordered_set<std::string> Merger::estimateNewAccessPoints(const Appearance
   const std::size_t stride = std::max<std::size_t>(1, state.vertices.size() / 300);
   std::size_t quiet = 0;
   std::unordered_map<std::string, std::size_t> heard_when_quiet;
+  std::vector<const std::string*> unknown;  // the vertex's access points new to the map
   for (std::size_t v = 0; v < state.vertices.size(); v += stride)
   {
-    std::vector<WifiReading> known, unknown;
-    for (const WifiReading& reading : state.vertices[v]->readings)
-      (model.accessPoints().find(reading.bssid) >= 0 ? known : unknown).push_back(reading);
+    const std::vector<WifiReading>& readings = state.vertices[v]->readings;
+    unknown.clear();
+    for (const WifiReading& reading : readings)
+      if (model.accessPoints().find(reading.bssid) < 0) unknown.push_back(&reading.bssid);
     // Far from the map a vertex hears few of its access points, all faint: "quiet" also
-    // needs most of what it hears to be known to the map.
-    if (known.size() <= unknown.size() || model.excessMargin(known, offset) <= 0.0) continue;
+    // needs most of what it hears to be known to the map. The excess is that of the known
+    // readings alone (heard_only), without copying them out.
+    if (readings.size() - unknown.size() <= unknown.size() ||
+        model.excessMargin(readings, offset, true) <= 0.0)
+      continue;
     ++quiet;
-    for (const WifiReading& reading : unknown) ++heard_when_quiet[reading.bssid];
+    for (const std::string* bssid : unknown) ++heard_when_quiet[*bssid];
   }
   if (quiet < kMinQuiet) return fresh;
   for (const auto& [bssid, count] : heard_when_quiet)

@@ -46,6 +46,25 @@ TEST(Overlap, ExcessSumsEachReadingAboveTheLoudestHeardLessTheToleranceAndAtMost
   EXPECT_NEAR(GridModel::train(map, options)->excessStrength(query, 0.0), 4.0 + 0.0 + 4.0, 1e-9);
 }
 
+// heard_only: as if the readings of access points the map never heard (cc) were not there, to
+// the bit (the new-access-point rule reads it so without copying the heard readings out).
+TEST(Overlap, ExcessOfTheHeardReadingsOnlyLeavesOutThoseTheMapNeverHeard)
+{
+  const GridWifiMap map = lineMap(
+      [](int i) {
+        return std::vector<WifiReading>{{"aa", i == 3 ? -60.0 : -75.0}, {"bb", -70.0}};
+      });
+  EngineOptions options;
+  options.forest.trees = 5;
+  const auto model = GridModel::train(map, options);
+  const std::vector<WifiReading> query = {
+      {"cc", -40.0}, {"aa", -50.0}, {"dd", -30.0}, {"bb", -68.0}};
+  const std::vector<WifiReading> heard = {query[1], query[3]};
+  EXPECT_EQ(model->excessStrength(query, -1.5, true), model->excessStrength(heard, -1.5));
+  EXPECT_EQ(model->excessMargin(query, -1.5, true), model->excessMargin(heard, -1.5));
+  EXPECT_NE(model->excessMargin(query, -1.5), model->excessMargin(heard, -1.5));
+}
+
 // The nearest scans heard aa and cc strongly (-60, -70 dBm) and bb weakly (-85: not counted,
 // a weaker card may miss it). A vertex that does not hear cc falls 30 dB short of it.
 TEST(Overlap, DeficitCountsStrongAccessPointsOfTheNearestScansHeardWeakerLessTheTolerance)

@@ -204,7 +204,9 @@ class GridModel
   double combinedMargin(const OverlapParts& parts, double distance_weight = 1.0) const;
   /// The parts of the calibrated margin: signal distance to the nearest scans, excess, deficit.
   double distanceMargin(const Neighbours& nearest) const;
-  double excessMargin(const std::vector<WifiReading>& readings, double offset_db) const;
+  /// `heard_only`: as if the readings of access points the map never heard were not there.
+  double excessMargin(const std::vector<WifiReading>& readings, double offset_db,
+                      bool heard_only = false) const;
   double deficitMargin(const Neighbours& nearest, const std::vector<WifiReading>& readings,
                        double offset_db) const;
   /// Mean over the first options().overlap.neighbours of `nearest` of the dB by which the
@@ -224,8 +226,9 @@ class GridModel
   static constexpr double kDisagreeingRate = 0.35;
   /// Sum over the readings of the dB by which each exceeds the loudest the map heard of
   /// that access point (kUnheardRssi for one it never heard), less the tolerance, each term
-  /// at most the cap.
-  double excessStrength(const std::vector<WifiReading>& readings, double offset_db) const;
+  /// at most the cap. `heard_only`: as excessMargin's.
+  double excessStrength(const std::vector<WifiReading>& readings, double offset_db,
+                        bool heard_only = false) const;
   /// The paper's one-class decision (> 0 inside); only for a classifier method.
   double classifierDecision(const FeatureVector& row) const;
   bool usesClassifier() const { return classifier_ != nullptr; }
