@@ -128,6 +128,7 @@ void Merger::addSharedVertices(const std::string& appearance_map,
     {
       index = static_cast<int>(state.vertices.size());
       state.index_of.emplace(vertex->id, index);
+      state.ids.push_back(vertex->id);
       state.vertices.push_back(vertex);
       state.adjacency.emplace_back();
       state.evidence.emplace_back();
@@ -405,7 +406,7 @@ std::vector<VertexPlacement> Merger::placements() const
     {
       VertexPlacement p;
       p.appearance_map = name;
-      p.id = state->vertices[v]->id;
+      p.id = state->ids[v];
       p.overlap_confidence = state->confidence[v];
       const int label = state->label[v];
       if (label >= 0 && static_cast<std::size_t>(label) < grid_models_.size())
@@ -468,7 +469,7 @@ std::vector<EvidenceRow> Merger::evidenceRows() const
         if (!state->evidence[v][m].evaluated || grid_models_[m]->usesClassifier()) continue;
         EvidenceRow row;
         row.appearance_map = name;
-        row.id = state->vertices[v]->id;
+        row.id = state->ids[v];
         row.grid_map = grid_models_[m]->name();
         row.parts = state->evidence[v][m].parts.clipped();
         row.margin = state->evidence[v][m].margin;

@@ -40,8 +40,7 @@ std::vector<AppearanceSnapshot> Merger::snapshot() const
     for (std::size_t v = 0; v < state->adjacency.size(); ++v)
       for (const auto& [n, weight] : state->adjacency[v])
         if (static_cast<std::size_t>(n) > v)
-          map.edges.push_back(
-              {state->vertices[v]->id, state->vertices[static_cast<std::size_t>(n)]->id, weight});
+          map.edges.push_back({state->ids[v], state->ids[static_cast<std::size_t>(n)], weight});
   }
   return maps;
 }
@@ -95,7 +94,7 @@ void Merger::setGridModel(PreparedGridModel&& prepared)
     const bool with_votes = !from.offset_votes[0].empty();
     for (std::size_t v = 0; v < state->vertices.size(); ++v)
     {
-      const auto index = from.index_of.find(state->vertices[v]->id);
+      const auto index = from.index_of.find(state->ids[v]);
       if (index == from.index_of.end()) continue;
       const auto w = static_cast<std::size_t>(index->second);
       if (!sameReadings(from.vertices[w], state->vertices[v])) continue;

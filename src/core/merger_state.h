@@ -79,6 +79,9 @@ struct Merger::AppearanceState
 {
   std::string name;
   std::vector<SharedVertex> vertices;  ///< never null
+  /// vertices[v]->id, side by side: the reads over every vertex (placements, once a merge) do
+  /// not visit each vertex's own allocation.
+  std::vector<VertexId> ids;
   std::unordered_map<VertexId, int> index_of;
   std::vector<std::vector<std::pair<int, double>>> adjacency;  ///< raw similarity weights
   std::vector<std::vector<MapEvidence>> evidence;              ///< [vertex][grid map]
