@@ -313,3 +313,92 @@ TEST(MergerRetrain, GrowthRereadsBeyondTheBoundWaitForTheNextMergesAndGiveTheSam
   EXPECT_FALSE(bounded.growthRereadsDue());
   expectSameResults(bounded, unbounded);
 }
+
+// A card-offset vote depends only on the vertex, the model and the pass's offset: the re-read
+// of a grown map keeps the old vertices' votes (each estimate's first pass is at 0 dB) and
+// reads fewer than a fresh Merger of the same vertices, with the same estimates to the bit.
+TEST(MergerRetrain, AGrownMapsReReadKeepsTheOldVerticesCardOffsetVotes)
+{
+  const World& w = world();
+  Merger live(fastOptions());
+  for (const auto& model : {w.a, w.b_first, w.c}) live.setGridModel(model);
+  w.addInBatches(live, {60});
+  const std::size_t at_60 = live.stageTimes().offset_votes;
+  w.addBatch(live, 60, 120);  // 120 >= 60 + 60 / 2: every map's estimates are read again
+  live.merge();
+  const auto fresh = freshMerger({w.a, w.b_first, w.c});
+  EXPECT_LE(live.stageTimes().offset_votes - at_60, fresh->stageTimes().offset_votes - 3 * 60)
+      << "the 60 old vertices' first-pass votes in each of the three maps are kept";
+  expectSameResults(live, *fresh);
+}
+
+// A vertex replaced with other readings votes again: its kept votes go with its old readings.
+TEST(MergerRetrain, AReplacedVertexReadsItsCardOffsetVotesAgain)
+{
+  const World& w = world();
+  Merger live(fastOptions());
+  for (const auto& model : {w.a, w.b_first, w.c}) live.setGridModel(model);
+  w.addInBatches(live, {60});
+  AppearanceMap louder = w.camera;
+  std::vector<AppearanceVertex> replaced(louder.vertices.begin(), louder.vertices.begin() + 60);
+  for (AppearanceVertex& vertex : replaced)
+    for (WifiReading& reading : vertex.readings) reading.rssi += 4.0;
+  std::copy(replaced.begin(), replaced.end(), louder.vertices.begin());
+  live.addVertices(w.camera.name, replaced, {});
+  w.addBatch(live, 60, 120);
+  live.merge();
+  Merger fresh(fastOptions());
+  for (const auto& model : {w.a, w.b_first, w.c}) fresh.setGridModel(model);
+  fresh.addAppearanceMap(louder);
+  fresh.merge();
+  expectSameResults(live, fresh);
+}
+
+// A snapshot shares the merger's vertices instead of copying their readings; a vertex replaced
+// after it is a new one, and the snapshot's stays as it was.
+TEST(MergerRetrain, ASnapshotSharesTheVerticesAndKeepsThoseReplacedSinceAsTheyWere)
+{
+  const World& w = world();
+  Merger live(fastOptions());
+  live.setGridModel(w.a);
+  w.addInBatches(live, {60});
+  const std::vector<AppearanceSnapshot> first = live.snapshot(), second = live.snapshot();
+  ASSERT_EQ(first.size(), 1u);
+  ASSERT_EQ(first[0].vertices.size(), 60u);
+  for (std::size_t v = 0; v < 60; ++v)
+    EXPECT_EQ(first[0].vertices[v], second[0].vertices[v]) << "vertex " << v << " copied";
+  AppearanceVertex changed = w.camera.vertices[5];
+  for (WifiReading& reading : changed.readings) reading.rssi -= 1.0;
+  live.addVertices(w.camera.name, {changed}, {});
+  const std::vector<AppearanceSnapshot> third = live.snapshot();
+  EXPECT_EQ(third[0].vertices[4], first[0].vertices[4]);
+  ASSERT_NE(third[0].vertices[5], first[0].vertices[5]);
+  EXPECT_EQ(first[0].vertices[5]->readings[0].rssi, w.camera.vertices[5].readings[0].rssi);
+  EXPECT_EQ(third[0].vertices[5]->readings[0].rssi, changed.readings[0].rssi);
+}
+
+// A prepared model brings the card-offset votes its snapshot's vertices cast against it: the
+// next re-read of the grown map keeps them, as it keeps those of a model read on the merger.
+TEST(MergerRetrain, APreparedModelBringsItsCardOffsetVotes)
+{
+  const World& w = world();
+  Merger prepared(fastOptions()), plain(fastOptions());
+  for (Merger* live : {&prepared, &plain})
+  {
+    for (const auto& model : {w.a, w.b_first, w.c}) live->setGridModel(model);
+    w.addInBatches(*live, {60});
+  }
+  prepared.setGridModel(Merger::prepareGridModel(w.b, prepared.snapshot(), fastOptions()));
+  plain.setGridModel(w.b);
+  std::vector<std::size_t> reread;  // votes read by the re-read at 120 vertices
+  for (Merger* live : {&prepared, &plain})
+  {
+    live->merge();
+    const std::size_t at_60 = live->stageTimes().offset_votes;
+    w.addBatch(*live, 60, 120);
+    live->merge();
+    reread.push_back(live->stageTimes().offset_votes - at_60);
+  }
+  EXPECT_EQ(reread[0], reread[1]);
+  expectSameResults(prepared, *freshMerger({w.a, w.b, w.c}));
+}

@@ -70,16 +70,24 @@ struct StageTimes
   /// (vertex, grid map) pairs whose placement evidence (the forest's mixture, the own
   /// estimate) was read: only vertices placed in a grid map need it there.
   std::size_t placement_reads = 0;
+  /// Card-offset votes read (a sampled vertex at one pass's offset): a re-read of a grown map
+  /// reads those of the vertices new since, the rest are kept from the last read.
+  std::size_t offset_votes = 0;
 };
 
 struct MapEstimates;  // src/core/merger_state.h
 class Merger;
 
-/// An appearance map as the merger holds it, copied: vertices in its order, edges once each.
+/// A vertex as the merger holds it: never changed once added (replacing a vertex puts a new one
+/// in its place), so snapshots share it instead of copying its readings.
+using SharedVertex = std::shared_ptr<const AppearanceVertex>;
+
+/// An appearance map as the merger holds it: vertices in its order (shared with the merger),
+/// edges once each.
 struct AppearanceSnapshot
 {
   std::string name;
-  std::vector<AppearanceVertex> vertices;
+  std::vector<SharedVertex> vertices;
   std::vector<AppearanceEdge> edges;
   /// Per vertex, the grid map it is placed in ("" outside): a retrained grid model reads the
   /// placement evidence of these in advance.
@@ -119,7 +127,7 @@ class Merger
   /// same readings keep them; the rest (and appearance maps new since) are evaluated by the
   /// next merge. Its estimates (card offset, ...) are the snapshot's.
   void setGridModel(PreparedGridModel&& prepared);
-  /// Every appearance map copied, for prepareGridModel.
+  /// Every appearance map, for prepareGridModel: the vertices are shared, not copied.
   std::vector<AppearanceSnapshot> snapshot() const;
   /// `model` with `maps` evaluated against it as setGridModel's next merge would; touches no
   /// merger, so it may run on another thread while this one merges on.
@@ -172,6 +180,10 @@ class Merger
   /// One appearance map's vertices, evidence and labels (src/core/merger_state.h).
   struct AppearanceState;
   friend class LabelSmoother;  // merger_labels.cpp
+  /// addVertices with the vertices already shared (a snapshot's, on the prepare thread).
+  void addSharedVertices(const std::string& appearance_map,
+                         const std::vector<SharedVertex>& vertices,
+                         const std::vector<AppearanceEdge>& edges);
   /// Reads the estimates of the grid maps that are new, replaced or due (the vertex count grew
   /// by half since they were read) and evaluates the (vertex, grid map) pairs not evaluated
   /// yet: a grid map whose estimates changed, all its vertices. True when the labels need
@@ -180,8 +192,9 @@ class Merger
   /// Marks the grown re-reads beyond growth_rereads_per_merge_ deferred (merger_estimates.cpp).
   void deferGrowthRereads();
   /// Grid map m's estimates for the appearance map (merger_estimates.cpp).
-  MapEstimates estimateMap(const AppearanceState& state, std::size_t m) const;
-  double estimateCardOffset(const AppearanceState& state, std::size_t m) const;
+  /// Non-const: they keep the card-offset votes for the next read (AppearanceState::offset_votes).
+  MapEstimates estimateMap(AppearanceState& state, std::size_t m);
+  double estimateCardOffset(AppearanceState& state, std::size_t m);
   std::unordered_set<std::string> estimateNewAccessPoints(const AppearanceState& state,
                                                           std::size_t m, double offset) const;
   double estimateDistanceWeight(const AppearanceState& state, std::size_t m, double offset,
