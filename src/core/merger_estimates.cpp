@@ -26,9 +26,10 @@ namespace
 /// One vertex's vote (estimateCardOffset): the differences between its readings, shifted by
 /// `offset`, and those of the 3 grid scans nearest to it, over the access points both heard.
 CardOffsetVote readCardOffsetVote(const std::vector<WifiReading>& readings, const GridModel& model,
-                                  FeatureOptions features, double offset)
+                                  double offset)
 {
   constexpr std::size_t kMinShared = 4;  // differences a vertex needs to vote
+  FeatureOptions features = model.options().features;
   features.rssi_offset_db = offset;
   CardOffsetVote vote;
   vote.offset = offset;
@@ -99,23 +100,22 @@ double Merger::estimateCardOffset(AppearanceState& state, std::size_t m)
     const std::size_t sampled = (state.vertices.size() + stride - 1) / stride;
     std::vector<CardOffsetVote> votes(sampled);
     std::vector<char> read(sampled, 0);
-    parallelFor(sampled,
-                [&](std::size_t s)
-                {
-                  auto& of_vertex = kept[s * stride];
-                  const auto found =
-                      std::find_if(of_vertex.begin(), of_vertex.end(),
-                                   [&](const auto& v) { return v.offset == offset; });
-                  if (found != of_vertex.end())
-                    votes[s] = *found;
-                  else
-                  {
-                    votes[s] = readCardOffsetVote(state.vertices[s * stride]->readings, *model,
-                                                  model->options().features, offset);
-                    of_vertex.push_back(votes[s]);
-                    read[s] = 1;
-                  }
-                });
+    parallelFor(
+        sampled,
+        [&](std::size_t s)
+        {
+          auto& of_vertex = kept[s * stride];
+          const auto found = std::find_if(of_vertex.begin(), of_vertex.end(),
+                                          [&](const auto& v) { return v.offset == offset; });
+          if (found != of_vertex.end())
+            votes[s] = *found;
+          else
+          {
+            votes[s] = readCardOffsetVote(state.vertices[s * stride]->readings, *model, offset);
+            of_vertex.push_back(votes[s]);
+            read[s] = 1;
+          }
+        });
     times_.offset_votes += static_cast<std::size_t>(std::count(read.begin(), read.end(), 1));
     std::vector<std::pair<double, double>> candidates;
     for (const CardOffsetVote& vote : votes)

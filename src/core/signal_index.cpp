@@ -66,15 +66,6 @@ void SignalIndex::addRow(const SparseQuery& row)
 }
 
 SparseQuery sparseFeatureRow(const std::vector<WifiReading>& readings,
-                             const AccessPointIndex& index, const FeatureOptions& options)
-{
-  std::vector<int> columns;
-  columns.reserve(readings.size());
-  for (const WifiReading& reading : readings) columns.push_back(index.find(reading.bssid));
-  return sparseFeatureRow(readings, columns, options);
-}
-
-SparseQuery sparseFeatureRow(const std::vector<WifiReading>& readings,
                              const std::vector<int>& columns, const FeatureOptions& options)
 {
   std::vector<std::pair<int, float>> heard;  // in reading order: a repeated one's last wins

@@ -182,7 +182,9 @@ TEST(SignalIndex, ASparseRowFromReadingsIsTheDenseRowsQuery)
     options.rssi_offset_db = 2.5;
     SignalIndex dense_built(5, unheardFeatureValue(options));
     const SparseQuery dense = dense_built.query(featureRow(readings, aps, options));
-    const SparseQuery sparse = sparseFeatureRow(readings, aps, options);
+    std::vector<int> columns;
+    for (const WifiReading& reading : readings) columns.push_back(aps.find(reading.bssid));
+    const SparseQuery sparse = sparseFeatureRow(readings, columns, options);
     EXPECT_EQ(sparse.entries, dense.entries);
     EXPECT_EQ(sparse.squared_norm, dense.squared_norm);
     ASSERT_EQ(sparse.entries.size(), 4u) << "ap4 at -130 dBm is unheard, 'new' is not the map's";

@@ -20,11 +20,10 @@ namespace wifi_map_merge
 /// decision's cost gap (the cost of the best other label less that of the chosen one, after
 /// graph smoothing) and the strength of the vertex's own evidence (log(1 + |margin|) of its
 /// unclipped margin in its label's grid map; for a vertex put outside, in the grid map it came
-/// closest to). A
-/// label carried by the neighbours against weak own evidence is less sure, and where the
-/// evidence does not separate the sides every margin sits near zero, so a whole map is then
-/// reported uncertain. Logistic in both; the constants are fit on the sweep's tuning part and
-/// the fit sweep (bench/fit_confidence.py) and checked on its reporting part.
+/// closest to). A label carried by the neighbours against weak own evidence is less sure, and
+/// where the evidence does not separate the sides every margin sits near zero, so a whole map
+/// is then reported uncertain. Logistic in both; the constants are fit on the sweep's tuning
+/// part and the fit sweep (bench/fit_confidence.py) and checked on its reporting part.
 struct ConfidenceCalibration
 {
   // bench/fit_confidence.py: the tuning part of bench/sweep_parts.txt and the fit sweep.

@@ -30,12 +30,10 @@ struct SparseQuery
 };
 
 /// query() of featureRow(readings, index, options) for an index whose unheard value is
-/// unheardFeatureValue(options), built from the readings alone: a dense row has a column per
-/// access point of the map (7,500 at 100x the paper's size) for the few dozen a scan heard, and
-/// filling and scanning those rows was most of indexing a large map.
-SparseQuery sparseFeatureRow(const std::vector<WifiReading>& readings,
-                             const AccessPointIndex& index, const FeatureOptions& options);
-/// The same with each reading's column already looked up (-1: not the map's).
+/// unheardFeatureValue(options), built from the readings and each one's column in the index
+/// (-1: not the map's) alone: a dense row has a column per access point of the map (7,500 at
+/// 100x the paper's size) for the few dozen a scan heard, and filling and scanning those rows
+/// was most of indexing a large map.
 SparseQuery sparseFeatureRow(const std::vector<WifiReading>& readings,
                              const std::vector<int>& columns, const FeatureOptions& options);
 
