@@ -243,22 +243,24 @@ class TreeGrower
       std::sort(order_.begin(), order_.end());
       return static_cast<int>(order_.size());
     }
-    bin_start_.assign(distinct + 1, 0);
+    // One pass over the node gathers the heard samples in sample order, without a branch
+    // (whether a sample heard the access point is a coin toss to the branch predictor) and
+    // without counting: most samples have rank 0, and incrementing one counter again and again
+    // waits on its own store. Counting and scattering then walk only the heard samples. Two
+    // passes over the whole node that did both were most of growing a tree.
+    heard_.resize(n);
     int heard = 0;
     for (int i = begin; i < end; ++i)
     {
       const int r = column[s[i]];
-      if (r == 0) continue;
-      ++bin_start_[r + 1];
-      ++heard;
+      heard_[heard] = {r, y_[s[i]]};
+      heard += r != 0;
     }
+    bin_start_.assign(distinct + 1, 0);
+    for (int j = 0; j < heard; ++j) ++bin_start_[heard_[j].first + 1];
     for (int r = 2; r < distinct; ++r) bin_start_[r + 1] += bin_start_[r];
     order_.resize(heard);
-    for (int i = begin; i < end; ++i)
-    {
-      const int r = column[s[i]];
-      if (r != 0) order_[bin_start_[r]++] = {r, y_[s[i]]};
-    }
+    for (int j = 0; j < heard; ++j) order_[bin_start_[heard_[j].first]++] = heard_[j];
     return heard;
   }
 
@@ -368,6 +370,7 @@ class TreeGrower
   std::vector<int> parent_, right_,
       candidates_;                          ///< per label: the node's and the right side's counts
   std::vector<std::pair<int, int>> order_;  ///< (rank, label) of a node's samples
+  std::vector<std::pair<int, int>> heard_;  ///< the same in sample order, before sorting
   std::vector<int> bin_start_;
   Tree tree_;
 };
