@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include "wifi_map_merge/core/dataset_io.h"
@@ -11,33 +12,26 @@ namespace wifi_map_merge
 /// Splits one CSV line on commas (the contract has no quoted fields).
 std::vector<std::string> splitCsv(const std::string& line)
 {
-  std::vector<std::string> fields;
-  splitCsvInto(line, fields);
-  return fields;
+  std::vector<std::string_view> views;
+  splitCsvInto(line, views);
+  return {views.begin(), views.end()};
 }
 
-void splitCsvInto(const std::string& line, std::vector<std::string>& fields)
+void splitCsvInto(std::string_view line, std::vector<std::string_view>& fields)
 {
-  // Assigned in place: the fields keep their capacity from line to line, so a long file is
-  // read without a string allocation per field (they were most of reading a WiFi log).
-  std::size_t count = 0;
-  auto put = [&](std::size_t begin, std::size_t length)
-  {
-    if (count == fields.size()) fields.emplace_back();
-    fields[count++].assign(line, begin, length);
-  };
+  fields.clear();
   std::size_t begin = 0;
-  for (std::size_t comma; (comma = line.find(',', begin)) != std::string::npos; begin = comma + 1)
-    put(begin, comma - begin);
-  put(begin, std::string::npos);
-  fields.resize(count);
+  for (std::size_t comma; (comma = line.find(',', begin)) != std::string_view::npos;
+       begin = comma + 1)
+    fields.push_back(line.substr(begin, comma - begin));
+  fields.push_back(line.substr(begin));
 }
 
 // Character checks by hand: libstdc++'s std::regex costs microseconds a match, which made
 // reading a 70,000-line WiFi log take a quarter of a second.
 namespace
 {
-bool isHexPair(const std::string& text, std::size_t at)
+bool isHexPair(std::string_view text, std::size_t at)
 {
   auto hex = [](char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'); };
   return hex(text[at]) && hex(text[at + 1]);
@@ -45,7 +39,7 @@ bool isHexPair(const std::string& text, std::size_t at)
 
 }  // namespace
 
-bool isMacAddress(const std::string& text)
+bool isMacAddress(std::string_view text)
 {
   if (text.size() != 17) return false;
   for (std::size_t i = 0; i < 17; i += 3)
@@ -53,7 +47,7 @@ bool isMacAddress(const std::string& text)
   return true;
 }
 
-bool isPlainName(const std::string& text, bool lower_case_only)
+bool isPlainName(std::string_view text, bool lower_case_only)
 {
   if (text.empty()) return false;
   for (const char c : text)
@@ -67,21 +61,23 @@ bool isPlainName(const std::string& text, bool lower_case_only)
 
 namespace
 {
-std::string stripCr(std::string line)
+std::string_view stripCr(std::string_view line)
 {
-  if (!line.empty() && line.back() == '\r') line.pop_back();
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
   return line;
 }
+
+constexpr std::size_t kBlockBytes = 1 << 20;
 }  // namespace
 
 CsvReader::CsvReader(const std::string& path, const std::vector<std::string>& columns)
-    : path_(path), in_(path), columns_(columns)
+    : path_(path), in_(path, std::ios::binary), columns_(columns), buffer_(kBlockBytes)
 {
   if (!in_) throw InputError(path_, 0, "cannot open file");
-  std::string header;
-  if (!std::getline(in_, header)) throw InputError(path_, 1, "empty file, expected a header");
+  std::string_view header;
+  if (!readLine(header)) throw InputError(path_, 1, "empty file, expected a header");
   line_number_ = 1;
-  const auto names = splitCsv(stripCr(header));
+  const auto names = splitCsv(std::string(stripCr(header)));
   for (std::size_t i = 0; i < columns_.size(); ++i)
     if (i >= names.size() || names[i] != columns_[i])
       throw InputError(path_, 1,
@@ -89,14 +85,45 @@ CsvReader::CsvReader(const std::string& path, const std::vector<std::string>& co
                            " of the header");
 }
 
-bool CsvReader::next(std::vector<std::string>& fields)
+void CsvReader::refill()
 {
-  std::string& line = line_;
-  while (std::getline(in_, line))
+  const std::size_t kept = end_ - begin_;
+  if (begin_ > 0) std::memmove(buffer_.data(), buffer_.data() + begin_, kept);
+  begin_ = 0;
+  end_ = kept;
+  if (end_ == buffer_.size()) buffer_.resize(2 * buffer_.size());  // a line longer than a block
+  in_.read(buffer_.data() + end_, static_cast<std::streamsize>(buffer_.size() - end_));
+  end_ += static_cast<std::size_t>(in_.gcount());
+  at_end_ = !in_;
+}
+
+bool CsvReader::readLine(std::string_view& line)
+{
+  for (;;)
+  {
+    const char* start = buffer_.data() + begin_;
+    const auto* newline = static_cast<const char*>(std::memchr(start, '\n', end_ - begin_));
+    if (newline || (at_end_ && begin_ < end_))
+    {
+      const std::size_t length =
+          newline ? static_cast<std::size_t>(newline - start) : end_ - begin_;
+      line = std::string_view(start, length);
+      begin_ += newline ? length + 1 : length;
+      return true;
+    }
+    if (at_end_) return false;
+    refill();
+  }
+}
+
+bool CsvReader::next(std::vector<std::string_view>& fields)
+{
+  std::string_view line;
+  while (readLine(line))
   {
     ++line_number_;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    line = stripCr(line);
+    if (line.find_first_not_of(" \t") == std::string_view::npos) continue;
     splitCsvInto(line, fields);
     if (fields.size() < columns_.size())
       fail("expected " + std::to_string(columns_.size()) + " columns, found " +
@@ -106,12 +133,19 @@ bool CsvReader::next(std::vector<std::string>& fields)
   return false;
 }
 
+bool CsvReader::next(std::vector<std::string>& fields)
+{
+  if (!next(views_)) return false;
+  fields.assign(views_.begin(), views_.end());
+  return true;
+}
+
 void CsvReader::fail(const std::string& reason) const
 {
   throw InputError(path_, line_number_, reason);
 }
 
-double CsvReader::number(const std::string& text, const std::string& column) const
+double CsvReader::number(std::string_view text, const std::string& column) const
 {
   // std::from_chars: no locale and no exception, several times faster than std::stod.
   double value = 0.0;
@@ -120,30 +154,34 @@ double CsvReader::number(const std::string& text, const std::string& column) con
   if (begin != end && *begin == '+') ++begin;
   const auto [stop, error] = std::from_chars(begin, end, value);
   if (text.empty() || error != std::errc() || stop != end || !std::isfinite(value))
-    fail("column '" + column + "' is not a finite number: '" + text + "'");
+    fail("column '" + column + "' is not a finite number: '" + std::string(text) + "'");
   return value;
 }
 
-VertexId CsvReader::vertexId(const std::string& text, const std::string& column) const
+VertexId CsvReader::vertexId(std::string_view text, const std::string& column) const
 {
-  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos || text.size() > 19)
-    fail("column '" + column + "' is not a non-negative integer id: '" + text + "'");
-  return std::stoull(text);
+  VertexId id = 0;
+  const auto [stop, error] = std::from_chars(text.data(), text.data() + text.size(), id);
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string_view::npos ||
+      text.size() > 19 || error != std::errc() || stop != text.data() + text.size())
+    fail("column '" + column + "' is not a non-negative integer id: '" + std::string(text) + "'");
+  return id;
 }
 
-double CsvReader::rssi(const std::string& text) const
+double CsvReader::rssi(std::string_view text) const
 {
   const double value = number(text, "rssi");
-  if (value < kMinRssi || value > kMaxRssi) fail("rssi " + text + " is outside [-120, 0] dBm");
+  if (value < kMinRssi || value > kMaxRssi)
+    fail("rssi " + std::string(text) + " is outside [-120, 0] dBm");
   return value;
 }
 
-void CsvReader::checkBssid(const std::string& text) const
+void CsvReader::checkBssid(std::string_view text) const
 {
   // The contract's BSSID; dataset AP names (e.g. "AP001" for the fingerprint databases) are
   // accepted too since those carry no MAC addresses.
   if (!isMacAddress(text) && !isPlainName(text, false))
-    fail("bssid '" + text + "' is not six lower-case hex pairs joined by ':'");
+    fail("bssid '" + std::string(text) + "' is not six lower-case hex pairs joined by ':'");
 }
 
 }  // namespace wifi_map_merge

@@ -7,8 +7,10 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <numeric>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 namespace fs = std::filesystem;
 
@@ -71,13 +73,40 @@ bool isValidMapName(const std::string& name)
 
 namespace
 {
-/// A linear search: a scan holds a few dozen readings, and a set of names per scan cost an
-/// allocation per reading (a third of reading a WiFi log).
-bool hasReading(const std::vector<WifiReading>& readings, const std::string& bssid)
+/// Finds a bssid heard twice in one scan or vertex once its group of rows is complete: sorting
+/// the group once costs less than comparing each reading with all before it (with 90 access
+/// points a scan, those comparisons were a fifth of reading a WiFi log).
+class RepeatedBssidCheck
 {
-  return std::any_of(readings.begin(), readings.end(),
-                     [&](const WifiReading& r) { return r.bssid == bssid; });
-}
+ public:
+  /// A new group (its rows' readings are checked by the next check()).
+  void open(std::string name)
+  {
+    name_ = std::move(name);
+    lines_.clear();
+  }
+  void add(std::size_t line) { lines_.push_back(line); }
+  /// Throws InputError at the first row whose bssid an earlier row of the group has.
+  void check(const std::vector<WifiReading>& readings, const std::string& path)
+  {
+    order_.resize(readings.size());
+    std::iota(order_.begin(), order_.end(), std::size_t{0});
+    std::sort(order_.begin(), order_.end(),
+              [&](std::size_t a, std::size_t b)
+              { return std::tie(readings[a].bssid, a) < std::tie(readings[b].bssid, b); });
+    std::size_t first = readings.size();
+    for (std::size_t k = 1; k < order_.size(); ++k)
+      if (readings[order_[k]].bssid == readings[order_[k - 1]].bssid)
+        first = std::min(first, order_[k]);
+    if (first < readings.size())
+      throw InputError(path, lines_[first],
+                       "bssid " + readings[first].bssid + " appears twice in " + name_);
+  }
+
+ private:
+  std::string name_;
+  std::vector<std::size_t> lines_, order_;
+};
 }  // namespace
 
 GridWifiMap readGridWifiCsv(const std::string& path, const std::string& name)
@@ -85,22 +114,28 @@ GridWifiMap readGridWifiCsv(const std::string& path, const std::string& name)
   CsvReader csv(path, {"stamp", "x", "y", "bssid", "rssi"});
   GridWifiMap map;
   map.name = name;
-  std::vector<std::string> f;
+  RepeatedBssidCheck repeated;
+  std::vector<std::string_view> f;
   while (csv.next(f))
   {
     const double stamp = csv.number(f[0], "stamp");
+    const bool same_scan = !map.scans.empty() && map.scans.back().stamp == stamp;
+    if (!map.scans.empty() && !same_scan) repeated.check(map.scans.back().readings, path);
     const Eigen::Vector2d position(csv.number(f[1], "x"), csv.number(f[2], "y"));
     csv.checkBssid(f[3]);
     const double rssi = csv.rssi(f[4]);
-    const bool same_scan = !map.scans.empty() && map.scans.back().stamp == stamp;
     if (same_scan && map.scans.back().position != position)
-      csv.fail("rows of scan " + f[0] + " disagree on x,y");
-    if (!same_scan) map.scans.push_back(GridScan{stamp, position, {}});
-    if (hasReading(map.scans.back().readings, f[3]))
-      csv.fail("bssid " + f[3] + " appears twice in scan " + f[0]);
-    map.scans.back().readings.push_back(WifiReading{f[3], rssi});
+      csv.fail("rows of scan " + std::string(f[0]) + " disagree on x,y");
+    if (!same_scan)
+    {
+      map.scans.push_back(GridScan{stamp, position, {}});
+      repeated.open("scan " + std::string(f[0]));
+    }
+    map.scans.back().readings.push_back(WifiReading{std::string(f[3]), rssi});
+    repeated.add(csv.lineNumber());
   }
   if (map.scans.empty()) throw InputError(path, 0, "no WiFi scans");
+  repeated.check(map.scans.back().readings, path);
   return map;
 }
 
@@ -111,7 +146,8 @@ AppearanceMap readAppearanceMap(const std::string& directory, const std::string&
   const std::string vertices_path = directory + "/vertices.csv";
   CsvReader vertices(vertices_path, {"id", "stamp", "bssid", "rssi"});
   std::map<VertexId, std::size_t> index_of;
-  std::vector<std::string> f;
+  RepeatedBssidCheck repeated;
+  std::vector<std::string_view> f;
   while (vertices.next(f))
   {
     const VertexId id = vertices.vertexId(f[0], "id");
@@ -119,19 +155,21 @@ AppearanceMap readAppearanceMap(const std::string& directory, const std::string&
     auto found = index_of.find(id);
     if (found == index_of.end())
     {
+      if (!map.vertices.empty()) repeated.check(map.vertices.back().readings, vertices_path);
       found = index_of.emplace(id, map.vertices.size()).first;
       map.vertices.push_back(AppearanceVertex{id, stamp, {}});
+      repeated.open("vertex " + std::string(f[0]));
     }
     else if (found->second + 1 != map.vertices.size())
-      vertices.fail("rows of vertex " + f[0] + " are not contiguous");
+      vertices.fail("rows of vertex " + std::string(f[0]) + " are not contiguous");
     AppearanceVertex& vertex = map.vertices[found->second];
     if (f[2].empty() && f[3].empty()) continue;  // a vertex that heard no access point
     vertices.checkBssid(f[2]);
-    if (hasReading(vertex.readings, f[2]))
-      vertices.fail("bssid " + f[2] + " appears twice in vertex " + f[0]);
-    vertex.readings.push_back(WifiReading{f[2], vertices.rssi(f[3])});
+    vertex.readings.push_back(WifiReading{std::string(f[2]), vertices.rssi(f[3])});
+    repeated.add(vertices.lineNumber());
   }
   if (map.vertices.empty()) throw InputError(vertices_path, 0, "no vertices");
+  repeated.check(map.vertices.back().readings, vertices_path);
 
   const std::string edges_path = directory + "/edges.csv";
   if (!fs::exists(edges_path)) throw InputError(edges_path, 0, "missing file");
@@ -142,12 +180,14 @@ AppearanceMap readAppearanceMap(const std::string& directory, const std::string&
     const VertexId source = edges.vertexId(f[0], "source");
     const VertexId target = edges.vertexId(f[1], "target");
     const double weight = edges.number(f[2], "weight");
-    if (!index_of.count(source)) edges.fail("edge source " + f[0] + " is not a vertex id");
-    if (!index_of.count(target)) edges.fail("edge target " + f[1] + " is not a vertex id");
-    if (source == target) edges.fail("edge joins vertex " + f[0] + " to itself");
-    if (weight <= 0.0) edges.fail("edge weight must be > 0, got " + f[2]);
+    if (!index_of.count(source))
+      edges.fail("edge source " + std::string(f[0]) + " is not a vertex id");
+    if (!index_of.count(target))
+      edges.fail("edge target " + std::string(f[1]) + " is not a vertex id");
+    if (source == target) edges.fail("edge joins vertex " + std::string(f[0]) + " to itself");
+    if (weight <= 0.0) edges.fail("edge weight must be > 0, got " + std::string(f[2]));
     if (!seen.insert(std::minmax(source, target)).second)
-      edges.fail("duplicated edge " + f[0] + "-" + f[1]);
+      edges.fail("duplicated edge " + std::string(f[0]) + "-" + std::string(f[1]));
     map.edges.push_back(AppearanceEdge{source, target, weight});
   }
   return map;

@@ -107,6 +107,45 @@ TEST_F(DatasetIoTest, RefusesEdgesToUnknownIdsAndDuplicates)
   EXPECT_NE(readError().find("weight must be > 0"), std::string::npos);
 }
 
+TEST_F(DatasetIoTest, RefusesABssidHeardTwiceInOneScanOrVertexAtItsSecondRow)
+{
+  write("grid_a/wifi.csv",
+        "stamp,x,y,bssid,rssi\n1.0,0,1,a4:2b:8c:01:02:03,-61\n1.0,0,1,a4:2b:8c:01:02:04,-62\n"
+        "1.0,0,1,a4:2b:8c:01:02:03,-63\n2.0,1,1,a4:2b:8c:01:02:03,-64\n");
+  EXPECT_NE(readError().find("wifi.csv:4: bssid a4:2b:8c:01:02:03 appears twice in scan 1.0"),
+            std::string::npos)
+      << readError();
+  // The last scan is checked too, and the same bssid in two scans is no repeat.
+  write("grid_a/wifi.csv",
+        "stamp,x,y,bssid,rssi\n1.0,0,1,a4:2b:8c:01:02:03,-61\n2.0,1,1,a4:2b:8c:01:02:03,-64\n"
+        "2.0,1,1,a4:2b:8c:01:02:03,-65\n");
+  EXPECT_NE(readError().find("wifi.csv:4: bssid a4:2b:8c:01:02:03 appears twice in scan 2.0"),
+            std::string::npos)
+      << readError();
+  write("grid_a/wifi.csv", "stamp,x,y,bssid,rssi\n1.0,0,1,a4:2b:8c:01:02:03,-61\n");
+  write("appearance_cam/vertices.csv",
+        "id,stamp,bssid,rssi\n17,40.1,a4:2b:8c:01:02:03,-70\n17,40.1,a4:2b:8c:01:02:03,-71\n"
+        "18,41.0,,\n");
+  EXPECT_NE(readError().find("vertices.csv:3: bssid a4:2b:8c:01:02:03 appears twice in vertex 17"),
+            std::string::npos)
+      << readError();
+}
+
+TEST_F(DatasetIoTest, ReadsCrlfLinesALastLineWithoutEndAndLinesLongerThanABlock)
+{
+  // A line of 3 MB (the reader's block is 1 MB): a trailing column the contract ignores.
+  const std::string long_tail(3u << 20, 'x');
+  write("grid_a/wifi.csv",
+        "stamp,x,y,bssid,rssi\r\n1.0,0,1,a4:2b:8c:01:02:03,-61\r\n"
+        "2.0,1,1,a4:2b:8c:01:02:03,-62," +
+            long_tail + "\n3.0,2,1,a4:2b:8c:01:02:04,-63");
+  const Dataset dataset = readDataset(dir_.string());
+  ASSERT_EQ(dataset.grid_maps[0].scans.size(), 3u);
+  EXPECT_DOUBLE_EQ(dataset.grid_maps[0].scans[1].readings[0].rssi, -62.0);
+  EXPECT_EQ(dataset.grid_maps[0].scans[2].readings[0].bssid, "a4:2b:8c:01:02:04");
+  EXPECT_DOUBLE_EQ(dataset.grid_maps[0].scans[2].readings[0].rssi, -63.0);
+}
+
 TEST_F(DatasetIoTest, RefusesMalformedIdsAndBssids)
 {
   write("appearance_cam/vertices.csv", "id,stamp,bssid,rssi\n-3,1,a4:2b:8c:01:02:03,-70\n");
