@@ -1,6 +1,9 @@
 // Known answers for the forest over cluster labels and its mixture (Algorithm 1).
 #include <gtest/gtest.h>
 
+#include <numeric>
+#include <tuple>
+
 #include <cmath>
 #include <random>
 #include <set>
@@ -101,6 +104,54 @@ TEST(Forest, SparseRowsGrowTheSameTreesAsTheDenseMatrix)
                         b = from_sparse.voteDistribution(queries);
   EXPECT_EQ(a, b);
   EXPECT_GT(a.rowwise().maxCoeff().mean(), 0.5f);  // the trees did learn something
+}
+
+// A building of parts, each hearing its own access points, with rows in walk order (a part's
+// rows together, one part revisited at the end): ranks stored by blocks of rows grow exactly
+// the trees that dense ranks do, for one-byte and two-byte ranks, and so do samples kept in
+// row order.
+TEST(Forest, RanksStoredByBlocksOfRowsGrowTheSameTreesAsDenseRanks)
+{
+  const int parts = 12, per_part = 300, aps_per_part = 5;
+  const int rows = parts * per_part + 200;
+  FeatureMatrix features = FeatureMatrix::Constant(rows, parts * aps_per_part, -100.0f);
+  std::vector<int> labels;
+  std::mt19937 random(9);
+  std::uniform_int_distribution<int> level(-90, -40);
+  std::uniform_real_distribution<float> fine(-90.0f, -40.0f);
+  for (int r = 0; r < rows; ++r)
+  {
+    const int part = r < parts * per_part ? r / per_part : 3;
+    labels.push_back(2 * part + (r % 2));
+    for (int c = part * aps_per_part; c < (part + 1) * aps_per_part; ++c)
+      if (level(random) > -80)
+        features(r, c) = c % aps_per_part == 0 ? fine(random) : static_cast<float>(level(random));
+  }
+  for (const bool two_byte_ranks : {false, true})
+  {
+    FeatureMatrix data = features;
+    if (!two_byte_ranks)
+      data = data.array().round();  // at most 51 distinct values a column: one-byte ranks
+    ForestOptions options;
+    options.trees = 12;
+    options.seed = 4;
+    const SignalIndex index(data, -100.0f);  // -100: unheard, as the grid model indexes
+    WifiForest dense, blocked, dense_sorted, blocked_sorted;
+    dense.train(index, labels, 2 * parts, options);
+    options.dense_rank_bytes = 0;
+    blocked.train(index, labels, 2 * parts, options);
+    options.sorted_samples_from_rows = 0;  // and with every node's samples in row order
+    blocked_sorted.train(index, labels, 2 * parts, options);
+    options.dense_rank_bytes = ForestOptions().dense_rank_bytes;
+    dense_sorted.train(index, labels, 2 * parts, options);
+    FeatureMatrix queries = data.topRows(rows / 3);
+    queries.array() += 0.25f;
+    const char* ranks = two_byte_ranks ? "two-byte ranks" : "one-byte ranks";
+    EXPECT_EQ(dense.voteDistribution(queries), blocked.voteDistribution(queries)) << ranks;
+    EXPECT_EQ(dense.voteDistribution(queries), blocked_sorted.voteDistribution(queries)) << ranks;
+    EXPECT_EQ(dense.voteDistribution(queries), dense_sorted.voteDistribution(queries)) << ranks;
+    EXPECT_GT(dense.voteDistribution(queries).rowwise().maxCoeff().mean(), 0.4f);
+  }
 }
 
 // Ranks are stored in the narrowest type that holds them: one byte for WiFi readings, more for

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <memory>
 #include <vector>
 
@@ -20,6 +21,15 @@ struct ForestOptions
   int min_sample_count = 1;
   int active_variables = 0;  ///< features tried per split; 0: sqrt of the non-constant ones
   int seed = 0;
+  /// Training ranks are stored dense while that takes at most this many bytes; above it, by
+  /// blocks of rows where that halves the memory (the same trees, a little slower to grow).
+  std::size_t dense_rank_bytes = std::size_t{256} << 20;
+  /// From this many rows, each tree's bootstrap sample is sorted and each node's samples kept
+  /// so: a node then reads its feature columns front to back, where in random order a
+  /// building-sized map's columns (100 KB) made nearly every read a cache miss; below it,
+  /// sorting costs more than it saves. The trees are the same either way: no step of growing
+  /// one depends on the order of a node's samples.
+  int sorted_samples_from_rows = 1 << 15;
 };
 
 /// One mixture component: the cluster's centroid with weight phi.

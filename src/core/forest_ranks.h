@@ -1,0 +1,163 @@
+// The forest's training features (wifi_forest.cpp): each value replaced by its rank among its
+// column's distinct values. WiFi readings take few distinct values, so nodes sort their
+// samples by counting; `Rank` is the narrowest type that holds every column's ranks (one byte
+// for dBm readings). Ranked straight from the signal index's postings: no dense copy of the
+// features is made. Two layouts of the same ranks, which grow the same trees:
+// - DenseRanks: column-major, rows x columns. A building-sized map (100,000 scans, 7,500
+//   access points) makes that 0.75 GB, nearly all of it the rank of "unheard".
+// - BlockedRanks: each column cut into blocks of kBlockRows rows; only blocks in which some row
+//   heard the access point are stored, the others share one block of rank 0. A part of a
+//   building hears only its own access points, so that is a few MB; a read costs one more load.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "wifi_map_merge/core/parallel.h"
+#include "wifi_map_merge/core/signal_index.h"
+
+namespace wifi_map_merge::forest_detail
+{
+/// The rank of a shifted value among the column's distinct values (ascending).
+template <typename Rank>
+Rank rankOf(const std::vector<float>& distinct, float value)
+{
+  return static_cast<Rank>(std::lower_bound(distinct.begin(), distinct.end(), value) -
+                           distinct.begin());
+}
+
+/// The distinct values as the features' own (unshifted) values, once ranked.
+inline void unshift(std::vector<std::vector<float>>& values, float unheard)
+{
+  for (std::vector<float>& column : values)
+    for (float& value : column) value += unheard;
+}
+
+template <typename RankType>
+struct DenseRanks
+{
+  using Rank = RankType;
+  using Column = const Rank*;
+
+  std::vector<Rank> rank;                  ///< column-major
+  std::vector<std::vector<float>> values;  ///< per column: distinct values, ascending
+  int rows = 0;
+
+  DenseRanks(const SignalIndex& index, std::vector<std::vector<float>> distinct)
+      : rank(static_cast<std::size_t>(index.rows()) * static_cast<std::size_t>(index.columns())),
+        values(std::move(distinct)),
+        rows(index.rows())
+  {
+    parallelFor(values.size(),
+                [&](std::size_t f)
+                {
+                  const std::vector<float>& column_values = values[f];
+                  Rank* out = rank.data() + f * static_cast<std::size_t>(rows);
+                  std::fill(out, out + rows, rankOf<Rank>(column_values, 0.0f));
+                  for (const auto& [row, shifted] : index.postings(static_cast<int>(f)))
+                    out[row] = rankOf<Rank>(column_values, shifted);
+                });
+    unshift(values, index.unheard());
+  }
+  Column column(int f) const
+  {
+    return rank.data() + static_cast<std::size_t>(f) * static_cast<std::size_t>(rows);
+  }
+  int columns() const { return static_cast<int>(values.size()); }
+};
+
+constexpr int kBlockShift = 8;
+constexpr int kBlockRows = 1 << kBlockShift;
+
+template <typename RankType>
+struct BlockedRanks
+{
+  using Rank = RankType;
+  /// One column: per block of rows, where its ranks start in the store.
+  struct Column
+  {
+    const std::uint32_t* block_start;
+    const Rank* store;
+    Rank operator[](int row) const
+    {
+      return store[block_start[row >> kBlockShift] +
+                   static_cast<std::uint32_t>(row & (kBlockRows - 1))];
+    }
+  };
+
+  std::vector<Rank> store;                 ///< block 0: all rank 0; then each column's heard blocks
+  std::vector<std::uint32_t> block_start;  ///< column-major: columns x blocks
+  std::vector<std::vector<float>> values;  ///< per column: distinct values, ascending
+  int rows = 0;
+  int blocks = 0;  ///< blocks of rows per column
+
+  /// `heard_blocks`: heardBlocks(index), counted when the layout was chosen.
+  BlockedRanks(const SignalIndex& index, std::vector<std::vector<float>> distinct,
+               const std::vector<std::uint32_t>& heard_blocks)
+      : values(std::move(distinct)), rows(index.rows()), blocks(blockCount(index.rows()))
+  {
+    block_start.assign(values.size() * static_cast<std::size_t>(blocks), 0u);
+    std::vector<std::size_t> first_block(values.size() + 1, 1);  // block 0 is the shared one
+    for (std::size_t f = 0; f < values.size(); ++f)
+      first_block[f + 1] = first_block[f] + heard_blocks[f];
+    store.assign(first_block.back() * kBlockRows, Rank{0});
+    parallelFor(values.size(),
+                [&](std::size_t f) { fillColumn(index, static_cast<int>(f), first_block[f]); });
+    unshift(values, index.unheard());
+  }
+
+  static int blockCount(int rows) { return (rows + kBlockRows - 1) / kBlockRows; }
+  /// Per column, the blocks of rows in which some row heard it.
+  static std::vector<std::uint32_t> heardBlocks(const SignalIndex& index)
+  {
+    std::vector<std::uint32_t> heard(static_cast<std::size_t>(index.columns()), 0u);
+    parallelFor(heard.size(),
+                [&](std::size_t f)
+                {
+                  int last = -1;  // postings are in ascending row order
+                  for (const auto& [row, shifted] : index.postings(static_cast<int>(f)))
+                    if ((row >> kBlockShift) != last)
+                    {
+                      last = row >> kBlockShift;
+                      ++heard[f];
+                    }
+                });
+    return heard;
+  }
+  static std::size_t bytes(int rows, int columns, const std::vector<std::uint32_t>& heard_blocks)
+  {
+    std::size_t stored = 1;
+    for (const std::uint32_t count : heard_blocks) stored += count;
+    return stored * kBlockRows * sizeof(Rank) +
+           static_cast<std::size_t>(columns) * blockCount(rows) * sizeof(std::uint32_t);
+  }
+
+  Column column(int f) const
+  {
+    return {block_start.data() + static_cast<std::size_t>(f) * static_cast<std::size_t>(blocks),
+            store.data()};
+  }
+  int columns() const { return static_cast<int>(values.size()); }
+
+ private:
+  void fillColumn(const SignalIndex& index, int f, std::size_t next_block)
+  {
+    const std::vector<float>& column_values = values[static_cast<std::size_t>(f)];
+    std::uint32_t* starts = block_start.data() + static_cast<std::size_t>(f) * blocks;
+    int last = -1;
+    for (const auto& [row, shifted] : index.postings(f))
+    {
+      const int block = row >> kBlockShift;
+      if (block != last)
+      {
+        starts[block] = static_cast<std::uint32_t>(next_block++ * kBlockRows);
+        last = block;
+      }
+      store[starts[block] + static_cast<std::uint32_t>(row & (kBlockRows - 1))] =
+          rankOf<Rank>(column_values, shifted);
+    }
+  }
+};
+
+}  // namespace wifi_map_merge::forest_detail
