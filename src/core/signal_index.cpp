@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
+#include <tuple>
 
 namespace wifi_map_merge
 {
@@ -28,6 +30,34 @@ namespace
 // choice is made again (signal_index.h); a contiguous pass beats the scattered adds.
 constexpr std::size_t kDenseShare = 4;
 constexpr std::size_t kMinRowsForDense = 64;
+/// Lowest-norm rows remembered: a query needs `count` of them it does not reach (count is
+/// the k of a k-NN, a handful); one that reaches more of them takes the pass over every row.
+constexpr std::size_t kLowNormRows = 64;
+
+/// Scratch of candidatesFromPostings(), per thread (queries run in parallel): the dot products
+/// of the rows reached and which rows those are. Left zeroed after each query.
+struct PostingsScratch
+{
+  std::vector<float> sums;
+  std::vector<std::uint32_t> reached;  ///< not char: a char store may alias anything
+  std::vector<int> rows;
+
+  void clear()
+  {
+    for (const int r : rows)
+    {
+      sums[static_cast<std::size_t>(r)] = 0.0f;
+      reached[static_cast<std::size_t>(r)] = 0;
+    }
+    rows.clear();
+  }
+};
+thread_local PostingsScratch postings_scratch;
+
+float squaredDistance(float base, float squared_norm, float dot)
+{
+  return std::max(0.0f, base + squared_norm - 2.0f * dot);
+}
 }  // namespace
 
 void SignalIndex::chooseDenseColumns()
@@ -55,6 +85,7 @@ void SignalIndex::addRow(const SparseQuery& row)
   const int r = static_cast<int>(rows_.size());
   rows_.push_back(row.entries);
   squared_norms_.push_back(row.squared_norm);
+  rememberLowNorm(r);
   for (const auto& [c, value] : row.entries)
     postings_[static_cast<std::size_t>(c)].emplace_back(r, value);
   for (std::vector<float>& column : dense_) column.push_back(0.0f);
@@ -63,6 +94,19 @@ void SignalIndex::addRow(const SparseQuery& row)
       dense_[static_cast<std::size_t>(dense_of_[static_cast<std::size_t>(c)])].back() = value;
   if (rows_.size() >= kMinRowsForDense && rows_.size() >= 2 * dense_chosen_at_)
     chooseDenseColumns();
+}
+
+void SignalIndex::rememberLowNorm(int row)
+{
+  auto lower = [this](int a, int b)
+  {
+    return std::make_pair(squared_norms_[static_cast<std::size_t>(a)], a) <
+           std::make_pair(squared_norms_[static_cast<std::size_t>(b)], b);
+  };
+  if (low_norm_rows_.size() == kLowNormRows && !lower(row, low_norm_rows_.back())) return;
+  low_norm_rows_.insert(std::upper_bound(low_norm_rows_.begin(), low_norm_rows_.end(), row, lower),
+                        row);
+  if (low_norm_rows_.size() > kLowNormRows) low_norm_rows_.pop_back();
 }
 
 SparseQuery sparseFeatureRow(const std::vector<WifiReading>& readings,
@@ -127,25 +171,96 @@ void SignalIndex::squaredDistances(const SparseQuery& query, float extra_energy,
   }
   const float base = query.squared_norm + extra_energy;
   for (std::size_t r = 0; r < out.size(); ++r)
-    out[r] = std::max(0.0f, base + squared_norms_[r] - 2.0f * out[r]);
+    out[r] = squaredDistance(base, squared_norms_[r], out[r]);
+}
+
+bool SignalIndex::candidatesFromPostings(const SparseQuery& query, float extra_energy,
+                                         std::size_t count,
+                                         std::vector<std::pair<float, int>>& candidates) const
+{
+  const std::size_t rows = squared_norms_.size();
+  std::size_t postings = 0;
+  for (const auto& [column, value] : query.entries)
+  {
+    if (dense_of_[static_cast<std::size_t>(column)] >= 0) return false;
+    postings += postings_[static_cast<std::size_t>(column)].size();
+  }
+  // Marking the rows reached costs about as much again as the sums; a pass over every row is
+  // cheaper until the map has more rows than the query has postings (a building of parts).
+  if (postings >= rows) return false;
+  // Through plain pointers: a reference to the thread_local is the thread_local itself to the
+  // compiler, which looked its address up again for every posting.
+  PostingsScratch* const scratch_of_thread = &postings_scratch;
+  PostingsScratch& scratch = *scratch_of_thread;
+  if (scratch.sums.size() < rows)
+  {
+    scratch.sums.resize(rows, 0.0f);
+    scratch.reached.resize(rows, 0);
+  }
+  float* const sums = scratch.sums.data();
+  std::uint32_t* const reached = scratch.reached.data();
+  std::vector<int>& reached_rows = scratch.rows;
+  // Each reached row's sum takes the same terms in the same order as squaredDistances() (a
+  // dense column's zeros add nothing), so the distances are the same floats.
+  for (const auto& [column, value] : query.entries)
+    for (const auto& [row, stored] : postings_[static_cast<std::size_t>(column)])
+    {
+      const std::size_t r = static_cast<std::size_t>(row);
+      if (!reached[r])
+      {
+        reached[r] = 1;
+        reached_rows.push_back(row);
+      }
+      sums[r] += value * stored;
+    }
+  const float base = query.squared_norm + extra_energy;
+  candidates.clear();
+  for (const int row : scratch.rows)
+    candidates.emplace_back(squaredDistance(base, squared_norms_[static_cast<std::size_t>(row)],
+                                            scratch.sums[static_cast<std::size_t>(row)]),
+                            row);
+  std::size_t unreached = 0;
+  for (const int row : low_norm_rows_)
+  {
+    if (unreached == count) break;
+    if (scratch.reached[static_cast<std::size_t>(row)]) continue;
+    candidates.emplace_back(
+        squaredDistance(base, squared_norms_[static_cast<std::size_t>(row)], 0.0f), row);
+    ++unreached;
+  }
+  scratch.clear();
+  // Fewer than `count` unreached among the remembered rows while others exist: one of those
+  // others could be nearer than a reached row.
+  return unreached == count || low_norm_rows_.size() == rows;
 }
 
 Neighbours SignalIndex::nearest(const SparseQuery& query, float extra_energy, int count) const
 {
-  std::vector<float> d2;
-  squaredDistances(query, extra_energy, d2);
-  const int k = std::min<int>(count, static_cast<int>(d2.size()));
-  std::vector<int> order(d2.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::partial_sort(order.begin(), order.begin() + k, order.end(),
-                    [&](int a, int b)
-                    { return d2[static_cast<std::size_t>(a)] < d2[static_cast<std::size_t>(b)]; });
-  Neighbours result;
-  for (int i = 0; i < k; ++i)
+  const std::size_t k =
+      std::min(static_cast<std::size_t>(std::max(count, 0)), squared_norms_.size());
+  std::vector<std::pair<float, int>> candidates;
+  if (!candidatesFromPostings(query, extra_energy, k, candidates))
   {
-    result.scans.push_back(order[static_cast<std::size_t>(i)]);
-    result.distances.push_back(
-        std::sqrt(d2[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])]));
+    std::vector<float> d2;
+    squaredDistances(query, extra_energy, d2);
+    candidates.clear();
+    candidates.reserve(d2.size());
+    for (std::size_t r = 0; r < d2.size(); ++r) candidates.emplace_back(d2[r], static_cast<int>(r));
+  }
+  auto nearer = [this](const std::pair<float, int>& a, const std::pair<float, int>& b)
+  {
+    if (a.first != b.first) return a.first < b.first;  // the norms only for ties
+    const float norm_a = squared_norms_[static_cast<std::size_t>(a.second)];
+    const float norm_b = squared_norms_[static_cast<std::size_t>(b.second)];
+    return std::tie(norm_a, a.second) < std::tie(norm_b, b.second);
+  };
+  std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(k),
+                    candidates.end(), nearer);
+  Neighbours result;
+  for (std::size_t i = 0; i < k; ++i)
+  {
+    result.scans.push_back(candidates[i].second);
+    result.distances.push_back(std::sqrt(candidates[i].first));
   }
   return result;
 }

@@ -217,6 +217,57 @@ TEST(SignalIndex, DenseColumnsGiveThePostingsDistancesExactly)
   }
 }
 
+// nearest() looks only at the rows a query's postings reach and the lowest-norm others; it
+// must rank exactly as a pass over every row does, by (distance, norm, row): with repeated
+// rows (ties), rows that heard nothing, a building of many parts (few rows reached) and one
+// where a query reaches most of the lowest-norm rows (the pass over every row is taken).
+TEST(SignalIndex, NearestFromThePostingsRanksAsAPassOverEveryRow)
+{
+  std::mt19937 random(5);
+  std::uniform_real_distribution<float> value(0.05f, 1.0f);
+  const int parts = 30, per_part = 6;
+  SignalIndex index(parts * per_part, 0.0f);
+  std::vector<FeatureVector> rows;
+  for (int r = 0; r < 3000; ++r)
+  {
+    FeatureVector row = FeatureVector::Zero(parts * per_part);
+    const int part = r % parts;
+    if (r % 97 != 0)  // every 97th row heard nothing
+      for (int c = 0; c < per_part; ++c)
+        if (value(random) < 0.7f) row[part * per_part + c] = value(random);
+    if (r % 11 == 5) row = rows[static_cast<std::size_t>(r - 5)];  // repeats: exact ties
+    rows.push_back(row);
+    index.addRow(row);
+  }
+  auto expectBruteForceOrder = [&](const SparseQuery& query, float extra, int k)
+  {
+    std::vector<float> d2;
+    index.squaredDistances(query, extra, d2);
+    std::vector<int> order(d2.size());
+    std::iota(order.begin(), order.end(), 0);
+    auto norm = [&](int r) { return index.queryOfRow(r).squared_norm; };
+    std::sort(order.begin(), order.end(),
+              [&](int a, int b)
+              { return std::make_tuple(d2[a], norm(a), a) < std::make_tuple(d2[b], norm(b), b); });
+    const Neighbours near = index.nearest(query, extra, k);
+    ASSERT_EQ(near.scans.size(), static_cast<std::size_t>(k));
+    for (int i = 0; i < k; ++i)
+    {
+      EXPECT_EQ(near.scans[i], order[i]) << "neighbour " << i << " of " << k;
+      EXPECT_EQ(near.distances[i], std::sqrt(d2[order[i]])) << "neighbour " << i;
+    }
+  };
+  for (int q = 0; q < 200; ++q)
+  {
+    SCOPED_TRACE("query of row " + std::to_string(q * 13));
+    expectBruteForceOrder(index.queryOfRow(q * 13), q % 2 ? 0.3f : 0.0f, 1 + q % 12);
+  }
+  // A query heard nowhere reaches no row: its nearest are the lowest-norm rows (the empty ones);
+  // asking for more of them than are remembered takes the pass over every row.
+  expectBruteForceOrder(SparseQuery{}, 0.0f, 3);
+  expectBruteForceOrder(SparseQuery{}, 0.0f, 80);
+}
+
 // A scan's row built from its readings alone is the dense row's query, bit for bit: unknown
 // access points left out, a repeated one's last reading kept, "unheard" readings dropped.
 TEST(SignalIndex, ASparseRowFromReadingsIsTheDenseRowsQuery)

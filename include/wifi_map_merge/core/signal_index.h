@@ -57,6 +57,11 @@ class SignalIndex
   /// query's energy in columns the index does not have).
   void squaredDistances(const SparseQuery& query, float extra_energy,
                         std::vector<float>& out) const;
+  /// The `count` nearest rows, ascending by distance, then squared norm, then row. When the
+  /// query's postings are fewer than the rows and none is a dense column, only the rows they
+  /// reach and the rows of lowest norm are looked at (a row that shares no access point with
+  /// the query is as far as its norm says): the same answer as a pass over every row, in time
+  /// that follows the postings rather than the map's size.
   Neighbours nearest(const SparseQuery& query, float extra_energy, int count) const;
 
   int rows() const { return static_cast<int>(squared_norms_.size()); }
@@ -78,8 +83,16 @@ class SignalIndex
   std::vector<int> dense_of_;
   std::vector<std::vector<float>> dense_;  ///< a shifted value per row, 0 where unheard
   std::size_t dense_chosen_at_ = 0;        ///< rows when dense_ was chosen
+  /// The rows of lowest squared norm (then lowest index), ascending: the nearest of the rows a
+  /// query shares no access point with.
+  std::vector<int> low_norm_rows_;
 
   void chooseDenseColumns();
+  void rememberLowNorm(int row);
+  /// nearest()'s candidates (squared distance, row) from the postings alone; false when a pass
+  /// over every row is cheaper or the query reaches too many of the lowest-norm rows.
+  bool candidatesFromPostings(const SparseQuery& query, float extra_energy, std::size_t count,
+                              std::vector<std::pair<float, int>>& candidates) const;
 };
 
 }  // namespace wifi_map_merge
