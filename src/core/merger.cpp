@@ -223,14 +223,15 @@ void Merger::evaluateVertex(AppearanceState& state, std::size_t v, std::size_t m
   e = MapEvidence();
   std::vector<WifiReading> buffer;
   const std::vector<WifiReading>& readings = readingsFor(state, v, m, buffer);
-  e.row = featureRow(readings, model.accessPoints(), features, &e.outside_energy);
+  const FeatureVector row = featureRow(readings, model.accessPoints(), features, &e.outside_energy);
+  e.row = CompactRow::of(row, unheardFeatureValue(features));
   // One k-NN search serves the overlap score and the regression.
   Neighbours nearest =
-      model.nearest(e.row, e.outside_energy,
+      model.nearest(row, e.outside_energy,
                     std::max({options_.regression_neighbours, options_.overlap.neighbours,
                               options_.overlap.dispersion_neighbours}));
   if (model.usesClassifier())
-    e.margin = model.classifierDecision(e.row);
+    e.margin = model.classifierDecision(row);
   else
   {
     e.parts = model.overlapParts(nearest, readings, state.offsets[m]);
@@ -269,9 +270,7 @@ void Merger::readPlacementEvidence(AppearanceState& state, std::size_t v, std::s
     e.placement.neighbours = unionOfNeighbours(
         e.placement.neighbours, model.nearestInDbm(dbm_row, options_.regression_neighbours));
   }
-  FeatureMatrix one(1, e.row.size());
-  one.row(0) = e.row;
-  const Eigen::MatrixXf votes = model.forest().voteDistribution(one);
+  const Eigen::MatrixXf votes = model.forest().voteDistribution(e.row.dense());
   e.placement.gmm = buildGmm(votes.row(0).transpose(), model.centroids(), model.gmmSigma());
   e.placement.own.reset();
   if (options_.refine_method != "mixture")  // cached: adding a vertex then costs its neighbourhood

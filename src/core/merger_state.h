@@ -38,10 +38,36 @@ inline double medianOf(std::vector<double> values)
 constexpr double kMarginClip = 3.0;
 }  // namespace merger_detail
 
+/// A feature row kept as its entries that differ from `fill` (the unheard value), exactly: a
+/// dense row has a column per access point of the map (7,500 at 100x the paper's size), and
+/// one kept per vertex was 30 KB a vertex, 0.75 GB for 25,000 of them.
+struct CompactRow
+{
+  std::vector<std::pair<int, float>> entries;
+  float fill = 0.0f;
+  Eigen::Index size = 0;
+
+  static CompactRow of(const FeatureVector& row, float fill)
+  {
+    CompactRow compact;
+    compact.fill = fill;
+    compact.size = row.size();
+    for (Eigen::Index c = 0; c < row.size(); ++c)
+      if (row[c] != fill) compact.entries.emplace_back(static_cast<int>(c), row[c]);
+    return compact;
+  }
+  FeatureVector dense() const
+  {
+    FeatureVector row = FeatureVector::Constant(size, fill);
+    for (const auto& [column, value] : entries) row[column] = value;
+    return row;
+  }
+};
+
 /// One vertex's evidence in one grid map.
 struct MapEvidence
 {
-  FeatureVector row;
+  CompactRow row;  ///< its features in the grid map's columns
   float outside_energy = 0.0f;
   OverlapParts parts;
   double margin = -std::numeric_limits<double>::infinity();
