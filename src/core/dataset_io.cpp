@@ -1,9 +1,11 @@
 #include "wifi_map_merge/core/dataset_io.h"
 
 #include "wifi_map_merge/core/csv_reader.h"
+#include "wifi_map_merge/core/parallel.h"
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -109,19 +111,46 @@ class RepeatedBssidCheck
 };
 }  // namespace
 
+namespace
+{
+/// A column's last text and its value: the rows of a scan (or vertex) repeat its stamp and
+/// position, so each is parsed once a scan rather than once a reading.
+class RepeatedNumber
+{
+ public:
+  explicit RepeatedNumber(std::string column) : column_(std::move(column)) {}
+  double operator()(const CsvReader& csv, std::string_view text)
+  {
+    if (!known_ || text != text_)
+    {
+      value_ = csv.number(text, column_);  // throws before anything is remembered
+      text_.assign(text);
+      known_ = true;
+    }
+    return value_;
+  }
+
+ private:
+  std::string column_, text_;
+  double value_ = 0.0;
+  bool known_ = false;
+};
+}  // namespace
+
 GridWifiMap readGridWifiCsv(const std::string& path, const std::string& name)
 {
   CsvReader csv(path, {"stamp", "x", "y", "bssid", "rssi"});
   GridWifiMap map;
   map.name = name;
   RepeatedBssidCheck repeated;
+  RepeatedNumber stamp_of("stamp"), x_of("x"), y_of("y");
   std::vector<std::string_view> f;
   while (csv.next(f))
   {
-    const double stamp = csv.number(f[0], "stamp");
+    const double stamp = stamp_of(csv, f[0]);
     const bool same_scan = !map.scans.empty() && map.scans.back().stamp == stamp;
     if (!map.scans.empty() && !same_scan) repeated.check(map.scans.back().readings, path);
-    const Eigen::Vector2d position(csv.number(f[1], "x"), csv.number(f[2], "y"));
+    const Eigen::Vector2d position(x_of(csv, f[1]), y_of(csv, f[2]));
     csv.checkBssid(f[3]);
     const double rssi = csv.rssi(f[4]);
     if (same_scan && map.scans.back().position != position)
@@ -147,22 +176,23 @@ AppearanceMap readAppearanceMap(const std::string& directory, const std::string&
   CsvReader vertices(vertices_path, {"id", "stamp", "bssid", "rssi"});
   std::map<VertexId, std::size_t> index_of;
   RepeatedBssidCheck repeated;
+  RepeatedNumber stamp_of("stamp");
   std::vector<std::string_view> f;
   while (vertices.next(f))
   {
     const VertexId id = vertices.vertexId(f[0], "id");
-    const double stamp = vertices.number(f[1], "stamp");
-    auto found = index_of.find(id);
-    if (found == index_of.end())
+    const double stamp = stamp_of(vertices, f[1]);
+    // The same vertex as the row before (most rows) needs no lookup.
+    if (map.vertices.empty() || map.vertices.back().id != id)
     {
+      if (index_of.count(id))
+        vertices.fail("rows of vertex " + std::string(f[0]) + " are not contiguous");
       if (!map.vertices.empty()) repeated.check(map.vertices.back().readings, vertices_path);
-      found = index_of.emplace(id, map.vertices.size()).first;
+      index_of.emplace(id, map.vertices.size());
       map.vertices.push_back(AppearanceVertex{id, stamp, {}});
       repeated.open("vertex " + std::string(f[0]));
     }
-    else if (found->second + 1 != map.vertices.size())
-      vertices.fail("rows of vertex " + std::string(f[0]) + " are not contiguous");
-    AppearanceVertex& vertex = map.vertices[found->second];
+    AppearanceVertex& vertex = map.vertices.back();
     if (f[2].empty() && f[3].empty()) continue;  // a vertex that heard no access point
     vertices.checkBssid(f[2]);
     vertex.readings.push_back(WifiReading{std::string(f[2]), vertices.rssi(f[3])});
@@ -195,7 +225,9 @@ AppearanceMap readAppearanceMap(const std::string& directory, const std::string&
 
 namespace
 {
-/// The dataset's map folders; only grid_ ones when `grids_only`.
+/// The dataset's map folders; only grid_ ones when `grids_only`. The folders are read in
+/// parallel (a building's WiFi log and a camera robot's vertices are tens of MB each); an
+/// error is the first folder's in name order, as when they were read one after another.
 Dataset readMapFolders(const std::string& directory, bool grids_only)
 {
   if (!fs::is_directory(directory)) throw InputError(directory, 0, "not a dataset directory");
@@ -203,7 +235,13 @@ Dataset readMapFolders(const std::string& directory, bool grids_only)
   for (const auto& entry : fs::directory_iterator(directory)) entries.push_back(entry.path());
   std::sort(entries.begin(), entries.end());
 
-  Dataset dataset;
+  struct Folder
+  {
+    fs::path path;
+    std::string name;
+    bool grid = false;
+  };
+  std::vector<Folder> folders;
   for (const fs::path& path : entries)
   {
     const std::string folder = path.filename().string();
@@ -211,14 +249,39 @@ Dataset readMapFolders(const std::string& directory, bool grids_only)
     for (const std::string prefix : {"grid_", "appearance_"})
     {
       if (folder.rfind(prefix, 0) != 0 || (grids_only && prefix != std::string("grid_"))) continue;
-      const std::string name = folder.substr(prefix.size());
-      if (!isValidMapName(name))
-        throw InputError(path.string(), 0, "map name '" + name + "' is not [a-z0-9_]+");
-      if (prefix == std::string("grid_"))
-        dataset.grid_maps.push_back(readGridWifiCsv((path / "wifi.csv").string(), name));
-      else
-        dataset.appearance_maps.push_back(readAppearanceMap(path.string(), name));
+      folders.push_back(Folder{path, folder.substr(prefix.size()), prefix == "grid_"});
     }
+  }
+  std::vector<GridWifiMap> grids(folders.size());
+  std::vector<AppearanceMap> appearances(folders.size());
+  std::vector<std::exception_ptr> errors(folders.size());
+  parallelFor(folders.size(),
+              [&](std::size_t i)
+              {
+                const Folder& f = folders[i];
+                try
+                {
+                  if (!isValidMapName(f.name))
+                    throw InputError(f.path.string(), 0,
+                                     "map name '" + f.name + "' is not [a-z0-9_]+");
+                  if (f.grid)
+                    grids[i] = readGridWifiCsv((f.path / "wifi.csv").string(), f.name);
+                  else
+                    appearances[i] = readAppearanceMap(f.path.string(), f.name);
+                }
+                catch (...)
+                {
+                  errors[i] = std::current_exception();
+                }
+              });
+  Dataset dataset;
+  for (std::size_t i = 0; i < folders.size(); ++i)
+  {
+    if (errors[i]) std::rethrow_exception(errors[i]);
+    if (folders[i].grid)
+      dataset.grid_maps.push_back(std::move(grids[i]));
+    else
+      dataset.appearance_maps.push_back(std::move(appearances[i]));
   }
   if (dataset.grid_maps.empty()) throw InputError(directory, 0, "no grid_<name>/ map");
   return dataset;

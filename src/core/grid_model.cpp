@@ -158,12 +158,16 @@ void GridModel::indexScans(const GridWifiMap& map)
   const int columns = static_cast<int>(access_points_.size());
   feature_index_ = SignalIndex(columns, unheardFeatureValue(options_.features));
   rssi_index_ = SignalIndex(columns, static_cast<float>(kUnheardRssi));
-  for (std::size_t s = 0; s < map.scans.size(); ++s)
-  {
-    const auto& readings = map.scans[s].readings;
-    feature_index_.addRow(sparseFeatureRow(readings, columns_of[s], options_.features));
-    rssi_index_.addRow(sparseFeatureRow(readings, columns_of[s], dbm));
-  }
+  // The two indexes are independent: one each core.
+  parallelFor(
+      2,
+      [&](std::size_t which)
+      {
+        SignalIndex& index = which == 0 ? feature_index_ : rssi_index_;
+        const FeatureOptions& representation = which == 0 ? options_.features : dbm;
+        for (std::size_t s = 0; s < map.scans.size(); ++s)
+          index.addRow(sparseFeatureRow(map.scans[s].readings, columns_of[s], representation));
+      });
   loudest_.resize(columns);
   for (int c = 0; c < columns; ++c)
   {
