@@ -71,9 +71,25 @@ constexpr std::size_t kBlockBytes = 1 << 20;
 }  // namespace
 
 CsvReader::CsvReader(const std::string& path, const std::vector<std::string>& columns)
-    : path_(path), in_(path, std::ios::binary), columns_(columns), buffer_(kBlockBytes)
+    : CsvReader(path, columns, CsvRange{})
+{
+}
+
+CsvReader::CsvReader(const std::string& path, const std::vector<std::string>& columns,
+                     const CsvRange& range)
+    : path_(path),
+      in_(path, std::ios::binary),
+      columns_(columns),
+      buffer_(kBlockBytes),
+      unread_(range.end - range.begin)
 {
   if (!in_) throw InputError(path_, 0, "cannot open file");
+  if (range.begin > 0)
+  {
+    in_.seekg(static_cast<std::streamoff>(range.begin));
+    line_number_ = range.lines_before;
+    return;
+  }
   std::string_view header;
   if (!readLine(header)) throw InputError(path_, 1, "empty file, expected a header");
   line_number_ = 1;
@@ -92,9 +108,12 @@ void CsvReader::refill()
   begin_ = 0;
   end_ = kept;
   if (end_ == buffer_.size()) buffer_.resize(2 * buffer_.size());  // a line longer than a block
-  in_.read(buffer_.data() + end_, static_cast<std::streamsize>(buffer_.size() - end_));
-  end_ += static_cast<std::size_t>(in_.gcount());
-  at_end_ = !in_;
+  const std::uint64_t room = std::min<std::uint64_t>(buffer_.size() - end_, unread_);
+  in_.read(buffer_.data() + end_, static_cast<std::streamsize>(room));
+  const auto got = static_cast<std::size_t>(in_.gcount());
+  end_ += got;
+  unread_ -= got;
+  at_end_ = !in_ || unread_ == 0;
 }
 
 bool CsvReader::readLine(std::string_view& line)

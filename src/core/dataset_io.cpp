@@ -1,5 +1,6 @@
 #include "wifi_map_merge/core/dataset_io.h"
 
+#include "csv_groups.h"
 #include "wifi_map_merge/core/csv_reader.h"
 #include "wifi_map_merge/core/parallel.h"
 
@@ -18,6 +19,9 @@ namespace fs = std::filesystem;
 
 namespace wifi_map_merge
 {
+using csv_detail::RepeatedBssidCheck;
+using csv_detail::RepeatedNumber;
+
 namespace
 {
 std::string describe(const std::string& file, std::size_t line, const std::string& reason)
@@ -71,101 +75,6 @@ InputError::InputError(const std::string& file, std::size_t line, const std::str
 bool isValidMapName(const std::string& name)
 {
   return isPlainName(name, true);
-}
-
-namespace
-{
-/// Finds a bssid heard twice in one scan or vertex once its group of rows is complete: sorting
-/// the group once costs less than comparing each reading with all before it (with 90 access
-/// points a scan, those comparisons were a fifth of reading a WiFi log).
-class RepeatedBssidCheck
-{
- public:
-  /// A new group (its rows' readings are checked by the next check()).
-  void open(std::string name)
-  {
-    name_ = std::move(name);
-    lines_.clear();
-  }
-  void add(std::size_t line) { lines_.push_back(line); }
-  /// Throws InputError at the first row whose bssid an earlier row of the group has.
-  void check(const std::vector<WifiReading>& readings, const std::string& path)
-  {
-    order_.resize(readings.size());
-    std::iota(order_.begin(), order_.end(), std::size_t{0});
-    std::sort(order_.begin(), order_.end(),
-              [&](std::size_t a, std::size_t b)
-              { return std::tie(readings[a].bssid, a) < std::tie(readings[b].bssid, b); });
-    std::size_t first = readings.size();
-    for (std::size_t k = 1; k < order_.size(); ++k)
-      if (readings[order_[k]].bssid == readings[order_[k - 1]].bssid)
-        first = std::min(first, order_[k]);
-    if (first < readings.size())
-      throw InputError(path, lines_[first],
-                       "bssid " + readings[first].bssid + " appears twice in " + name_);
-  }
-
- private:
-  std::string name_;
-  std::vector<std::size_t> lines_, order_;
-};
-}  // namespace
-
-namespace
-{
-/// A column's last text and its value: the rows of a scan (or vertex) repeat its stamp and
-/// position, so each is parsed once a scan rather than once a reading.
-class RepeatedNumber
-{
- public:
-  explicit RepeatedNumber(std::string column) : column_(std::move(column)) {}
-  double operator()(const CsvReader& csv, std::string_view text)
-  {
-    if (!known_ || text != text_)
-    {
-      value_ = csv.number(text, column_);  // throws before anything is remembered
-      text_.assign(text);
-      known_ = true;
-    }
-    return value_;
-  }
-
- private:
-  std::string column_, text_;
-  double value_ = 0.0;
-  bool known_ = false;
-};
-}  // namespace
-
-GridWifiMap readGridWifiCsv(const std::string& path, const std::string& name)
-{
-  CsvReader csv(path, {"stamp", "x", "y", "bssid", "rssi"});
-  GridWifiMap map;
-  map.name = name;
-  RepeatedBssidCheck repeated;
-  RepeatedNumber stamp_of("stamp"), x_of("x"), y_of("y");
-  std::vector<std::string_view> f;
-  while (csv.next(f))
-  {
-    const double stamp = stamp_of(csv, f[0]);
-    const bool same_scan = !map.scans.empty() && map.scans.back().stamp == stamp;
-    if (!map.scans.empty() && !same_scan) repeated.check(map.scans.back().readings, path);
-    const Eigen::Vector2d position(x_of(csv, f[1]), y_of(csv, f[2]));
-    csv.checkBssid(f[3]);
-    const double rssi = csv.rssi(f[4]);
-    if (same_scan && map.scans.back().position != position)
-      csv.fail("rows of scan " + std::string(f[0]) + " disagree on x,y");
-    if (!same_scan)
-    {
-      map.scans.push_back(GridScan{stamp, position, {}});
-      repeated.open("scan " + std::string(f[0]));
-    }
-    map.scans.back().readings.push_back(WifiReading{std::string(f[3]), rssi});
-    repeated.add(csv.lineNumber());
-  }
-  if (map.scans.empty()) throw InputError(path, 0, "no WiFi scans");
-  repeated.check(map.scans.back().readings, path);
-  return map;
 }
 
 AppearanceMap readAppearanceMap(const std::string& directory, const std::string& name)

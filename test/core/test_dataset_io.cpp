@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -144,6 +145,53 @@ TEST_F(DatasetIoTest, ReadsCrlfLinesALastLineWithoutEndAndLinesLongerThanABlock)
   EXPECT_DOUBLE_EQ(dataset.grid_maps[0].scans[1].readings[0].rssi, -62.0);
   EXPECT_EQ(dataset.grid_maps[0].scans[2].readings[0].bssid, "a4:2b:8c:01:02:04");
   EXPECT_DOUBLE_EQ(dataset.grid_maps[0].scans[2].readings[0].rssi, -63.0);
+}
+
+// A WiFi log of 6 MB is read in two parts cut between scans; the scans and their errors must be
+// those of a front-to-back read: every scan whole and in order, the line numbers the file's.
+TEST_F(DatasetIoTest, ALargeWifiLogReadInTwoPartsGivesEveryScanWholeAndTheFilesLineNumbers)
+{
+  const int scans = 9000, per_scan = 17;
+  auto bssid = [](int k)
+  {
+    char text[18];
+    std::snprintf(text, sizeof text, "a4:2b:8c:00:%02x:%02x", k / 256, k % 256);
+    return std::string(text);
+  };
+  auto log = [&](int bad_line)
+  {
+    std::string text = "stamp,x,y,bssid,rssi\n";
+    int line = 1;
+    for (int s = 0; s < scans; ++s)
+      for (int k = 0; k < per_scan; ++k)
+      {
+        const bool bad = ++line == bad_line;
+        text += std::to_string(s) + ".5," + std::to_string(s % 97) + ".25,-3.5," +
+                bssid(s % 50 + k) + "," + (bad ? "+5" : std::to_string(-40 - (s + k) % 50)) + "\n";
+      }
+    return text;
+  };
+  write("grid_a/wifi.csv", log(0));
+  ASSERT_GT(fs::file_size(dir_ / "grid_a/wifi.csv"), 4u << 20);
+  const Dataset dataset = readDataset(dir_.string());
+  const auto& read = dataset.grid_maps[0].scans;
+  ASSERT_EQ(read.size(), static_cast<std::size_t>(scans));
+  for (int s = 0; s < scans; ++s)
+  {
+    ASSERT_EQ(read[s].readings.size(), static_cast<std::size_t>(per_scan)) << "scan " << s;
+    EXPECT_DOUBLE_EQ(read[s].stamp, s + 0.5);
+    EXPECT_DOUBLE_EQ(read[s].position.x(), s % 97 + 0.25);
+    EXPECT_EQ(read[s].readings[per_scan - 1].bssid, bssid(s % 50 + per_scan - 1));
+    EXPECT_DOUBLE_EQ(read[s].readings[0].rssi, -40 - s % 50);
+  }
+  // An error in the second part names its line in the file, in the first part its own line.
+  for (const int bad_line : {2 + per_scan * (scans - 3) + 4, 2 + per_scan * 10 + 1})
+  {
+    write("grid_a/wifi.csv", log(bad_line));
+    EXPECT_NE(readError().find("wifi.csv:" + std::to_string(bad_line) + ": rssi +5 is outside"),
+              std::string::npos)
+        << readError();
+  }
 }
 
 TEST_F(DatasetIoTest, RefusesMalformedIdsAndBssids)

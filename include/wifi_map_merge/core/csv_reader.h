@@ -3,7 +3,9 @@
 // dataset files (the engine's, the appearance builder's).
 #pragma once
 
+#include <cstdint>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -21,11 +23,23 @@ bool isMacAddress(std::string_view text);
 /// [a-z0-9_]+, or with `lower_case_only` false also [A-Z.-].
 bool isPlainName(std::string_view text, bool lower_case_only);
 
+/// A part of a CSV file: bytes [begin, end), which start a line; `lines_before` lines precede
+/// it (the header included), so errors name the file's own line numbers.
+struct CsvRange
+{
+  std::uint64_t begin = 0;
+  std::uint64_t end = std::numeric_limits<std::uint64_t>::max();
+  std::size_t lines_before = 0;
+};
+
 class CsvReader
 {
  public:
   /// Opens the file and checks that its header starts with `columns`; throws InputError.
   CsvReader(const std::string& path, const std::vector<std::string>& columns);
+  /// Only the rows of `range`; the header is checked when the range starts the file.
+  CsvReader(const std::string& path, const std::vector<std::string>& columns,
+            const CsvRange& range);
 
   /// Next non-blank row, with at least the header's columns; false at the end.
   bool next(std::vector<std::string>& fields);
@@ -58,6 +72,7 @@ class CsvReader
   std::vector<char> buffer_;
   std::size_t begin_ = 0, end_ = 0;  ///< buffer_[begin_, end_): read, not yet returned
   bool at_end_ = false;
+  std::uint64_t unread_ = 0;             ///< bytes of the range not yet read into buffer_
   std::vector<std::string_view> views_;  ///< next(strings)'s fields before they are copied
 };
 
