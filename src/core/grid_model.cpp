@@ -90,6 +90,20 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map,
                                                   const EngineOptions& options,
                                                   const ProgressSink* progress)
 {
+  return train(map, options, progress, nullptr);
+}
+
+std::shared_ptr<const GridModel> GridModel::train(GridWifiMap&& map, const EngineOptions& options,
+                                                  const ProgressSink* progress)
+{
+  return train(map, options, progress, &map);
+}
+
+std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map,
+                                                  const EngineOptions& options,
+                                                  const ProgressSink* progress,
+                                                  GridWifiMap* release)
+{
   options.validate();
   if (map.scans.empty()) throw std::invalid_argument("grid map '" + map.name + "' has no scans");
   using Clock = std::chrono::steady_clock;
@@ -110,10 +124,18 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map,
   model->indexScans(map);
   indexing.finish();
   model->training_times_.features = seconds();
+  if (options.overlap.method != "calibrated")  // the paper's classifiers read the readings
+  {
+    ProgressStage classifier(progress, stage + "classifier", 1);
+    model->trainOverlapClassifier(map);
+    classifier.finish();
+  }
+  const double classifier_seconds = seconds();
+  if (release) release->scans = {};  // `map` is *release: nothing below reads the scans
 
   ProgressStage clustering(progress, stage + "clusters", 1);
   model->clusters_ = binarySplitClustering(model->positions_, options.clustering);
-  model->cluster_of_scan_.assign(map.scans.size(), 0);
+  model->cluster_of_scan_.assign(model->positions_.size(), 0);
   for (std::size_t c = 0; c < model->clusters_.size(); ++c)
   {
     model->centroids_.push_back(model->clusters_[c].centroid);
@@ -130,15 +152,8 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map,
   forest.finish();
   model->training_times_.forest = seconds();
 
-  if (options.overlap.method == "calibrated")
-    model->calibrate(progress);
-  else
-  {
-    ProgressStage classifier(progress, stage + "classifier", 1);
-    model->trainOverlapClassifier(map);
-    classifier.finish();
-  }
-  model->training_times_.calibration = seconds();
+  if (options.overlap.method == "calibrated") model->calibrate(progress);
+  model->training_times_.calibration = seconds() + classifier_seconds;
   return model;
 }
 
@@ -149,8 +164,11 @@ void GridModel::indexScans(const GridWifiMap& map)
   access_points_ = AccessPointIndex();
   std::vector<std::vector<int>> columns_of(map.scans.size());
   for (std::size_t s = 0; s < map.scans.size(); ++s)
+  {
+    columns_of[s].reserve(map.scans[s].readings.size());
     for (const WifiReading& reading : map.scans[s].readings)
       columns_of[s].push_back(access_points_.insert(reading.bssid));
+  }
   FeatureOptions dbm;
   dbm.representation = Representation::kDbm;
   // Sparse only: a dense matrix is 3 GB at 100x the paper's size (100k scans, 7.5k access

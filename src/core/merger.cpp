@@ -25,10 +25,22 @@ Merger::~Merger() = default;
 void Merger::setGridMap(const GridWifiMap& map)
 {
   const auto start = Clock::now();
-  const auto model = GridModel::train(map, options_, &progress_);
-  setGridModel(model);
-  times_.train += secondsSince(start);
+  auto model = GridModel::train(map, options_, &progress_);
+  setTrainedGridModel(std::move(model), secondsSince(start));
+}
+
+void Merger::setGridMap(GridWifiMap&& map)
+{
+  const auto start = Clock::now();
+  auto model = GridModel::train(std::move(map), options_, &progress_);
+  setTrainedGridModel(std::move(model), secondsSince(start));
+}
+
+void Merger::setTrainedGridModel(std::shared_ptr<const GridModel> model, double seconds)
+{
+  times_.train += seconds;
   times_.training += model->trainingTimes();
+  setGridModel(std::move(model));
 }
 
 void Merger::setGridModel(std::shared_ptr<const GridModel> model)
@@ -395,105 +407,6 @@ void Merger::place()
     std::fill(state->placement_stale.begin(), state->placement_stale.end(), 0);
   }
   times_.place += secondsSince(start);
-}
-
-std::vector<VertexPlacement> Merger::placements() const
-{
-  std::vector<VertexPlacement> result;
-  for (const auto& [name, state] : appearance_)
-    for (std::size_t v = 0; v < state->vertices.size(); ++v)
-    {
-      VertexPlacement p;
-      p.appearance_map = name;
-      p.id = state->ids[v];
-      p.overlap_confidence = state->confidence[v];
-      const int label = state->label[v];
-      if (label >= 0 && static_cast<std::size_t>(label) < grid_models_.size())
-      {
-        p.grid_map = grid_models_[static_cast<std::size_t>(label)]->name();
-        p.position = state->placement[v].position;
-        p.position_sigma = state->placement[v].sigma;
-      }
-      result.push_back(p);
-    }
-  return result;
-}
-
-std::vector<OverlapSummary> Merger::overlapSummaries() const
-{
-  std::vector<OverlapSummary> summaries;
-  for (const auto& [name, state] : appearance_)
-  {
-    OverlapSummary s;
-    s.appearance_map = name;
-    s.vertices = state->vertices.size();
-    for (const auto& model : grid_models_) s.vertices_in[model->name()] = 0;
-    double confidence = 0.0;
-    for (std::size_t v = 0; v < state->vertices.size(); ++v)
-    {
-      const int label = state->label[v];
-      if (label >= 0 && static_cast<std::size_t>(label) < grid_models_.size())
-        ++s.vertices_in[grid_models_[static_cast<std::size_t>(label)]->name()];
-      else
-        ++s.vertices_outside;
-      confidence += state->confidence[v];
-    }
-    for (std::size_t m = 0; m < state->offsets.size() && m < grid_models_.size(); ++m)
-      s.card_offset_db[grid_models_[m]->name()] = state->offsets[m];
-    for (std::size_t m = 0; m < state->distance_weights.size() && m < grid_models_.size(); ++m)
-      s.distance_weight[grid_models_[m]->name()] = state->distance_weights[m];
-    for (std::size_t m = 0; m < state->new_access_points.size() && m < grid_models_.size(); ++m)
-      s.new_access_points[grid_models_[m]->name()] = state->new_access_points[m].size();
-    s.mean_confidence = s.vertices ? confidence / static_cast<double>(s.vertices) : 0.0;
-    summaries.push_back(s);
-  }
-  return summaries;
-}
-
-std::string OverlapSummary::verdict() const
-{
-  if (tooFewToDecide()) return "too few vertices to decide";
-  char accuracy[48];
-  std::snprintf(accuracy, sizeof accuracy, "expected accuracy %.2f", mean_confidence);
-  return uncertain() ? "uncertain (" + std::string(accuracy) + ")" : std::string(accuracy);
-}
-
-std::vector<EvidenceRow> Merger::evidenceRows() const
-{
-  std::vector<EvidenceRow> rows;
-  for (const auto& [name, state] : appearance_)
-    for (std::size_t v = 0; v < state->vertices.size(); ++v)
-      for (std::size_t m = 0; m < state->evidence[v].size() && m < grid_models_.size(); ++m)
-      {
-        if (!state->evidence[v][m].evaluated || grid_models_[m]->usesClassifier()) continue;
-        EvidenceRow row;
-        row.appearance_map = name;
-        row.id = state->ids[v];
-        row.grid_map = grid_models_[m]->name();
-        row.parts = state->evidence[v][m].parts.clipped();
-        row.margin = state->evidence[v][m].margin;
-        row.offset_db = m < state->offsets.size() ? state->offsets[m] : 0.0;
-        row.gap = state->gap[v];
-        row.label = state->label[v] >= 0
-                        ? grid_models_[static_cast<std::size_t>(state->label[v])]->name()
-                        : "";
-        rows.push_back(row);
-      }
-  return rows;
-}
-
-std::vector<std::string> Merger::gridMapNames() const
-{
-  std::vector<std::string> names;
-  for (const auto& model : grid_models_) names.push_back(model->name());
-  return names;
-}
-
-std::shared_ptr<const GridModel> Merger::gridModel(const std::string& name) const
-{
-  for (const auto& model : grid_models_)
-    if (model->name() == name) return model;
-  return nullptr;
 }
 
 }  // namespace wifi_map_merge

@@ -103,7 +103,11 @@ int runMerge(const CommandArgs& args)
   const auto read = Clock::now();
   Merger merger(engine);
   merger.setProgress(progress.sink());
-  for (const GridWifiMap& map : loaded.grid_maps) merger.setGridMap(map);
+  // Without --transforms nothing reads the grid maps' readings again: each is released once
+  // indexed (a building's WiFi log is most of a large merge's memory).
+  const bool align = cli.given("--transforms");
+  for (GridWifiMap& map : loaded.grid_maps)
+    align ? merger.setGridMap(map) : merger.setGridMap(std::move(map));
   for (const AppearanceMap& map : loaded.appearance_maps) merger.addAppearanceMap(map);
   merger.merge();
   asStage(progress, "write " + out,

@@ -223,6 +223,40 @@ TEST(Placement, NeighbourWeightIsCappedPerVertex)
 
 // The forest serves placement only: its size (250 trees in paper mode, fewer in the improved
 // mode, which trains five times faster) never changes an overlap decision or its confidence.
+// A grid map handed over (setGridMap(GridWifiMap&&)) has its readings released once indexed;
+// the merge must be the one from a kept copy, in the improved mode and in the paper's (whose
+// one-class classifier reads the readings too).
+TEST(Merger, AGridMapHandedOverMergesAsAKeptOne)
+{
+  test::SyntheticRadio radio(-5, 75, -5, 8, 5.0, 7);
+  auto points = test::segment({2, 1.5}, {18, 1.5}, 30);
+  const auto outside = test::segment({29, 1.5}, {41, 1.5}, 20);
+  points.insert(points.end(), outside.begin(), outside.end());
+  const auto grid = radio.gridMap("a", 0, 20, 0, 3);
+  const auto chain = radio.chain("cam", points, 3.0);
+  for (const EngineOptions& options : {EngineOptions(), EngineOptions::paper()})
+  {
+    Merger kept(options), handed(options);
+    kept.setGridMap(grid);
+    GridWifiMap copy = grid;
+    handed.setGridMap(std::move(copy));
+    EXPECT_TRUE(copy.scans.empty()) << "the readings were released";
+    for (Merger* merger : {&kept, &handed})
+    {
+      merger->addAppearanceMap(chain);
+      merger->merge();
+    }
+    const auto a = kept.placements(), b = handed.placements();
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i)
+    {
+      EXPECT_EQ(a[i].grid_map, b[i].grid_map) << "vertex " << a[i].id;
+      EXPECT_EQ(a[i].position, b[i].position) << "vertex " << a[i].id;
+      EXPECT_EQ(a[i].overlap_confidence, b[i].overlap_confidence) << "vertex " << a[i].id;
+    }
+  }
+}
+
 TEST(Merger, TheForestsSizeChangesPlacementsOnlyNeverDecisions)
 {
   EXPECT_EQ(EngineOptions::paper().forest.trees, 250);

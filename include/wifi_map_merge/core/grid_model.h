@@ -176,6 +176,10 @@ class GridModel
   static std::shared_ptr<const GridModel> train(const GridWifiMap& map,
                                                 const EngineOptions& options,
                                                 const ProgressSink* progress = nullptr);
+  /// The same model; the map's readings are released once indexed, before the forest grows
+  /// (at 100x the paper's size they are 0.6 GB, the forest's peak with them).
+  static std::shared_ptr<const GridModel> train(GridWifiMap&& map, const EngineOptions& options,
+                                                const ProgressSink* progress = nullptr);
 
   const std::string& name() const { return name_; }
   const AccessPointIndex& accessPoints() const { return access_points_; }
@@ -253,6 +257,10 @@ class GridModel
   };
   BoundarySample boundarySample(std::size_t scan) const;
   /// The signal indexes of the map's scans, the loudest reading per access point, positions.
+  /// train()'s body; `release` (may be null): the map to empty once its scans are indexed.
+  static std::shared_ptr<const GridModel> train(const GridWifiMap& map,
+                                                const EngineOptions& options,
+                                                const ProgressSink* progress, GridWifiMap* release);
   void indexScans(const GridWifiMap& map);
   void trainOverlapClassifier(const GridWifiMap& map);
   void calibrateExcess(const std::vector<std::size_t>& samples, ProgressStage& progress);

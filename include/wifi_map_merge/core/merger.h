@@ -121,6 +121,9 @@ class Merger
   // --- feed
   /// Adds or replaces a grid map; trains its model now.
   void setGridMap(const GridWifiMap& map);
+  /// The same, releasing the map's readings as soon as they are indexed (a building's WiFi log
+  /// is most of a large merge's memory until then).
+  void setGridMap(GridWifiMap&& map);
   /// Adds or replaces a grid map whose model was trained elsewhere (e.g. in a worker thread).
   void setGridModel(std::shared_ptr<const GridModel> model);
   /// The same with its evaluations of the snapshot's vertices: those still here with the
@@ -180,6 +183,7 @@ class Merger
   /// One appearance map's vertices, evidence and labels (src/core/merger_state.h).
   struct AppearanceState;
   friend class LabelSmoother;  // merger_labels.cpp
+  void setTrainedGridModel(std::shared_ptr<const GridModel> model, double training_seconds);
   /// addVertices with the vertices already shared (a snapshot's, on the prepare thread).
   void addSharedVertices(const std::string& appearance_map,
                          const std::vector<SharedVertex>& vertices,
