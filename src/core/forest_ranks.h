@@ -19,6 +19,25 @@
 
 namespace wifi_map_merge::forest_detail
 {
+/// Each column's distinct values, ascending, from the index's postings (shifted: 0 is
+/// unheard); the rows that did not hear an access point share the value 0.
+inline std::vector<std::vector<float>> distinctValues(const SignalIndex& index)
+{
+  std::vector<std::vector<float>> values(static_cast<std::size_t>(index.columns()));
+  parallelFor(values.size(),
+              [&](std::size_t f)
+              {
+                const auto& heard = index.postings(static_cast<int>(f));
+                std::vector<float>& distinct = values[f];
+                distinct.reserve(heard.size() + 1);
+                for (const auto& [row, shifted] : heard) distinct.push_back(shifted);
+                if (static_cast<int>(heard.size()) < index.rows()) distinct.push_back(0.0f);
+                std::sort(distinct.begin(), distinct.end());
+                distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+              });
+  return values;
+}
+
 /// The rank of a shifted value among the column's distinct values (ascending).
 template <typename Rank>
 Rank rankOf(const std::vector<float>& distinct, float value)
@@ -39,6 +58,7 @@ struct DenseRanks
 {
   using Rank = RankType;
   using Column = const Rank*;
+  static constexpr bool kBlocked = false;
 
   std::vector<Rank> rank;                  ///< column-major
   std::vector<std::vector<float>> values;  ///< per column: distinct values, ascending
@@ -74,11 +94,16 @@ template <typename RankType>
 struct BlockedRanks
 {
   using Rank = RankType;
+  static constexpr bool kBlocked = true;
   /// One column: per block of rows, where its ranks start in the store.
   struct Column
   {
     const std::uint32_t* block_start;
     const Rank* store;
+    /// Whether some row of block `block` heard the access point (else all its ranks are 0).
+    bool heardIn(int block) const { return block_start[block] != 0; }
+    /// The ranks of block `block`'s rows, indexed by row & (kBlockRows - 1).
+    const Rank* ranksOf(int block) const { return store + block_start[block]; }
     Rank operator[](int row) const
     {
       return store[block_start[row >> kBlockShift] +

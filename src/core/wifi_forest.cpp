@@ -16,6 +16,7 @@ namespace wifi_map_merge
 {
 using forest_detail::BlockedRanks;
 using forest_detail::DenseRanks;
+using forest_detail::distinctValues;
 
 // A hand-written forest rather than cv::ml::RTrees: OpenCV's takes ~1.5 s for the paper's
 // problem (1000 scans, 230 labels, 250 trees) where this one, with incremental Gini sums,
@@ -40,25 +41,6 @@ int leafLabel(const Tree& tree, const float* row)
   while (tree[node].feature >= 0)
     node = row[tree[node].feature] <= tree[node].threshold ? tree[node].left : tree[node].right;
   return tree[node].label;
-}
-
-/// Each column's distinct values, ascending, from the index's postings (shifted: 0 is
-/// unheard); the rows that did not hear an access point share the value 0.
-std::vector<std::vector<float>> distinctValues(const SignalIndex& index)
-{
-  std::vector<std::vector<float>> values(static_cast<std::size_t>(index.columns()));
-  parallelFor(values.size(),
-              [&](std::size_t f)
-              {
-                const auto& heard = index.postings(static_cast<int>(f));
-                std::vector<float>& distinct = values[f];
-                distinct.reserve(heard.size() + 1);
-                for (const auto& [row, shifted] : heard) distinct.push_back(shifted);
-                if (static_cast<int>(heard.size()) < index.rows()) distinct.push_back(0.0f);
-                std::sort(distinct.begin(), distinct.end());
-                distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
-              });
-  return values;
 }
 
 }  // namespace
@@ -179,9 +161,58 @@ class TreeGrower
     return best;
   }
 
+  /// With blocked ranks and sorted samples: the node's runs of samples in one block of rows,
+  /// so a feature is read only in the blocks where its access point was heard (a node in one
+  /// part of a building hears few of the building's access points, and fewer of its blocks).
+  struct Segment
+  {
+    int block, begin;  ///< the run starts at samples[begin]; the next segment's begin ends it
+  };
+  bool segmented() const { return Ranks::kBlocked && sorted_samples_; }
+  void segmentNode(const std::vector<int>& s, int begin, int end)
+  {
+    segments_.clear();
+    for (int i = begin; i < end; ++i)
+      if (segments_.empty() || (s[i] >> forest_detail::kBlockShift) != segments_.back().block)
+        segments_.push_back({s[i] >> forest_detail::kBlockShift, i});
+    segments_.push_back({-1, end});
+  }
+  /// Calls visit(rank, sample) for the node's samples in heard blocks, in sample order; false
+  /// from visit stops it. Samples elsewhere have rank 0.
+  template <typename Visit>
+  void forHeardBlocks(const std::vector<int>& s, const typename Ranks::Column& column,
+                      bool& any_unheard, Visit&& visit) const
+  {
+    if constexpr (Ranks::kBlocked)
+      for (std::size_t k = 0; k + 1 < segments_.size(); ++k)
+      {
+        if (!column.heardIn(segments_[k].block))
+        {
+          any_unheard = true;
+          continue;
+        }
+        const Rank* ranks = column.ranksOf(segments_[k].block);
+        for (int i = segments_[k].begin; i < segments_[k + 1].begin; ++i)
+          if (!visit(static_cast<int>(ranks[s[i] & (forest_detail::kBlockRows - 1)]), s[i])) return;
+      }
+  }
+
   bool isConstant(const std::vector<int>& s, int begin, int end, int f) const
   {
     const typename Ranks::Column column = ranked_.column(f);
+    if (segmented())
+    {
+      bool any_unheard = false, constant = true;
+      int first = -1;
+      forHeardBlocks(s, column, any_unheard,
+                     [&](int rank, int)
+                     {
+                       if (first < 0) first = rank;
+                       constant = rank == first;
+                       return constant;
+                     });
+      return constant && (!any_unheard || first <= 0);
+    }
     const Rank first = column[s[begin]];
     for (int i = begin + 1; i < end; ++i)
       if (column[s[i]] != first) return false;
@@ -199,8 +230,17 @@ class TreeGrower
     order_.clear();
     if (8 * n <= distinct)  // a small node: sorting beats counting over every distinct value
     {
-      for (int i = begin; i < end; ++i)
-        if (column[s[i]] != 0) order_.emplace_back(column[s[i]], y_[s[i]]);
+      bool any_unheard = false;
+      if (segmented())
+        forHeardBlocks(s, column, any_unheard,
+                       [&](int r, int sample)
+                       {
+                         if (r != 0) order_.emplace_back(r, y_[sample]);
+                         return true;
+                       });
+      else
+        for (int i = begin; i < end; ++i)
+          if (column[s[i]] != 0) order_.emplace_back(column[s[i]], y_[s[i]]);
       std::sort(order_.begin(), order_.end());
       return static_cast<int>(order_.size());
     }
@@ -211,12 +251,22 @@ class TreeGrower
     // passes over the whole node that did both were most of growing a tree.
     heard_.resize(n);
     int heard = 0;
-    for (int i = begin; i < end; ++i)
-    {
-      const int r = column[s[i]];
-      heard_[heard] = {r, y_[s[i]]};
-      heard += r != 0;
-    }
+    bool any_unheard = false;
+    if (segmented())
+      forHeardBlocks(s, column, any_unheard,
+                     [&](int r, int sample)
+                     {
+                       heard_[heard] = {r, y_[sample]};
+                       heard += r != 0;
+                       return true;
+                     });
+    else
+      for (int i = begin; i < end; ++i)
+      {
+        const int r = column[s[i]];
+        heard_[heard] = {r, y_[s[i]]};
+        heard += r != 0;
+      }
     bin_start_.assign(distinct + 1, 0);
     for (int j = 0; j < heard; ++j) ++bin_start_[heard_[j].first + 1];
     for (int r = 2; r < distinct; ++r) bin_start_[r + 1] += bin_start_[r];
@@ -260,6 +310,7 @@ class TreeGrower
                  float& best_threshold, int& best_rank)
   {
     const int n = end - begin;
+    if (segmented()) segmentNode(s, begin, end);
     double best_score = -1.0;
     double parent_sq = 0.0;  // sum of squared class counts
     for (int i = begin; i < end; ++i)
@@ -333,6 +384,7 @@ class TreeGrower
   std::vector<std::pair<int, int>> order_;  ///< (rank, label) of a node's samples
   std::vector<std::pair<int, int>> heard_;  ///< the same in sample order, before sorting
   std::vector<int> right_samples_;          ///< partition()'s scratch
+  std::vector<Segment> segments_;           ///< the node's, when segmented(); then a sentinel
   /// ForestOptions::sorted_samples_from_rows: the bootstrap sample in ascending row order.
   bool sorted_samples_ = static_cast<int>(y_.size()) >= options_.sorted_samples_from_rows;
   std::vector<int> bin_start_;
