@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
@@ -104,6 +105,41 @@ std::vector<PositionCluster> binarySplitClustering(const std::vector<Eigen::Vect
             [](const PositionCluster& a, const PositionCluster& b)
             { return a.members[0] < b.members[0]; });
   return finished;
+}
+
+std::vector<int> spatialOrder(const std::vector<Eigen::Vector2d>& points)
+{
+  std::vector<int> order(points.size());
+  std::iota(order.begin(), order.end(), 0);
+  // An explicit stack of ranges: a log of a corridor walked end to end is deep recursion.
+  std::vector<std::pair<std::size_t, std::size_t>> ranges{{0, order.size()}};
+  constexpr std::size_t kLeaf = 32;
+  while (!ranges.empty())
+  {
+    const auto [begin, end] = ranges.back();
+    ranges.pop_back();
+    if (end - begin <= kLeaf) continue;
+    Eigen::Vector2d low = points[static_cast<std::size_t>(order[begin])], high = low;
+    for (std::size_t i = begin; i < end; ++i)
+    {
+      low = low.cwiseMin(points[static_cast<std::size_t>(order[i])]);
+      high = high.cwiseMax(points[static_cast<std::size_t>(order[i])]);
+    }
+    const int axis = high.x() - low.x() >= high.y() - low.y() ? 0 : 1;
+    const std::size_t middle = begin + (end - begin) / 2;
+    std::nth_element(order.begin() + static_cast<std::ptrdiff_t>(begin),
+                     order.begin() + static_cast<std::ptrdiff_t>(middle),
+                     order.begin() + static_cast<std::ptrdiff_t>(end),
+                     [&](int a, int b)
+                     {
+                       const double pa = points[static_cast<std::size_t>(a)][axis];
+                       const double pb = points[static_cast<std::size_t>(b)][axis];
+                       return pa < pb || (pa == pb && a < b);
+                     });
+    ranges.push_back({begin, middle});
+    ranges.push_back({middle, end});
+  }
+  return order;
 }
 
 }  // namespace wifi_map_merge

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 #include "wifi_map_merge/core/parallel.h"
@@ -37,6 +38,54 @@ inline std::vector<std::vector<float>> distinctValues(const SignalIndex& index)
               });
   return values;
 }
+
+/// The rows the forest trains on: each column's (row, shifted value) pairs in ascending row
+/// order, the signal index's own or, renumbered, in another order of the rows. The trees do not
+/// depend on the order; the blocks of rows do: rows of one part of a building together make
+/// its access points heard in few blocks, whatever order the scans were logged in.
+struct TrainingRows
+{
+  const SignalIndex* index = nullptr;
+  std::vector<std::vector<std::pair<int, float>>> renumbered;  ///< empty: the index's order
+  std::vector<int> position_of;  ///< where the index's row r is here (empty: at r)
+  std::vector<int> labels;       ///< each row's label, renumbered (empty: not renumbered)
+
+  int rows() const { return index->rows(); }
+  int columns() const { return index->columns(); }
+  float unheard() const { return index->unheard(); }
+  const std::vector<std::pair<int, float>>& postings(int f) const
+  {
+    return renumbered.empty() ? index->postings(f) : renumbered[static_cast<std::size_t>(f)];
+  }
+
+  /// Row order[k] of the index becomes row k; throws std::invalid_argument unless `order`
+  /// holds every row once.
+  static TrainingRows renumber(const SignalIndex& index, const std::vector<int>& labels,
+                               const std::vector<int>& order)
+  {
+    TrainingRows rows{
+        &index,
+        std::vector<std::vector<std::pair<int, float>>>(static_cast<std::size_t>(index.columns())),
+        std::vector<int>(order.size(), -1),
+        {}};
+    if (order.size() != labels.size() || static_cast<int>(order.size()) != index.rows())
+      throw std::invalid_argument("forest: row_order must hold every row once");
+    for (std::size_t k = 0; k < order.size(); ++k)
+    {
+      const int row = order[k];
+      if (row < 0 || row >= index.rows() || rows.position_of[static_cast<std::size_t>(row)] >= 0)
+        throw std::invalid_argument("forest: row_order must hold every row once");
+      rows.position_of[static_cast<std::size_t>(row)] = static_cast<int>(k);
+      rows.labels.push_back(labels[static_cast<std::size_t>(row)]);
+    }
+    for (int c = 0; c < index.columns(); ++c)
+      rows.renumbered[static_cast<std::size_t>(c)].reserve(index.postings(c).size());
+    for (std::size_t k = 0; k < order.size(); ++k)
+      for (const auto& [column, value] : index.row(order[k]))
+        rows.renumbered[static_cast<std::size_t>(column)].emplace_back(static_cast<int>(k), value);
+    return rows;
+  }
+};
 
 /// The rank of a shifted value among the column's distinct values (ascending).
 template <typename Rank>
@@ -64,7 +113,7 @@ struct DenseRanks
   std::vector<std::vector<float>> values;  ///< per column: distinct values, ascending
   int rows = 0;
 
-  DenseRanks(const SignalIndex& index, std::vector<std::vector<float>> distinct)
+  DenseRanks(const TrainingRows& index, std::vector<std::vector<float>> distinct)
       : rank(static_cast<std::size_t>(index.rows()) * static_cast<std::size_t>(index.columns())),
         values(std::move(distinct)),
         rows(index.rows())
@@ -118,7 +167,7 @@ struct BlockedRanks
   int blocks = 0;  ///< blocks of rows per column
 
   /// `heard_blocks`: heardBlocks(index), counted when the layout was chosen.
-  BlockedRanks(const SignalIndex& index, std::vector<std::vector<float>> distinct,
+  BlockedRanks(const TrainingRows& index, std::vector<std::vector<float>> distinct,
                const std::vector<std::uint32_t>& heard_blocks)
       : values(std::move(distinct)), rows(index.rows()), blocks(blockCount(index.rows()))
   {
@@ -134,7 +183,7 @@ struct BlockedRanks
 
   static int blockCount(int rows) { return (rows + kBlockRows - 1) / kBlockRows; }
   /// Per column, the blocks of rows in which some row heard it.
-  static std::vector<std::uint32_t> heardBlocks(const SignalIndex& index)
+  static std::vector<std::uint32_t> heardBlocks(const TrainingRows& index)
   {
     std::vector<std::uint32_t> heard(static_cast<std::size_t>(index.columns()), 0u);
     parallelFor(heard.size(),
@@ -166,7 +215,7 @@ struct BlockedRanks
   int columns() const { return static_cast<int>(values.size()); }
 
  private:
-  void fillColumn(const SignalIndex& index, int f, std::size_t next_block)
+  void fillColumn(const TrainingRows& index, int f, std::size_t next_block)
   {
     const std::vector<float>& column_values = values[static_cast<std::size_t>(f)];
     std::uint32_t* starts = block_start.data() + static_cast<std::size_t>(f) * blocks;

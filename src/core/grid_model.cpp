@@ -4,6 +4,9 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <stdexcept>
 #include <tuple>
 #include <utility>
@@ -131,7 +134,15 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map,
     classifier.finish();
   }
   const double classifier_seconds = seconds();
-  if (release) release->scans = {};  // `map` is *release: nothing below reads the scans
+  if (release)  // `map` is *release: nothing below reads the scans
+  {
+    release->scans = {};
+#ifdef __GLIBC__
+    // Millions of freed strings stay in glibc's heap, counted in the process's memory, until
+    // it is asked to give back the pages they leave free.
+    malloc_trim(0);
+#endif
+  }
 
   ProgressStage clustering(progress, stage + "clusters", 1);
   model->clusters_ = binarySplitClustering(model->positions_, options.clustering);
@@ -147,8 +158,13 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map,
   clustering.finish();
   model->training_times_.clustering = seconds();
   ProgressStage forest(progress, stage + "forest", static_cast<std::size_t>(options.forest.trees));
+  // Scans in space order: a log that revisits places (or is in no order) then still has
+  // each access point heard in few blocks of rows (forest_ranks.h).
+  const bool large =
+      static_cast<int>(model->positions_.size()) >= options.forest.sorted_samples_from_rows;
   model->forest_.train(model->feature_index_, model->cluster_of_scan_,
-                       static_cast<int>(model->clusters_.size()), options.forest, &forest);
+                       static_cast<int>(model->clusters_.size()), options.forest, &forest,
+                       large ? spatialOrder(model->positions_) : std::vector<int>{});
   forest.finish();
   model->training_times_.forest = seconds();
 

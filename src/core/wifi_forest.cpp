@@ -17,6 +17,7 @@ namespace wifi_map_merge
 using forest_detail::BlockedRanks;
 using forest_detail::DenseRanks;
 using forest_detail::distinctValues;
+using forest_detail::TrainingRows;
 
 // A hand-written forest rather than cv::ml::RTrees: OpenCV's takes ~1.5 s for the paper's
 // problem (1000 scans, 230 labels, 250 trees) where this one, with incremental Gini sums,
@@ -60,10 +61,13 @@ class TreeGrower
   using Rank = typename Ranks::Rank;
 
  public:
-  TreeGrower(const Ranks& ranked, const std::vector<int>& y, int label_count,
-             const ForestOptions& options, int active, unsigned seed)
+  /// `y`: the label of each of the ranks' rows; `position_of`: where the index's row r is among
+  /// them (empty: at r), so the bootstrap draws the same scans in any order of the rows.
+  TreeGrower(const Ranks& ranked, const std::vector<int>& y, const std::vector<int>& position_of,
+             int label_count, const ForestOptions& options, int active, unsigned seed)
       : ranked_(ranked),
         y_(y),
+        position_of_(position_of),
         labels_(label_count),
         options_(options),
         active_(active),
@@ -79,6 +83,8 @@ class TreeGrower
     std::uniform_int_distribution<int> pick(0, n - 1);
     std::vector<int> samples(n);
     for (int& s : samples) s = pick(rng_);
+    if (!position_of_.empty())
+      for (int& s : samples) s = position_of_[static_cast<std::size_t>(s)];
     if (sorted_samples_) std::sort(samples.begin(), samples.end());
     tree_.clear();
     tree_.emplace_back();
@@ -375,6 +381,7 @@ class TreeGrower
 
   const Ranks& ranked_;
   const std::vector<int>& y_;
+  const std::vector<int>& position_of_;
   int labels_;
   const ForestOptions& options_;
   int active_;  ///< features tried per split; 0: sqrt of the node's non-constant ones
@@ -392,8 +399,9 @@ class TreeGrower
 };
 
 template <typename Ranks>
-void growTrees(const Ranks& ranked, const std::vector<int>& labels, int label_count,
-               const ForestOptions& options, std::vector<Tree>& trees, ProgressStage* progress)
+void growTrees(const Ranks& ranked, const std::vector<int>& labels,
+               const std::vector<int>& position_of, int label_count, const ForestOptions& options,
+               std::vector<Tree>& trees, ProgressStage* progress)
 {
   const int active = std::max(0, options.active_variables);
   parallelFor(trees.size(),
@@ -401,7 +409,8 @@ void growTrees(const Ranks& ranked, const std::vector<int>& labels, int label_co
               {
                 const unsigned seed =
                     static_cast<unsigned>(options.seed) * 7919u + static_cast<unsigned>(t);
-                TreeGrower<Ranks> grower(ranked, labels, label_count, options, active, seed);
+                TreeGrower<Ranks> grower(ranked, labels, position_of, label_count, options, active,
+                                         seed);
                 trees[t] = grower.grow();
                 if (progress) progress->advance();
               });
@@ -425,10 +434,16 @@ void WifiForest::train(const FeatureMatrix& features, const std::vector<int>& la
 }
 
 void WifiForest::train(const SignalIndex& features, const std::vector<int>& labels, int label_count,
-                       const ForestOptions& options, ProgressStage* progress)
+                       const ForestOptions& options, ProgressStage* progress,
+                       const std::vector<int>& row_order)
 {
   if (features.rows() != static_cast<int>(labels.size()) || labels.empty())
     throw std::invalid_argument("forest: one label per feature row is needed");
+  const bool renumber = !row_order.empty() && features.rows() >= options.sorted_samples_from_rows;
+  TrainingRows rows = renumber ? TrainingRows::renumber(features, labels, row_order)
+                               : TrainingRows{&features, {}, {}, {}};
+  const std::vector<int>& y = renumber ? rows.labels : labels;
+  const std::vector<int>& position_of = rows.position_of;
   if (options.trees < 1) throw std::invalid_argument("forest: trees must be >= 1");
   for (const int label : labels)
     if (label < 0 || label >= label_count)
@@ -438,28 +453,27 @@ void WifiForest::train(const SignalIndex& features, const std::vector<int>& labe
   for (const auto& column : distinct) most = std::max(most, column.size());
   auto model = std::make_unique<Model>();
   model->trees.resize(static_cast<std::size_t>(options.trees));
+  // The ranks are built, then the renumbered postings released (70 MB at 100x), then grown.
+  auto growFrom = [&](auto ranks)
+  {
+    rows.renumbered = {};
+    growTrees(ranks, y, position_of, label_count, options, model->trees, progress);
+  };
   auto grow = [&](auto narrowest)
   {
     using Rank = decltype(narrowest);
     const std::size_t dense_bytes = static_cast<std::size_t>(features.rows()) *
                                     static_cast<std::size_t>(features.columns()) * sizeof(Rank);
     if (dense_bytes <= options.dense_rank_bytes)
-    {
-      growTrees(DenseRanks<Rank>(features, std::move(distinct)), labels, label_count, options,
-                model->trees, progress);
-      return;
-    }
-    const std::vector<std::uint32_t> heard = BlockedRanks<Rank>::heardBlocks(features);
+      return growFrom(DenseRanks<Rank>(rows, std::move(distinct)));
+    const std::vector<std::uint32_t> heard = BlockedRanks<Rank>::heardBlocks(rows);
     const std::size_t blocked_bytes =
         BlockedRanks<Rank>::bytes(features.rows(), features.columns(), heard);
     // Blocks where they at least halve the memory (a building's parts hear their own access
     // points) and their offsets fit 32 bits; else the faster dense layout.
     if (2 * blocked_bytes <= dense_bytes && blocked_bytes / sizeof(Rank) < (std::size_t{1} << 32))
-      growTrees(BlockedRanks<Rank>(features, std::move(distinct), heard), labels, label_count,
-                options, model->trees, progress);
-    else
-      growTrees(DenseRanks<Rank>(features, std::move(distinct)), labels, label_count, options,
-                model->trees, progress);
+      return growFrom(BlockedRanks<Rank>(rows, std::move(distinct), heard));
+    growFrom(DenseRanks<Rank>(rows, std::move(distinct)));
   };
   if (most <= 1u << 8)
     grow(std::uint8_t{});

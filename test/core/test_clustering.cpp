@@ -1,8 +1,11 @@
 // Known answers for the binary-split clustering of scan positions.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <numeric>
 #include <random>
 #include <vector>
+
 #include "wifi_map_merge/core/clustering.h"
 
 using namespace wifi_map_merge;
@@ -80,4 +83,42 @@ TEST(Clustering, RefusesParametersOutOfRange)
   const auto points = blob({0, 0}, 1.0, 10, 6);
   EXPECT_THROW(binarySplitClustering(points, {0.0, 3, 0}), std::invalid_argument);
   EXPECT_THROW(binarySplitClustering(points, {1.0, 0, 0}), std::invalid_argument);
+}
+
+// spatialOrder: every index once, and near points near: a walk back and forth along a
+// corridor (a log that revisits every place ten times) comes out with each 5 m stretch's scans
+// in one window of the order, at most a leaf (32 points) wider at each end than their count,
+// where in log order they span nearly the whole log.
+TEST(SpatialOrder, EveryPointOnceAndEachPlaceInOneWindow)
+{
+  std::vector<Eigen::Vector2d> walk;
+  for (int pass = 0; pass < 10; ++pass)
+    for (int i = 0; i < 500; ++i)
+      walk.emplace_back(pass % 2 ? 100.0 - 0.2 * i : 0.2 * i, 0.1 * (pass % 3));
+  const std::vector<int> order = wifi_map_merge::spatialOrder(walk);
+  std::vector<int> sorted = order;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t i = 0; i < sorted.size(); ++i) ASSERT_EQ(sorted[i], static_cast<int>(i));
+  auto windowOfStretch = [&](const std::vector<int>& rows, int stretch, int& count)
+  {
+    int first = -1, last = -1;
+    count = 0;
+    for (int k = 0; k < static_cast<int>(rows.size()); ++k)
+      if (static_cast<int>(walk[static_cast<std::size_t>(rows[k])].x() / 5.0) == stretch)
+      {
+        if (first < 0) first = k;
+        last = k;
+        ++count;
+      }
+    return last - first + 1;
+  };
+  std::vector<int> log_order(walk.size());
+  std::iota(log_order.begin(), log_order.end(), 0);
+  for (int stretch = 1; stretch < 19; ++stretch)
+  {
+    int count = 0;
+    EXPECT_GT(windowOfStretch(log_order, stretch, count), 4000);
+    EXPECT_LE(windowOfStretch(order, stretch, count), count + 64) << "stretch " << stretch;
+  }
+  EXPECT_TRUE(wifi_map_merge::spatialOrder({}).empty());
 }

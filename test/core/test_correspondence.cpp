@@ -109,7 +109,7 @@ TEST(Forest, SparseRowsGrowTheSameTreesAsTheDenseMatrix)
 // A building of parts, each hearing its own access points, with rows in walk order (a part's
 // rows together, one part revisited at the end): ranks stored by blocks of rows grow exactly
 // the trees that dense ranks do, for one-byte and two-byte ranks, and so do samples kept in
-// row order.
+// row order and rows renumbered into another order.
 TEST(Forest, RanksStoredByBlocksOfRowsGrowTheSameTreesAsDenseRanks)
 {
   const int parts = 12, per_part = 300, aps_per_part = 5;
@@ -140,8 +140,10 @@ TEST(Forest, RanksStoredByBlocksOfRowsGrowTheSameTreesAsDenseRanks)
     dense.train(index, labels, 2 * parts, options);
     options.dense_rank_bytes = 0;
     blocked.train(index, labels, 2 * parts, options);
-    options.sorted_samples_from_rows = 0;  // and with every node's samples in row order
-    blocked_sorted.train(index, labels, 2 * parts, options);
+    options.sorted_samples_from_rows = 0;  // and with every node's samples in row order,
+    std::vector<int> order(static_cast<std::size_t>(rows));  // the rows renumbered in reverse
+    std::iota(order.rbegin(), order.rend(), 0);
+    blocked_sorted.train(index, labels, 2 * parts, options, nullptr, order);
     options.dense_rank_bytes = ForestOptions().dense_rank_bytes;
     dense_sorted.train(index, labels, 2 * parts, options);
     FeatureMatrix queries = data.topRows(rows / 3);
@@ -151,6 +153,9 @@ TEST(Forest, RanksStoredByBlocksOfRowsGrowTheSameTreesAsDenseRanks)
     EXPECT_EQ(dense.voteDistribution(queries), blocked_sorted.voteDistribution(queries)) << ranks;
     EXPECT_EQ(dense.voteDistribution(queries), dense_sorted.voteDistribution(queries)) << ranks;
     EXPECT_GT(dense.voteDistribution(queries).rowwise().maxCoeff().mean(), 0.4f);
+    order.pop_back();
+    EXPECT_THROW(blocked.train(index, labels, 2 * parts, options, nullptr, order),
+                 std::invalid_argument);
   }
 }
 

@@ -26,6 +26,10 @@ struct PositionCluster
 std::vector<PositionCluster> binarySplitClustering(const std::vector<Eigen::Vector2d>& points,
                                                    const ClusteringOptions& params = {});
 
+/// The points' indices in an order that keeps near points near: halves split at the median of
+/// their wider side, recursively (a k-d tree's leaves, left to right). Deterministic.
+std::vector<int> spatialOrder(const std::vector<Eigen::Vector2d>& points);
+
 /// Diameter (largest pairwise distance) of the given members.
 double clusterDiameter(const std::vector<Eigen::Vector2d>& points,
                        const std::vector<std::size_t>& members);

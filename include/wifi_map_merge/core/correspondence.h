@@ -67,8 +67,13 @@ class WifiForest
   void train(const FeatureMatrix& features, const std::vector<int>& labels, int label_count,
              const ForestOptions& options, ProgressStage* progress = nullptr);
   /// The same forest from the sparse rows of an index: no dense copy of the features.
+  /// `row_order` (optional, every row once): the rows in an order in which each access point
+  /// is heard in few runs of rows, such as spatialOrder() of the scans' positions; from
+  /// options.sorted_samples_from_rows rows the training rows are renumbered into it. The trees
+  /// are the same; growing them costs the parts of the building a node covers.
   void train(const SignalIndex& features, const std::vector<int>& labels, int label_count,
-             const ForestOptions& options, ProgressStage* progress = nullptr);
+             const ForestOptions& options, ProgressStage* progress = nullptr,
+             const std::vector<int>& row_order = {});
   bool trained() const;
   int labelCount() const { return label_count_; }
   /// For each query row, the fraction of trees voting for each label (rows sum to 1).
