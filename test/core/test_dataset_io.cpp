@@ -110,26 +110,21 @@ TEST_F(DatasetIoTest, RefusesEdgesToUnknownIdsAndDuplicates)
 
 TEST_F(DatasetIoTest, RefusesABssidHeardTwiceInOneScanOrVertexAtItsSecondRow)
 {
-  write("grid_a/wifi.csv",
-        "stamp,x,y,bssid,rssi\n1.0,0,1,a4:2b:8c:01:02:03,-61\n1.0,0,1,a4:2b:8c:01:02:04,-62\n"
-        "1.0,0,1,a4:2b:8c:01:02:03,-63\n2.0,1,1,a4:2b:8c:01:02:03,-64\n");
-  EXPECT_NE(readError().find("wifi.csv:4: bssid a4:2b:8c:01:02:03 appears twice in scan 1.0"),
-            std::string::npos)
-      << readError();
+  const std::string ap = "a4:2b:8c:01:02:03";
+  auto expectError = [&](const std::string& expected)
+  { EXPECT_NE(readError().find(expected), std::string::npos) << readError(); };
+  write("grid_a/wifi.csv", "stamp,x,y,bssid,rssi\n1.0,0,1," + ap + ",-61\n1.0,0,1," +
+                               "a4:2b:8c:01:02:04,-62\n1.0,0,1," + ap + ",-63\n2.0,1,1," + ap +
+                               ",-64\n");
+  expectError("wifi.csv:4: bssid " + ap + " appears twice in scan 1.0");
   // The last scan is checked too, and the same bssid in two scans is no repeat.
-  write("grid_a/wifi.csv",
-        "stamp,x,y,bssid,rssi\n1.0,0,1,a4:2b:8c:01:02:03,-61\n2.0,1,1,a4:2b:8c:01:02:03,-64\n"
-        "2.0,1,1,a4:2b:8c:01:02:03,-65\n");
-  EXPECT_NE(readError().find("wifi.csv:4: bssid a4:2b:8c:01:02:03 appears twice in scan 2.0"),
-            std::string::npos)
-      << readError();
-  write("grid_a/wifi.csv", "stamp,x,y,bssid,rssi\n1.0,0,1,a4:2b:8c:01:02:03,-61\n");
+  write("grid_a/wifi.csv", "stamp,x,y,bssid,rssi\n1.0,0,1," + ap + ",-61\n2.0,1,1," + ap +
+                               ",-64\n2.0,1,1," + ap + ",-65\n");
+  expectError("wifi.csv:4: bssid " + ap + " appears twice in scan 2.0");
+  write("grid_a/wifi.csv", "stamp,x,y,bssid,rssi\n1.0,0,1," + ap + ",-61\n");
   write("appearance_cam/vertices.csv",
-        "id,stamp,bssid,rssi\n17,40.1,a4:2b:8c:01:02:03,-70\n17,40.1,a4:2b:8c:01:02:03,-71\n"
-        "18,41.0,,\n");
-  EXPECT_NE(readError().find("vertices.csv:3: bssid a4:2b:8c:01:02:03 appears twice in vertex 17"),
-            std::string::npos)
-      << readError();
+        "id,stamp,bssid,rssi\n17,40.1," + ap + ",-70\n17,40.1," + ap + ",-71\n18,41.0,,\n");
+  expectError("vertices.csv:3: bssid " + ap + " appears twice in vertex 17");
 }
 
 TEST_F(DatasetIoTest, ReadsCrlfLinesALastLineWithoutEndAndLinesLongerThanABlock)
