@@ -238,24 +238,34 @@ Neighbours SignalIndex::nearest(const SparseQuery& query, float extra_energy, in
 {
   const std::size_t k =
       std::min(static_cast<std::size_t>(std::max(count, 0)), squared_norms_.size());
+  // Ascending distance; ties (repeated fingerprints) by norm, then row.
+  auto nearer = [this](float d2_a, int a, float d2_b, int b)
+  {
+    if (d2_a != d2_b) return d2_a < d2_b;
+    const float norm_a = squared_norms_[static_cast<std::size_t>(a)];
+    const float norm_b = squared_norms_[static_cast<std::size_t>(b)];
+    return std::tie(norm_a, a) < std::tie(norm_b, b);
+  };
   std::vector<std::pair<float, int>> candidates;
   if (!candidatesFromPostings(query, extra_energy, k, candidates))
   {
+    // Every row: their distances in place and the nearest k of their indices.
     std::vector<float> d2;
     squaredDistances(query, extra_energy, d2);
+    std::vector<int> order(d2.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::partial_sort(
+        order.begin(), order.begin() + static_cast<std::ptrdiff_t>(k), order.end(),
+        [&](int a, int b)
+        { return nearer(d2[static_cast<std::size_t>(a)], a, d2[static_cast<std::size_t>(b)], b); });
     candidates.clear();
-    candidates.reserve(d2.size());
-    for (std::size_t r = 0; r < d2.size(); ++r) candidates.emplace_back(d2[r], static_cast<int>(r));
+    for (std::size_t i = 0; i < k; ++i)
+      candidates.emplace_back(d2[static_cast<std::size_t>(order[i])], order[i]);
   }
-  auto nearer = [this](const std::pair<float, int>& a, const std::pair<float, int>& b)
-  {
-    if (a.first != b.first) return a.first < b.first;  // the norms only for ties
-    const float norm_a = squared_norms_[static_cast<std::size_t>(a.second)];
-    const float norm_b = squared_norms_[static_cast<std::size_t>(b.second)];
-    return std::tie(norm_a, a.second) < std::tie(norm_b, b.second);
-  };
-  std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(k),
-                    candidates.end(), nearer);
+  else
+    std::partial_sort(
+        candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(k), candidates.end(),
+        [&](const auto& a, const auto& b) { return nearer(a.first, a.second, b.first, b.second); });
   Neighbours result;
   for (std::size_t i = 0; i < k; ++i)
   {
