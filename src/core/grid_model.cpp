@@ -160,11 +160,9 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map,
   ProgressStage forest(progress, stage + "forest", static_cast<std::size_t>(options.forest.trees));
   // Scans in space order: a log that revisits places (or is in no order) then still has
   // each access point heard in few blocks of rows (forest_ranks.h).
-  const bool large =
-      static_cast<int>(model->positions_.size()) >= options.forest.sorted_samples_from_rows;
   model->forest_.train(model->feature_index_, model->cluster_of_scan_,
                        static_cast<int>(model->clusters_.size()), options.forest, &forest,
-                       large ? spatialOrder(model->positions_) : std::vector<int>{});
+                       spatialOrder(model->positions_));
   forest.finish();
   model->training_times_.forest = seconds();
 

@@ -64,7 +64,7 @@ class TreeGrower
   /// `y`: the label of each of the ranks' rows; `position_of`: where the index's row r is among
   /// them (empty: at r), so the bootstrap draws the same scans in any order of the rows.
   TreeGrower(const Ranks& ranked, const std::vector<int>& y, const std::vector<int>& position_of,
-             int label_count, const ForestOptions& options, int active, unsigned seed)
+             bool sorted, int label_count, const ForestOptions& options, int active, unsigned seed)
       : ranked_(ranked),
         y_(y),
         position_of_(position_of),
@@ -73,7 +73,8 @@ class TreeGrower
         active_(active),
         rng_(seed),
         parent_(label_count, 0),
-        right_(label_count, 0)
+        right_(label_count, 0),
+        sorted_samples_(sorted)
   {
   }
 
@@ -392,16 +393,16 @@ class TreeGrower
   std::vector<std::pair<int, int>> heard_;  ///< the same in sample order, before sorting
   std::vector<int> right_samples_;          ///< partition()'s scratch
   std::vector<Segment> segments_;           ///< the node's, when segmented(); then a sentinel
-  /// ForestOptions::sorted_samples_from_rows: the bootstrap sample in ascending row order.
-  bool sorted_samples_ = static_cast<int>(y_.size()) >= options_.sorted_samples_from_rows;
+  /// The bootstrap sample in ascending row order, each node's kept so (ForestOptions).
+  const bool sorted_samples_;
   std::vector<int> bin_start_;
   Tree tree_;
 };
 
 template <typename Ranks>
 void growTrees(const Ranks& ranked, const std::vector<int>& labels,
-               const std::vector<int>& position_of, int label_count, const ForestOptions& options,
-               std::vector<Tree>& trees, ProgressStage* progress)
+               const std::vector<int>& position_of, bool sorted, int label_count,
+               const ForestOptions& options, std::vector<Tree>& trees, ProgressStage* progress)
 {
   const int active = std::max(0, options.active_variables);
   parallelFor(trees.size(),
@@ -409,8 +410,8 @@ void growTrees(const Ranks& ranked, const std::vector<int>& labels,
               {
                 const unsigned seed =
                     static_cast<unsigned>(options.seed) * 7919u + static_cast<unsigned>(t);
-                TreeGrower<Ranks> grower(ranked, labels, position_of, label_count, options, active,
-                                         seed);
+                TreeGrower<Ranks> grower(ranked, labels, position_of, sorted, label_count, options,
+                                         active, seed);
                 trees[t] = grower.grow();
                 if (progress) progress->advance();
               });
@@ -439,12 +440,10 @@ void WifiForest::train(const SignalIndex& features, const std::vector<int>& labe
 {
   if (features.rows() != static_cast<int>(labels.size()) || labels.empty())
     throw std::invalid_argument("forest: one label per feature row is needed");
-  const bool renumber = !row_order.empty() && features.rows() >= options.sorted_samples_from_rows;
-  TrainingRows rows = renumber ? TrainingRows::renumber(features, labels, row_order)
-                               : TrainingRows{&features, {}, {}, {}};
-  const std::vector<int>& y = renumber ? rows.labels : labels;
-  const std::vector<int>& position_of = rows.position_of;
   if (options.trees < 1) throw std::invalid_argument("forest: trees must be >= 1");
+  TrainingRows rows = row_order.empty() ? TrainingRows{&features, {}, {}, {}}
+                                        : TrainingRows::renumber(features, labels, row_order);
+  const std::vector<int>& y = row_order.empty() ? labels : rows.labels;
   for (const int label : labels)
     if (label < 0 || label >= label_count)
       throw std::invalid_argument("forest: label out of range");
@@ -454,26 +453,28 @@ void WifiForest::train(const SignalIndex& features, const std::vector<int>& labe
   auto model = std::make_unique<Model>();
   model->trees.resize(static_cast<std::size_t>(options.trees));
   // The ranks are built, then the renumbered postings released (70 MB at 100x), then grown.
-  auto growFrom = [&](auto ranks)
+  auto growFrom = [&](auto ranks, bool sorted)
   {
     rows.renumbered = {};
-    growTrees(ranks, y, position_of, label_count, options, model->trees, progress);
+    growTrees(ranks, y, rows.position_of, sorted, label_count, options, model->trees, progress);
   };
   auto grow = [&](auto narrowest)
   {
     using Rank = decltype(narrowest);
     const std::size_t dense_bytes = static_cast<std::size_t>(features.rows()) *
                                     static_cast<std::size_t>(features.columns()) * sizeof(Rank);
-    if (dense_bytes <= options.dense_rank_bytes)
-      return growFrom(DenseRanks<Rank>(rows, std::move(distinct)));
-    const std::vector<std::uint32_t> heard = BlockedRanks<Rank>::heardBlocks(rows);
-    const std::size_t blocked_bytes =
-        BlockedRanks<Rank>::bytes(features.rows(), features.columns(), heard);
-    // Blocks where they at least halve the memory (a building's parts hear their own access
-    // points) and their offsets fit 32 bits; else the faster dense layout.
-    if (2 * blocked_bytes <= dense_bytes && blocked_bytes / sizeof(Rank) < (std::size_t{1} << 32))
-      return growFrom(BlockedRanks<Rank>(rows, std::move(distinct), heard));
-    growFrom(DenseRanks<Rank>(rows, std::move(distinct)));
+    if (dense_bytes > options.dense_rank_bytes)
+    {
+      const std::vector<std::uint32_t> heard = BlockedRanks<Rank>::heardBlocks(rows);
+      const std::size_t blocked_bytes =
+          BlockedRanks<Rank>::bytes(features.rows(), features.columns(), heard);
+      // Blocks where they at least halve the memory (a building's parts hear their own access
+      // points) and their offsets fit 32 bits; else the dense layout.
+      if (2 * blocked_bytes <= dense_bytes && blocked_bytes / sizeof(Rank) < (std::size_t{1} << 32))
+        return growFrom(BlockedRanks<Rank>(rows, std::move(distinct), heard), true);
+    }
+    growFrom(DenseRanks<Rank>(rows, std::move(distinct)),
+             features.rows() >= options.sorted_samples_from_rows);
   };
   if (most <= 1u << 8)
     grow(std::uint8_t{});

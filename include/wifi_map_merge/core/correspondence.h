@@ -21,14 +21,15 @@ struct ForestOptions
   int min_sample_count = 1;
   int active_variables = 0;  ///< features tried per split; 0: sqrt of the non-constant ones
   int seed = 0;
-  /// Training ranks are stored dense while that takes at most this many bytes; above it, by
-  /// blocks of rows where that halves the memory (the same trees, a little slower to grow).
-  std::size_t dense_rank_bytes = std::size_t{256} << 20;
-  /// From this many rows, each tree's bootstrap sample is sorted and each node's samples kept
-  /// so: a node then reads its feature columns front to back, where in random order a
-  /// building-sized map's columns (100 KB) made nearly every read a cache miss; below it,
-  /// sorting costs more than it saves. The trees are the same either way: no step of growing
-  /// one depends on the order of a node's samples.
+  /// Training ranks are stored dense while that takes at most this many bytes (a core's cache
+  /// holds them); above it, by blocks of rows where that halves the memory: a node then reads
+  /// a feature only in the blocks where its access point was heard (forest_ranks.h).
+  std::size_t dense_rank_bytes = std::size_t{1} << 20;
+  /// With dense ranks, from this many rows each tree's bootstrap sample is sorted and each
+  /// node's samples kept so: a node then reads its columns front to back, where in random order
+  /// a building-sized map's columns (100 KB) made nearly every read a cache miss; below it,
+  /// sorting costs more than it saves. Blocked ranks always sort. The trees are the same either
+  /// way: no step of growing one depends on the order of a node's samples.
   int sorted_samples_from_rows = 1 << 15;
 };
 
@@ -68,9 +69,9 @@ class WifiForest
              const ForestOptions& options, ProgressStage* progress = nullptr);
   /// The same forest from the sparse rows of an index: no dense copy of the features.
   /// `row_order` (optional, every row once): the rows in an order in which each access point
-  /// is heard in few runs of rows, such as spatialOrder() of the scans' positions; from
-  /// options.sorted_samples_from_rows rows the training rows are renumbered into it. The trees
-  /// are the same; growing them costs the parts of the building a node covers.
+  /// is heard in few runs of rows, such as spatialOrder() of the scans' positions; the training
+  /// rows are renumbered into it. The trees are the same; growing them then costs the parts of
+  /// the building a node covers.
   void train(const SignalIndex& features, const std::vector<int>& labels, int label_count,
              const ForestOptions& options, ProgressStage* progress = nullptr,
              const std::vector<int>& row_order = {});
