@@ -55,7 +55,7 @@ struct Gmm
 };
 
 /// Random forest over WiFi features with cluster labels (grown here on ranked features; see
-/// correspondence.cpp for why not OpenCV's RTrees).
+/// wifi_forest.cpp for why not OpenCV's RTrees).
 class WifiForest
 {
  public:
