@@ -122,25 +122,29 @@ GridWifiMap readGridWifiCsv(const std::string& path, const std::string& name)
     map.scans = readScans(path, CsvRange{});
   else
   {
+    // The second part is read with its lines counted from its own start: the file's line
+    // numbers are counted (a read of the first half again) only when it has an error to name.
     std::vector<std::vector<GridScan>> parts(2);
     std::vector<std::exception_ptr> failures(2);
-    parallelFor(
-        2,
-        [&](std::size_t part)
-        {
-          try
-          {
-            parts[part] =
-                part == 0 ? readScans(path, CsvRange{0, boundary, 0})
-                          : readScans(path, CsvRange{boundary, size, linesBefore(path, boundary)});
-          }
-          catch (...)
-          {
-            failures[part] = std::current_exception();
-          }
-        });
-    for (const std::exception_ptr& failure : failures)
-      if (failure) std::rethrow_exception(failure);
+    parallelFor(2,
+                [&](std::size_t part)
+                {
+                  try
+                  {
+                    parts[part] = readScans(
+                        path, part == 0 ? CsvRange{0, boundary, 0} : CsvRange{boundary, size, 0});
+                  }
+                  catch (...)
+                  {
+                    failures[part] = std::current_exception();
+                  }
+                });
+    if (failures[0]) std::rethrow_exception(failures[0]);
+    if (failures[1])
+    {
+      readScans(path, CsvRange{boundary, size, linesBefore(path, boundary)});  // throws again
+      std::rethrow_exception(failures[1]);
+    }
     map.scans = std::move(parts[0]);
     map.scans.insert(map.scans.end(), std::make_move_iterator(parts[1].begin()),
                      std::make_move_iterator(parts[1].end()));
