@@ -69,6 +69,8 @@ double ConfidenceCalibration::probability(double gap, double margin_strength) co
   return 1.0 / (1.0 + std::exp(-(intercept + gap_slope * gap + margin_slope * margin_strength)));
 }
 
+GridModel::GridModel() : forest_(std::make_shared<WifiForest>()) {}
+
 EngineOptions EngineOptions::paper()
 {
   EngineOptions options;
@@ -160,9 +162,11 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map,
   ProgressStage forest(progress, stage + "forest", static_cast<std::size_t>(options.forest.trees));
   // Scans in space order: a log that revisits places (or is in no order) then still has
   // each access point heard in few blocks of rows (forest_ranks.h).
-  model->forest_.train(model->feature_index_, model->cluster_of_scan_,
-                       static_cast<int>(model->clusters_.size()), options.forest, &forest,
-                       spatialOrder(model->positions_));
+  auto trees = std::make_shared<WifiForest>();
+  trees->train(model->feature_index_, model->cluster_of_scan_,
+               static_cast<int>(model->clusters_.size()), options.forest, &forest,
+               spatialOrder(model->positions_));
+  model->forest_ = std::move(trees);
   forest.finish();
   model->training_times_.forest = seconds();
 
@@ -200,23 +204,30 @@ void GridModel::indexScans(const GridWifiMap& map)
         for (std::size_t s = 0; s < map.scans.size(); ++s)
           index.addRow(sparseFeatureRow(map.scans[s].readings, columns_of[s], representation));
       });
+  findLoudest();
+  for (const GridScan& scan : map.scans) positions_.push_back(scan.position);
+}
+
+void GridModel::findLoudest()
+{
+  const int columns = rssi_index_.columns();
+  const auto rows = static_cast<std::size_t>(rssi_index_.rows());
   loudest_.resize(columns);
   for (int c = 0; c < columns; ++c)
   {
     const auto& heard = rssi_index_.postings(c);
     // A scan missing from the postings read exactly kUnheardRssi.
-    float loudest = heard.size() < map.scans.size() ? static_cast<float>(kUnheardRssi)
-                                                    : -std::numeric_limits<float>::infinity();
+    float loudest = heard.size() < rows ? static_cast<float>(kUnheardRssi)
+                                        : -std::numeric_limits<float>::infinity();
     for (const auto& [scan, shifted] : heard)
       loudest = std::max(loudest, shifted + static_cast<float>(kUnheardRssi));
     loudest_[c] = loudest;
   }
-  for (const GridScan& scan : map.scans) positions_.push_back(scan.position);
 }
 
 void GridModel::trainOverlapClassifier(const GridWifiMap& map)
 {
-  classifier_ = makeOneClassClassifier(options_.overlap.method);
+  auto classifier = makeOneClassClassifier(options_.overlap.method);
   if (!options_.overlap.parameters_file.empty())
   {
     const auto parameters = loadOneClassParameters(options_.overlap.parameters_file);
@@ -224,9 +235,10 @@ void GridModel::trainOverlapClassifier(const GridWifiMap& map)
     if (found == parameters.end())
       throw std::invalid_argument(options_.overlap.parameters_file + ": no section '" +
                                   options_.overlap.method + "'");
-    classifier_->setParameters(found->second);
+    classifier->setParameters(found->second);
   }
-  classifier_->train(featureMatrix(map.scans, access_points_, options_.features));
+  classifier->train(featureMatrix(map.scans, access_points_, options_.features));
+  classifier_ = std::move(classifier);
 }
 
 Neighbours GridModel::nearest(const FeatureVector& row, float outside_energy, int count) const

@@ -55,11 +55,14 @@ void Merger::setGridModel(std::shared_ptr<const GridModel> model)
     grid_models_.push_back(std::move(model));  // each state appends its column (syncColumns)
     return;
   }
+  const bool grown = model->growth() && model->growth()->base.lock() == *same;
   *same = std::move(model);
-  // Only this grid map's estimates and column are read again (evaluate).
   const auto m = static_cast<std::size_t>(same - grid_models_.begin());
   for (auto& [name, state] : appearance_)
-    if (m < state->estimates_stale.size()) state->estimates_stale[m] = 1;
+    if (grown)
+      rereadGrownColumn(*state, m);  // merger_growth.cpp: only what the new scans can change
+    else if (m < state->estimates_stale.size())
+      state->estimates_stale[m] = 1;  // this grid map's estimates and column are read again
 }
 
 void Merger::removeGridMap(const std::string& name)
@@ -238,10 +241,11 @@ void Merger::evaluateVertex(AppearanceState& state, std::size_t v, std::size_t m
   const FeatureVector row = featureRow(readings, model.accessPoints(), features, &e.outside_energy);
   e.row = CompactRow::of(row, unheardFeatureValue(features));
   // One k-NN search serves the overlap score and the regression.
-  Neighbours nearest =
-      model.nearest(row, e.outside_energy,
-                    std::max({options_.regression_neighbours, options_.overlap.neighbours,
-                              options_.overlap.dispersion_neighbours}));
+  const int searched = std::max({options_.regression_neighbours, options_.overlap.neighbours,
+                                 options_.overlap.dispersion_neighbours});
+  Neighbours nearest = model.nearest(row, e.outside_energy, searched);
+  if (nearest.distances.size() >= static_cast<std::size_t>(searched))
+    e.reach = nearest.distances.back();
   if (model.usesClassifier())
     e.margin = model.classifierDecision(row);
   else

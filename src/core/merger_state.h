@@ -71,6 +71,9 @@ struct MapEvidence
   float outside_energy = 0.0f;
   OverlapParts parts;
   double margin = -std::numeric_limits<double>::infinity();
+  /// Signal distance of the farthest of the neighbours the evaluation searched for (+infinity
+  /// when the map had fewer): a scan added farther than this changes nothing of it.
+  float reach = std::numeric_limits<float>::infinity();
   /// Its neighbours are the overlap search's; the rest (mixture, own estimate) is read only
   /// when the vertex is placed in this grid map (Merger::readPlacementEvidence).
   VertexEvidence placement;

@@ -12,11 +12,31 @@ PlacementResult regressPosition(const Gmm& aggregated, const Neighbours& neighbo
 {
   PlacementResult result;
   const auto& positions = model.positions();
+  // A scan added since the forest was trained (GridModel::extend) lies where the forest may
+  // never have voted: it gets the best density of the vertex's trained neighbours (1 if none),
+  // as if the forest agreed with it, rather than the near-zero tail of clusters it never saw.
+  constexpr double kUntrained = -1.0;
+  const auto trained = static_cast<int>(model.scansInForest());
+  std::vector<double> densities;
+  double best_trained = 0.0;
+  bool untrained = false;
+  for (const int scan : neighbours.scans)
+  {
+    if (scan >= trained && !aggregated.components.empty())
+    {
+      densities.push_back(kUntrained);
+      untrained = true;
+      continue;
+    }
+    densities.push_back(aggregated.pdf(positions[static_cast<std::size_t>(scan)]));
+    best_trained = std::max(best_trained, densities.back());
+  }
+  if (untrained && best_trained <= 0.0) best_trained = 1.0;
   std::vector<double> weights;
   double total = 0.0;
   for (std::size_t i = 0; i < neighbours.scans.size(); ++i)
   {
-    const double density = aggregated.pdf(positions[static_cast<std::size_t>(neighbours.scans[i])]);
+    const double density = densities[i] == kUntrained ? best_trained : densities[i];
     const double match =
         distance_power > 0.0 && i < neighbours.distances.size()
             ? std::pow(static_cast<double>(neighbours.distances[i]) + 1e-6, -distance_power)

@@ -75,6 +75,13 @@ void SignalIndex::chooseDenseColumns()
   dense_chosen_at_ = rows;
 }
 
+void SignalIndex::addColumns(int count)
+{
+  // Unheard so far, so no dense copy: chooseDenseColumns() would not have picked them.
+  postings_.resize(postings_.size() + static_cast<std::size_t>(count));
+  dense_of_.resize(postings_.size(), -1);
+}
+
 void SignalIndex::addRow(const FeatureVector& row)
 {
   addRow(query(row));

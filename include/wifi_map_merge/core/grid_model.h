@@ -167,6 +167,22 @@ struct OverlapParts
   OverlapParts clipped() const;
 };
 
+class GridModel;
+
+/// What an extended model (GridModel::extend) added to the model it grew from: enough for a
+/// merger holding that model to re-read only the vertices the new scans can change.
+struct GridModelGrowth
+{
+  std::weak_ptr<const GridModel> base;
+  std::size_t base_scans = 0;  ///< scans [base_scans, scans) are new
+  int base_columns = 0;        ///< columns from base_columns on are access points new to it
+  /// Per base column: the base's loudest reading where the new scans heard it louder, else
+  /// +infinity. A reading's excess moves only if it was already above the base's loudest.
+  std::vector<float> louder_than;
+  /// The new scans alone, in the feature index's representation and the model's columns.
+  SignalIndex added;
+};
+
 class GridModel
 {
  public:
@@ -181,12 +197,27 @@ class GridModel
   static std::shared_ptr<const GridModel> train(GridWifiMap&& map, const EngineOptions& options,
                                                 const ProgressSink* progress = nullptr);
 
+  /// `base` with `scans` appended, without training anything again: the scans join both signal
+  /// indexes, the access points and the loudest readings; the clusters, the forest, the
+  /// calibration and gmm sigma stay the base's (the new scans are neighbours, the regression's
+  /// and the overlap score's, but no forest label until a full train). For a map that grew a
+  /// little since its last full train: at 100x the paper's size this costs a copy of the
+  /// indexes where train() costs seconds. Null for a one-class classifier's model (the paper's
+  /// classifier must be trained again) or when `scans` is empty.
+  static std::shared_ptr<const GridModel> extend(const std::shared_ptr<const GridModel>& base,
+                                                 const std::vector<GridScan>& scans);
+  /// Set on a model made by extend(); null for a trained one.
+  const GridModelGrowth* growth() const { return growth_.get(); }
+  /// Scans in the model (the forest's training rows are the first scansInForest() of them).
+  std::size_t scans() const { return positions_.size(); }
+  std::size_t scansInForest() const { return cluster_of_scan_.size(); }
+
   const std::string& name() const { return name_; }
   const AccessPointIndex& accessPoints() const { return access_points_; }
   const std::vector<Eigen::Vector2d>& positions() const { return positions_; }
   const std::vector<PositionCluster>& clusters() const { return clusters_; }
   const std::vector<Eigen::Vector2d>& centroids() const { return centroids_; }
-  const WifiForest& forest() const { return forest_; }
+  const WifiForest& forest() const { return *forest_; }
   double gmmSigma() const { return gmm_sigma_; }
   /// Scan `scan`'s reading of access point `column` in dBm, kUnheardRssi when not heard.
   float rssiAt(int scan, int column) const;
@@ -247,7 +278,8 @@ class GridModel
   double calibrationSpread() const { return spread_; }
 
  private:
-  GridModel() = default;
+  GridModel();
+  GridModel(const GridModel&) = default;  // extend(): shares the forest and the classifier
   void calibrate(const ProgressSink* progress);
   /// One of the map's scans scored as a vertex just outside it would be, against the scans
   /// farther than boundary_radius; all -1 when fewer than k are that far.
@@ -262,6 +294,10 @@ class GridModel
                                                 const EngineOptions& options,
                                                 const ProgressSink* progress, GridWifiMap* release);
   void indexScans(const GridWifiMap& map);
+  /// loudest_ from the dBm index's postings.
+  void findLoudest();
+  /// Both indexes' rows of one scan (each reading's column in access_points_).
+  void addScanRows(const GridScan& scan, const std::vector<int>& columns);
   void trainOverlapClassifier(const GridWifiMap& map);
   void calibrateExcess(const std::vector<std::size_t>& samples, ProgressStage& progress);
   /// deficitStrength for readings given as (column, dBm shifted by 100), sorted by column.
@@ -284,7 +320,7 @@ class GridModel
   std::vector<PositionCluster> clusters_;
   std::vector<Eigen::Vector2d> centroids_;
   std::vector<int> cluster_of_scan_;
-  WifiForest forest_;
+  std::shared_ptr<const WifiForest> forest_;
   double gmm_sigma_ = 1.0;
   double threshold_ = 0.0;
   double spread_ = 1.0;
@@ -295,8 +331,9 @@ class GridModel
   double deficit_spread_ = 1.0;
   double dispersion_threshold_ = 0.0;
   double dispersion_spread_ = 1.0;
-  std::unique_ptr<OneClassClassifier> classifier_;
+  std::shared_ptr<const OneClassClassifier> classifier_;
   TrainingTimes training_times_;
+  std::shared_ptr<const GridModelGrowth> growth_;
 };
 
 }  // namespace wifi_map_merge

@@ -73,6 +73,9 @@ struct StageTimes
   /// Card-offset votes read (a sampled vertex at one pass's offset): a re-read of a grown map
   /// reads those of the vertices new since, the rest are kept from the last read.
   std::size_t offset_votes = 0;
+  /// Vertices read again in a grid map because the scans its model was extended by can change
+  /// their evidence (Merger::setGridModel).
+  std::size_t grown_rereads = 0;
 };
 
 struct MapEstimates;  // src/core/merger_state.h
@@ -125,6 +128,10 @@ class Merger
   /// is most of a large merge's memory until then).
   void setGridMap(GridWifiMap&& map);
   /// Adds or replaces a grid map whose model was trained elsewhere (e.g. in a worker thread).
+  /// A model GridModel::extend() grew from the one it replaces keeps the estimates (card
+  /// offset, ...) and the evidence of every vertex the new scans cannot change: only vertices
+  /// that hear an access point new to the map or louder there, or to which a new scan is
+  /// nearer than the farthest neighbour they were read with, are evaluated again.
   void setGridModel(std::shared_ptr<const GridModel> model);
   /// The same with its evaluations of the snapshot's vertices: those still here with the
   /// same readings keep them; the rest (and appearance maps new since) are evaluated by the
@@ -193,6 +200,8 @@ class Merger
   /// yet: a grid map whose estimates changed, all its vertices. True when the labels need
   /// smoothing over everything (a whole column or every vertex was evaluated).
   bool evaluate(AppearanceState& state);
+  /// setGridModel's re-read of column m after its model was extended (merger_growth.cpp).
+  void rereadGrownColumn(AppearanceState& state, std::size_t m);
   /// Marks the grown re-reads beyond growth_rereads_per_merge_ deferred (merger_estimates.cpp).
   void deferGrowthRereads();
   /// Grid map m's estimates for the appearance map (merger_estimates.cpp).

@@ -46,6 +46,8 @@ class SignalIndex
   /// An empty index of rows with `columns` columns, filled by addRow (no dense matrix kept).
   SignalIndex(int columns, float unheard);
   void addRow(const FeatureVector& row);
+  /// `count` more columns, unheard by every row so far (access points new to a grown map).
+  void addColumns(int count);
   /// The same row as its heard entries (query() of it, or sparseFeatureRow).
   void addRow(const SparseQuery& row);
 
