@@ -15,6 +15,8 @@
 // grown by half (its estimates are read again) is timed beside the median of the others. Last,
 // --copies more copies of the appearance map are added and Merger::snapshot() is timed.
 //   wmm_merger_bench DATASET_DIR --growth [--repeat 3] [--copies 49]
+// --extend N: the first grid map's last N scans added by GridModel::extend (merger_bench_extend.h).
+//   wmm_merger_bench DATASET_DIR --extend 100 [--repeat 3]
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
@@ -26,6 +28,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "merger_bench_extend.h"
 #include "wifi_map_merge/core/dataset_io.h"
 #include "wifi_map_merge/core/merger.h"
 #include "wifi_map_merge/merger/live_merger.h"
@@ -195,7 +198,7 @@ void printLatencies(std::vector<double> latencies, std::size_t preload)
 
 struct BenchOptions
 {
-  std::size_t preload = 250, count = 50, repeat = 3, copies = 49;
+  std::size_t preload = 250, count = 50, repeat = 3, copies = 49, extend = 0;
   bool retrain = false, growth = false;
 };
 
@@ -226,10 +229,20 @@ BenchOptions parseOptions(int argc, char** argv)
       o.repeat = value;
     else if (option == "--copies")
       o.copies = value;
+    else if (option == "--extend")
+      o.extend = value;
     else
       throw std::invalid_argument("unknown option " + option);
   }
   return o;
+}
+
+int usage(const char* why)
+{
+  std::cerr << "wmm_merger_bench: " << why << "\nusage: wmm_merger_bench DATASET_DIR "
+            << "[--preload N] [--count N] | --retrain [--repeat N] | --growth [--repeat N] "
+               "[--copies N] | --extend N [--repeat N]\n";
+  return 2;
 }
 }  // namespace
 
@@ -243,10 +256,7 @@ int main(int argc, char** argv)
   }
   catch (const std::invalid_argument& e)
   {
-    std::cerr << "wmm_merger_bench: " << e.what()
-              << "\nusage: wmm_merger_bench DATASET_DIR [--preload N] [--count N] | --retrain "
-                 "[--repeat N] | --growth [--repeat N] [--copies N]\n";
-    return 2;
+    return usage(e.what());
   }
   std::size_t preload = bench.preload, count = bench.count;
   const wifi_map_merge::Dataset dataset = wifi_map_merge::readDataset(argv[1]);
@@ -255,9 +265,11 @@ int main(int argc, char** argv)
     std::cerr << "wmm_merger_bench: " << argv[1] << " needs a grid map and an appearance map\n";
     return 1;
   }
-  if (bench.retrain) return retrainBench(dataset, bench.repeat);
-  if (bench.growth)
-    return growthBench(dataset, std::max<std::size_t>(1, bench.repeat), bench.copies);
+  const std::size_t repeat = std::max<std::size_t>(1, bench.repeat);
+  if (bench.retrain || bench.growth || bench.extend > 0)
+    return bench.retrain  ? retrainBench(dataset, bench.repeat)
+           : bench.growth ? growthBench(dataset, repeat, bench.copies)
+                          : extendBench(dataset, bench.extend, repeat);
   mm::LiveMergerOptions options;
   options.idle_full_merge_delay = 0.0;  // time the incremental path only
   std::mutex mutex;

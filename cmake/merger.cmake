@@ -8,7 +8,8 @@ endif()
 
 find_package(Threads REQUIRED)
 add_library(wmm_merger src/merger/journal.cpp src/merger/journal_writer.cpp
-  src/merger/live_merger.cpp src/merger/live_merger_prepare.cpp src/merger/map_output.cpp
+  src/merger/live_merger.cpp src/merger/live_merger_prepare.cpp
+  src/merger/live_merger_training.cpp src/merger/map_output.cpp
   src/merger/fleet_alignment.cpp src/merger/grid_pose_estimator.cpp)
 target_include_directories(wmm_merger PUBLIC include)
 target_link_libraries(wmm_merger PUBLIC wmm_core opencv_imgcodecs Threads::Threads)
@@ -41,7 +42,7 @@ add_library(wmm_merger_nodelet src/merger/merger_nodelet.cpp)
 target_link_libraries(wmm_merger_nodelet wmm_merger_ros)
 
 # Receipt -> publication latency of the live engine (bench/merger.sh runs it).
-add_executable(wmm_merger_bench bench/merger_bench.cpp)
+add_executable(wmm_merger_bench bench/merger_bench.cpp bench/merger_bench_extend.cpp)
 target_link_libraries(wmm_merger_bench wmm_merger)
 
 install(TARGETS wmm_merger wmm_merger_ros wmm_merger_nodelet merger_node wmm_merger_bench

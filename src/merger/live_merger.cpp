@@ -11,22 +11,6 @@ namespace
 {
 constexpr std::size_t kGrowthRereadsPerMerge = 2;
 
-bool sameScans(const GridWifiMap& a, const GridWifiMap& b)
-{
-  if (a.scans.size() != b.scans.size()) return false;
-  for (std::size_t i = 0; i < a.scans.size(); ++i)
-  {
-    const GridScan& s = a.scans[i];
-    const GridScan& t = b.scans[i];
-    if (s.stamp != t.stamp || s.position != t.position || s.readings.size() != t.readings.size())
-      return false;
-    for (std::size_t j = 0; j < s.readings.size(); ++j)
-      if (s.readings[j].bssid != t.readings[j].bssid || s.readings[j].rssi != t.readings[j].rssi)
-        return false;
-  }
-  return true;
-}
-
 double secondsSince(SteadyTime start)
 {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -70,24 +54,6 @@ LiveMerger::~LiveMerger()
   for (std::thread& thread : train_threads_) thread.join();
   merge_thread_.join();
   prepare_thread_.join();
-}
-
-void LiveMerger::setGridMap(const GridWifiMap& map)
-{
-  std::lock_guard<std::mutex> lock(mutex_);
-  const auto known = trained_maps_.find(map.name);
-  const auto queued = to_train_.find(map.name);
-  const GridWifiMap* newest = queued != to_train_.end()      ? &queued->second
-                              : known != trained_maps_.end() ? &known->second
-                                                             : nullptr;
-  if (newest && sameScans(*newest, map))
-  {
-    ++stats_.trainings_skipped;
-    return;
-  }
-  to_train_[map.name] = map;
-  last_input_ = std::chrono::steady_clock::now();
-  train_wake_.notify_all();
 }
 
 void LiveMerger::addVertices(const std::string& appearance_map,
@@ -221,79 +187,6 @@ LiveMergerStats LiveMerger::stats() const
   return stats_;
 }
 
-std::map<std::string, GridWifiMap>::iterator LiveMerger::nextToTrain(SteadyTime& due)
-{
-  // The map whose turn comes first: a map retrains at most every min_train_interval, and a
-  // map another thread is training waits for it (the newest of its versions wins after).
-  auto next = to_train_.end();
-  due = SteadyTime::max();
-  for (auto it = to_train_.begin(); it != to_train_.end(); ++it)
-  {
-    if (in_training_.count(it->first)) continue;
-    const auto last = last_trained_.find(it->first);
-    const SteadyTime at =
-        last == last_trained_.end()
-            ? SteadyTime::min()
-            : last->second + std::chrono::duration_cast<SteadyTime::duration>(
-                                 std::chrono::duration<double>(options_.min_train_interval));
-    if (at < due) due = at, next = it;
-  }
-  return next;
-}
-
-void LiveMerger::trainLoop()
-{
-  std::unique_lock<std::mutex> lock(mutex_);
-  while (true)
-  {
-    SteadyTime due;
-    train_wake_.wait(lock, [&] { return stopping_ || nextToTrain(due) != to_train_.end(); });
-    if (stopping_) return;
-    if (due > std::chrono::steady_clock::now())
-    {
-      train_wake_.wait_until(lock, due);
-      continue;
-    }
-    const auto next = nextToTrain(due);
-    GridWifiMap map = std::move(next->second);
-    to_train_.erase(next);
-    last_trained_[map.name] = std::chrono::steady_clock::now();
-    in_training_.insert(map.name);
-    ++training_;
-    const EngineOptions engine = options_.engine;  // setOptions may change them meanwhile
-    lock.unlock();
-    std::shared_ptr<const GridModel> model;
-    std::string error;
-    try
-    {
-      model = options_.trainer ? options_.trainer(map, engine) : GridModel::train(map, engine);
-    }
-    catch (const std::exception& e)
-    {
-      error = "grid map '" + map.name + "' (" + std::to_string(map.scans.size()) +
-              " scans) cannot be trained: " + e.what() + "; its previous model, if any, is kept";
-    }
-    if (!error.empty()) on_error_(error);
-    lock.lock();
-    --training_;
-    in_training_.erase(map.name);
-    train_wake_.notify_all();  // a newer version of this map may wait for its turn
-    if (model)
-    {
-      new_models_[map.name] = model;
-      trained_maps_[map.name] = std::move(map);
-      ++stats_.trainings;
-      last_input_ = std::chrono::steady_clock::now();
-    }
-    else
-    {
-      ++stats_.errors;
-    }
-    merge_wake_.notify_one();
-    idle_.notify_all();
-  }
-}
-
 std::unique_ptr<Merger> LiveMerger::buildFromScratch(
     const std::map<std::string, std::shared_ptr<const GridModel>>& models)
 {
@@ -345,6 +238,12 @@ bool LiveMerger::mergeOnce(
   {
     models_[name] = model;
     if (!merger_ || full) continue;
+    // Extended from the model the merger holds: it re-reads only what the new scans change.
+    if (model->growth() && merger_->gridModel(name) == model->growth()->base.lock())
+    {
+      merger_->setGridModel(model);
+      continue;
+    }
     if (!maps) maps = std::make_shared<const std::vector<AppearanceSnapshot>>(merger_->snapshot());
     PrepareJob job{model, maps, merger_->options(), generation_};
     std::lock_guard<std::mutex> lock(mutex_);

@@ -46,6 +46,7 @@ diagnostic_msgs::DiagnosticStatus mergerStatus(const MergerStatusInputs& in)
       entry("full merges", engine.full_merges),
       entry("trainings", engine.trainings),
       entry("trainings skipped", engine.trainings_skipped),
+      entry("extensions", engine.extensions),
       entry("errors", engine.errors),
       entry("ros input errors", in.ros_input_errors),
       entry("latency samples", latencies.size()),

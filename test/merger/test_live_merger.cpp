@@ -185,6 +185,50 @@ TEST(LiveMergerTest, ARetrainedMapIsEvaluatedOffTheMergeThreadAndGivesTheBatchMe
   EXPECT_TRUE(sink.errorList().empty());
 }
 
+// A WiFi map that grew by a few scans since its last full training is extended, not trained
+// again: at once, though min_train_interval would hold a training back for minutes, and its
+// merge is then the batch merge of the extended model.
+TEST(LiveMergerTest, AMapGrownByAFewScansIsExtendedAtOnceNotTrainedAgain)
+{
+  Sink sink;
+  LiveMergerOptions options;
+  options.idle_full_merge_delay = 0.0;
+  options.min_train_interval = 600.0;
+  LiveMerger live(options, sink.snapshot(), sink.error());
+  const GridWifiMap& full = office().grid_maps.front();
+  GridWifiMap first = full;  // all but its last 5 %: within kExtendShare
+  first.scans.resize(full.scans.size() * 95 / 100);
+  live.setGridMap(first);
+  ASSERT_TRUE(live.waitForFullMerge(60.0));
+  feedOneByOne(live, office().appearance_maps.front());
+  ASSERT_TRUE(
+      sink.waitForSnapshot([](const MergeSnapshot& s) { return s.placements.size() == 250; }));
+  live.setGridMap(full);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (live.stats().extensions == 0 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_EQ(live.stats().extensions, 1u) << "not held back by min_train_interval";
+  ASSERT_TRUE(live.waitForFullMerge(120.0));
+  EXPECT_EQ(live.stats().trainings, 1u) << "no full training of the grown map";
+
+  const std::vector<GridScan> added(full.scans.begin() + static_cast<long>(first.scans.size()),
+                                    full.scans.end());
+  Merger batch;
+  batch.setGridModel(GridModel::extend(GridModel::train(first, EngineOptions()), added));
+  batch.addAppearanceMap(office().appearance_maps.front());
+  batch.merge();
+  const std::vector<VertexPlacement> expected = batch.placements();
+  const auto& got = live.latest()->placements;
+  ASSERT_EQ(got.size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i)
+  {
+    EXPECT_EQ(got[i].grid_map, expected[i].grid_map) << "vertex " << got[i].id;
+    EXPECT_NEAR((got[i].position - expected[i].position).norm(), 0.0, 1e-9)
+        << "vertex " << got[i].id;
+  }
+  EXPECT_TRUE(sink.errorList().empty());
+}
+
 TEST(LiveMergerTest, IncrementalSnapshotsPublishEveryVertexAndThenConvergeWhenIdle)
 {
   Sink sink;

@@ -71,6 +71,8 @@ struct LiveMergerStats
   std::uint64_t full_merges = 0;
   std::uint64_t trainings = 0;
   std::uint64_t trainings_skipped = 0;  ///< WiFi maps equal to the one already trained
+  /// Grown WiFi maps whose new scans were added to the model (GridModel::extend), not trained.
+  std::uint64_t extensions = 0;
   /// Retrained models swapped in with their column evaluated off the merge thread (counted
   /// once the merge that took them in has published).
   std::uint64_t prepared_models = 0;
@@ -91,8 +93,15 @@ class LiveMerger
   LiveMerger& operator=(const LiveMerger&) = delete;
 
   /// Queues training for a grid map (the newest map of a name wins); returns at once. A map
-  /// equal to the one already trained is ignored.
+  /// equal to the one already trained is ignored. One that only appended scans to it, fewer
+  /// than kExtendShare of the scans its last full training had, is extended at once (not held
+  /// back by min_train_interval) and only the vertices the new scans can change are merged
+  /// again; past that share it is trained again in full, in the background as before.
   void setGridMap(const GridWifiMap& map);
+  /// A growing map is trained in full again once it gained this share of its scans since its
+  /// last full training: the forest, clusters and calibration of an extended model are those
+  /// of the scans it was trained on.
+  static constexpr double kExtendShare = 0.1;
   /// Queues vertices of an appearance map; returns at once.
   void addVertices(const std::string& appearance_map, const std::vector<AppearanceVertex>& vertices,
                    const std::vector<AppearanceEdge>& edges,
@@ -149,6 +158,16 @@ class LiveMerger
   /// The queued map whose turn comes first and that no other thread trains, and when it is due
   /// (to_train_.end() when none; under the lock).
   std::map<std::string, GridWifiMap>::iterator nextToTrain(SteadyTime& due);
+  /// Whether `map` may be extended from its last trained model rather than trained again: it
+  /// has more scans, within kExtendShare of its last full training (under the lock; whether it
+  /// only appended scans is checked outside it).
+  bool extendable(const GridWifiMap& map) const;
+  /// The model of `map`: extended from `base` when `previous` (base's map) is a prefix of it,
+  /// else trained. `extended` says which.
+  std::shared_ptr<const GridModel> trainOrExtend(const GridWifiMap& map,
+                                                 const std::shared_ptr<const GridModel>& base,
+                                                 const GridWifiMap* previous,
+                                                 const EngineOptions& engine, bool& extended);
   void mergeLoop();
   /// One merge outside the lock: the new models in, then a full merge from scratch (`full`,
   /// or no engine yet) or the pending vertices added; publishes. True when it merged fully.
@@ -172,6 +191,8 @@ class LiveMerger
   bool stopping_ = false;
   std::map<std::string, GridWifiMap> to_train_;
   std::map<std::string, GridWifiMap> trained_maps_;
+  std::map<std::string, std::shared_ptr<const GridModel>> trained_models_;  ///< the newest each
+  std::map<std::string, std::size_t> fully_trained_scans_;  ///< scans at the last full training
   std::map<std::string, SteadyTime> last_trained_;  ///< the input of each model, for change checks
   std::size_t training_ = 0;
   std::set<std::string> in_training_;  ///< maps a training thread works on
