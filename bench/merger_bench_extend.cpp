@@ -3,11 +3,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "wifi_map_merge/core/merger.h"
+#include "wifi_map_merge/merger/live_merger.h"
 
 namespace
 {
@@ -53,6 +56,55 @@ void compare(const char* what, const Merger& got, const Merger& expected)
       "p90 %.3f, p99 %.3f, max %.3f (%zu placed by both)\n",
       what, same, a.size(), a.empty() ? 0.0 : double(same) / double(a.size()), mean, at(0.5),
       at(0.9), at(0.99), moved.empty() ? 0.0 : moved.back(), moved.size());
+}
+/// The same growth through a LiveMerger: from setGridMap of the grown map (the whole map, as a
+/// grid robot republishes it) to the snapshot of the merge that read the new scans.
+void liveExtend(const wifi_map_merge::Dataset& dataset, const wifi_map_merge::GridWifiMap& first,
+                const wifi_map_merge::GridWifiMap& whole)
+{
+  namespace mm = wifi_map_merge::merger;
+  if (static_cast<double>(whole.scans.size() - first.scans.size()) >
+      mm::LiveMerger::kExtendShare * static_cast<double>(first.scans.size()))
+  {
+    std::printf("  live merger: more than %.0f %% new scans are trained in full; not timed\n",
+                100.0 * mm::LiveMerger::kExtendShare);
+    return;
+  }
+  mm::LiveMergerOptions options;
+  options.idle_full_merge_delay = 0.0;  // no merge from scratch to wait behind
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::size_t rereads = 0;
+  Clock::time_point published;
+  mm::LiveMerger live(
+      options,
+      [&](std::shared_ptr<const mm::MergeSnapshot> s)
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        rereads = s->stage_times.grown_rereads;
+        published = Clock::now();
+        changed.notify_all();
+      },
+      [](const std::string& e) { std::fprintf(stderr, "error: %s\n", e.c_str()); });
+  live.setGridMap(first);
+  for (std::size_t m = 1; m < dataset.grid_maps.size(); ++m) live.setGridMap(dataset.grid_maps[m]);
+  for (const auto& map : dataset.appearance_maps)
+    live.addVertices(map.name, map.vertices, map.edges);
+  live.waitForFullMerge(600.0);
+  wifi_map_merge::GridWifiMap grown = whole;  // as a converted message, handed over
+  const auto start = Clock::now();
+  live.setGridMap(std::move(grown));
+  const double handed_ms = msSince(start);
+  std::unique_lock<std::mutex> lock(mutex);
+  const bool done = changed.wait_for(lock, std::chrono::seconds(120), [&] { return rereads > 0; });
+  const mm::LiveMergerStats stats = live.stats();
+  std::printf(
+      "  live merger: setGridMap %.0f ms, %s %.0f ms after it (%llu extension(s), %llu "
+      "full training(s))\n",
+      handed_ms, done ? "updated merge published" : "NOT published within 120 s",
+      1e3 * std::chrono::duration<double>(published - start).count(),
+      static_cast<unsigned long long>(stats.extensions),
+      static_cast<unsigned long long>(stats.trainings));
 }
 }  // namespace
 
@@ -123,5 +175,6 @@ int extendBench(const wifi_map_merge::Dataset& dataset, std::size_t added, std::
   models[0] = GridModel::train(whole, reseeded);
   compare("full retrain with another forest seed against it", *mergerOf(models, dataset),
           *full_merge);
+  liveExtend(dataset, first, whole);
   return 0;
 }

@@ -248,7 +248,7 @@ Neighbours GridModel::nearest(const FeatureVector& row, float outside_energy, in
 
 float GridModel::rssiAt(int scan, int column) const
 {
-  const auto& entries = rssi_index_.row(scan);  // in column order
+  const RowEntries entries = rssi_index_.row(scan);  // in column order
   const auto found =
       std::lower_bound(entries.begin(), entries.end(), column,
                        [](const std::pair<int, float>& e, int c) { return e.first < c; });
@@ -297,8 +297,7 @@ double GridModel::dispersionMargin(const Neighbours& nearest) const
   return (dispersion_threshold_ - dispersion(nearest)) / dispersion_spread_;
 }
 
-double GridModel::deficitOf(const std::vector<std::pair<int, float>>& heard,
-                            const std::vector<int>& scans) const
+double GridModel::deficitOf(RowEntries heard, const std::vector<int>& scans) const
 {
   const float strong =
       static_cast<float>(options_.overlap.deficit_strong_dbm - kUnheardRssi);  // shifted
@@ -332,7 +331,8 @@ double GridModel::deficitStrength(const Neighbours& nearest,
   const std::size_t k = std::min<std::size_t>(
       nearest.scans.size(), static_cast<std::size_t>(options_.overlap.neighbours));
   return deficitOf(
-      heard, std::vector<int>(nearest.scans.begin(), nearest.scans.begin() + static_cast<long>(k)));
+      {heard.data(), heard.data() + heard.size()},
+      std::vector<int>(nearest.scans.begin(), nearest.scans.begin() + static_cast<long>(k)));
 }
 
 double GridModel::deficitMargin(const Neighbours& nearest, const std::vector<WifiReading>& readings,

@@ -11,7 +11,8 @@ namespace wifi_map_merge
 SignalIndex::SignalIndex(const FeatureMatrix& rows, float unheard)
     : SignalIndex(static_cast<int>(rows.cols()), unheard)
 {
-  rows_.reserve(static_cast<std::size_t>(rows.rows()));
+  row_first_.reserve(static_cast<std::size_t>(rows.rows()));
+  row_size_.reserve(static_cast<std::size_t>(rows.rows()));
   squared_norms_.reserve(static_cast<std::size_t>(rows.rows()));
   for (Eigen::Index r = 0; r < rows.rows(); ++r) addRow(rows.row(r));
 }
@@ -23,8 +24,12 @@ SignalIndex::SignalIndex(int columns, float unheard)
 {
 }
 
+const SignalIndex::Entries SignalIndex::kNoPostings;
+
 namespace
 {
+/// Entries per block of rows: 512 KB, so a block is filled by a few thousand scans.
+constexpr std::size_t kRowBlockEntries = std::size_t{1} << 16;
 // A column is dense when a quarter of the rows heard it: when chosen, its dense copy costs at
 // most twice its postings (8 bytes a posting), four times once the rows have doubled and the
 // choice is made again (signal_index.h); a contiguous pass beats the scattered adds.
@@ -62,15 +67,16 @@ float squaredDistance(float base, float squared_norm, float dot)
 
 void SignalIndex::chooseDenseColumns()
 {
-  const std::size_t rows = rows_.size();
+  const std::size_t rows = squared_norms_.size();
   dense_.clear();
   std::fill(dense_of_.begin(), dense_of_.end(), -1);
   for (std::size_t c = 0; c < postings_.size(); ++c)
   {
-    if (postings_[c].size() * kDenseShare < rows) continue;
+    const Entries& heard = postings(static_cast<int>(c));
+    if (heard.size() * kDenseShare < rows) continue;
     dense_of_[c] = static_cast<int>(dense_.size());
     std::vector<float>& column = dense_.emplace_back(rows, 0.0f);
-    for (const auto& [r, value] : postings_[c]) column[static_cast<std::size_t>(r)] = value;
+    for (const auto& [r, value] : heard) column[static_cast<std::size_t>(r)] = value;
   }
   dense_chosen_at_ = rows;
 }
@@ -89,17 +95,35 @@ void SignalIndex::addRow(const FeatureVector& row)
 
 void SignalIndex::addRow(const SparseQuery& row)
 {
-  const int r = static_cast<int>(rows_.size());
-  rows_.push_back(row.entries);
+  const int r = rows();
+  const std::size_t size = row.entries.size();
+  if (row_blocks_.empty() || !owns_last_block_.value ||
+      row_blocks_.back()->size() + size > row_blocks_.back()->capacity())
+  {
+    row_blocks_.push_back(std::make_shared<Entries>());
+    row_blocks_.back()->reserve(std::max(kRowBlockEntries, size));
+    owns_last_block_ = SoleOwner();
+  }
+  Entries& block = *row_blocks_.back();
+  row_first_.push_back(block.data() + block.size());  // within capacity: never moves
+  block.insert(block.end(), row.entries.begin(), row.entries.end());
+  row_size_.push_back(static_cast<std::uint32_t>(size));
   squared_norms_.push_back(row.squared_norm);
   rememberLowNorm(r);
   for (const auto& [c, value] : row.entries)
-    postings_[static_cast<std::size_t>(c)].emplace_back(r, value);
+  {
+    auto& column = postings_[static_cast<std::size_t>(c)];
+    if (!column)
+      column = std::make_shared<Entries>();
+    else if (column.use_count() > 1)  // shared with the index this one was copied from
+      column = std::make_shared<Entries>(*column);
+    column->emplace_back(r, value);
+  }
   for (std::vector<float>& column : dense_) column.push_back(0.0f);
   for (const auto& [c, value] : row.entries)
     if (dense_of_[static_cast<std::size_t>(c)] >= 0)
       dense_[static_cast<std::size_t>(dense_of_[static_cast<std::size_t>(c)])].back() = value;
-  if (rows_.size() >= kMinRowsForDense && rows_.size() >= 2 * dense_chosen_at_)
+  if (squared_norms_.size() >= kMinRowsForDense && squared_norms_.size() >= 2 * dense_chosen_at_)
     chooseDenseColumns();
 }
 
@@ -154,7 +178,8 @@ SparseQuery SignalIndex::query(const FeatureVector& row) const
 SparseQuery SignalIndex::queryOfRow(int row) const
 {
   SparseQuery q;
-  q.entries = rows_[static_cast<std::size_t>(row)];
+  const RowEntries entries = this->row(row);
+  q.entries.assign(entries.begin(), entries.end());
   q.squared_norm = squared_norms_[static_cast<std::size_t>(row)];
   return q;
 }
@@ -173,7 +198,7 @@ void SignalIndex::squaredDistances(const SparseQuery& query, float extra_energy,
       for (std::size_t r = 0; r < out.size(); ++r) sums[r] += value * stored[r];
     }
     else
-      for (const auto& [row, stored] : postings_[static_cast<std::size_t>(column)])
+      for (const auto& [row, stored] : postings(column))
         sums[static_cast<std::size_t>(row)] += value * stored;
   }
   const float base = query.squared_norm + extra_energy;
@@ -190,7 +215,7 @@ bool SignalIndex::candidatesFromPostings(const SparseQuery& query, float extra_e
   for (const auto& [column, value] : query.entries)
   {
     if (dense_of_[static_cast<std::size_t>(column)] >= 0) return false;
-    postings += postings_[static_cast<std::size_t>(column)].size();
+    postings += this->postings(column).size();
   }
   // Marking the rows reached costs about as much again as the sums; a pass over every row is
   // cheaper until the map has more rows than the query has postings (a building of parts).
@@ -210,7 +235,7 @@ bool SignalIndex::candidatesFromPostings(const SparseQuery& query, float extra_e
   // Each reached row's sum takes the same terms in the same order as squaredDistances() (a
   // dense column's zeros add nothing), so the distances are the same floats.
   for (const auto& [column, value] : query.entries)
-    for (const auto& [row, stored] : postings_[static_cast<std::size_t>(column)])
+    for (const auto& [row, stored] : this->postings(column))
     {
       const std::size_t r = static_cast<std::size_t>(row);
       if (!reached[r])

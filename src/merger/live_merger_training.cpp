@@ -36,20 +36,33 @@ bool appendsTo(const GridWifiMap& map, const GridWifiMap& grown)
 }
 }  // namespace
 
-void LiveMerger::setGridMap(const GridWifiMap& map)
+bool LiveMerger::skipUnchanged(const GridWifiMap& map)
 {
-  std::lock_guard<std::mutex> lock(mutex_);
   const auto known = trained_maps_.find(map.name);
   const auto queued = to_train_.find(map.name);
   const GridWifiMap* newest = queued != to_train_.end()      ? &queued->second
                               : known != trained_maps_.end() ? &known->second
                                                              : nullptr;
-  if (newest && sameScans(*newest, map))
+  if (!newest || !sameScans(*newest, map)) return false;
+  ++stats_.trainings_skipped;
+  return true;
+}
+
+void LiveMerger::setGridMap(const GridWifiMap& map)
+{
   {
-    ++stats_.trainings_skipped;
-    return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (skipUnchanged(map)) return;  // no copy of a map republished unchanged
   }
-  to_train_[map.name] = map;
+  setGridMap(GridWifiMap(map));
+}
+
+void LiveMerger::setGridMap(GridWifiMap&& map)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (skipUnchanged(map)) return;
+  const std::string name = map.name;
+  to_train_[name] = std::move(map);
   last_input_ = std::chrono::steady_clock::now();
   train_wake_.notify_all();
 }

@@ -207,7 +207,7 @@ void MergerRos::onWifiMap(const GridRobot& robot, const WifiMap::ConstPtr& messa
     root = alignment_.root();
   }
   if (estimator_) estimator_->setWifiMap(map, root);  // aligns on its own thread
-  live_->setGridMap(map);  // trains on the engine's thread, only when the scans changed
+  live_->setGridMap(std::move(map));  // trains on the engine's thread, if the scans changed
 }
 
 void MergerRos::onError(const std::string& error)

@@ -302,6 +302,63 @@ TEST(SignalIndex, ASparseRowFromReadingsIsTheDenseRowsQuery)
     SignalIndex from_sparse(5, unheardFeatureValue(options));
     from_sparse.addRow(sparse);
     dense_built.addRow(featureRow(readings, aps, options));
-    EXPECT_EQ(from_sparse.row(0), dense_built.row(0));
+    EXPECT_EQ(from_sparse.queryOfRow(0).entries, dense_built.queryOfRow(0).entries);
   }
+}
+
+// A copy shares the rows and postings of the index it was copied from (GridModel::extend):
+// rows added to one copy, even to a column both share and across blocks of rows, change
+// neither the original nor another copy. (A copy also starts a block of its own, so two
+// copies extended on two threads never append to one shared block; no test here can see that
+// race.)
+TEST(SignalIndex, RowsAddedToACopyLeaveTheOriginalAndOtherCopiesAlone)
+{
+  std::mt19937 random(5);
+  std::uniform_real_distribution<float> value(0.05f, 1.0f);
+  std::bernoulli_distribution heard(0.3);
+  const int columns = 40;
+  const auto randomRow = [&]
+  {
+    FeatureVector row = FeatureVector::Zero(columns);
+    for (int c = 0; c < columns; ++c)
+      if (heard(random)) row[c] = value(random);
+    return row;
+  };
+  SignalIndex original(columns, 0.0f);
+  for (int r = 0; r < 500; ++r) original.addRow(randomRow());
+  const std::vector<FeatureVector> added_one{randomRow(), randomRow()};
+  std::vector<FeatureVector> added_two;
+  // More entries than a block of rows holds: the copy's own blocks fill and move on.
+  for (int r = 0; r < 7000; ++r) added_two.push_back(randomRow());
+  SignalIndex one = original, two = original;
+  SignalIndex expected_one = SignalIndex(columns, 0.0f), expected_two(columns, 0.0f);
+  for (int r = 0; r < original.rows(); ++r)
+  {
+    expected_one.addRow(original.queryOfRow(r));
+    expected_two.addRow(original.queryOfRow(r));
+  }
+  const SignalIndex untouched = expected_one;
+  for (const auto& row : added_one)
+  {
+    one.addRow(row);
+    expected_one.addRow(row);
+  }
+  for (const auto& row : added_two)
+  {
+    two.addRow(row);
+    expected_two.addRow(row);
+  }
+  const auto same = [&](const SignalIndex& got, const SignalIndex& expected)
+  {
+    ASSERT_EQ(got.rows(), expected.rows());
+    for (int r = 0; r < got.rows(); ++r)
+      ASSERT_EQ(got.queryOfRow(r).entries, expected.queryOfRow(r).entries) << "row " << r;
+    for (int c = 0; c < columns; ++c)
+      ASSERT_EQ(got.postings(c), expected.postings(c)) << "column " << c;
+    const SparseQuery query = got.query(randomRow());
+    EXPECT_EQ(got.nearest(query, 0.0f, 5).scans, expected.nearest(query, 0.0f, 5).scans);
+  };
+  same(original, untouched);
+  same(one, expected_one);
+  same(two, expected_two);
 }

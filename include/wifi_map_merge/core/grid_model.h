@@ -301,8 +301,7 @@ class GridModel
   void trainOverlapClassifier(const GridWifiMap& map);
   void calibrateExcess(const std::vector<std::size_t>& samples, ProgressStage& progress);
   /// deficitStrength for readings given as (column, dBm shifted by 100), sorted by column.
-  double deficitOf(const std::vector<std::pair<int, float>>& heard,
-                   const std::vector<int>& scans) const;
+  double deficitOf(RowEntries heard, const std::vector<int>& scans) const;
   /// One reading's part of the excess: `louder_by` dB above the loudest, less the tolerance,
   /// capped.
   double excessTerm(double louder_by) const;

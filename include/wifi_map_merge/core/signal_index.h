@@ -9,6 +9,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "wifi_map_merge/core/features.h"
@@ -36,6 +38,18 @@ struct SparseQuery
 /// was most of indexing a large map.
 SparseQuery sparseFeatureRow(const std::vector<WifiReading>& readings,
                              const std::vector<int>& columns, const FeatureOptions& options);
+
+/// One row's (column, value) entries where the index keeps them (all rows in one array: a
+/// building's 100,000 rows as as many vectors cost an allocation each to build and to copy).
+struct RowEntries
+{
+  const std::pair<int, float>* first = nullptr;
+  const std::pair<int, float>* last = nullptr;
+  const std::pair<int, float>* begin() const { return first; }
+  const std::pair<int, float>* end() const { return last; }
+  std::size_t size() const { return static_cast<std::size_t>(last - first); }
+  bool empty() const { return first == last; }
+};
 
 class SignalIndex
 {
@@ -71,14 +85,47 @@ class SignalIndex
   /// The value of an access point a row did not hear; stored values are shifted by it.
   float unheard() const { return unheard_; }
   /// Rows that heard column `column`, with their shifted values.
-  const std::vector<std::pair<int, float>>& postings(int column) const { return postings_[column]; }
+  const std::vector<std::pair<int, float>>& postings(int column) const
+  {
+    const auto& shared = postings_[static_cast<std::size_t>(column)];
+    return shared ? *shared : kNoPostings;
+  }
   /// Row `r`'s heard columns with their shifted values, in ascending column order.
-  const std::vector<std::pair<int, float>>& row(int r) const { return rows_[r]; }
+  RowEntries row(int r) const
+  {
+    const std::pair<int, float>* first = row_first_[static_cast<std::size_t>(r)];
+    return {first, first + row_size_[static_cast<std::size_t>(r)]};
+  }
 
  private:
   float unheard_ = 0.0f;
-  std::vector<std::vector<std::pair<int, float>>> postings_;  ///< per column: (row, value)
-  std::vector<std::vector<std::pair<int, float>>> rows_;      ///< per row: (column, value)
+  using Entries = std::vector<std::pair<int, float>>;
+  static const Entries kNoPostings;
+  /// True in the index that made it, false in a copy: a copy shares what it was copied from.
+  struct SoleOwner
+  {
+    bool value = true;
+    SoleOwner() = default;
+    SoleOwner(const SoleOwner&) {}
+    SoleOwner& operator=(const SoleOwner&)
+    {
+      value = false;
+      return *this;
+    }
+    SoleOwner(SoleOwner&&) = default;
+    SoleOwner& operator=(SoleOwner&&) = default;
+  };
+  // A copy (GridModel::extend: a grown map's model beside the one a merger holds) shares the
+  // rows and the postings, which take most of the memory: copied, a building's (100,000 rows)
+  // cost 80-240 ms of page faults. A shared column is copied when a row is added to it; rows
+  // are never changed once added.
+  std::vector<std::shared_ptr<Entries>> postings_;  ///< per column: (row, value); null: none
+  /// The rows' (column, value) entries, in blocks that never reallocate (row_first_ points
+  /// into them); a copy starts a block of its own for the rows it adds.
+  std::vector<std::shared_ptr<Entries>> row_blocks_;
+  SoleOwner owns_last_block_;
+  std::vector<const std::pair<int, float>*> row_first_;
+  std::vector<std::uint32_t> row_size_;
   std::vector<float> squared_norms_;
   /// Per column: its index in dense_, or -1. Chosen again each time the rows double, so a
   /// dense copy holds at most 8 values per posting: 4 times the postings' own memory.

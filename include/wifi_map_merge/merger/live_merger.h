@@ -98,6 +98,8 @@ class LiveMerger
   /// back by min_train_interval) and only the vertices the new scans can change are merged
   /// again; past that share it is trained again in full, in the background as before.
   void setGridMap(const GridWifiMap& map);
+  /// The same, taking the map (a building's WiFi log is millions of readings to copy).
+  void setGridMap(GridWifiMap&& map);
   /// A growing map is trained in full again once it gained this share of its scans since its
   /// last full training: the forest, clusters and calibration of an extended model are those
   /// of the scans it was trained on.
@@ -150,6 +152,8 @@ class LiveMerger
   };
 
   void trainLoop();
+  /// Counts and says so when `map` equals its newest queued or trained version (under the lock).
+  bool skipUnchanged(const GridWifiMap& map);
   /// Evaluates queued retrained models against their snapshots and hands them to the merge
   /// thread (prepared_), which meanwhile merges on with the old models.
   void prepareLoop();
