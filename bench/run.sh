@@ -7,6 +7,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 out=${BENCH_OUT:-$root/out/bench}
 wmm=${WMM:-$root/.ws/devel/lib/wifi_map_merge/wmm}
+merger_bench=${WMM_MERGER_BENCH:-$root/.ws/devel/lib/wifi_map_merge/wmm_merger_bench}
 engine=${WMM_ENGINE:-$root/scripts/wmm}  # the whole `scripts/wmm merge` process is what is timed
 data=${WMM_DATA:-$root/../shared/data/torres-sospedra-collection}
 quick=${WMM_BENCH_QUICK:-0}
@@ -40,6 +41,10 @@ if [ "$quick" != 1 ]; then
     read -r seconds kb < <(measure "$engine" merge "$out/office_x$times" --out "$out/office_x$times/merged.csv" --times)
     say "## ${times}x: ${seconds} s wall, peak ${kb} KB; $(grep times_s "$out/.stderr")"
     "$wmm" incremental "$out/office_x$times" --add 20 | sed "s/^/${times}x incremental: /" | tee -a "$summary"
+    # 100 scans more on the grid map: extended (GridModel::extend) against a full retrain.
+    if [ -x "$merger_bench" ]; then
+      "$merger_bench" "$out/office_x$times" --extend 100 --repeat 3 | sed "s/^/${times}x /" | tee -a "$summary"
+    fi
   done
 fi
 
