@@ -122,6 +122,36 @@ class ReplayGuard:
         return True
 
 
+def peek_target(data):
+    """(target_robot_id, target_session_id) of an encoded result_t or resend_request_t, read in
+    place, or None when they cannot be read there (the full decode then says what is wrong).
+
+    Every camera robot receives every robot's results and resend requests on one channel; a
+    full decode, its canonical check and the HMAC of another robot's result cost each of N
+    robots N times the work that is theirs (at 50 robots, more than two cores). LCM lays the
+    fields out in order after the 8-byte fingerprint: the header's robot_id (int32 length with
+    the NUL, bytes, NUL), session_id and sequence (int64), tag_size (int16) and tag, then the
+    target's robot_id and session_id."""
+    try:
+        offset = 8
+        (length,) = struct.unpack_from(">i", data, offset)
+        if length < 1:
+            return None
+        offset += 4 + length + 16  # robot_id, session_id, sequence
+        (tag_size,) = struct.unpack_from(">h", data, offset)
+        if tag_size < 0:
+            return None
+        offset += 2 + tag_size
+        (length,) = struct.unpack_from(">i", data, offset)
+        if length < 1 or offset + 4 + length > len(data):
+            return None
+        target = bytes(data[offset + 4:offset + 3 + length]).decode("ascii")
+        (session,) = struct.unpack_from(">q", data, offset + 4 + length)
+        return target, session
+    except (struct.error, UnicodeDecodeError):
+        return None
+
+
 def decode_verified(cls, data, key, counters, log):
     """The message, or None after counting and logging why it was refused."""
     if len(data) > MAX_MESSAGE_BYTES:
@@ -347,7 +377,17 @@ class VertexSender:
             return False
         return True
 
+    def _addressed_elsewhere(self, data):
+        """Another stream's message, known before decoding it (peek_target): counted, dropped."""
+        target = peek_target(data)
+        if target is None or target == (self.robot_id, self.session_id):
+            return False
+        self.counters["not_for_us"] += 1
+        return True
+
     def handle_resend(self, channel, data):
+        if self._addressed_elsewhere(data):
+            return
         message = decode_verified(wmm.resend_request_t, data, self.key, self.counters, self.log)
         if message is None:
             return
@@ -369,6 +409,8 @@ class VertexSender:
                 self.counters["vertices_resent"] += 1
 
     def handle_result(self, channel, data):
+        if self._addressed_elsewhere(data):
+            return
         message = decode_verified(wmm.result_t, data, self.key, self.counters, self.log)
         if message is None:
             return
