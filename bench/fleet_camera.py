@@ -76,6 +76,7 @@ def main():
     latencies = sorted(answered_at[i] - sent_at[i] for i in answered_at)
     args.out.write_text(json.dumps({
         "robot": args.robot, "sent": len(sent_at), "resent": sender.counters["vertices_resent"],
+        "not_for_us": sender.counters["not_for_us"],
         "placed": len(answered_at), "latencies_s": latencies}))
 
 

@@ -68,6 +68,34 @@ bool looksLikeJpeg(const std::vector<std::uint8_t>& bytes)
   return bytes.size() >= 4 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF;
 }
 
+std::optional<std::pair<std::string, std::int64_t>> peekTarget(const std::uint8_t* data,
+                                                               std::size_t size)
+{
+  // LCM lays the fields out in order, big-endian, after an 8-byte fingerprint: the header's
+  // robot_id (int32 length with its NUL, the bytes, the NUL), session_id and sequence (int64),
+  // tag_size (int16) and the tag; then target_robot_id and target_session_id.
+  std::size_t at = 8;
+  const auto readBigEndian = [&](std::size_t bytes, std::uint64_t& value)
+  {
+    if (at + bytes > size) return false;
+    value = 0;
+    for (std::size_t i = 0; i < bytes; ++i) value = (value << 8) | data[at + i];
+    at += bytes;
+    return true;
+  };
+  std::uint64_t length = 0, tag_size = 0, session = 0;
+  if (!readBigEndian(4, length) || length < 1 || length > (1u << 30)) return std::nullopt;
+  at += length + 16;  // robot_id, session_id, sequence
+  if (!readBigEndian(2, tag_size) || tag_size >= (1u << 15)) return std::nullopt;  // int16 >= 0
+  at += tag_size;
+  if (!readBigEndian(4, length) || length < 1 || length > (1u << 30) || at + length > size)
+    return std::nullopt;
+  std::string target(reinterpret_cast<const char*>(data + at), length - 1);
+  at += length;
+  if (!readBigEndian(8, session)) return std::nullopt;
+  return std::make_pair(std::move(target), static_cast<std::int64_t>(session));
+}
+
 std::string checkHeader(const wmm::header_t& header, const Limits& limits)
 {
   if (!isValidRobotId(header.robot_id, limits.max_text_length))

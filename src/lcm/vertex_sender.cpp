@@ -56,6 +56,8 @@ struct VertexSender::Impl
   void poll();
   wmm::header_t nextHeader();
   void publishJournaled(wmm::vertex_t& message);
+  /// Another stream's result or resend request, known before decoding it: counted, dropped.
+  bool addressedElsewhere(const std::uint8_t* data, std::size_t size);
   void handleResend(const std::uint8_t* data, std::size_t size);
   void handleResult(const std::uint8_t* data, std::size_t size);
   std::optional<MergeResult> addResultPart(const wmm::result_t& message);
@@ -240,8 +242,19 @@ bool VertexSender::Impl::admit(const wmm::header_t& header, DecodeStatus status,
                       [this](LogLevel level, const std::string& text) { log(level, text); });
 }
 
+bool VertexSender::Impl::addressedElsewhere(const std::uint8_t* data, std::size_t size)
+{
+  const auto target = peekTarget(data, size);
+  if (!target || (target->first == stream_.robot_id && target->second == stream_.session_id))
+    return false;
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++counters_.not_for_us;
+  return true;
+}
+
 void VertexSender::Impl::handleResend(const std::uint8_t* data, std::size_t size)
 {
+  if (addressedElsewhere(data, size)) return;
   wmm::resend_request_t message;
   std::string why;
   const DecodeStatus status =
@@ -272,6 +285,7 @@ void VertexSender::Impl::handleResend(const std::uint8_t* data, std::size_t size
 
 void VertexSender::Impl::handleResult(const std::uint8_t* data, std::size_t size)
 {
+  if (addressedElsewhere(data, size)) return;
   wmm::result_t message;
   std::string why;
   const DecodeStatus status =

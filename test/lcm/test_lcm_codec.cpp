@@ -320,6 +320,60 @@ TEST(LcmCodec, SenderRejectsForgedResendRequestsAndResults)
   EXPECT_FALSE(sender.latestResult().has_value());
 }
 
+// Every camera robot hears every robot's results: one addressed to another stream is dropped
+// before its tag is checked (a forged one counts not_for_us, not rejected_auth), and the target
+// read in place is the decoder's.
+TEST(LcmCodec, ResultsForOtherStreamsAreDroppedBeforeTheyAreVerified)
+{
+  SimulatedNetwork network;
+  SenderOptions options;
+  options.robot_id = "cam3";
+  options.session_id = 5;
+  options.key = kKey;
+  VertexSender sender(network.endpoint(), options);
+  wmm::result_t result;
+  result.header.robot_id = "merger";
+  result.header.session_id = 1;
+  result.header.sequence = 1;
+  result.result_id = 1;
+  result.part = 0;
+  result.num_parts = 1;
+  result.num_placements = 1;
+  result.placements.resize(1);
+  result.placements[0].vertex_id = 0;
+  result.placements[0].map_name = "lab";
+  const Authenticator forged(Bytes(32, 1));
+  for (const auto& [robot, session] : std::vector<std::pair<std::string, std::int64_t>>{
+           {"cam4", 5}, {"cam3", 6}, {"c", 123456789}})
+  {
+    result.target_robot_id = robot;
+    result.target_session_id = session;
+    for (const Authenticator* auth : {&forged, static_cast<const Authenticator*>(nullptr)})
+    {
+      const Bytes bytes =
+          auth ? encodeSigned(result, *auth) : encodeSigned(result, Authenticator());
+      const auto target = peekTarget(bytes.data(), bytes.size());
+      ASSERT_TRUE(target.has_value());
+      EXPECT_EQ(*target, std::make_pair(robot, session));
+      EXPECT_FALSE(peekTarget(bytes.data(), 30).has_value()) << "cut inside the target";
+    }
+    network.inject("WMM_RESULT", encodeSigned(result, forged));
+    network.deliver();
+  }
+  EXPECT_EQ(sender.counters().not_for_us, 3u);
+  EXPECT_EQ(sender.counters().rejected_auth, 0u);
+  result.target_robot_id = "cam3";
+  result.target_session_id = 5;
+  network.inject("WMM_RESULT", encodeSigned(result, forged));  // ours: verified and refused
+  network.deliver();
+  EXPECT_EQ(sender.counters().rejected_auth, 1u);
+  result.header.sequence = 2;
+  network.inject("WMM_RESULT", encodeSigned(result, Authenticator(kKey)));
+  network.deliver();
+  ASSERT_TRUE(sender.latestResult().has_value());
+  EXPECT_EQ(sender.latestResult()->placements.size(), 1u);
+}
+
 TEST(LcmCodec, ReplayWindowAcceptsEachSequenceOnceWithinTheWindow)
 {
   ReplayWindow window(8);

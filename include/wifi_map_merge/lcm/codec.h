@@ -4,7 +4,9 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <wmm/heartbeat_t.hpp>
@@ -35,6 +37,13 @@ Bytes encodeSigned(Message& message, const Authenticator& auth);
 template <class Message>
 DecodeStatus decodeVerified(const std::uint8_t* data, std::size_t size, const Limits& limits,
                             const Authenticator& auth, Message& message, std::string& why);
+
+/// The (target robot, target session) of an encoded result_t or resend_request_t, read in place
+/// without decoding the rest or checking its tag; nullopt when they cannot be read there (the
+/// full decode then says what is wrong). Every camera robot hears every robot's results on one
+/// channel: decoding and verifying the others' cost each of N robots N times its own work.
+std::optional<std::pair<std::string, std::int64_t>> peekTarget(const std::uint8_t* data,
+                                                               std::size_t size);
 
 std::string checkHeader(const wmm::header_t& header, const Limits& limits);
 /// `[a-z0-9_]+` up to max_length: robot ids become appearance-map names.
