@@ -153,11 +153,17 @@ void LiveMerger::setOptions(const LiveMergerOptions& options, bool retrain)
     options_ = options;
     full_requested_ = true;
     if (retrain)
+    {
       for (const auto& [name, map] : trained_maps_)
       {
         to_train_.emplace(name, map);  // a newer map already queued wins
         last_trained_.erase(name);     // not held back by min_train_interval
       }
+      // Nor is it extended from a model of the old options (one in training now included):
+      // each trains in full first.
+      fully_trained_scans_.clear();
+      ++options_generation_;
+    }
   }
   train_wake_.notify_one();
   merge_wake_.notify_one();

@@ -138,6 +138,7 @@ void LiveMerger::trainLoop()
     in_training_.insert(map.name);
     ++training_;
     const EngineOptions engine = options_.engine;  // setOptions may change them meanwhile
+    const std::uint64_t generation = options_generation_;
     // Only this thread changes this map's entries while it is in training; std::map keeps
     // the reference valid while other maps' entries come and go.
     std::shared_ptr<const GridModel> base;
@@ -173,7 +174,8 @@ void LiveMerger::trainLoop()
         ++stats_.extensions;
       else
       {
-        fully_trained_scans_[map.name] = map.scans.size();
+        // A model of options since replaced is not extended (setOptions' retrain).
+        if (generation == options_generation_) fully_trained_scans_[map.name] = map.scans.size();
         ++stats_.trainings;
       }
       trained_maps_[map.name] = std::move(map);

@@ -197,6 +197,7 @@ class LiveMerger
   std::map<std::string, GridWifiMap> trained_maps_;
   std::map<std::string, std::shared_ptr<const GridModel>> trained_models_;  ///< the newest each
   std::map<std::string, std::size_t> fully_trained_scans_;  ///< scans at the last full training
+  std::uint64_t options_generation_ = 0;            ///< setOptions with retrain so many times
   std::map<std::string, SteadyTime> last_trained_;  ///< the input of each model, for change checks
   std::size_t training_ = 0;
   std::set<std::string> in_training_;  ///< maps a training thread works on
