@@ -182,12 +182,12 @@ def report(args, cameras, watch, cpu, peak, grown_at):
     lag = (watch.trainings_grew_at - grown_at) if watch.trainings_grew_at else float("nan")
     print("fleet: %d grid robots, %d camera robots at %.1f Hz: vertices sent %d, received %s, merged %s, "
           "answered %d (lost %d), resent %d; merger receipt->publication p50 %s p95 %s max %s ms; "
-          "camera-side %s; merger CPU %.1f s, peak RSS %.0f MB; retraining lag %.1f s (trainings %s, skipped %s); "
+          "camera-side %s; merger CPU %.1f s, peak RSS %.0f MB; retraining lag %.1f s (trainings %s, skipped %s, extended %s); "
           "messages for other robots dropped by the cameras %d" %
           (args.grid, args.cameras, args.rate, sent, v.get("lcm delivered", "?"), v.get("vertices", "?"),
            placed, sent - placed, resent, v.get("latency p50 ms", "?"), v.get("latency p95 ms", "?"),
            v.get("latency max ms", "?"), quantiles(latencies), cpu, peak, lag, v.get("trainings", "?"),
-           v.get("trainings skipped", "?"), elsewhere))
+           v.get("trainings skipped", "?"), v.get("extensions", "?"), elsewhere))
 
 
 def main():
