@@ -282,13 +282,20 @@ TEST(LcmCodec, AuthenticationRejectsForgedAlteredReplayedWrongKeyAndMissingTag)
   EXPECT_EQ(counters.delivered, 2u);
 }
 
-TEST(LcmCodec, SenderRejectsForgedResendRequestsAndResults)
+/// Camera robot cam3, session 5, with the team key.
+SenderOptions cam3Options()
 {
-  SimulatedNetwork network;
   SenderOptions options;
   options.robot_id = "cam3";
   options.session_id = 5;
   options.key = kKey;
+  return options;
+}
+
+TEST(LcmCodec, SenderRejectsForgedResendRequestsAndResults)
+{
+  SimulatedNetwork network;
+  SenderOptions options = cam3Options();
   RecordingLogger log;
   options.logger = log.logger();
   VertexSender sender(network.endpoint(), options);
@@ -326,15 +333,9 @@ TEST(LcmCodec, SenderRejectsForgedResendRequestsAndResults)
 TEST(LcmCodec, ResultsForOtherStreamsAreDroppedBeforeTheyAreVerified)
 {
   SimulatedNetwork network;
-  SenderOptions options;
-  options.robot_id = "cam3";
-  options.session_id = 5;
-  options.key = kKey;
-  VertexSender sender(network.endpoint(), options);
+  VertexSender sender(network.endpoint(), cam3Options());
   wmm::result_t result;
-  result.header.robot_id = "merger";
-  result.header.session_id = 1;
-  result.header.sequence = 1;
+  result.header = {"merger", 1, 1, 0, {}};  // robot, session, sequence, no tag
   result.result_id = 1;
   result.part = 0;
   result.num_parts = 1;
