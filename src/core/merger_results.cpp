@@ -12,10 +12,13 @@ namespace wifi_map_merge
 std::vector<VertexPlacement> Merger::placements() const
 {
   std::vector<VertexPlacement> result;
+  std::size_t count = 0;  // read once a merge over every vertex: no regrowth of the result
+  for (const auto& [name, state] : appearance_) count += state->vertices.size();
+  result.reserve(count);
   for (const auto& [name, state] : appearance_)
     for (std::size_t v = 0; v < state->vertices.size(); ++v)
     {
-      VertexPlacement p;
+      VertexPlacement& p = result.emplace_back();
       p.appearance_map = name;
       p.id = state->ids[v];
       p.overlap_confidence = state->confidence[v];
@@ -26,7 +29,6 @@ std::vector<VertexPlacement> Merger::placements() const
         p.position = state->placement[v].position;
         p.position_sigma = state->placement[v].sigma;
       }
-      result.push_back(p);
     }
   return result;
 }
