@@ -147,6 +147,7 @@ void Merger::addSharedVertices(const std::string& appearance_map,
       state.vertices.push_back(vertex);
       state.adjacency.emplace_back();
       state.evidence.emplace_back();
+      state.row_pending.push_back(1);
       state.label.push_back(-1);
       state.confidence.push_back(0.0);
       state.gap.push_back(0.0);
@@ -206,6 +207,8 @@ bool Merger::evaluate(AppearanceState& state)
   std::vector<std::size_t> vertices;                         // those with a pending pair
   for (std::size_t v = 0; v < count; ++v)
   {
+    if (!state.row_pending[v]) continue;
+    state.row_pending[v] = 0;  // every unread pair of the row is in `pending`
     const std::size_t before = pending.size();
     for (std::size_t m = 0; m < maps; ++m)
       if (!state.evidence[v][m].evaluated) pending.emplace_back(v, m);

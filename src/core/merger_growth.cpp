@@ -70,6 +70,7 @@ void Merger::rereadGrownColumn(AppearanceState& state, std::size_t m)
     if (changed[v])
     {
       state.evidence[v][m].evaluated = false;
+      state.row_pending[v] = 1;
       state.unsettled.push_back(static_cast<int>(v));
     }
   times_.grown_rereads += static_cast<std::size_t>(std::count(changed.begin(), changed.end(), 1));

@@ -114,6 +114,9 @@ struct Merger::AppearanceState
   std::unordered_map<VertexId, int> index_of;
   std::vector<std::vector<std::pair<int, double>>> adjacency;  ///< raw similarity weights
   std::vector<std::vector<MapEvidence>> evidence;              ///< [vertex][grid map]
+  /// Per vertex: some of its evidence may be unread (a superset, set wherever a pair becomes
+  /// unread): evaluate() looks only at these rows, not at every pair of a large map each merge.
+  std::vector<char> row_pending;
   std::vector<int> label;  ///< -1: the null label; else an index into grid_models_
   std::vector<double> confidence;
   std::vector<double> gap;  ///< cost of the best other label less that of the chosen one
@@ -148,6 +151,7 @@ struct Merger::AppearanceState
   void invalidateRow(std::size_t v)
   {
     for (MapEvidence& e : evidence[v]) e.evaluated = false;
+    row_pending[v] = 1;
     for (auto& column : offset_votes)
       if (v < column.size()) column[v].clear();
   }
@@ -156,6 +160,7 @@ struct Merger::AppearanceState
   {
     for (auto& row : evidence)
       if (m < row.size()) row[m].evaluated = false;
+    std::fill(row_pending.begin(), row_pending.end(), 1);
     resmooth = true;
   }
   /// Grid maps up to `maps`: new columns are appended, their estimates to be read.
@@ -169,7 +174,14 @@ struct Merger::AppearanceState
     reread_deferred.resize(maps, 0);
     offset_votes.resize(maps);
     offset_votes_model.resize(maps);
-    for (auto& row : evidence) row.resize(maps);
+    for (std::size_t v = 0; v < evidence.size(); ++v)
+      if (evidence[v].size() < maps)
+      {
+        evidence[v].resize(maps);  // new pairs, unread
+        row_pending[v] = 1;
+      }
+      else
+        evidence[v].resize(maps);
   }
   /// The vertex count at which grid map m's estimates are due again: grown by half (at least
   /// 8) since they were read.
