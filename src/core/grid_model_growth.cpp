@@ -19,7 +19,7 @@ std::shared_ptr<const GridModel> GridModel::extend(const std::shared_ptr<const G
 {
   if (!base || scans.empty() || base->usesClassifier()) return nullptr;
   const auto start = std::chrono::steady_clock::now();
-  // A copy: the base stays in use (a merger holds it) while this one is made.
+  // A copy (sharing the indexes' rows and postings): the base stays in use, a merger holds it.
   std::shared_ptr<GridModel> model(new GridModel(*base));
   auto growth = std::make_shared<GridModelGrowth>();
   growth->base = base;

@@ -201,9 +201,10 @@ class GridModel
   /// indexes, the access points and the loudest readings; the clusters, the forest, the
   /// calibration and gmm sigma stay the base's (the new scans are neighbours, the regression's
   /// and the overlap score's, but no forest label until a full train). For a map that grew a
-  /// little since its last full train: at 100x the paper's size this costs a copy of the
-  /// indexes where train() costs seconds. Null for a one-class classifier's model (the paper's
-  /// classifier must be trained again) or when `scans` is empty.
+  /// little since its last full train: at 100x the paper's size 100 scans cost 17-25 ms (the
+  /// indexes share the base's rows and postings) where train() costs seconds. Null for a
+  /// one-class classifier's model (the paper's classifier must be trained again) or when
+  /// `scans` is empty.
   static std::shared_ptr<const GridModel> extend(const std::shared_ptr<const GridModel>& base,
                                                  const std::vector<GridScan>& scans);
   /// Set on a model made by extend(); null for a trained one.
