@@ -175,13 +175,10 @@ struct Merger::AppearanceState
     offset_votes.resize(maps);
     offset_votes_model.resize(maps);
     for (std::size_t v = 0; v < evidence.size(); ++v)
-      if (evidence[v].size() < maps)
-      {
-        evidence[v].resize(maps);  // new pairs, unread
-        row_pending[v] = 1;
-      }
-      else
-        evidence[v].resize(maps);
+    {
+      if (evidence[v].size() < maps) row_pending[v] = 1;  // new pairs, unread
+      evidence[v].resize(maps);
+    }
   }
   /// The vertex count at which grid map m's estimates are due again: grown by half (at least
   /// 8) since they were read.

@@ -19,19 +19,14 @@ PlacementResult regressPosition(const Gmm& aggregated, const Neighbours& neighbo
   const auto trained = static_cast<int>(model.scansInForest());
   std::vector<double> densities;
   double best_trained = 0.0;
-  bool untrained = false;
   for (const int scan : neighbours.scans)
   {
-    if (scan >= trained && !aggregated.components.empty())
-    {
-      densities.push_back(kUntrained);
-      untrained = true;
-      continue;
-    }
-    densities.push_back(aggregated.pdf(positions[static_cast<std::size_t>(scan)]));
+    const bool untrained = scan >= trained && !aggregated.components.empty();
+    densities.push_back(untrained ? kUntrained
+                                  : aggregated.pdf(positions[static_cast<std::size_t>(scan)]));
     best_trained = std::max(best_trained, densities.back());
   }
-  if (untrained && best_trained <= 0.0) best_trained = 1.0;
+  if (best_trained <= 0.0) best_trained = 1.0;  // read only for untrained scans
   std::vector<double> weights;
   double total = 0.0;
   for (std::size_t i = 0; i < neighbours.scans.size(); ++i)

@@ -50,17 +50,18 @@ bool LiveMerger::skipUnchanged(const GridWifiMap& map)
 
 void LiveMerger::setGridMap(const GridWifiMap& map)
 {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (skipUnchanged(map)) return;  // no copy of a map republished unchanged
-  }
-  setGridMap(GridWifiMap(map));
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!skipUnchanged(map)) queueForTraining(GridWifiMap(map));  // no copy of an unchanged map
 }
 
 void LiveMerger::setGridMap(GridWifiMap&& map)
 {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (skipUnchanged(map)) return;
+  if (!skipUnchanged(map)) queueForTraining(std::move(map));
+}
+
+void LiveMerger::queueForTraining(GridWifiMap&& map)
+{
   const std::string name = map.name;
   to_train_[name] = std::move(map);
   last_input_ = std::chrono::steady_clock::now();

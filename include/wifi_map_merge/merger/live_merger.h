@@ -154,6 +154,8 @@ class LiveMerger
   void trainLoop();
   /// Counts and says so when `map` equals its newest queued or trained version (under the lock).
   bool skipUnchanged(const GridWifiMap& map);
+  /// Queues `map` as its name's newest version and wakes a training thread (under the lock).
+  void queueForTraining(GridWifiMap&& map);
   /// Evaluates queued retrained models against their snapshots and hands them to the merge
   /// thread (prepared_), which meanwhile merges on with the old models.
   void prepareLoop();
