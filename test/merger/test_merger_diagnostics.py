@@ -116,10 +116,12 @@ class MergerDiagnosticsTest(unittest.TestCase):
         live.wait_for(decided_in_a_map, 60, "cam decided inside a grid map")
         # The updater reports at its own period: wait for a report of a decided map (the
         # undecided one, before a grid map trains, also counts 250 vertices) that says what
-        # ~overlap says now.
+        # ~overlap says now, of all 250 vertices (an earlier report, of fewer, can already name
+        # the same decision).
         def as_latched(status):
             latched = live.status_of(self.overlap.message, "cam")
             return (status is not None and latched is not None
+                    and values(status).get("vertices") == "250"
                     and values(status).get("decision") not in (None, "undecided")
                     and status.level == latched.level
                     and values(status).get("decision") == values(latched).get("decision"))
