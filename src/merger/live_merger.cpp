@@ -156,8 +156,8 @@ void LiveMerger::setOptions(const LiveMergerOptions& options, bool retrain)
     {
       for (const auto& [name, map] : trained_maps_)
       {
-        to_train_.emplace(name, map);  // a newer map already queued wins
-        last_trained_.erase(name);     // not held back by min_train_interval
+        to_train_.emplace(name, QueuedMap{map});  // a newer map already queued wins
+        last_trained_.erase(name);                // not held back by min_train_interval
       }
       // Nor is it extended from a model of the old options (one in training now included):
       // each trains in full first.

@@ -1,5 +1,7 @@
 // LiveMerger's training threads: a changed WiFi map is trained again, or extended when it only
 // grew by a few scans since its last full training (GridModel::extend).
+#include <algorithm>
+#include <iterator>
 #include <utility>
 
 #include "wifi_map_merge/merger/live_merger.h"
@@ -8,25 +10,22 @@ namespace wifi_map_merge::merger
 {
 namespace
 {
+bool sameScan(const GridScan& s, const GridScan& t)
+{
+  if (s.stamp != t.stamp || s.position != t.position || s.readings.size() != t.readings.size())
+    return false;
+  for (std::size_t j = 0; j < s.readings.size(); ++j)
+    if (s.readings[j].bssid != t.readings[j].bssid || s.readings[j].rssi != t.readings[j].rssi)
+      return false;
+  return true;
+}
+
 /// Whether the first `count` scans of a and b are equal (both have at least that many).
 bool sameFirstScans(const GridWifiMap& a, const GridWifiMap& b, std::size_t count)
 {
   for (std::size_t i = 0; i < count; ++i)
-  {
-    const GridScan& s = a.scans[i];
-    const GridScan& t = b.scans[i];
-    if (s.stamp != t.stamp || s.position != t.position || s.readings.size() != t.readings.size())
-      return false;
-    for (std::size_t j = 0; j < s.readings.size(); ++j)
-      if (s.readings[j].bssid != t.readings[j].bssid || s.readings[j].rssi != t.readings[j].rssi)
-        return false;
-  }
+    if (!sameScan(a.scans[i], b.scans[i])) return false;
   return true;
-}
-
-bool sameScans(const GridWifiMap& a, const GridWifiMap& b)
-{
-  return a.scans.size() == b.scans.size() && sameFirstScans(a, b, a.scans.size());
 }
 
 /// Whether `grown` is `map` with scans appended.
@@ -34,41 +33,90 @@ bool appendsTo(const GridWifiMap& map, const GridWifiMap& grown)
 {
   return grown.scans.size() > map.scans.size() && sameFirstScans(map, grown, map.scans.size());
 }
+
+/// Whether `map` is a prefix of (or equals) `newest`.
+bool isPrefixOf(const GridWifiMap& map, const GridWifiMap& newest)
+{
+  return newest.scans.size() >= map.scans.size() && sameFirstScans(newest, map, map.scans.size());
+}
 }  // namespace
+
+bool LiveMerger::knownVersionHolds(const GridWifiMap& map) const
+{
+  const auto queued = to_train_.find(map.name);
+  const auto known = trained_maps_.find(map.name);
+  const GridWifiMap* base = known != trained_maps_.end() ? &known->second : nullptr;
+  if (queued == to_train_.end()) return base && isPrefixOf(map, *base);
+  const QueuedMap& newest = queued->second;
+  if (!newest.appended) return isPrefixOf(map, newest.map);
+  // The newest version is base and the scans appended to it, when base is their base (not a
+  // version in training).
+  if (!base || newest.base_scans != base->scans.size() || newest.scans() < map.scans.size())
+    return false;
+  const std::size_t in_base = std::min(base->scans.size(), map.scans.size());
+  if (!sameFirstScans(*base, map, in_base)) return false;
+  for (std::size_t i = in_base; i < map.scans.size(); ++i)
+    if (!sameScan(newest.map.scans[i - in_base], map.scans[i])) return false;
+  return true;
+}
 
 bool LiveMerger::skipUnchanged(const GridWifiMap& map)
 {
-  const auto known = trained_maps_.find(map.name);
-  const auto queued = to_train_.find(map.name);
-  const GridWifiMap* newest = queued != to_train_.end()      ? &queued->second
-                              : known != trained_maps_.end() ? &known->second
-                                                             : nullptr;
-  if (!newest || !sameScans(*newest, map)) return false;
+  if (!knownVersionHolds(map)) return false;
   ++stats_.trainings_skipped;
   return true;
 }
 
-void LiveMerger::setGridMap(const GridWifiMap& map)
+bool LiveMerger::setGridMap(const GridWifiMap& map)
 {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (!skipUnchanged(map)) queueForTraining(GridWifiMap(map));  // no copy of an unchanged map
+  if (skipUnchanged(map)) return false;
+  queueForTraining(GridWifiMap(map));  // no copy of an unchanged map
+  return true;
 }
 
-void LiveMerger::setGridMap(GridWifiMap&& map)
+bool LiveMerger::setGridMap(GridWifiMap&& map)
 {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (!skipUnchanged(map)) queueForTraining(std::move(map));
+  if (skipUnchanged(map)) return false;
+  queueForTraining(std::move(map));
+  return true;
 }
 
 void LiveMerger::queueForTraining(GridWifiMap&& map)
 {
   const std::string name = map.name;
-  to_train_[name] = std::move(map);
+  to_train_[name] = QueuedMap{std::move(map)};
   last_input_ = std::chrono::steady_clock::now();
   train_wake_.notify_all();
 }
 
-std::map<std::string, GridWifiMap>::iterator LiveMerger::nextToTrain(SteadyTime& due)
+bool LiveMerger::appendGridScans(const std::string& name, std::vector<GridScan>&& scans)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto queued = to_train_.find(name);
+  if (queued == to_train_.end())
+  {
+    const auto training = in_training_.find(name);
+    const auto known = trained_maps_.find(name);
+    if (training == in_training_.end() && known == trained_maps_.end()) return false;
+    QueuedMap appended;
+    appended.map.name = name;
+    appended.appended = true;
+    appended.base_scans =
+        training != in_training_.end() ? training->second : known->second.scans.size();
+    queued = to_train_.emplace(name, std::move(appended)).first;
+  }
+  stats_.scans_appended += scans.size();
+  std::vector<GridScan>& held = queued->second.map.scans;
+  held.insert(held.end(), std::make_move_iterator(scans.begin()),
+              std::make_move_iterator(scans.end()));
+  last_input_ = std::chrono::steady_clock::now();
+  train_wake_.notify_all();
+  return true;
+}
+
+std::map<std::string, LiveMerger::QueuedMap>::iterator LiveMerger::nextToTrain(SteadyTime& due)
 {
   // The map whose turn comes first: a map retrains at most every min_train_interval, and a
   // map another thread is training waits for it (the newest of its versions wins after).
@@ -79,7 +127,7 @@ std::map<std::string, GridWifiMap>::iterator LiveMerger::nextToTrain(SteadyTime&
     if (in_training_.count(it->first)) continue;
     const auto last = last_trained_.find(it->first);
     const SteadyTime at =
-        last == last_trained_.end() || extendable(it->second)
+        last == last_trained_.end() || extendable(it->first, it->second.scans())
             ? SteadyTime::min()
             : last->second + std::chrono::duration_cast<SteadyTime::duration>(
                                  std::chrono::duration<double>(options_.min_train_interval));
@@ -88,35 +136,78 @@ std::map<std::string, GridWifiMap>::iterator LiveMerger::nextToTrain(SteadyTime&
   return next;
 }
 
-bool LiveMerger::extendable(const GridWifiMap& map) const
+bool LiveMerger::extendable(const std::string& name, std::size_t scans) const
 {
   if (options_.trainer) return false;  // an injected trainer trains every version
-  const auto model = trained_models_.find(map.name);
-  const auto previous = trained_maps_.find(map.name);
-  const auto full = fully_trained_scans_.find(map.name);
+  const auto model = trained_models_.find(name);
+  const auto previous = trained_maps_.find(name);
+  const auto full = fully_trained_scans_.find(name);
   if (model == trained_models_.end() || previous == trained_maps_.end() ||
-      full == fully_trained_scans_.end() || map.scans.size() <= previous->second.scans.size())
+      full == fully_trained_scans_.end() || scans <= previous->second.scans.size())
     return false;
-  return static_cast<double>(map.scans.size() - full->second) <=
+  return static_cast<double>(scans - full->second) <=
          kExtendShare * static_cast<double>(full->second);
 }
 
 std::shared_ptr<const GridModel> LiveMerger::trainOrExtend(
-    const GridWifiMap& map, const std::shared_ptr<const GridModel>& base,
-    const GridWifiMap* previous, const EngineOptions& engine, bool& extended)
+    QueuedMap& queued, const std::shared_ptr<const GridModel>& base, const GridWifiMap* previous,
+    const EngineOptions& engine, bool& extended)
 {
   extended = false;
-  if (base && previous && appendsTo(*previous, map))
+  if (base && previous && queued.appended)
   {
-    const std::vector<GridScan> added(map.scans.begin() + static_cast<long>(previous->scans.size()),
-                                      map.scans.end());
+    if (auto model = GridModel::extend(base, queued.map.scans))
+    {
+      extended = true;
+      return model;
+    }
+  }
+  else if (base && previous && appendsTo(*previous, queued.map))
+  {
+    const std::vector<GridScan> added(
+        queued.map.scans.begin() + static_cast<long>(previous->scans.size()),
+        queued.map.scans.end());
     if (auto model = GridModel::extend(base, added))
     {
       extended = true;
       return model;
     }
   }
+  if (queued.appended)  // a full training needs the whole map: its base and the scans after it
+  {
+    GridWifiMap whole = *previous;
+    whole.scans.insert(whole.scans.end(), std::make_move_iterator(queued.map.scans.begin()),
+                       std::make_move_iterator(queued.map.scans.end()));
+    queued.map = std::move(whole);
+    queued.appended = false;
+  }
+  const GridWifiMap& map = queued.map;
   return options_.trainer ? options_.trainer(map, engine) : GridModel::train(map, engine);
+}
+
+void LiveMerger::keepModel(QueuedMap&& queued, std::shared_ptr<const GridModel> model,
+                           bool extended, std::uint64_t generation)
+{
+  const std::string& name = queued.map.name;
+  new_models_[name] = model;
+  trained_models_[name] = std::move(model);
+  if (extended)
+    ++stats_.extensions;
+  else
+  {
+    // A model of options since replaced is not extended (setOptions' retrain).
+    if (generation == options_generation_) fully_trained_scans_[name] = queued.scans();
+    ++stats_.trainings;
+  }
+  if (queued.appended)  // extended: the trained version is its base, kept in place
+  {
+    std::vector<GridScan>& held = trained_maps_.at(name).scans;
+    held.insert(held.end(), std::make_move_iterator(queued.map.scans.begin()),
+                std::make_move_iterator(queued.map.scans.end()));
+  }
+  else
+    trained_maps_[name] = std::move(queued.map);
+  last_input_ = std::chrono::steady_clock::now();
 }
 
 void LiveMerger::trainLoop()
@@ -133,59 +224,51 @@ void LiveMerger::trainLoop()
       continue;
     }
     const auto next = nextToTrain(due);
-    GridWifiMap map = std::move(next->second);
+    QueuedMap queued = std::move(next->second);
     to_train_.erase(next);
-    last_trained_[map.name] = std::chrono::steady_clock::now();
-    in_training_.insert(map.name);
+    const std::string name = queued.map.name;
+    // Only this thread changes this map's entries while it is in training; std::map keeps
+    // the references valid while other maps' entries come and go.
+    const auto known = trained_maps_.find(name);
+    const GridWifiMap* previous = known != trained_maps_.end() ? &known->second : nullptr;
+    if (queued.appended && (!previous || previous->scans.size() != queued.base_scans))
+    {
+      // The version these scans were appended to did not train (an error, reported then).
+      stats_.appends_lost += queued.map.scans.size();
+      on_error_("grid map '" + name + "': " + std::to_string(queued.map.scans.size()) +
+                " appended scans lost (the version they extend did not train); the next whole "
+                "map brings them");
+      continue;
+    }
+    last_trained_[name] = std::chrono::steady_clock::now();
+    in_training_[name] = queued.scans();
     ++training_;
     const EngineOptions engine = options_.engine;  // setOptions may change them meanwhile
     const std::uint64_t generation = options_generation_;
-    // Only this thread changes this map's entries while it is in training; std::map keeps
-    // the reference valid while other maps' entries come and go.
     std::shared_ptr<const GridModel> base;
-    const GridWifiMap* previous = nullptr;
-    if (extendable(map))
-    {
-      base = trained_models_.at(map.name);
-      previous = &trained_maps_.at(map.name);
-    }
+    if (extendable(name, queued.scans())) base = trained_models_.at(name);
     lock.unlock();
     std::shared_ptr<const GridModel> model;
     bool extended = false;
     std::string error;
     try
     {
-      model = trainOrExtend(map, base, previous, engine, extended);
+      model = trainOrExtend(queued, base, previous, engine, extended);
     }
     catch (const std::exception& e)
     {
-      error = "grid map '" + map.name + "' (" + std::to_string(map.scans.size()) +
+      error = "grid map '" + name + "' (" + std::to_string(queued.scans()) +
               " scans) cannot be trained: " + e.what() + "; its previous model, if any, is kept";
     }
     if (!error.empty()) on_error_(error);
     lock.lock();
     --training_;
-    in_training_.erase(map.name);
+    in_training_.erase(name);
     train_wake_.notify_all();  // a newer version of this map may wait for its turn
     if (model)
-    {
-      new_models_[map.name] = model;
-      trained_models_[map.name] = model;
-      if (extended)
-        ++stats_.extensions;
-      else
-      {
-        // A model of options since replaced is not extended (setOptions' retrain).
-        if (generation == options_generation_) fully_trained_scans_[map.name] = map.scans.size();
-        ++stats_.trainings;
-      }
-      trained_maps_[map.name] = std::move(map);
-      last_input_ = std::chrono::steady_clock::now();
-    }
+      keepModel(std::move(queued), std::move(model), extended, generation);
     else
-    {
       ++stats_.errors;
-    }
     merge_wake_.notify_one();
     idle_.notify_all();
   }

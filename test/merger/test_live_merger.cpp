@@ -9,6 +9,7 @@
 #include <mutex>
 #include <thread>
 
+#include "live_merger_test_support.h"
 #include "wifi_map_merge/core/dataset_io.h"
 #include "wifi_map_merge/core/grid_model.h"
 #include "wifi_map_merge/merger/live_merger.h"
@@ -16,83 +17,10 @@
 namespace fs = std::filesystem;
 using namespace wifi_map_merge;
 using namespace wifi_map_merge::merger;
+using namespace wifi_map_merge::merger::test;
 
 namespace
 {
-/// One `wmm gen` dataset for the whole suite (a few seconds to make).
-const Dataset& office()
-{
-  static const Dataset dataset = []
-  {
-    const fs::path dir =
-        fs::temp_directory_path() / ("wmm_live_merger_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    const std::string command = std::string(WMM_TOOL_PATH) + " gen --world office --seed 1 --out " +
-                                dir.string() + " > /dev/null";
-    if (std::system(command.c_str()) != 0) throw std::runtime_error("failed: " + command);
-    Dataset d = readDataset(dir.string());
-    fs::remove_all(dir);
-    return d;
-  }();
-  return dataset;
-}
-
-/// Collects what the live merger reports.
-struct Sink
-{
-  std::mutex mutex;
-  std::condition_variable changed;
-  std::vector<std::shared_ptr<const MergeSnapshot>> snapshots;
-  std::vector<std::string> errors;
-  LiveMerger::SnapshotCallback snapshot()
-  {
-    return [this](std::shared_ptr<const MergeSnapshot> s)
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      snapshots.push_back(std::move(s));
-      changed.notify_all();
-    };
-  }
-  /// Waits for a snapshot that satisfies `good` (the bound fails a broken test, it is no
-  /// speed requirement).
-  template <class Good>
-  bool waitForSnapshot(Good good)
-  {
-    std::unique_lock<std::mutex> lock(mutex);
-    return changed.wait_for(lock, std::chrono::seconds(120),
-                            [&] { return !snapshots.empty() && good(*snapshots.back()); });
-  }
-  LiveMerger::ErrorCallback error()
-  {
-    return [this](const std::string& e)
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      errors.push_back(e);
-    };
-  }
-  std::vector<std::string> errorList()
-  {
-    std::lock_guard<std::mutex> lock(mutex);
-    return errors;
-  }
-};
-
-/// Feeds an appearance map one vertex at a time, each edge with its larger end (as over LCM).
-void feedOneByOne(LiveMerger& live, const AppearanceMap& map)
-{
-  std::vector<AppearanceVertex> vertices = map.vertices;
-  std::sort(vertices.begin(), vertices.end(),
-            [](const auto& a, const auto& b) { return a.id < b.id; });
-  for (const AppearanceVertex& v : vertices)
-  {
-    std::vector<AppearanceEdge> edges;
-    for (const AppearanceEdge& e : map.edges)
-      if (std::max(e.source, e.target) == v.id)
-        edges.push_back({v.id, std::min(e.source, e.target), e.weight});
-    live.addVertices(map.name, {v}, edges);
-  }
-}
-
 std::vector<VertexPlacement> batchMerge(const Dataset& dataset)
 {
   Merger merger;

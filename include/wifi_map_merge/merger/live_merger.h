@@ -73,6 +73,9 @@ struct LiveMergerStats
   std::uint64_t trainings_skipped = 0;  ///< WiFi maps equal to the one already trained
   /// Grown WiFi maps whose new scans were added to the model (GridModel::extend), not trained.
   std::uint64_t extensions = 0;
+  std::uint64_t scans_appended = 0;  ///< scans received by appendGridScans
+  /// Scans appended to a version that then failed to train: lost until the next whole map.
+  std::uint64_t appends_lost = 0;
   /// Retrained models swapped in with their column evaluated off the merge thread (counted
   /// once the merge that took them in has published).
   std::uint64_t prepared_models = 0;
@@ -97,9 +100,16 @@ class LiveMerger
   /// than kExtendShare of the scans its last full training had, is extended at once (not held
   /// back by min_train_interval) and only the vertices the new scans can change are merged
   /// again; past that share it is trained again in full, in the background as before.
-  void setGridMap(const GridWifiMap& map);
-  /// The same, taking the map (a building's WiFi log is millions of readings to copy).
-  void setGridMap(GridWifiMap&& map);
+  bool setGridMap(const GridWifiMap& map);
+  /// The same, taking the map (a building's WiFi log is millions of readings to copy). Both
+  /// return false when the map was ignored: equal to its newest version, or a prefix of it (an
+  /// older whole map that arrived after scans appended to it, appendGridScans).
+  bool setGridMap(GridWifiMap&& map);
+  /// Appends `scans` to the newest version of grid map `name` (queued, in training or trained)
+  /// without copying it, as setGridMap of that version with them appended would: a WiFi map's
+  /// update topic (WifiMapUpdate) carries only its new scans. False when no version of `name`
+  /// is known (its whole map must come first).
+  bool appendGridScans(const std::string& name, std::vector<GridScan>&& scans);
   /// A growing map is trained in full again once it gained this share of its scans since its
   /// last full training: the forest, clusters and calibration of an extended model are those
   /// of the scans it was trained on.
@@ -151,9 +161,23 @@ class LiveMerger
     std::uint64_t generation = 0;
   };
 
+  /// A version of a grid map waiting for a training thread.
+  struct QueuedMap
+  {
+    /// The whole map, or (appended) only the scans appended to the version of base_scans scans
+    /// that was trained or in training when they came: its whole is built only if a full
+    /// training needs it.
+    GridWifiMap map;
+    bool appended = false;
+    std::size_t base_scans = 0;
+    std::size_t scans() const { return (appended ? base_scans : 0) + map.scans.size(); }
+  };
+
   void trainLoop();
-  /// Counts and says so when `map` equals its newest queued or trained version (under the lock).
+  /// Counts and says so when knownVersionHolds(map) (under the lock).
   bool skipUnchanged(const GridWifiMap& map);
+  /// Whether `map` equals the newest version of its name or is a prefix of it (under the lock).
+  bool knownVersionHolds(const GridWifiMap& map) const;
   /// Queues `map` as its name's newest version and wakes a training thread (under the lock).
   void queueForTraining(GridWifiMap&& map);
   /// Evaluates queued retrained models against their snapshots and hands them to the merge
@@ -163,17 +187,21 @@ class LiveMerger
   bool quiet() const;
   /// The queued map whose turn comes first and that no other thread trains, and when it is due
   /// (to_train_.end() when none; under the lock).
-  std::map<std::string, GridWifiMap>::iterator nextToTrain(SteadyTime& due);
-  /// Whether `map` may be extended from its last trained model rather than trained again: it
-  /// has more scans, within kExtendShare of its last full training (under the lock; whether it
-  /// only appended scans is checked outside it).
-  bool extendable(const GridWifiMap& map) const;
-  /// The model of `map`: extended from `base` when `previous` (base's map) is a prefix of it,
-  /// else trained. `extended` says which.
-  std::shared_ptr<const GridModel> trainOrExtend(const GridWifiMap& map,
+  std::map<std::string, QueuedMap>::iterator nextToTrain(SteadyTime& due);
+  /// Whether a version of `scans` scans of map `name` may be extended from its last trained
+  /// model rather than trained again: more scans, within kExtendShare of its last full
+  /// training (under the lock; whether it only appended scans is checked outside it).
+  bool extendable(const std::string& name, std::size_t scans) const;
+  /// The model of `queued`: extended from `base` when it only appends scans to `previous`
+  /// (base's map), else trained (an appended version made whole from `previous` first).
+  /// `extended` says which.
+  std::shared_ptr<const GridModel> trainOrExtend(QueuedMap& queued,
                                                  const std::shared_ptr<const GridModel>& base,
                                                  const GridWifiMap* previous,
                                                  const EngineOptions& engine, bool& extended);
+  /// Takes a trained or extended model of `queued` in (under the lock).
+  void keepModel(QueuedMap&& queued, std::shared_ptr<const GridModel> model, bool extended,
+                 std::uint64_t generation);
   void mergeLoop();
   /// One merge outside the lock: the new models in, then a full merge from scratch (`full`,
   /// or no engine yet) or the pending vertices added; publishes. True when it merged fully.
@@ -195,14 +223,15 @@ class LiveMerger
   std::condition_variable prepare_wake_;
   std::condition_variable idle_;
   bool stopping_ = false;
-  std::map<std::string, GridWifiMap> to_train_;
+  std::map<std::string, QueuedMap> to_train_;
   std::map<std::string, GridWifiMap> trained_maps_;
   std::map<std::string, std::shared_ptr<const GridModel>> trained_models_;  ///< the newest each
   std::map<std::string, std::size_t> fully_trained_scans_;  ///< scans at the last full training
   std::uint64_t options_generation_ = 0;            ///< setOptions with retrain so many times
   std::map<std::string, SteadyTime> last_trained_;  ///< the input of each model, for change checks
   std::size_t training_ = 0;
-  std::set<std::string> in_training_;  ///< maps a training thread works on
+  /// Maps a training thread works on, with the scans of the version it trains.
+  std::map<std::string, std::size_t> in_training_;
   std::map<std::string, std::shared_ptr<const GridModel>> new_models_;
   std::vector<PrepareJob> to_prepare_;
   std::size_t preparing_ = 0;
