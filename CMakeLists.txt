@@ -25,7 +25,7 @@ find_package(CLI11 CONFIG REQUIRED)  # Debian libcli11-dev, header-only
 # python/: wifi_scanner, wmm_lcm, wmm_maps (setup.py), before the messages' Python module.
 catkin_python_setup()
 
-add_message_files(FILES WifiAccessPoint.msg WifiScan.msg LocatedWifiScan.msg WifiMap.msg
+add_message_files(FILES WifiAccessPoint.msg WifiScan.msg LocatedWifiScan.msg WifiMap.msg WifiMapUpdate.msg
   VertexPlacements.msg VertexPose.msg)
 add_service_files(FILES SaveMap.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)

@@ -21,7 +21,7 @@ target_link_libraries(wmm_grid_mapper_core PUBLIC wmm_wifi_log mrpt::slam mrpt::
 set_target_properties(wmm_grid_mapper_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # ROS messages, no MRPT: WiFi maps and occupancy grids to and from the ROS-free types.
-add_library(wmm_wifi_msgs src/grid_mapper/wifi_msgs.cpp)
+add_library(wmm_wifi_msgs src/grid_mapper/wifi_msgs.cpp src/grid_mapper/wifi_map_publisher.cpp)
 target_include_directories(wmm_wifi_msgs PUBLIC include)
 target_include_directories(wmm_wifi_msgs SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(wmm_wifi_msgs PUBLIC wmm_wifi_log ${catkin_LIBRARIES})
@@ -70,6 +70,7 @@ if(CATKIN_ENABLE_TESTING)
     test/grid_mapper/test_grid_refinement.cpp
     test/grid_mapper/test_scan_checks.cpp
     test/grid_mapper/test_map_files.cpp
+    test/grid_mapper/test_wifi_map_publisher.cpp
     test/grid_mapper/test_pipeline.cpp
     test/grid_mapper/test_slam_command.cpp
     test/grid_mapper/test_grid_mapper_diagnostics.cpp

@@ -31,6 +31,9 @@ cluster_min_size: 3
 # when it changed) and map -> odom on tf.
 map_publish_rate: 0.5
 wifi_map_publish_rate: 1.0
+# s at most between two whole wifi_map; the scans added between go on wifi_map_updates
+# (WifiMapUpdate). 0: every change whole.
+wifi_map_full_period: 30.0
 tf_publish_rate: 20.0
 # Seconds map -> odom is future-dated so that lookups at "now" succeed (as gmapping does).
 transform_tolerance: 0.1

@@ -25,6 +25,9 @@ cluster_max_diameter: 1.0
 cluster_min_size: 3
 # Rate (Hz) of the wifi_map check: published (latched) when a scan was added or moved.
 wifi_map_publish_rate: 1.0
+# s at most between two whole wifi_map; the scans added between go on wifi_map_updates
+# (WifiMapUpdate). 0: every change whole.
+wifi_map_full_period: 30.0
 # Seconds between two log lines about the same kind of bad input.
 log_throttle_period: 5.0
 # Where save_map saves by default and where the node saves on shutdown. Empty:

@@ -49,6 +49,8 @@ RosOptions readParams(const ros::NodeHandle& pnh)
       readParameterAtLeast(pnh, "map_publish_rate", params.map_publish_rate, 0.0, true);
   params.wifi_map_publish_rate =
       readParameterAtLeast(pnh, "wifi_map_publish_rate", params.wifi_map_publish_rate, 0.0, true);
+  params.wifi_map_full_period =
+      readParameterAtLeast(pnh, "wifi_map_full_period", params.wifi_map_full_period, 0.0);
   params.tf_publish_rate =
       readParameterAtLeast(pnh, "tf_publish_rate", params.tf_publish_rate, 0.0, true);
   params.transform_tolerance =
@@ -74,7 +76,7 @@ GridMapperRos::GridMapperRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
   };
   pipeline_ = std::make_unique<GridMapperPipeline>(params_.pipeline, tf_buffer_, sink);
   map_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
-  wifi_map_pub_ = nh.advertise<WifiMap>("wifi_map", 1, true);
+  wifi_map_pub_ = std::make_unique<WifiMapPublisher>(nh, params_.wifi_map_full_period);
   scan_sub_ = nh.subscribe("scan", 50, &GridMapperRos::onLaserScan, this);
   wifi_sub_ = nh.subscribe("wifi", 50, &GridMapperRos::onWifiScan, this);
   save_srv_ = nh.advertiseService("save_map", &GridMapperRos::onSaveMap, this);
@@ -169,10 +171,7 @@ void GridMapperRos::onWifiMapTimer(const ros::TimerEvent&)
   std::lock_guard<std::mutex> lock(mutex_);
   pipeline_->refreshKeyframes();
   // Republished whenever a scan was added or a SLAM correction moved one, not otherwise.
-  WifiMap msg = pipeline_->wifiMapMsg(ros::Time::now(), false);
-  if (published_wifi_map_ && sameWifiMapContent(msg, *published_wifi_map_)) return;
-  wifi_map_pub_.publish(msg);
-  published_wifi_map_ = std::move(msg);
+  wifi_map_pub_->publish(pipeline_->wifiMapMsg(ros::Time::now(), false));
 }
 
 void GridMapperRos::onTfTimer(const ros::TimerEvent&)

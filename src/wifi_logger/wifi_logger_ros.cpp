@@ -66,6 +66,8 @@ RosOptions readParams(const ros::NodeHandle& pnh)
   p.log.clustering.min_size = static_cast<std::size_t>(min_size);
   p.tf_cache_time = readParameter(pnh, "tf_cache_time", p.tf_cache_time);
   p.wifi_map_publish_rate = readParameter(pnh, "wifi_map_publish_rate", p.wifi_map_publish_rate);
+  p.wifi_map_full_period =
+      readParameterAtLeast(pnh, "wifi_map_full_period", p.wifi_map_full_period, 0.0);
   p.log_throttle_period = readParameter(pnh, "log_throttle_period", p.log_throttle_period);
   p.output_directory = readParameter(pnh, "output_directory", p.output_directory);
   p.save_on_shutdown = readParameter(pnh, "save_on_shutdown", p.save_on_shutdown);
@@ -150,7 +152,7 @@ WifiLoggerRos::WifiLoggerRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
       source_(tf_buffer_, params_),
       log_(params_.log)
 {
-  wifi_map_pub_ = nh.advertise<WifiMap>("wifi_map", 1, true);
+  wifi_map_pub_ = std::make_unique<grid_mapper::WifiMapPublisher>(nh, params_.wifi_map_full_period);
   wifi_sub_ = nh.subscribe("wifi", 50, &WifiLoggerRos::onWifiScan, this);
   save_srv_ = nh.advertiseService("save_map", &WifiLoggerRos::onSaveMap, this);
   publish_timer_ = nh.createTimer(ros::Duration(1.0 / params_.wifi_map_publish_rate),
@@ -223,12 +225,9 @@ void WifiLoggerRos::onPublishTimer(const ros::TimerEvent&)
   placement_.placed = snapshot.map.scans.size();
   placement_.pending = snapshot.pending;
   placement_.failed = snapshot.unplaced.size();
-  WifiMap msg =
-      grid_mapper::toWifiMapMsg(snapshot, log_.scans(), params_.map_frame, ros::Time::now());
-  // Republished whenever a scan was added or moved, not otherwise.
-  if (published_ && grid_mapper::sameWifiMapContent(msg, *published_)) return;
-  wifi_map_pub_.publish(msg);
-  published_ = std::move(msg);
+  // Republished whenever a scan was added (an update) or moved (whole), not otherwise.
+  wifi_map_pub_->publish(
+      grid_mapper::toWifiMapMsg(snapshot, log_.scans(), params_.map_frame, ros::Time::now()));
 }
 
 void WifiLoggerRos::save(const std::string& directory)

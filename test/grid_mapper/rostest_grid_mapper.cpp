@@ -23,6 +23,7 @@
 #include "synthetic_room.h"
 #include "wifi_map_merge/SaveMap.h"
 #include "wifi_map_merge/WifiMap.h"
+#include "wifi_map_merge/WifiMapUpdate.h"
 #include "wifi_map_merge/WifiScan.h"
 #include "wifi_map_merge/core/dataset_io.h"
 #include "wifi_map_merge/grid_mapper/scan_checks.h"
@@ -106,6 +107,9 @@ struct LoopOutputs
   std::mutex mutex;
   nav_msgs::OccupancyGrid::ConstPtr map;
   WifiMap::ConstPtr wifi_map;
+  /// The map a merger holds: the newest whole wifi_map and the wifi_map_updates after it.
+  std::size_t held_scans = 0;
+  std::size_t wholes = 0, updates = 0, gaps = 0;
   geometry_msgs::Transform last_odom;  ///< odom -> base_link at the end of the loop
   ros::Time last_stamp;                ///< of the bag's last message
 };
@@ -257,6 +261,31 @@ void expectSavedFilesMatchOfflineSlam(const std::string& bag_path, std::size_t g
   std::filesystem::remove_all(out);
 }
 
+/// The whole wifi_map, and its updates checked against the scans a merger would hold.
+std::vector<ros::Subscriber> subscribeWifiMaps(ros::NodeHandle& nh, LoopOutputs& outputs)
+{
+  ros::Subscriber wifi_sub = nh.subscribe<WifiMap>("wifi_map", 1,
+                                                   [&outputs](const WifiMap::ConstPtr& m)
+                                                   {
+                                                     std::lock_guard<std::mutex> l(outputs.mutex);
+                                                     outputs.wifi_map = m;
+                                                     outputs.held_scans = m->scans.size();
+                                                     ++outputs.wholes;
+                                                   });
+  ros::Subscriber updates_sub = nh.subscribe<wifi_map_merge::WifiMapUpdate>(
+      "wifi_map_updates", 16,
+      [&outputs](const wifi_map_merge::WifiMapUpdate::ConstPtr& m)
+      {
+        std::lock_guard<std::mutex> l(outputs.mutex);
+        ++outputs.updates;
+        if (outputs.wholes == 0 || m->first_scan != outputs.held_scans)
+          ++outputs.gaps;
+        else
+          outputs.held_scans += m->scans.size();
+      });
+  return {wifi_sub, updates_sub};
+}
+
 TEST(GridMapperNode, MapsTheLoopPublishesMapToOdomAndTheWifiMap)
 {
   ros::init(ros::M_string(), "grid_mapper_rostest");
@@ -277,12 +306,7 @@ TEST(GridMapperNode, MapsTheLoopPublishesMapToOdomAndTheWifiMap)
                                               std::lock_guard<std::mutex> l(outputs.mutex);
                                               outputs.map = m;
                                             });
-  auto wifi_sub = nh.subscribe<WifiMap>("wifi_map", 1,
-                                        [&](const WifiMap::ConstPtr& m)
-                                        {
-                                          std::lock_guard<std::mutex> l(outputs.mutex);
-                                          outputs.wifi_map = m;
-                                        });
+  const std::vector<ros::Subscriber> wifi_subs = subscribeWifiMaps(nh, outputs);
   auto clock_pub = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
   ASSERT_NO_FATAL_FAILURE(playBag(nh, bag_path, clock_pub, outputs));
 
@@ -317,6 +341,13 @@ TEST(GridMapperNode, MapsTheLoopPublishesMapToOdomAndTheWifiMap)
                                   ? ", last had " + std::to_string(outputs.wifi_map->scans.size())
                                   : "");
   expectWifiMapMatchesTruth(*final_wifi, truth);
+  {
+    // Between two whole maps only the added scans were sent, each after the map held then;
+    // the whole map came again within wifi_map_full_period of the last one.
+    std::lock_guard<std::mutex> lock(outputs.mutex);
+    std::cout << "wifi_map: " << outputs.wholes << " whole, " << outputs.updates << " updates\n";
+    EXPECT_EQ(outputs.gaps, 0u);
+  }
   expectMapMatchesWalls(*final_map);
   expectSavedFilesMatchOfflineSlam(bag_path, truth.size());
 }

@@ -17,6 +17,7 @@
 #include "wifi_map_merge/SaveMap.h"
 #include "wifi_map_merge/grid_mapper/grid_mapper_diagnostics.h"
 #include "wifi_map_merge/grid_mapper/pipeline.h"
+#include "wifi_map_merge/grid_mapper/wifi_map_publisher.h"
 
 namespace wifi_map_merge
 {
@@ -30,6 +31,9 @@ struct RosOptions
   bool save_on_shutdown = true;
   double map_publish_rate = 0.5;  ///< Hz
   double wifi_map_publish_rate = 1.0;
+  /// s, at most, between two whole wifi_map (the scans added between go on wifi_map_updates);
+  /// 0: every change whole.
+  double wifi_map_full_period = 30.0;
   double tf_publish_rate = 20.0;
   double transform_tolerance = 0.1;  ///< s added to map -> odom stamps
 };
@@ -67,10 +71,10 @@ class GridMapperRos
   GridMapperHealth map_health_;                         ///< the size of the last ~map, under mutex_
   std::unique_ptr<GridMapperDiagnostics> diagnostics_;  ///< /diagnostics; reads pipeline_
   ros::Subscriber scan_sub_, wifi_sub_;
-  ros::Publisher map_pub_, wifi_map_pub_;
+  ros::Publisher map_pub_;
+  std::unique_ptr<WifiMapPublisher> wifi_map_pub_;
   ros::ServiceServer save_srv_;
   ros::Timer process_timer_, map_timer_, wifi_map_timer_, tf_timer_;
-  std::optional<WifiMap> published_wifi_map_;
   ros::Time last_tf_stamp_;  ///< of the last map -> odom sent
 };
 

@@ -8,6 +8,7 @@
 #include <ros/ros.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -15,6 +16,7 @@
 #include "wifi_map_merge/SaveMap.h"
 #include "wifi_map_merge/WifiMap.h"
 #include "wifi_map_merge/WifiScan.h"
+#include "wifi_map_merge/grid_mapper/wifi_map_publisher.h"
 #include "wifi_map_merge/wifi_logger/tf_wifi_log.h"
 #include "wifi_map_merge/wifi_logger/wifi_logger_diagnostics.h"
 
@@ -31,6 +33,7 @@ struct RosOptions
   TfWifiLogOptions log;
   double tf_cache_time = 3600.0;       ///< s of tf history kept to re-read the scans' poses
   double wifi_map_publish_rate = 1.0;  ///< Hz
+  double wifi_map_full_period = 30.0;  ///< s between whole wifi_map at most (grid_mapper's)
   double log_throttle_period = 5.0;    ///< s between two log lines of the same kind
   std::string output_directory;        ///< save_map's default and the save on shutdown
   bool save_on_shutdown = true;
@@ -80,10 +83,9 @@ class WifiLoggerRos
   TfWifiLog log_;
   std::optional<double> last_stamp_;
   ros::Subscriber wifi_sub_;
-  ros::Publisher wifi_map_pub_;
+  std::unique_ptr<grid_mapper::WifiMapPublisher> wifi_map_pub_;
   ros::ServiceServer save_srv_;
   ros::Timer publish_timer_;
-  std::optional<WifiMap> published_;
   std::size_t accepted_ = 0, refused_ = 0;
   WifiLoggerHealth placement_;  ///< placed, pending, failed, jumps at the last publish timer
   std::unique_ptr<WifiLoggerDiagnostics> diagnostics_;  ///< /diagnostics; reads the above
