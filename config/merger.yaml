@@ -24,6 +24,8 @@ merged_map_resolution: 0.0
 discovery_period: 5.0
 robot_namespace: ""
 wifi_map_topic: wifi_map
+# The scans added between two whole wifi_map (wifi_map_merge/WifiMapUpdate), on <ns>/<this>.
+wifi_map_updates_topic: wifi_map_updates
 map_topic: map
 
 # Camera robots over LCM (docs/lcm.md). merger.launch replaces lcm_url with its argument (default

@@ -21,11 +21,26 @@ GridPoseEstimator::~GridPoseEstimator()
   thread_.join();
 }
 
-void GridPoseEstimator::setWifiMap(const GridWifiMap& map, const std::string& root)
+void GridPoseEstimator::setWifiMap(GridWifiMap map, const std::string& root)
 {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    wifi_maps_[map.name] = map;
+    const std::string name = map.name;
+    wifi_maps_[name] = std::move(map);
+    root_ = root;
+    pending_ = true;
+  }
+  wake_.notify_all();
+}
+
+void GridPoseEstimator::appendWifiScans(const std::string& name, const std::vector<GridScan>& scans,
+                                        const std::string& root)
+{
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto map = wifi_maps_.find(name);
+    if (map == wifi_maps_.end()) return;  // its whole map comes first
+    map->second.scans.insert(map->second.scans.end(), scans.begin(), scans.end());
     root_ = root;
     pending_ = true;
   }

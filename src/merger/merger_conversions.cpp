@@ -2,54 +2,93 @@
 // tested alone in test/merger/test_conversions.cpp).
 
 #include <cmath>
+#include <optional>
 
 #include "wifi_map_merge/merger/merger_ros.h"
 
 namespace wifi_map_merge::merger
 {
+namespace
+{
+/// The engine's scan of a message's, its bad readings dropped and described; none when its
+/// position is not finite.
+std::optional<GridScan> toGridScan(const LocatedWifiScan& scan, const std::string& where,
+                                   std::vector<std::string>& problems)
+{
+  if (!std::isfinite(scan.x) || !std::isfinite(scan.y))
+  {
+    problems.push_back(where + ": position is not finite; scan dropped");
+    return std::nullopt;
+  }
+  GridScan out;
+  out.stamp = scan.stamp.toSec();
+  out.position = {scan.x, scan.y};
+  for (std::size_t j = 0; j < scan.access_points.size(); ++j)
+  {
+    const WifiAccessPoint& ap = scan.access_points[j];
+    const bool blank = ap.bssid.empty() || ap.bssid.find_first_of(" \t\r\n,") != std::string::npos;
+    if (blank || !std::isfinite(ap.rssi) || ap.rssi < kMinRssi || ap.rssi > kMaxRssi)
+    {
+      problems.push_back(where + ", access point " + std::to_string(j) + " ('" + ap.bssid + "', " +
+                         std::to_string(ap.rssi) + " dBm): " +
+                         (blank ? "empty or malformed bssid" : "rssi outside [-120, 0] dBm") +
+                         "; reading dropped");
+      continue;
+    }
+    out.readings.push_back({ap.bssid, ap.rssi});
+  }
+  return out;
+}
+}  // namespace
+
 GridWifiMap toGridWifiMap(const WifiMap& message, const std::string& name,
                           std::vector<std::string>& problems)
 {
   GridWifiMap map;
   map.name = name;
+  map.scans.reserve(message.scans.size());
   for (std::size_t i = 0; i < message.scans.size(); ++i)
-  {
-    const LocatedWifiScan& scan = message.scans[i];
-    const std::string where = "wifi_map of '" + name + "', scan " + std::to_string(i);
-    if (!std::isfinite(scan.x) || !std::isfinite(scan.y))
-    {
-      problems.push_back(where + ": position is not finite; scan dropped");
-      continue;
-    }
-    GridScan out;
-    out.stamp = scan.stamp.toSec();
-    out.position = {scan.x, scan.y};
-    for (std::size_t j = 0; j < scan.access_points.size(); ++j)
-    {
-      const WifiAccessPoint& ap = scan.access_points[j];
-      const bool blank =
-          ap.bssid.empty() || ap.bssid.find_first_of(" \t\r\n,") != std::string::npos;
-      if (blank || !std::isfinite(ap.rssi) || ap.rssi < kMinRssi || ap.rssi > kMaxRssi)
-      {
-        problems.push_back(where + ", access point " + std::to_string(j) + " ('" + ap.bssid +
-                           "', " + std::to_string(ap.rssi) + " dBm): " +
-                           (blank ? "empty or malformed bssid" : "rssi outside [-120, 0] dBm") +
-                           "; reading dropped");
-        continue;
-      }
-      out.readings.push_back({ap.bssid, ap.rssi});
-    }
-    map.scans.push_back(std::move(out));
-  }
+    if (auto scan = toGridScan(message.scans[i],
+                               "wifi_map of '" + name + "', scan " + std::to_string(i), problems))
+      map.scans.push_back(std::move(*scan));
   return map;
 }
 
+std::vector<GridScan> toGridScans(const WifiMapUpdate& message, std::size_t skip,
+                                  const std::string& name, std::vector<std::string>& problems)
+{
+  std::vector<GridScan> scans;
+  for (std::size_t i = skip; i < message.scans.size(); ++i)
+    if (auto scan = toGridScan(
+            message.scans[i],
+            "wifi_map_updates of '" + name + "', scan " + std::to_string(message.first_scan + i),
+            problems))
+      scans.push_back(std::move(*scan));
+  return scans;
+}
+
+namespace
+{
+std::string sizeRefusal(std::size_t scans, const GridRobot& robot, std::size_t max_scans,
+                        const std::string& topic, const std::string& what)
+{
+  if (scans <= max_scans) return "";
+  return robot.ns + "/" + topic + " of grid map '" + robot.name + "' refused: " + what +
+         std::to_string(scans) + " scans, more than ~max_wifi_map_scans (" +
+         std::to_string(max_scans) + ")";
+}
+}  // namespace
+
 std::string checkWifiMapSize(const WifiMap& message, const GridRobot& robot, std::size_t max_scans)
 {
-  if (message.scans.size() <= max_scans) return "";
-  return robot.ns + "/wifi_map of grid map '" + robot.name +
-         "' refused: " + std::to_string(message.scans.size()) +
-         " scans, more than ~max_wifi_map_scans (" + std::to_string(max_scans) + ")";
+  return sizeRefusal(message.scans.size(), robot, max_scans, "wifi_map", "");
+}
+
+std::string checkWifiMapSize(const WifiMapUpdate& message, const GridRobot& robot,
+                             std::size_t max_scans)
+{
+  return sizeRefusal(std::size_t{message.first_scan} + message.scans.size(), robot, max_scans,
+                     "wifi_map_updates", "its map would have ");
 }
 
 }  // namespace wifi_map_merge::merger

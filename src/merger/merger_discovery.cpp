@@ -52,6 +52,9 @@ void MergerRos::addGridRobot(const GridRobot& robot)
   ros::Subscriber wifi_sub =
       nh_.subscribe<WifiMap>(ns + params_.wifi_map_topic, 1,
                              [this, robot](const WifiMap::ConstPtr& m) { onWifiMap(robot, m); });
+  ros::Subscriber updates_sub = nh_.subscribe<WifiMapUpdate>(
+      ns + params_.wifi_map_updates_topic, 16,
+      [this, robot](const WifiMapUpdate::ConstPtr& m) { onWifiMapUpdate(robot, m); });
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
     grid_pubs_[robot.name] = republisher;
@@ -59,9 +62,11 @@ void MergerRos::addGridRobot(const GridRobot& robot)
     wifi_subs_[robot.name] = wifi_sub;
     subscribers_.push_back(map_sub);
     subscribers_.push_back(wifi_sub);
+    subscribers_.push_back(updates_sub);
   }
-  ROS_INFO("merger: grid robot '%s' (map '%s'): %s%s, %s%s", robot.ns.c_str(), robot.name.c_str(),
-           ns.c_str(), params_.map_topic.c_str(), ns.c_str(), params_.wifi_map_topic.c_str());
+  ROS_INFO("merger: grid robot '%s' (map '%s'): %s%s, %s%s, %s%s", robot.ns.c_str(),
+           robot.name.c_str(), ns.c_str(), params_.map_topic.c_str(), ns.c_str(),
+           params_.wifi_map_topic.c_str(), ns.c_str(), params_.wifi_map_updates_topic.c_str());
 }
 
 void MergerRos::discover()

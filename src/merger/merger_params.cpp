@@ -135,9 +135,12 @@ void loadFleetParams(const ros::NodeHandle& pnh, MergerOptions& p)
   p.discovery_period = positiveParam(pnh, "discovery_period", p.discovery_period, true);
   p.robot_namespace = readParameter(pnh, "robot_namespace", p.robot_namespace);
   p.wifi_map_topic = readParameter(pnh, "wifi_map_topic", p.wifi_map_topic);
+  p.wifi_map_updates_topic = readParameter(pnh, "wifi_map_updates_topic", p.wifi_map_updates_topic);
   p.map_topic = readParameter(pnh, "map_topic", p.map_topic);
-  for (const auto& [name, topic] : {std::make_pair("wifi_map_topic", p.wifi_map_topic),
-                                    std::make_pair("map_topic", p.map_topic)})
+  for (const auto& [name, topic] :
+       {std::make_pair("wifi_map_topic", p.wifi_map_topic),
+        std::make_pair("wifi_map_updates_topic", p.wifi_map_updates_topic),
+        std::make_pair("map_topic", p.map_topic)})
     if (topic.empty() || topic.front() == '/' || topic.back() == '/')
       throw badParam(name, "must be a relative topic name like 'wifi_map', got '" + topic + "'");
 }

@@ -206,6 +206,7 @@ void MergerRos::onDiagnosticsTimer(const ros::WallTimerEvent&)
   in.lcm = receiver_->counters();
   in.streams = receiver_->streams();
   in.ros_input_errors = ros_input_errors_;
+  in.wifi_map_updates = wifi_map_updates_;
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
     in.latencies = latencies_;

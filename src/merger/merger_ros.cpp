@@ -172,6 +172,24 @@ void MergerRos::startReceiver(ll::Transport& transport)
            params_.lcm_channel_prefix.c_str(), params_.journal_path.c_str());
 }
 
+namespace
+{
+void logProblems(const std::vector<std::string>& problems, const char* topic)
+{
+  for (std::size_t i = 0; i < problems.size() && i < 5; ++i)
+    ROS_ERROR("merger: %s", problems[i].c_str());
+  if (problems.size() > 5)
+    ROS_ERROR("merger: ... and %zu more problems in that %s", problems.size() - 5, topic);
+}
+}  // namespace
+
+std::string MergerRos::alignmentRoot(const std::string& name)
+{
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  alignment_.addMap(name);
+  return alignment_.root();
+}
+
 void MergerRos::onWifiMap(const GridRobot& robot, const WifiMap::ConstPtr& message)
 {
   if (message->scans.empty())
@@ -181,33 +199,61 @@ void MergerRos::onWifiMap(const GridRobot& robot, const WifiMap::ConstPtr& messa
     return;
   }
   const std::string too_big = checkWifiMapSize(*message, robot, params_.max_wifi_map_scans);
+  std::vector<std::string> problems;
+  GridWifiMap map;
+  if (too_big.empty()) map = toGridWifiMap(*message, robot.name, problems);
+  if (!problems.empty() || !too_big.empty()) ++ros_input_errors_;  // one per message
+  if (!too_big.empty()) ROS_ERROR("merger: %s", too_big.c_str());
+  logProblems(problems, "wifi_map");
+  if (too_big.empty() && map.scans.empty())
+    ROS_ERROR("merger: %s/wifi_map of grid map '%s' has no usable scan; ignored", robot.ns.c_str(),
+              robot.name.c_str());
+  std::lock_guard<std::mutex> lock(updates_mutex_);  // in order with its updates
+  UpdateChain<WifiMapUpdate::ConstPtr>& chain = update_chains_[robot.name];
+  if (map.scans.empty())
+  {
+    chain.forget();  // its updates wait for a whole map that is taken
+    return;
+  }
+  const std::string root = alignmentRoot(robot.name);
+  GridWifiMap for_estimator = estimator_ ? map : GridWifiMap();
+  // Trains on the engine's thread, if the scans changed; a whole map older than the updates
+  // already appended (the two topics do not keep each other's order) is ignored.
+  const bool taken = live_->setGridMap(std::move(map));
+  if (taken && estimator_) estimator_->setWifiMap(std::move(for_estimator), root);  // own thread
+  if (taken || !chain.expected()) applyUpdates(robot, chain.whole(message->scans.size()), root);
+}
+
+void MergerRos::onWifiMapUpdate(const GridRobot& robot, const WifiMapUpdate::ConstPtr& message)
+{
+  if (message->scans.empty()) return;
+  std::lock_guard<std::mutex> lock(updates_mutex_);
+  UpdateChain<WifiMapUpdate::ConstPtr>& chain = update_chains_[robot.name];
+  const std::string too_big = checkWifiMapSize(*message, robot, params_.max_wifi_map_scans);
   if (!too_big.empty())
   {
     ++ros_input_errors_;
     ROS_ERROR("merger: %s", too_big.c_str());
+    chain.forget();
     return;
   }
-  std::vector<std::string> problems;
-  GridWifiMap map = toGridWifiMap(*message, robot.name, problems);
-  if (!problems.empty()) ++ros_input_errors_;  // one per message, however many entries dropped
-  for (std::size_t i = 0; i < problems.size() && i < 5; ++i)
-    ROS_ERROR("merger: %s", problems[i].c_str());
-  if (problems.size() > 5)
-    ROS_ERROR("merger: ... and %zu more problems in that wifi_map", problems.size() - 5);
-  if (map.scans.empty())
+  applyUpdates(robot, chain.add(message), alignmentRoot(robot.name));
+}
+
+void MergerRos::applyUpdates(const GridRobot& robot,
+                             const std::vector<UpdateChain<WifiMapUpdate::ConstPtr>::Ready>& ready,
+                             const std::string& root)
+{
+  for (const auto& [update, skip] : ready)
   {
-    ROS_ERROR("merger: %s/wifi_map of grid map '%s' has no usable scan; ignored", robot.ns.c_str(),
-              robot.name.c_str());
-    return;
+    std::vector<std::string> problems;
+    std::vector<GridScan> scans = toGridScans(*update, skip, robot.name, problems);
+    if (!problems.empty()) ++ros_input_errors_;
+    logProblems(problems, "wifi_map_updates");
+    if (scans.empty()) continue;
+    if (estimator_) estimator_->appendWifiScans(robot.name, scans, root);
+    if (live_->appendGridScans(robot.name, std::move(scans))) ++wifi_map_updates_;
   }
-  std::string root;
-  {
-    std::lock_guard<std::mutex> lock(state_mutex_);
-    alignment_.addMap(robot.name);
-    root = alignment_.root();
-  }
-  if (estimator_) estimator_->setWifiMap(map, root);  // aligns on its own thread
-  live_->setGridMap(std::move(map));  // trains on the engine's thread, if the scans changed
 }
 
 void MergerRos::onError(const std::string& error)

@@ -126,13 +126,14 @@ def decided(array, appearance_map, vertices):
 class Merger:
     """merger_node as a child process with its own parameters, journal and log."""
 
-    def __init__(self, name, prefix, journal, log):
+    def __init__(self, name, prefix, journal, log, grid_robots=("grid_robot=a",)):
         self.name, self.prefix, self.journal, self.log = name, prefix, journal, log
+        self.grid_robots = list(grid_robots)
         self.process = None
 
     def start(self):
         ns = "/" + self.name
-        rospy.set_param(ns + "/grid_robots", ["grid_robot=a"])
+        rospy.set_param(ns + "/grid_robots", self.grid_robots)
         rospy.set_param(ns + "/lcm_url", URL)
         rospy.set_param(ns + "/lcm_channel_prefix", self.prefix)
         rospy.set_param(ns + "/journal", str(self.journal))

@@ -20,7 +20,7 @@ from nav_msgs.msg import OccupancyGrid
 from std_srvs.srv import Trigger
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import MarkerArray
-from wifi_map_merge.msg import VertexPose, WifiMap
+from wifi_map_merge.msg import VertexPose, WifiMap, WifiMapUpdate
 
 from merger_live_support import (PKG, Camera, Latest, Merger, decided, executable, grid_message,
                                  read_merged, status_of, value, wait_for, wifi_map_message, wmm)
@@ -51,8 +51,8 @@ class MergerLiveTest(unittest.TestCase):
             merger.stop()
         shutil.rmtree(cls.tmp, ignore_errors=True)
 
-    def start_merger(self, name, prefix):
-        merger = Merger(name, prefix, self.tmp / (name + ".journal"), self.tmp / (name + ".log"))
+    def start_merger(self, name, prefix, **kwargs):
+        merger = Merger(name, prefix, self.tmp / (name + ".journal"), self.tmp / (name + ".log"), **kwargs)
         self.mergers.append(merger)
         merger.start()
         return merger
@@ -286,6 +286,52 @@ class MergerLiveTest(unittest.TestCase):
         self.assertEqual(merger.save(self.tmp / "save_fresh"), {})
         self.assertIn("started fresh (~start_fresh): journal %s emptied" % journal,
                       pathlib.Path(merger.log).read_text())
+
+    def test_8_wifi_map_updates_extend_the_held_map(self):
+        """A grid robot's wifi_map_updates are appended to its whole wifi_map: the grown map is
+        extended (not trained again), an update that repeats held scans adds nothing, and an
+        update that comes before the whole map it follows waits for it."""
+        name, ns = "update_merger", "/updating_robot"
+        whole = wifi_map_message(self.office / "grid_a" / "wifi.csv", "a")
+        whole.header.frame_id = ns[1:] + "/map"
+        head = len(whole.scans) * 95 // 100
+        rest = whole.scans[head:]
+        whole.scans = whole.scans[:head]
+        map_pub = rospy.Publisher(ns + "/map", OccupancyGrid, queue_size=1, latch=True)
+        wifi_pub = rospy.Publisher(ns + "/wifi_map", WifiMap, queue_size=1, latch=True)
+        updates_pub = rospy.Publisher(ns + "/wifi_map_updates", WifiMapUpdate, queue_size=16)
+        status = Latest("/%s/status" % name, DiagnosticArray)
+        rospy.set_param("/%s/discovery_period" % name, 0.0)  # only this robot's map trains
+        merger = self.start_merger(name, self.prefix + "U", grid_robots=[ns[1:] + "=a"])
+        wait_for(lambda: updates_pub.get_num_connections() > 0, 20, "the merger on wifi_map_updates")
+
+        def engine(key):
+            array = status.message
+            entry = next((s for s in array.status if s.name == "merger: engine"), None) if array else None
+            return int(value(entry, key)) if entry is not None else -1
+
+        def update(first, scans):
+            return WifiMapUpdate(header=whole.header, map_name="a", first_scan=first, scans=scans)
+
+        # The update after the first half of the rest comes first: held until it follows.
+        half = len(rest) // 2
+        updates_pub.publish(update(head + half, rest[half:]))
+        grid = grid_message(self.office / "grid_a", frame=ns[1:] + "/map")
+        map_pub.publish(grid)
+        wifi_pub.publish(whole)
+        wait_for(lambda: engine("trainings") >= 1, 60, "the whole map trained")
+        self.assertEqual(engine("scans appended"), 0)
+        updates_pub.publish(update(head, rest[:half]))
+        wait_for(lambda: engine("scans appended") == len(rest), 30, "both updates appended")
+        wait_for(lambda: engine("extensions") >= 1, 30, "the grown map extended")
+        updates_pub.publish(update(head, rest[:half]))  # nothing new in it
+        time.sleep(1.0)
+        self.assertEqual(engine("scans appended"), len(rest))
+        self.assertEqual(engine("wifi map updates"), 2)
+        self.assertEqual(engine("trainings"), 1, "extended, not trained again: %s" % {
+            key: engine(key) for key in ("trainings", "extensions", "trainings skipped", "errors")})
+        self.assertEqual(engine("ros input errors"), 0)
+        merger.stop()
 
     def test_6_bad_bounds_stop_the_node_naming_the_parameter(self):
         for params, named in [({"lcm_max_held_total": 0}, "~lcm_max_held_total"),

@@ -48,7 +48,10 @@ class GridPoseEstimator
   GridPoseEstimator& operator=(const GridPoseEstimator&) = delete;
 
   /// The newest WiFi map of a grid robot, the root to align against (empty: not yet).
-  void setWifiMap(const GridWifiMap& map, const std::string& root);
+  void setWifiMap(GridWifiMap map, const std::string& root);
+  /// Scans appended to the WiFi map of `name` (ignored until its whole map came).
+  void appendWifiScans(const std::string& name, const std::vector<GridScan>& scans,
+                       const std::string& root);
   /// The newest occupancy grid of a grid robot (used by the refinement only).
   void setGrid(const OccupancyGrid& grid);
   /// How many alignments have finished (for tests and the status).

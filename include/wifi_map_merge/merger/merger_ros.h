@@ -22,6 +22,7 @@
 
 #include "wifi_map_merge/SaveMap.h"
 #include "wifi_map_merge/WifiMap.h"
+#include "wifi_map_merge/WifiMapUpdate.h"
 #include "wifi_map_merge/lcm/options.h"
 #include "wifi_map_merge/merger/camera_streams.h"
 #include "wifi_map_merge/merger/fleet_alignment.h"
@@ -30,6 +31,7 @@
 #include "wifi_map_merge/merger/map_output.h"
 #include "wifi_map_merge/merger/merger_diagnostics.h"
 #include "wifi_map_merge/merger/merger_reconfigure.h"
+#include "wifi_map_merge/merger/update_chain.h"
 #include "wifi_map_merge/ros_occupancy_grid.h"
 
 namespace wifi_map_merge::lcm_link
@@ -71,6 +73,8 @@ struct MergerOptions
   double discovery_period = 5.0;
   std::string robot_namespace;
   std::string wifi_map_topic = "wifi_map";
+  /// `<ns>/<wifi_map_updates_topic>`: the scans appended since the whole wifi_map.
+  std::string wifi_map_updates_topic = "wifi_map_updates";
   std::string map_topic = "map";
   std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0";
   std::string lcm_channel_prefix;
@@ -103,9 +107,15 @@ struct MergerOptions
 /// `problems` (naming the map, the scan and the reason); good ones are kept.
 GridWifiMap toGridWifiMap(const WifiMap& message, const std::string& name,
                           std::vector<std::string>& problems);
+/// The scans of an update from its `skip`-th on (numbered as the publisher's map numbers them).
+std::vector<GridScan> toGridScans(const WifiMapUpdate& message, std::size_t skip,
+                                  const std::string& name, std::vector<std::string>& problems);
 /// Empty when `message` has at most `max_scans` scans; else why it is refused, naming the
 /// grid robot (its namespace and map name) and the size.
 std::string checkWifiMapSize(const WifiMap& message, const GridRobot& robot, std::size_t max_scans);
+/// The same for an update: the map it grows would have first_scan + its scans.
+std::string checkWifiMapSize(const WifiMapUpdate& message, const GridRobot& robot,
+                             std::size_t max_scans);
 /// The namespaces of the grid robots among `topics` (name, datatype): WifiMap topics named
 /// `<ns>/<wifi_map_topic>` whose ns starts with `prefix` (both with a leading '/'), sorted.
 std::vector<std::string> matchGridRobotTopics(
@@ -153,6 +163,13 @@ class MergerRos
   void startReceiver(lcm_link::Transport& transport);
   void onGridMap(const GridRobot& robot, const nav_msgs::OccupancyGrid::ConstPtr& message);
   void onWifiMap(const GridRobot& robot, const WifiMap::ConstPtr& message);
+  void onWifiMapUpdate(const GridRobot& robot, const WifiMapUpdate::ConstPtr& message);
+  /// Hands the updates that follow the held map to the engine (updates_mutex_ held).
+  void applyUpdates(const GridRobot& robot,
+                    const std::vector<UpdateChain<WifiMapUpdate::ConstPtr>::Ready>& ready,
+                    const std::string& root);
+  /// The map the WiFi alignment estimates against, with `name` among the maps.
+  std::string alignmentRoot(const std::string& name);
   void onSnapshot(std::shared_ptr<const MergeSnapshot> snapshot);
   void onError(const std::string& error);
   bool onMergeNow(std_srvs::Trigger::Request& request, std_srvs::Trigger::Response& response);
@@ -228,7 +245,11 @@ class MergerRos
   std::vector<ros::Subscriber> subscribers_;          ///< under state_mutex_
   std::map<std::string, GridRobot> robots_;           ///< map name -> robot, under state_mutex_
   std::map<std::string, ros::Subscriber> wifi_subs_;  ///< map name -> its wifi_map, ditto
-  std::set<std::string> refused_namespaces_;          ///< discovered robots refused (said once)
+  /// One at a time, in order: a whole wifi_map's hand-over and the updates that follow it.
+  std::mutex updates_mutex_;
+  std::map<std::string, UpdateChain<WifiMapUpdate::ConstPtr>> update_chains_;
+  std::atomic<std::uint64_t> wifi_map_updates_{0};  ///< updates whose scans were appended
+  std::set<std::string> refused_namespaces_;        ///< discovered robots refused (said once)
   ros::Publisher markers_pub_;
   ros::Publisher poses_pub_;
   ros::Publisher overlap_pub_;

@@ -19,6 +19,7 @@ struct MergerStatusInputs
   LiveMergerStats engine;
   lcm_link::ReceiverCounters lcm;
   std::vector<lcm_link::StreamStatus> streams;
+  std::uint64_t wifi_map_updates = 0;  ///< WifiMapUpdates whose scans were appended
   std::uint64_t ros_input_errors = 0;  ///< grid maps and WiFi maps refused or cut
   std::vector<double> latencies;       ///< seconds, receipt -> publication, any order
 };
