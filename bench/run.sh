@@ -45,6 +45,18 @@ if [ "$quick" != 1 ]; then
     if [ -x "$merger_bench" ]; then
       "$merger_bench" "$out/office_x$times" --extend 100 --repeat 3 | sed "s/^/${times}x /" | tee -a "$summary"
     fi
+    # The same 100 scans through ROS: a WifiMapUpdate against the whole grown map served again
+    # (merger_node and wifi_map_server on a private master).
+    if command -v roscore > /dev/null; then
+      port=$((11400 + RANDOM % 500))
+      ROS_MASTER_URI=http://localhost:$port roscore -p $port > "$out/roscore.log" 2>&1 &
+      master=$!
+      sleep 5
+      ROS_MASTER_URI=http://localhost:$port /usr/bin/python3 "$root/bench/ros_updates.py" \
+        "$out/office_x$times/grid_a" --grid-files "$out/office/grid_a" --add 100 \
+        --out "$out/ros_updates_x$times" | sed "s/^/${times}x /" | tee -a "$summary" || true
+      kill $master; wait $master 2> /dev/null || true
+    fi
   done
 fi
 
