@@ -13,7 +13,10 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "wifi_map_merge/core/dataset_io.h"
+#include "wifi_map_merge/core/grid_model.h"
 #include "wifi_map_merge/merger/live_merger.h"
 
 namespace wifi_map_merge::merger::test
@@ -91,6 +94,31 @@ inline void feedOneByOne(LiveMerger& live, const AppearanceMap& map)
       if (std::max(e.source, e.target) == v.id)
         edges.push_back({v.id, std::min(e.source, e.target), e.weight});
     live.addVertices(map.name, {v}, edges);
+  }
+}
+
+/// The batch merge of the office's camera map against the model of `first` extended by `added`
+/// (GridModel::extend), what a live merger that extended a grown map should publish.
+inline std::vector<VertexPlacement> extendedBatchMerge(const GridWifiMap& first,
+                                                       const std::vector<GridScan>& added)
+{
+  Merger batch;
+  batch.setGridModel(GridModel::extend(GridModel::train(first, EngineOptions()), added));
+  batch.addAppearanceMap(office().appearance_maps.front());
+  batch.merge();
+  return batch.placements();
+}
+
+/// Same grid map for every vertex, positions within `tolerance` metres.
+inline void expectSamePlacements(const std::vector<VertexPlacement>& got,
+                                 const std::vector<VertexPlacement>& expected, double tolerance)
+{
+  ASSERT_EQ(got.size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i)
+  {
+    EXPECT_EQ(got[i].grid_map, expected[i].grid_map) << "vertex " << got[i].id;
+    EXPECT_NEAR((got[i].position - expected[i].position).norm(), 0.0, tolerance)
+        << "vertex " << got[i].id;
   }
 }
 

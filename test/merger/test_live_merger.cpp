@@ -141,19 +141,7 @@ TEST(LiveMergerTest, AMapGrownByAFewScansIsExtendedAtOnceNotTrainedAgain)
 
   const std::vector<GridScan> added(full.scans.begin() + static_cast<long>(first.scans.size()),
                                     full.scans.end());
-  Merger batch;
-  batch.setGridModel(GridModel::extend(GridModel::train(first, EngineOptions()), added));
-  batch.addAppearanceMap(office().appearance_maps.front());
-  batch.merge();
-  const std::vector<VertexPlacement> expected = batch.placements();
-  const auto& got = live.latest()->placements;
-  ASSERT_EQ(got.size(), expected.size());
-  for (std::size_t i = 0; i < expected.size(); ++i)
-  {
-    EXPECT_EQ(got[i].grid_map, expected[i].grid_map) << "vertex " << got[i].id;
-    EXPECT_NEAR((got[i].position - expected[i].position).norm(), 0.0, 1e-9)
-        << "vertex " << got[i].id;
-  }
+  expectSamePlacements(live.latest()->placements, extendedBatchMerge(first, added), 1e-9);
   EXPECT_TRUE(sink.errorList().empty());
 }
 

@@ -69,20 +69,8 @@ TEST(LiveMergerAppendTest, AppendedScansExtendTheTrainedMapAsTheWholeGrownMapWou
 
   // The updates may come in one extension or two: the batch merge of either is the same
   // model's, since extend() only adds rows.
-  Merger batch;
-  batch.setGridModel(GridModel::extend(GridModel::train(firstScans(full, first), EngineOptions()),
-                                       scansOf(full, first, n)));
-  batch.addAppearanceMap(office().appearance_maps.front());
-  batch.merge();
-  const std::vector<VertexPlacement> expected = batch.placements();
-  const auto& got = live.latest()->placements;
-  ASSERT_EQ(got.size(), expected.size());
-  for (std::size_t i = 0; i < expected.size(); ++i)
-  {
-    EXPECT_EQ(got[i].grid_map, expected[i].grid_map) << "vertex " << got[i].id;
-    EXPECT_NEAR((got[i].position - expected[i].position).norm(), 0.0, 1e-6)
-        << "vertex " << got[i].id;
-  }
+  expectSamePlacements(live.latest()->placements,
+                       extendedBatchMerge(firstScans(full, first), scansOf(full, first, n)), 1e-6);
   EXPECT_TRUE(sink.errorList().empty());
 }
 
