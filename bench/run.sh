@@ -33,6 +33,12 @@ for run in 1 2 3 4 5; do
   if [ -z "$best" ] || awk -v a="$seconds" -v b="$best" 'BEGIN{exit !(a<b)}'; then best=$seconds; fi
 done
 say "merge best of 5: ${best} s wall (target <= 0.5 s)"
+# The same merge by a scikit-learn version of the paper's pipeline, interleaved with both modes.
+if /usr/bin/python3 -c "import sklearn" 2> /dev/null; then
+  /usr/bin/python3 "$root/bench/sklearn_paper.py" "$out/office" --with-wmm \
+    --wmm "$root/.ws/devel/lib/wifi_map_merge/wmm_engine" --repeat 3 --out "$out/office/sklearn.csv" |
+    sed 's/^/sklearn: /' | tee -a "$summary"
+fi
 "$wmm" incremental "$out/office" --add 50 | sed 's/^/incremental: /' | tee -a "$summary"
 
 if [ "$quick" != 1 ]; then
