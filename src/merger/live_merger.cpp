@@ -1,5 +1,9 @@
 #include "wifi_map_merge/merger/live_merger.h"
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <set>
 #include <stdexcept>
@@ -10,6 +14,19 @@ namespace wifi_map_merge::merger
 namespace
 {
 constexpr std::size_t kGrowthRereadsPerMerge = 2;
+
+/// Training and preparing models leave the cores to the merge thread first: its latency is
+/// what the robots wait for, and a full training at 100x takes seconds of both cores. On Linux
+/// the nice value is the thread's own (setpriority of its tid), and threads it starts (the
+/// forest's) inherit it.
+constexpr int kBackgroundNice = 10;
+
+void runInBackground()
+{
+#ifdef __linux__
+  setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), kBackgroundNice);
+#endif
+}
 
 double secondsSince(SteadyTime start)
 {
@@ -36,9 +53,19 @@ LiveMerger::LiveMerger(const LiveMergerOptions& options, SnapshotCallback on_sna
   options_.validate();
   last_input_ = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < options_.training_threads; ++i)
-    train_threads_.emplace_back([this] { trainLoop(); });
+    train_threads_.emplace_back(
+        [this]
+        {
+          runInBackground();
+          trainLoop();
+        });
   merge_thread_ = std::thread([this] { mergeLoop(); });
-  prepare_thread_ = std::thread([this] { prepareLoop(); });
+  prepare_thread_ = std::thread(
+      [this]
+      {
+        runInBackground();
+        prepareLoop();
+      });
 }
 
 LiveMerger::~LiveMerger()
