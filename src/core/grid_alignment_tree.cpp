@@ -54,8 +54,17 @@ std::vector<MapTransform> alignGridMaps(const std::vector<GridWifiMap>& maps,
                                         const std::string& root_name, const GridRefinement& refine,
                                         std::vector<PairAlignment>* pairs_out)
 {
-  std::vector<const GridWifiMap*> sorted;
-  for (const GridWifiMap& map : maps) sorted.push_back(&map);
+  std::vector<const GridWifiMap*> pointers;
+  for (const GridWifiMap& map : maps) pointers.push_back(&map);
+  return alignGridMaps(pointers, options, root_name, refine, pairs_out);
+}
+
+std::vector<MapTransform> alignGridMaps(const std::vector<const GridWifiMap*>& maps,
+                                        const GridAlignmentOptions& options,
+                                        const std::string& root_name, const GridRefinement& refine,
+                                        std::vector<PairAlignment>* pairs_out)
+{
+  std::vector<const GridWifiMap*> sorted = maps;
   std::sort(sorted.begin(), sorted.end(),
             [](const GridWifiMap* a, const GridWifiMap* b) { return a->name < b->name; });
   if (sorted.empty()) return {};

@@ -26,7 +26,7 @@ void GridPoseEstimator::setWifiMap(GridWifiMap map, const std::string& root)
   {
     std::lock_guard<std::mutex> lock(mutex_);
     const std::string name = map.name;
-    wifi_maps_[name] = std::move(map);
+    wifi_maps_[name] = std::make_shared<GridWifiMap>(std::move(map));
     root_ = root;
     pending_ = true;
   }
@@ -40,7 +40,9 @@ void GridPoseEstimator::appendWifiScans(const std::string& name, const std::vect
     std::lock_guard<std::mutex> lock(mutex_);
     const auto map = wifi_maps_.find(name);
     if (map == wifi_maps_.end()) return;  // its whole map comes first
-    map->second.scans.insert(map->second.scans.end(), scans.begin(), scans.end());
+    std::shared_ptr<GridWifiMap>& held = map->second;
+    if (held.use_count() > 1) held = std::make_shared<GridWifiMap>(*held);  // a run reads it
+    held->scans.insert(held->scans.end(), scans.begin(), scans.end());
     root_ = root;
     pending_ = true;
   }
@@ -69,8 +71,13 @@ void GridPoseEstimator::loop()
     pending_ = false;
     // The root must be among the maps, and there must be something to align with it.
     if (root_.empty() || !wifi_maps_.count(root_) || wifi_maps_.size() < 2) continue;
-    std::vector<GridWifiMap> maps;
-    for (const auto& [name, map] : wifi_maps_) maps.push_back(map);
+    std::vector<std::shared_ptr<const GridWifiMap>> held;  // alive until the run ends
+    std::vector<const GridWifiMap*> maps;
+    for (const auto& [name, map] : wifi_maps_)
+    {
+      held.push_back(map);
+      maps.push_back(map.get());
+    }
     const std::map<std::string, OccupancyGrid> grids = grids_;
     GridEstimate estimate;
     estimate.root = root_;

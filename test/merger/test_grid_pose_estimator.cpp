@@ -83,3 +83,31 @@ TEST(GridPoseEstimatorTest, AnOverlappingMapIsPlacedAndADisjointOneIsNot)
   EXPECT_NE(fleet.describe("far").find("no common ground"), std::string::npos)
       << fleet.describe("far");
 }
+
+// Scans appended to a held map (wifi_map_updates) make the next run: b, first only the part
+// far from a, is placed once the scans that overlap a's are appended. Appending to a map never
+// set does nothing.
+TEST(GridPoseEstimatorTest, AppendedScansJoinTheNextRun)
+{
+  test::SyntheticRadio radio(0.0, 90.0, 0.0, 16.0, 8.0, 7);
+  const Pose2D truth{12.0, -5.0, 2.1};
+  const GridWifiMap a = radio.gridMap("a", 0.0, 26.0, 0.0, 16.0);
+  const GridWifiMap b_far = inFrame(radio.gridMap("b", 60.0, 90.0, 0.0, 16.0), truth);
+  const GridWifiMap b_near = inFrame(radio.gridMap("b", 14.0, 26.0, 0.0, 16.0), truth);
+  Collector collector;
+  GridPoseEstimator estimator(GridAlignmentOptions(), nullptr,
+                              [&](const GridEstimate& e) { collector.add(e); });
+  estimator.appendWifiScans("b", b_near.scans, "a");  // no whole map of b yet: ignored
+  estimator.setWifiMap(a, "a");
+  estimator.setWifiMap(b_far, "a");
+  GridEstimate last = collector.waitFor(1);
+  const auto placed = [](const GridEstimate& e)
+  { return e.in_root.count("b") > 0 && e.error.empty(); };
+  EXPECT_FALSE(placed(last)) << "b's far part shares no ground with a";
+  estimator.appendWifiScans("b", b_near.scans, "a");
+  last = collector.waitFor(2);  // the run the appended scans made
+  ASSERT_TRUE(placed(last)) << last.error;
+  const Pose2D& b_pose = last.in_root.at("b");
+  EXPECT_NEAR(b_pose.x, truth.x, 1.0);
+  EXPECT_NEAR(b_pose.y, truth.y, 1.0);
+}

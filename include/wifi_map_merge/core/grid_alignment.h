@@ -129,6 +129,12 @@ std::vector<MapTransform> alignGridMaps(const std::vector<GridWifiMap>& maps,
                                         const std::string& root = "",
                                         const GridRefinement& refine = nullptr,
                                         std::vector<PairAlignment>* pairs = nullptr);
+/// The same over maps held elsewhere (a live merger's, not copied for each run).
+std::vector<MapTransform> alignGridMaps(const std::vector<const GridWifiMap*>& maps,
+                                        const GridAlignmentOptions& options,
+                                        const std::string& root = "",
+                                        const GridRefinement& refine = nullptr,
+                                        std::vector<PairAlignment>* pairs = nullptr);
 
 /// The pose of every aligned map's frame in the root's frame, following parents (the root
 /// itself: identity). Maps whose chain does not reach `root` are left out.

@@ -8,6 +8,7 @@
 #include <condition_variable>
 #include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -65,7 +66,9 @@ class GridPoseEstimator
   Callback on_estimate_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
-  std::map<std::string, GridWifiMap> wifi_maps_;
+  /// Shared with the run in progress, which copies none; appended to in place when no run
+  /// holds the map, else copied first.
+  std::map<std::string, std::shared_ptr<GridWifiMap>> wifi_maps_;
   std::map<std::string, OccupancyGrid> grids_;
   std::string root_;
   bool pending_ = false;
