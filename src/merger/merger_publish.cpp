@@ -208,6 +208,14 @@ void MergerRos::onDiagnosticsTimer(const ros::WallTimerEvent&)
   in.ros_input_errors = ros_input_errors_;
   in.wifi_map_updates = wifi_map_updates_;
   {
+    std::lock_guard<std::mutex> lock(updates_mutex_);
+    for (const auto& [name, chain] : update_chains_)
+    {
+      in.wifi_map_updates_held += chain.held();
+      in.wifi_map_updates_dropped += chain.dropped();
+    }
+  }
+  {
     std::lock_guard<std::mutex> lock(state_mutex_);
     in.latencies = latencies_;
   }

@@ -237,7 +237,9 @@ void MergerRos::onWifiMapUpdate(const GridRobot& robot, const WifiMapUpdate::Con
     chain.forget();
     return;
   }
-  applyUpdates(robot, chain.add(message), alignmentRoot(robot.name));
+  const auto ready = chain.add(message);
+  // Ready only after a whole map was taken, which made the map one of the alignment's.
+  if (!ready.empty()) applyUpdates(robot, ready, alignmentRoot(robot.name));
 }
 
 void MergerRos::applyUpdates(const GridRobot& robot,

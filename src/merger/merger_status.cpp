@@ -48,6 +48,8 @@ diagnostic_msgs::DiagnosticStatus mergerStatus(const MergerStatusInputs& in)
       entry("trainings skipped", engine.trainings_skipped),
       entry("extensions", engine.extensions),
       entry("wifi map updates", in.wifi_map_updates),
+      entry("wifi map updates held", in.wifi_map_updates_held),
+      entry("wifi map updates dropped", in.wifi_map_updates_dropped),
       entry("scans appended", engine.scans_appended),
       entry("appended scans lost", engine.appends_lost),
       entry("errors", engine.errors),

@@ -314,20 +314,35 @@ class MergerLiveTest(unittest.TestCase):
             return WifiMapUpdate(header=whole.header, map_name="a", first_scan=first, scans=scans)
 
         # The update after the first half of the rest comes first: held until it follows.
+        # (Sent again until ~status shows it held: rospy may lose a message published as its
+        # first subscriber connects; a repeated update replaces the one held.)
         half = len(rest) // 2
-        updates_pub.publish(update(head + half, rest[half:]))
+        wait_for(lambda: engine("wifi map updates held") == 0, 20, "the merger's ~status")
+        for attempt in range(10):
+            updates_pub.publish(update(head + half, rest[half:]))
+            try:
+                wait_for(lambda: engine("wifi map updates held") == 1, 2, "the early update held")
+                break
+            except AssertionError:
+                pass
+        print("early update held after %d publication(s)" % (attempt + 1))
+        self.assertEqual(engine("wifi map updates held"), 1)
         grid = grid_message(self.office / "grid_a", frame=ns[1:] + "/map")
         map_pub.publish(grid)
         wifi_pub.publish(whole)
         wait_for(lambda: engine("trainings") >= 1, 60, "the whole map trained")
         self.assertEqual(engine("scans appended"), 0)
         updates_pub.publish(update(head, rest[:half]))
-        wait_for(lambda: engine("scans appended") == len(rest), 30, "both updates appended")
+        try:
+            wait_for(lambda: engine("scans appended") == len(rest), 30, "both updates appended")
+        except AssertionError as error:
+            raise AssertionError("%s; ~status: %s" % (error, status.message)) from None
         wait_for(lambda: engine("extensions") >= 1, 30, "the grown map extended")
         updates_pub.publish(update(head, rest[:half]))  # nothing new in it
         time.sleep(1.0)
         self.assertEqual(engine("scans appended"), len(rest))
         self.assertEqual(engine("wifi map updates"), 2)
+        self.assertEqual(engine("wifi map updates held"), 0)
         self.assertEqual(engine("trainings"), 1, "extended, not trained again: %s" % {
             key: engine(key) for key in ("trainings", "extensions", "trainings skipped", "errors")})
         self.assertEqual(engine("ros input errors"), 0)

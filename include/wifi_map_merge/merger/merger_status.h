@@ -20,6 +20,9 @@ struct MergerStatusInputs
   lcm_link::ReceiverCounters lcm;
   std::vector<lcm_link::StreamStatus> streams;
   std::uint64_t wifi_map_updates = 0;  ///< WifiMapUpdates whose scans were appended
+  /// Held now, waiting for the map they follow; dropped past UpdateChain::kMaxHeld.
+  std::uint64_t wifi_map_updates_held = 0;
+  std::uint64_t wifi_map_updates_dropped = 0;
   std::uint64_t ros_input_errors = 0;  ///< grid maps and WiFi maps refused or cut
   std::vector<double> latencies;       ///< seconds, receipt -> publication, any order
 };
