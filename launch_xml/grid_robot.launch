@@ -1,7 +1,9 @@
 <launch>
   <!-- The laser robot's front end: occupancy-grid SLAM (MRPT ICP) and its WiFi log.
        Subscribes: scan (sensor_msgs/LaserScan), wifi (wifi_map_merge/WifiScan), tf odom->base_link.
-       Publishes: map (nav_msgs/OccupancyGrid), wifi_map (wifi_map_merge/WifiMap), tf map->odom.
+       Publishes: map (nav_msgs/OccupancyGrid), wifi_map (wifi_map_merge/WifiMap, whole),
+       wifi_map_updates (wifi_map_merge/WifiMapUpdate, the scans added between two whole maps),
+       tf map->odom.
        Service: save_map (wifi_map_merge/SaveMap). Parameters: config/grid_mapper.yaml. -->
 
   <!-- Name of the grid map (dataset folder grid_<map_name>), [a-z0-9_]+. -->

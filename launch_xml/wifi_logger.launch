@@ -3,7 +3,8 @@
        amcl, grid_mapper, ...): each WiFi scan placed at map_frame -> odom_frame -> base_frame
        from tf at its own stamp, kept consistent when that SLAM corrects its map.
        Subscribes: wifi (wifi_map_merge/WifiScan), tf. Publishes: wifi_map (wifi_map_merge/WifiMap,
-       latched). Service: save_map (wifi_map_merge/SaveMap: wifi.csv).
+       latched, whole) and wifi_map_updates (wifi_map_merge/WifiMapUpdate, the scans added between
+       two whole maps). Service: save_map (wifi_map_merge/SaveMap: wifi.csv).
        Parameters: config/wifi_logger.yaml, docs/wifi_logger.md. -->
 
   <!-- Name of the grid map (dataset folder grid_<map_name>), [a-z0-9_]+. -->
