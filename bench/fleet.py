@@ -30,7 +30,7 @@ import yaml
 
 import rospy
 from diagnostic_msgs.msg import DiagnosticArray
-from wifi_map_merge.msg import LocatedWifiScan, WifiAccessPoint, WifiMap
+from wifi_map_merge.msg import LocatedWifiScan, WifiAccessPoint, WifiMap, WifiMapUpdate
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
@@ -58,8 +58,9 @@ def read_scans(path):
     return [(float(s), float(x), float(y), aps) for (s, x, y), aps in scans.items()]
 
 
-def wifi_map(name, scans):
-    message = WifiMap(map_name=name)
+def wifi_map(name, scans, first=None):
+    """The whole WifiMap of `scans`, or (first given) the WifiMapUpdate of them after `first`."""
+    message = WifiMap(map_name=name) if first is None else WifiMapUpdate(map_name=name, first_scan=first)
     message.header.frame_id = name + "/map"
     message.header.stamp = rospy.Time.now()
     for stamp, x, y, aps in scans:
@@ -133,14 +134,21 @@ def run(args, work):
     prefix = "FLEET%d_" % os.getpid()
     merger, log = start_merger(args, work, lcm_url, prefix)
     watch = StatusWatch("/fleet_merger/status")
-    # Grid robots: 60 % of each WiFi map at once, then 10 % more every growth_period seconds.
+    # Grid robots: 60 % of each WiFi map at once, then 10 % more every growth_period seconds,
+    # as the scans added (wifi_map_updates, as grid_mapper sends them) or, with --whole-maps,
+    # as the whole grown map.
     grids = []
     for k in range(args.grid):
         scans = read_scans(datasets[k % len(datasets)] / "grid_a" / "wifi.csv")
         publisher = rospy.Publisher("/fleet/g%d/wifi_map" % k, WifiMap, queue_size=1, latch=True)
-        grids.append([publisher, scans, int(0.6 * len(scans))])
-    for k, (publisher, scans, shown) in enumerate(grids):
+        updates = rospy.Publisher("/fleet/g%d/wifi_map_updates" % k, WifiMapUpdate, queue_size=4)
+        grids.append([publisher, scans, int(0.6 * len(scans)), updates])
+    for k, (publisher, scans, shown, _) in enumerate(grids):
         publisher.publish(wifi_map("g%d" % k, scans[:shown]))
+    if not args.whole_maps:
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and any(g[3].get_num_connections() == 0 for g in grids):
+            time.sleep(0.1)
     cameras = []
     for k in range(args.cameras):
         folder = datasets[k % len(datasets)] / "appearance_cam"
@@ -154,10 +162,13 @@ def run(args, work):
         time.sleep(0.2)
         if time.monotonic() - last_growth >= args.growth_period:
             for k, grid in enumerate(grids):
-                publisher, scans, shown = grid
+                publisher, scans, shown, updates = grid
                 if shown < len(scans):
                     grid[2] = min(len(scans), shown + max(1, len(scans) // 10))
-                    publisher.publish(wifi_map("g%d" % k, scans[:grid[2]]))
+                    if args.whole_maps:
+                        publisher.publish(wifi_map("g%d" % k, scans[:grid[2]]))
+                    else:
+                        updates.publish(wifi_map("g%d" % k, scans[shown:grid[2]], shown))
                     grown_at = time.monotonic()
             last_growth = time.monotonic()
     time.sleep(3.0)  # the last statuses, the last training
@@ -182,12 +193,14 @@ def report(args, cameras, watch, cpu, peak, grown_at):
     lag = (watch.trainings_grew_at - grown_at) if watch.trainings_grew_at else float("nan")
     print("fleet: %d grid robots, %d camera robots at %.1f Hz: vertices sent %d, received %s, merged %s, "
           "answered %d (lost %d), resent %d; merger receipt->publication p50 %s p95 %s max %s ms; "
-          "camera-side %s; merger CPU %.1f s, peak RSS %.0f MB; retraining lag %.1f s (trainings %s, skipped %s, extended %s); "
+          "camera-side %s; merger CPU %.1f s, peak RSS %.0f MB; retraining lag %.1f s (trainings %s, skipped %s, extended %s; "
+          "wifi map updates %s, scans appended %s); "
           "messages for other robots dropped by the cameras %d" %
           (args.grid, args.cameras, args.rate, sent, v.get("lcm delivered", "?"), v.get("vertices", "?"),
            placed, sent - placed, resent, v.get("latency p50 ms", "?"), v.get("latency p95 ms", "?"),
            v.get("latency max ms", "?"), quantiles(latencies), cpu, peak, lag, v.get("trainings", "?"),
-           v.get("trainings skipped", "?"), v.get("extensions", "?"), elsewhere))
+           v.get("trainings skipped", "?"), v.get("extensions", "?"), v.get("wifi map updates", "?"),
+           v.get("scans appended", "?"), elsewhere))
 
 
 def main():
@@ -197,6 +210,8 @@ def main():
     parser.add_argument("--grid", type=int, default=5)
     parser.add_argument("--rate", type=float, default=2.0)
     parser.add_argument("--growth-period", type=float, default=10.0)
+    parser.add_argument("--whole-maps", action="store_true",
+                        help="grow the WiFi maps by sending them whole, not as wifi_map_updates")
     parser.add_argument("--param", action="append", default=[],
                         help="NAME=VALUE: a ~parameter of the merger (repeatable)")
     parser.add_argument("--out")
