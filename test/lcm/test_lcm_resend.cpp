@@ -1,5 +1,5 @@
 // Resend requests under a burst (the merger asked for 4-7x more vertices than were
-// missing): many camera robots send their graphs at once over a network that loses 20 % of
+// missing): many camera robots (30) send their graphs at once over a network that loses 20 % of
 // the packets and reorders the rest; each lost vertex is sent again about once.
 #include <gtest/gtest.h>
 
@@ -72,7 +72,7 @@ class ResendBurst : public ::testing::TestWithParam<unsigned>
 
 TEST_P(ResendBurst, EachLostVertexIsAskedForAboutOnce)
 {
-  const std::size_t robots = 10;
+  const std::size_t robots = 30;  // the burst: 30 camera robots at once
   const VertexId count = 250;
   Team team(robots, GetParam());
   // A burst: every robot sends its whole graph, a step (a quarter second) every 50 vertices.
