@@ -154,20 +154,15 @@ std::shared_ptr<const GridModel> LiveMerger::trainOrExtend(
     const EngineOptions& engine, bool& extended)
 {
   extended = false;
-  if (base && previous && queued.appended)
+  if (base && previous && (queued.appended || appendsTo(*previous, queued.map)))
   {
-    if (auto model = GridModel::extend(base, queued.map.scans))
-    {
-      extended = true;
-      return model;
-    }
-  }
-  else if (base && previous && appendsTo(*previous, queued.map))
-  {
-    const std::vector<GridScan> added(
-        queued.map.scans.begin() + static_cast<long>(previous->scans.size()),
-        queued.map.scans.end());
-    if (auto model = GridModel::extend(base, added))
+    // An appended version holds only the scans after its base; a whole one holds them all.
+    const std::vector<GridScan> sliced =
+        queued.appended ? std::vector<GridScan>()
+                        : std::vector<GridScan>(
+                              queued.map.scans.begin() + static_cast<long>(previous->scans.size()),
+                              queued.map.scans.end());
+    if (auto model = GridModel::extend(base, queued.appended ? queued.map.scans : sliced))
     {
       extended = true;
       return model;
@@ -235,9 +230,14 @@ void LiveMerger::trainLoop()
     {
       // The version these scans were appended to did not train (an error, reported then).
       stats_.appends_lost += queued.map.scans.size();
-      on_error_("grid map '" + name + "': " + std::to_string(queued.map.scans.size()) +
-                " appended scans lost (the version they extend did not train); the next whole "
-                "map brings them");
+      const std::string error = "grid map '" + name +
+                                "': " + std::to_string(queued.map.scans.size()) +
+                                " appended scans lost (the version they extend did not train); "
+                                "the next whole map brings them";
+      lock.unlock();
+      on_error_(error);  // as every callback, outside the lock
+      lock.lock();
+      idle_.notify_all();
       continue;
     }
     last_trained_[name] = std::chrono::steady_clock::now();

@@ -10,14 +10,15 @@ namespace wifi_map_merge::merger
 {
 namespace
 {
-/// The engine's scan of a message's, its bad readings dropped and described; none when its
-/// position is not finite.
-std::optional<GridScan> toGridScan(const LocatedWifiScan& scan, const std::string& where,
-                                   std::vector<std::string>& problems)
+/// The engine's scan of a message's, its bad readings dropped and described ("<source>, scan
+/// <index>"); none when its position is not finite.
+std::optional<GridScan> toGridScan(const LocatedWifiScan& scan, const std::string& source,
+                                   std::size_t index, std::vector<std::string>& problems)
 {
+  const auto where = [&] { return source + ", scan " + std::to_string(index); };
   if (!std::isfinite(scan.x) || !std::isfinite(scan.y))
   {
-    problems.push_back(where + ": position is not finite; scan dropped");
+    problems.push_back(where() + ": position is not finite; scan dropped");
     return std::nullopt;
   }
   GridScan out;
@@ -29,8 +30,8 @@ std::optional<GridScan> toGridScan(const LocatedWifiScan& scan, const std::strin
     const bool blank = ap.bssid.empty() || ap.bssid.find_first_of(" \t\r\n,") != std::string::npos;
     if (blank || !std::isfinite(ap.rssi) || ap.rssi < kMinRssi || ap.rssi > kMaxRssi)
     {
-      problems.push_back(where + ", access point " + std::to_string(j) + " ('" + ap.bssid + "', " +
-                         std::to_string(ap.rssi) + " dBm): " +
+      problems.push_back(where() + ", access point " + std::to_string(j) + " ('" + ap.bssid +
+                         "', " + std::to_string(ap.rssi) + " dBm): " +
                          (blank ? "empty or malformed bssid" : "rssi outside [-120, 0] dBm") +
                          "; reading dropped");
       continue;
@@ -47,9 +48,9 @@ GridWifiMap toGridWifiMap(const WifiMap& message, const std::string& name,
   GridWifiMap map;
   map.name = name;
   map.scans.reserve(message.scans.size());
+  const std::string source = "wifi_map of '" + name + "'";
   for (std::size_t i = 0; i < message.scans.size(); ++i)
-    if (auto scan = toGridScan(message.scans[i],
-                               "wifi_map of '" + name + "', scan " + std::to_string(i), problems))
+    if (auto scan = toGridScan(message.scans[i], source, i, problems))
       map.scans.push_back(std::move(*scan));
   return map;
 }
@@ -58,11 +59,9 @@ std::vector<GridScan> toGridScans(const WifiMapUpdate& message, std::size_t skip
                                   const std::string& name, std::vector<std::string>& problems)
 {
   std::vector<GridScan> scans;
+  const std::string source = "wifi_map_updates of '" + name + "'";
   for (std::size_t i = skip; i < message.scans.size(); ++i)
-    if (auto scan = toGridScan(
-            message.scans[i],
-            "wifi_map_updates of '" + name + "', scan " + std::to_string(message.first_scan + i),
-            problems))
+    if (auto scan = toGridScan(message.scans[i], source, message.first_scan + i, problems))
       scans.push_back(std::move(*scan));
   return scans;
 }

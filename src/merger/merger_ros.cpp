@@ -208,6 +208,8 @@ void MergerRos::onWifiMap(const GridRobot& robot, const WifiMap::ConstPtr& messa
   if (too_big.empty() && map.scans.empty())
     ROS_ERROR("merger: %s/wifi_map of grid map '%s' has no usable scan; ignored", robot.ns.c_str(),
               robot.name.c_str());
+  // Copied before the lock: the diagnostics and the updates wait on it.
+  GridWifiMap for_estimator = estimator_ && !map.scans.empty() ? map : GridWifiMap();
   std::lock_guard<std::mutex> lock(updates_mutex_);  // in order with its updates
   UpdateChain<WifiMapUpdate::ConstPtr>& chain = update_chains_[robot.name];
   if (map.scans.empty())
@@ -216,7 +218,6 @@ void MergerRos::onWifiMap(const GridRobot& robot, const WifiMap::ConstPtr& messa
     return;
   }
   const std::string root = alignmentRoot(robot.name);
-  GridWifiMap for_estimator = estimator_ ? map : GridWifiMap();
   // Trains on the engine's thread, if the scans changed; a whole map older than the updates
   // already appended (the two topics do not keep each other's order) is ignored.
   const bool taken = live_->setGridMap(std::move(map));

@@ -43,27 +43,14 @@ class UpdateChain
   std::vector<Ready> add(Update update)
   {
     const std::size_t first = update->first_scan;
-    if (expected_ && first <= *expected_)
-    {
-      std::vector<Ready> ready;
-      if (first + update->scans.size() <= *expected_)
-      {
-        ++stale_;
-        return ready;
-      }
-      const std::size_t skip = *expected_ - first;
-      expected_ = first + update->scans.size();
-      ready.push_back({std::move(update), skip});
-      for (Ready& next : drain()) ready.push_back(std::move(next));
-      return ready;
-    }
     held_[first] = std::move(update);
+    std::vector<Ready> ready = expected_ ? drain() : std::vector<Ready>();
     if (held_.size() > kMaxHeld)
     {
       held_.erase(held_.begin());
       ++dropped_;
     }
-    return {};
+    return ready;
   }
   /// Scans the receiver holds by this chain's count (the publisher's), if it holds any.
   std::optional<std::size_t> expected() const { return expected_; }
