@@ -98,7 +98,9 @@ AppearanceMap readAppearanceMap(const std::string& directory, const std::string&
         vertices.fail("rows of vertex " + std::string(f[0]) + " are not contiguous");
       if (!map.vertices.empty()) repeated.check(map.vertices.back().readings, vertices_path);
       index_of.emplace(id, map.vertices.size());
+      const std::size_t previous = map.vertices.empty() ? 0 : map.vertices.back().readings.size();
       map.vertices.push_back(AppearanceVertex{id, stamp, {}});
+      map.vertices.back().readings.reserve(previous);  // as readScans (grid_wifi_csv.cpp)
       repeated.open("vertex " + std::string(f[0]));
     }
     AppearanceVertex& vertex = map.vertices.back();

@@ -17,6 +17,9 @@ namespace wifi_map_merge
 {
 namespace
 {
+/// A released map of this many readings (about 80 MB of strings) is worth trimming the heap for.
+constexpr std::size_t kTrimFromReadings = 1000000;
+
 void require(bool condition, const std::string& message)
 {
   if (!condition) throw std::invalid_argument(message);
@@ -138,11 +141,14 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map,
   const double classifier_seconds = seconds();
   if (release)  // `map` is *release: nothing below reads the scans
   {
+    std::size_t readings = 0;
+    for (const GridScan& scan : release->scans) readings += scan.readings.size();
     release->scans = {};
 #ifdef __GLIBC__
     // Millions of freed strings stay in glibc's heap, counted in the process's memory, until
-    // it is asked to give back the pages they leave free.
-    malloc_trim(0);
+    // it is asked to give back the pages they leave free. Below that, trimming costs more
+    // than it returns (2 ms of a paper-sized merge's 0.1 s, for a few MB).
+    if (readings >= kTrimFromReadings) malloc_trim(0);
 #endif
   }
 

@@ -23,8 +23,9 @@ using csv_detail::RepeatedNumber;
 
 const std::vector<std::string> kWifiColumns = {"stamp", "x", "y", "bssid", "rssi"};
 
-/// Below this size one core reads the file (a paper-sized map's log is 1.5 MB).
-constexpr std::uintmax_t kTwoPartsFromBytes = 4u << 20;
+/// Below this size one core reads the file (a paper-sized map's log is 3 MB; its two halves
+/// read in 13-16 ms against 25-27 ms for the whole on one core).
+constexpr std::uintmax_t kTwoPartsFromBytes = 1u << 20;
 /// How far past the middle a scan boundary is looked for.
 constexpr std::size_t kBoundaryWindow = 1 << 20;
 
@@ -48,7 +49,11 @@ std::vector<GridScan> readScans(const std::string& path, const CsvRange& range)
       csv.fail("rows of scan " + std::string(f[0]) + " disagree on x,y");
     if (!same_scan)
     {
+      const std::size_t previous = scans.empty() ? 0 : scans.back().readings.size();
       scans.push_back(GridScan{stamp, position, {}});
+      // Scans of one log hear about as many access points each: room for the last one's count
+      // spares most of the growth (and check()'s trim) a reading at a time.
+      scans.back().readings.reserve(previous);
       repeated.open("scan " + std::string(f[0]));
     }
     scans.back().readings.push_back(WifiReading{std::string(f[3]), rssi});
