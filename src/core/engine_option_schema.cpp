@@ -28,8 +28,9 @@ EngineOptionSpec modeOption()
   mode.choices = {"paper", "improved"};
   mode.help =
       "the defaults of every other option: improved (this package's pipeline) or paper (dBm "
-      "features, 250 trees, one-class SVM, no card offset, no new-access-point rule, deficit, "
-      "dispersion or smoothing, distance_power 0, refine_method mixture, dbm_neighbours off)";
+      "features, 250 trees, one-class SVM, no card offset, no new-access-point or unheard rule, "
+      "deficit, dispersion or smoothing, distance_power 0, refine_method mixture, dbm_neighbours "
+      "off)";
   return mode;
 }
 
@@ -150,6 +151,11 @@ std::vector<EngineOptionSpec> overlapFlagOptions()
       field("distance_weight", Type::kBool,
             "weigh the signal distance down where it contradicts the excess score",
             [](EngineOptions& e) -> bool& { return e.overlap.adapt_distance_weight; }),
+      field("unheard_rule", Type::kBool,
+            "where the robot often hears access points no grid map heard: a vertex hearing "
+            "ones the map never heard is outside it, one that does not is judged heard_shift "
+            "lower",
+            [](EngineOptions& e) -> bool& { return e.overlap.unheard_rule; }),
       field("smoothing", Type::kBool, "smooth the overlap labels over the appearance graph",
             [](EngineOptions& e) -> bool& { return e.overlap.graph_smoothing; }),
   };
@@ -183,6 +189,21 @@ std::vector<EngineOptionSpec> overlapValueOptions()
                   "quantile of the boundary scans' excess: the threshold",
                   [](EngineOptions& e) -> double& { return e.overlap.excess_quantile; }),
             0.0, true, 1.0, true),
+      range(field("unheard_share", Type::kReal,
+                  "unheard rule: share of a vertex's readings from access points the grid map "
+                  "never heard above which it is outside",
+                  [](EngineOptions& e) -> double& { return e.overlap.unheard_share; }),
+            0.0, false, 1.0, true),
+      range(field("unheard_vertices", Type::kReal,
+                  "unheard rule: share of the robot's vertices hearing more than unheard_share "
+                  "from access points no grid map heard that applies it",
+                  [](EngineOptions& e) -> double& { return e.overlap.unheard_vertices; }),
+            0.0, false, 1.0, false),
+      range(field("heard_shift", Type::kReal,
+                  "unheard rule: margin added to a vertex that hears (nearly) only the map's "
+                  "access points",
+                  [](EngineOptions& e) -> double& { return e.overlap.heard_shift; }),
+            0.0, false),
   };
 }
 

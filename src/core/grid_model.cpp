@@ -64,6 +64,11 @@ void EngineOptions::validate() const
   require(overlap.dispersion_quantile > 0.0 && overlap.dispersion_quantile < 1.0,
           "option dispersion_quantile must be in (0, 1)");
   require(overlap.smoothing_strength >= 0.0, "option smoothing_strength must be >= 0");
+  require(overlap.unheard_share >= 0.0 && overlap.unheard_share < 1.0,
+          "option unheard_share must be in [0, 1)");
+  require(overlap.unheard_vertices >= 0.0 && overlap.unheard_vertices <= 1.0,
+          "option unheard_vertices must be in [0, 1]");
+  require(overlap.heard_shift >= 0.0, "option heard_shift must be >= 0");
   if (overlap.method != "calibrated") makeOneClassClassifier(overlap.method);  // throws if unknown
 }
 
@@ -85,6 +90,7 @@ EngineOptions EngineOptions::paper()
   options.overlap.deficit = false;
   options.overlap.dispersion = false;
   options.overlap.adapt_distance_weight = false;
+  options.overlap.unheard_rule = false;
   options.regression_distance_power = 0.0;
   options.refine_method = "mixture";
   options.dbm_neighbours_on_mismatch = false;
@@ -390,7 +396,21 @@ double GridModel::overlapMargin(const Neighbours& nearest, const std::vector<Wif
   return combinedMargin(overlapParts(nearest, readings, offset_db), distance_weight);
 }
 
-double GridModel::combinedMargin(const OverlapParts& parts, double distance_weight) const
+double GridModel::combinedMargin(const OverlapParts& parts, double distance_weight,
+                                 bool local_access_points) const
+{
+  const OverlapOptions& overlap = options_.overlap;
+  const double margin = unshiftedMargin(parts, distance_weight);
+  if (!local_access_points || !overlap.unheard_rule || overlap.score != "combined") return margin;
+  // A vertex that hears access points of a part of the building the grid robot never reached
+  // is in that part; one that hears only the map's, where other vertices of its robot do not,
+  // is near it (OverlapOptions::unheard_rule).
+  if (parts.known_share < 1.0 - overlap.unheard_share - 1e-9)
+    return std::min(margin, -overlap.heard_shift);
+  return margin + overlap.heard_shift;
+}
+
+double GridModel::unshiftedMargin(const OverlapParts& parts, double distance_weight) const
 {
   const std::string& score = options_.overlap.score;
   if (score == "distance") return parts.distance;

@@ -50,6 +50,7 @@ void Merger::setGridModel(std::shared_ptr<const GridModel> model)
     throw std::invalid_argument("grid map name '" + model->name() + "' is not [a-z0-9_]+");
   const auto same = std::find_if(grid_models_.begin(), grid_models_.end(),
                                  [&](const auto& m) { return m->name() == model->name(); });
+  for (auto& [name, state] : appearance_) state->local_due = true;
   if (same == grid_models_.end())
   {
     grid_models_.push_back(std::move(model));  // each state appends its column (syncColumns)
@@ -72,8 +73,13 @@ void Merger::removeGridMap(const std::string& name)
   if (found == grid_models_.end()) return;
   const auto m = static_cast<std::size_t>(found - grid_models_.begin());
   grid_models_.erase(found);
-  // The other grid maps' evidence stands; their labels are decided again over everything.
-  for (auto& [appearance, state] : appearance_) state->eraseColumn(m);
+  // The other grid maps' evidence stands (unless the access points it alone heard open or close
+  // their unheard rule); their labels are decided again over everything.
+  for (auto& [appearance, state] : appearance_)
+  {
+    state->eraseColumn(m);
+    state->local_due = true;
+  }
 }
 
 namespace
@@ -203,6 +209,7 @@ bool Merger::evaluate(AppearanceState& state)
     state.estimates_stale[m] = 0;
     state.estimated_at_count[m] = count;
   }
+  refreshLocalAccessPoints(state);
   std::vector<std::pair<std::size_t, std::size_t>> pending;  // (vertex, grid map)
   std::vector<std::size_t> vertices;                         // those with a pending pair
   for (std::size_t v = 0; v < count; ++v)
@@ -254,7 +261,8 @@ void Merger::evaluateVertex(AppearanceState& state, std::size_t v, std::size_t m
   else
   {
     e.parts = model.overlapParts(nearest, readings, state.offsets[m]);
-    e.margin = model.combinedMargin(e.parts, state.distance_weights[m]);
+    e.margin =
+        model.combinedMargin(e.parts, state.distance_weights[m], state.local_access_points[m] != 0);
   }
   nearest.scans.resize(std::min<std::size_t>(
       nearest.scans.size(), static_cast<std::size_t>(options_.regression_neighbours)));

@@ -18,7 +18,56 @@ MapEstimates Merger::estimateMap(AppearanceState& state, std::size_t m)
   e.offset = estimateCardOffset(state, m);
   e.new_access_points = estimateNewAccessPoints(state, m, e.offset);
   e.distance_weight = estimateDistanceWeight(state, m, e.offset, e.new_access_points);
+  e.local_access_points = estimateLocalAccessPoints(state, m, e.new_access_points);
   return e;
+}
+
+void Merger::refreshLocalAccessPoints(AppearanceState& state) const
+{
+  if (!state.local_due) return;
+  state.local_due = false;
+  for (std::size_t m = 0; m < grid_models_.size() && m < state.local_access_points.size(); ++m)
+  {
+    const bool local = estimateLocalAccessPoints(state, m, state.new_access_points[m]);
+    if (local == (state.local_access_points[m] != 0)) continue;
+    state.local_access_points[m] = local;
+    state.invalidateColumn(m);
+  }
+}
+
+bool Merger::estimateLocalAccessPoints(
+    const AppearanceState& state, std::size_t m,
+    const std::unordered_set<std::string>& new_access_points) const
+{
+  // The same sample of the vertices as the new access points' estimate. An access point that
+  // another grid map heard says "in that map", which the choice between the maps decides: only
+  // those no grid map heard say that the robot walks where this map's access points are not.
+  const OverlapOptions& overlap = options_.overlap;
+  const GridModel& model = *grid_models_[m];
+  if (!overlap.unheard_rule || overlap.score != "combined" || model.usesClassifier()) return false;
+  const auto heardByNone = [&](const std::string& bssid)
+  {
+    for (const auto& other : grid_models_)
+      if (other->accessPoints().find(bssid) >= 0) return false;
+    return true;
+  };
+  const std::size_t stride = std::max<std::size_t>(1, state.vertices.size() / 300);
+  std::size_t sampled = 0, hearing_unheard = 0;
+  for (std::size_t v = 0; v < state.vertices.size(); v += stride)
+  {
+    std::size_t heard = 0, unheard = 0;
+    for (const WifiReading& reading : state.vertices[v]->readings)
+    {
+      if (new_access_points.count(reading.bssid)) continue;
+      ++heard;
+      unheard += heardByNone(reading.bssid);
+    }
+    ++sampled;
+    hearing_unheard += heard > 0 && static_cast<double>(unheard) >
+                                        (overlap.unheard_share + 1e-9) * static_cast<double>(heard);
+  }
+  return sampled > 0 && static_cast<double>(hearing_unheard) >=
+                            overlap.unheard_vertices * static_cast<double>(sampled);
 }
 
 namespace

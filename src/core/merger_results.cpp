@@ -58,6 +58,8 @@ std::vector<OverlapSummary> Merger::overlapSummaries() const
       s.distance_weight[grid_models_[m]->name()] = state->distance_weights[m];
     for (std::size_t m = 0; m < state->new_access_points.size() && m < grid_models_.size(); ++m)
       s.new_access_points[grid_models_[m]->name()] = state->new_access_points[m].size();
+    for (std::size_t m = 0; m < state->local_access_points.size() && m < grid_models_.size(); ++m)
+      s.unheard_rule[grid_models_[m]->name()] = state->local_access_points[m] != 0;
     s.mean_confidence = s.vertices ? confidence / static_cast<double>(s.vertices) : 0.0;
     summaries.push_back(s);
   }

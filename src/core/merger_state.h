@@ -88,11 +88,14 @@ struct MapEstimates
   double distance_weight = 1.0;  ///< GridModel::distanceWeight
   /// access points the grid map never heard that this robot hears where the two overlap
   std::unordered_set<std::string> new_access_points;
+  /// The robot often hears access points the grid map never heard (OverlapOptions::unheard_rule)
+  bool local_access_points = false;
 
   bool operator==(const MapEstimates& other) const
   {
     return offset == other.offset && distance_weight == other.distance_weight &&
-           new_access_points == other.new_access_points;
+           new_access_points == other.new_access_points &&
+           local_access_points == other.local_access_points;
   }
 };
 
@@ -127,6 +130,7 @@ struct Merger::AppearanceState
   std::vector<double> offsets;           ///< MapEstimates::offset
   std::vector<double> distance_weights;  ///< MapEstimates::distance_weight
   std::vector<std::unordered_set<std::string>> new_access_points;
+  std::vector<char> local_access_points;        ///< MapEstimates::local_access_points
   std::vector<char> estimates_stale;            ///< the grid map is new or was replaced
   std::vector<std::size_t> estimated_at_count;  ///< vertices when its estimates were read
   std::vector<char> reread_deferred;  ///< grown, but left for a later merge (deferGrowthRereads)
@@ -138,6 +142,9 @@ struct Merger::AppearanceState
   std::vector<std::weak_ptr<const GridModel>> offset_votes_model;
   /// A whole column was read again (or dropped): the labels are smoothed over everything.
   bool resmooth = false;
+  /// The grid maps changed (one added, replaced, grown or removed): which access points no grid
+  /// map heard changed with them, so each map's local_access_points is read again.
+  bool local_due = false;
   std::vector<int>
       unsettled;  ///< added or re-read vertices and ends of new edges since the last decision
 
@@ -169,6 +176,7 @@ struct Merger::AppearanceState
     offsets.resize(maps, 0.0);
     distance_weights.resize(maps, 1.0);
     new_access_points.resize(maps);
+    local_access_points.resize(maps, 0);
     estimates_stale.resize(maps, 1);
     estimated_at_count.resize(maps, 0);
     reread_deferred.resize(maps, 0);
@@ -190,13 +198,14 @@ struct Merger::AppearanceState
   bool grown(std::size_t m) const { return vertices.size() >= growthThreshold(m); }
   MapEstimates estimates(std::size_t m) const
   {
-    return {offsets[m], distance_weights[m], new_access_points[m]};
+    return {offsets[m], distance_weights[m], new_access_points[m], local_access_points[m] != 0};
   }
   void setEstimates(std::size_t m, MapEstimates e)
   {
     offsets[m] = e.offset;
     distance_weights[m] = e.distance_weight;
     new_access_points[m] = std::move(e.new_access_points);
+    local_access_points[m] = e.local_access_points;
   }
   /// Grid map m is gone: its column leaves, later maps move down one index, its vertices take
   /// the null label until the next decision.
@@ -209,6 +218,7 @@ struct Merger::AppearanceState
     at(offsets);
     at(distance_weights);
     at(new_access_points);
+    at(local_access_points);
     at(estimates_stale);
     at(estimated_at_count);
     at(reread_deferred);

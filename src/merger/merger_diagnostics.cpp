@@ -69,6 +69,9 @@ DiagnosticStatus overlapStatus(const std::string& map, std::size_t count,
     if (added != summary.new_access_points.end())
       status.values.push_back(
           keyValue("new access points ignored " + grid, std::to_string(added->second)));
+    const auto unheard = summary.unheard_rule.find(grid);
+    if (unheard != summary.unheard_rule.end())
+      status.values.push_back(keyValue("unheard rule " + grid, unheard->second ? "on" : "off"));
   }
   status.values.push_back(keyValue("outside", std::to_string(summary.vertices_outside)));
   status.values.push_back(keyValue("mean confidence", std::to_string(summary.mean_confidence)));

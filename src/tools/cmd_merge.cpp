@@ -48,6 +48,8 @@ void printOverlapSummaries(const Merger& merger)
       const auto added = s.new_access_points.find(grid);
       if (added != s.new_access_points.end() && added->second > 0)
         std::cerr << " (" << added->second << " access points new to it ignored)";
+      const auto unheard = s.unheard_rule.find(grid);
+      if (unheard != s.unheard_rule.end() && unheard->second) std::cerr << " (unheard rule)";
     }
     std::cerr << ", " << s.vertices_outside << " outside every grid map; " << s.verdict() << "\n";
     for (const auto& [grid, count] : s.vertices_in)

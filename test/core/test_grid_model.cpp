@@ -201,6 +201,35 @@ TEST(Overlap, DispersionVetoesAVertexWhoseNearestScansLieScatteredAndNeverRaises
   EXPECT_TRUE(std::isinf(tiny->dispersionMargin(all)));
 }
 
+// The unheard rule (OverlapOptions::unheard_rule): where the robot walks among access points no
+// grid map heard, a vertex hearing more than unheard_share of them the map never heard is
+// outside it, and one hearing fewer is inside from -heard_shift on; elsewhere nothing moves.
+TEST(Overlap, UnheardRuleVetoesVerticesHearingUnheardAccessPointsAndLowersTheThresholdOfTheOthers)
+{
+  const GridWifiMap map = lineMap([](int) { return std::vector<WifiReading>{{"aa", -60.0}}; });
+  EngineOptions options;
+  options.forest.trees = 5;
+  const auto model = GridModel::train(map, options);
+  OverlapParts parts;
+  parts.distance = -1.5;  // 1.5 spreads beyond the calibrated threshold
+  parts.excess = 1.0;
+  parts.deficit = 1.0;
+  parts.dispersion = 1.0;
+  parts.known_share = 1.0;
+  const double unshifted = model->combinedMargin(parts);
+  EXPECT_NEAR(unshifted, -1.5, 1e-12);
+  EXPECT_NEAR(model->combinedMargin(parts, 1.0, true), unshifted + 2.0, 1e-12);
+  parts.known_share = 0.95;  // exactly unheard_share of readings unheard: still "heard"
+  EXPECT_NEAR(model->combinedMargin(parts, 1.0, true), unshifted + 2.0, 1e-12);
+  parts.known_share = 0.9;
+  parts.distance = 3.0;  // looks inside, but hears a part of the building the map never reached
+  EXPECT_NEAR(model->combinedMargin(parts, 1.0, true), -2.0, 1e-12);
+  EXPECT_NEAR(model->combinedMargin(parts, 1.0, false), 3.0, 1e-12);
+  options.overlap.unheard_rule = false;
+  EXPECT_NEAR(GridModel::train(map, options)->combinedMargin(parts, 1.0, true), 3.0, 1e-12);
+  EXPECT_FALSE(EngineOptions::paper().overlap.unheard_rule);
+}
+
 TEST(EngineOptions, ValidationNamesTheOptionToFix)
 {
   // The message of the refusal ("" when validate() accepts).

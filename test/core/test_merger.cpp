@@ -253,6 +253,56 @@ TEST(Merger, AccessPointsNewSinceTheSurveyAreIgnoredAndThoseOfUnmappedAreasAreNo
   EXPECT_GE(outside_kept, 19);
 }
 
+// The unheard rule's gate (OverlapOptions::unheard_rule): a walk that leaves the map for a part
+// of the building whose access points no grid map heard opens it, and then those far vertices
+// are vetoed and the others judged heard_shift lower; a second grid map that heard those access
+// points explains them, and the first map's rule stays closed.
+TEST(Merger, UnheardRuleOpensOnlyForAccessPointsNoGridMapHeard)
+{
+  test::SyntheticRadio radio(-5, 100, -5, 8, 5.0, 13);
+  const GridWifiMap a = radio.gridMap("a", 0, 20, 0, 3);
+  auto points = segment({2, 1.5}, {18, 1.5}, 30);  // inside a
+  const auto far = segment({75, 1.5}, {95, 1.5}, 20);
+  points.insert(points.end(), far.begin(), far.end());
+  const AppearanceMap camera = radio.chain("cam", points);
+  auto run = [&](bool rule, bool with_b)
+  {
+    EngineOptions options = fastOptions();
+    options.overlap.unheard_rule = rule;
+    Merger merger(options);
+    merger.setGridMap(a);
+    if (with_b) merger.setGridMap(radio.gridMap("b", 70, 100, 0, 3));
+    merger.addAppearanceMap(camera);
+    merger.merge();
+    std::map<VertexId, EvidenceRow> in_a;
+    for (const EvidenceRow& row : merger.evidenceRows())
+      if (row.grid_map == "a") in_a[row.id] = row;
+    return std::make_pair(merger.overlapSummaries()[0].unheard_rule.at("a"), in_a);
+  };
+  const auto [open, shifted] = run(true, false);
+  const auto [off, unshifted] = run(false, false);
+  EXPECT_TRUE(open) << "20 of 50 vertices hear access points no grid map heard";
+  EXPECT_FALSE(off);
+  int vetoed = 0;
+  for (VertexId id = 0; id < 50; ++id)
+  {
+    const EvidenceRow& with = shifted.at(id);
+    const EvidenceRow& without = unshifted.at(id);
+    if (with.parts.known_share >= 0.95)
+      EXPECT_NEAR(with.margin, without.margin + 2.0, 1e-9) << "vertex " << id;
+    else
+    {
+      EXPECT_LE(with.margin, -2.0) << "vertex " << id;
+      vetoed += id >= 30;
+    }
+  }
+  EXPECT_EQ(vetoed, 20) << "every far vertex hears a part of the building a never reached";
+  const auto [open_with_b, rows_with_b] = run(true, true);
+  EXPECT_FALSE(open_with_b) << "b heard the far access points";
+  for (VertexId id = 0; id < 50; ++id)
+    EXPECT_NEAR(rows_with_b.at(id).margin, unshifted.at(id).margin, 1e-9) << "vertex " << id;
+}
+
 TEST(GridModel, DistanceWeightFallsLinearlyBetweenTheRates)
 {
   EXPECT_EQ(GridModel::distanceWeight(0.0), 1.0);

@@ -27,9 +27,9 @@ namespace wifi_map_merge
 struct ConfidenceCalibration
 {
   // bench/fit_confidence.py: the tuning part of bench/sweep_parts.txt and the fit sweep.
-  double intercept = -0.2005;
-  double gap_slope = 0.0708;
-  double margin_slope = 0.8719;  ///< of log(1 + |margin|)
+  double intercept = -0.1131;
+  double gap_slope = 0.0464;
+  double margin_slope = 0.9171;  ///< of log(1 + |margin|)
   double probability(double gap, double margin_strength) const;
 };
 
@@ -88,6 +88,19 @@ struct OverlapOptions
   /// tuning part it left the excess alone on maps mostly outside, which then called nearly
   /// everything inside (the excess cannot see a vertex that hears the map only weaker).
   bool adapt_distance_weight = false;
+  /// Where the grid map's access points are a part of the building's ("combined" only): when
+  /// at least unheard_vertices of the robot's vertices hear access points no grid map heard
+  /// (those new since the survey left out) on more than unheard_share of their readings, a
+  /// vertex that hears that many the map never heard is outside it, and one that hears fewer
+  /// is inside from a margin of -heard_shift on. Which access points a vertex hears does not depend
+  /// on its card or day, where the signal distance does: another phone or another month puts
+  /// vertices inside a map a few spreads below its calibrated threshold. A robot that hears only
+  /// the map's access points everywhere (a simulated building, a map covering its whole floor)
+  /// learns nothing from this and keeps the threshold. Chosen on the sweep's tuning part (README).
+  bool unheard_rule = true;
+  double unheard_share = 0.05;
+  double unheard_vertices = 0.05;
+  double heard_shift = 2.0;
   bool graph_smoothing = true;
   double smoothing_strength = 1.0;  ///< cost of disagreeing with all of a vertex's neighbours
   ConfidenceCalibration confidence;
@@ -241,8 +254,13 @@ class GridModel
   /// Every part of the calibrated evidence at once; overlapMargin is combinedMargin of them.
   OverlapParts overlapParts(const Neighbours& nearest, const std::vector<WifiReading>& readings,
                             double offset_db) const;
-  /// The margin options().overlap.score makes of the parts (see overlapMargin).
-  double combinedMargin(const OverlapParts& parts, double distance_weight = 1.0) const;
+  /// The margin options().overlap.score makes of the parts (see overlapMargin); with
+  /// `local_access_points` (the robot often hears access points the map never heard:
+  /// OverlapOptions::unheard_rule), shifted by the vertex's known_share.
+  double combinedMargin(const OverlapParts& parts, double distance_weight = 1.0,
+                        bool local_access_points = false) const;
+  /// combinedMargin without the unheard rule's shift.
+  double unshiftedMargin(const OverlapParts& parts, double distance_weight) const;
   /// The parts of the calibrated margin: signal distance to the nearest scans, excess, deficit.
   double distanceMargin(const Neighbours& nearest) const;
   /// `heard_only`: as if the readings of access points the map never heard were not there.

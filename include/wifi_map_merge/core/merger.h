@@ -28,6 +28,9 @@ struct OverlapSummary
   std::map<std::string, double> distance_weight;  ///< grid map -> the distance margin's weight
   /// grid map -> access points ignored as new since its survey
   std::map<std::string, std::size_t> new_access_points;
+  /// grid map -> the robot often hears access points no grid map heard, so the unheard rule
+  /// applies to this map (OverlapOptions::unheard_rule)
+  std::map<std::string, bool> unheard_rule;
   /// The expected share of right labels: the confidences are calibrated probabilities.
   double mean_confidence = 0.0;
 
@@ -212,6 +215,11 @@ class Merger
                                                           std::size_t m, double offset) const;
   double estimateDistanceWeight(const AppearanceState& state, std::size_t m, double offset,
                                 const std::unordered_set<std::string>& new_access_points) const;
+  bool estimateLocalAccessPoints(const AppearanceState& state, std::size_t m,
+                                 const std::unordered_set<std::string>& new_access_points) const;
+  /// After the grid maps changed: each map's local_access_points again, a column read again
+  /// only where it changed.
+  void refreshLocalAccessPoints(AppearanceState& state) const;
   /// A vertex's readings as grid map m judges them: without the access points new to it.
   const std::vector<WifiReading>& readingsFor(const AppearanceState& state, std::size_t v,
                                               std::size_t m,
