@@ -74,3 +74,11 @@ done
   --modes "$modes"
 # How much of the error is the threshold and how much the evidence (AUC and oracle threshold).
 /usr/bin/python3 "$root/bench/sweep_separability.py" "$out" --parts "$root/bench/sweep_parts.txt"
+# The real splits' walks with their inside vertices removed: what the decision calls inside when
+# nothing overlaps, and whether it says it is uncertain.
+if [ -n "$dbs" ] && [[ " $modes " == *" default "* ]]; then
+  outside=(--wmm "default=$wmm")
+  [ -n "${SWEEP_PREVIOUS_WMM:-}" ] && outside+=(--wmm "previous=$SWEEP_PREVIOUS_WMM")
+  /usr/bin/python3 "$root/bench/sweep_outside.py" "$out" --parts "$root/bench/sweep_parts.txt" \
+    "${outside[@]}" | tee "$out/outside.txt"
+fi

@@ -48,7 +48,7 @@ def part_of(name, parts):
 def evaluate(truth, merged):
     """Per-split figures and per-vertex (confidence, correct) of one merge."""
     by_id = {row["id"]: row for row in merged}
-    right = placed = placed_right = inside = 0
+    right = placed = placed_right = inside = wrongly_inside = 0
     errors = {}
     vertices = []
     for t in truth:
@@ -60,6 +60,7 @@ def evaluate(truth, merged):
         inside += bool(t["map"])
         if m["map"]:
             placed += 1
+            wrongly_inside += not same
             if same:
                 placed_right += 1
                 errors[t["id"]] = math.hypot(float(m["x"]) - float(t["x"]), float(m["y"]) - float(t["y"]))
@@ -72,9 +73,20 @@ def evaluate(truth, merged):
         "accuracy": right / n if n else 0.0,
         "precision": placed_right / placed if placed else float("nan"),
         "recall": placed_right / inside if inside else float("nan"),
+        "wrongly_inside": wrongly_inside / n if n else 0.0,
         "errors": errors,
         "per_vertex": vertices,
     }
+
+
+def called_uncertain(folder, mode):
+    """Whether the merge's summary line (wmm merge's stderr) calls a decision uncertain."""
+    path = os.path.join(folder, "summary_%s.txt" % mode)
+    if not os.path.exists(path):
+        return False
+    with open(path) as f:
+        text = f.read()
+    return "uncertain" in text or "too few vertices" in text
 
 
 def quantile(values, q):
@@ -107,6 +119,26 @@ def calibration(per_vertex, bins=10):
     return ece, confident_wrong, table
 
 
+def confidence_line(mode, rs):
+    """The confidence's calibration over a part's merges in one mode, and which merges it calls
+    uncertain: those that are right (accuracy >= 0.9) and those with many outside vertices
+    called inside (> 15 % of all), which it must."""
+    per_vertex = [pv for r in rs for pv in r["per_vertex"]]
+    ece, confident_wrong, _ = calibration(per_vertex)
+    gaps = []
+    for r in rs:
+        confidences = [c for c, _ in r["per_vertex"] if not math.isnan(c)]
+        if confidences:
+            gaps.append(abs(sum(confidences) / len(confidences) - r["accuracy"]))
+    good = [r for r in rs if r["accuracy"] >= 0.9]
+    bad = [r for r in rs if r["wrongly_inside"] > 0.15]
+    return ("%s confidence: ECE %.3f, wrong with confidence >= 0.9 on %.3f of %d vertices | "
+            "|mean confidence - accuracy| per split median %.3f | called uncertain: %d of %d "
+            "merges with accuracy >= 0.9, %d of %d with > 15 %% of vertices wrongly inside" %
+            (mode, ece, confident_wrong, len(per_vertex), quantile(gaps, 0.5),
+             sum(r["uncertain"] for r in good), len(good), sum(r["uncertain"] for r in bad), len(bad)))
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("sweep_dir")
@@ -127,6 +159,7 @@ def main():
             if not os.path.exists(merged_path):
                 continue
             results[(name, mode)] = evaluate(truth, read_rows(merged_path))
+            results[(name, mode)]["uncertain"] = called_uncertain(folder, mode)
     for (name, mode), r in sorted(results.items()):
         kind, set_name, level, seed = split_key(name)
         ratio = float("nan")
@@ -179,11 +212,9 @@ def main():
                      results[(n, "default")]["accuracy"] < results[(n, "paper")]["accuracy"] - 0.02]
             say("default more than 0.02 below paper on %d of %d splits%s" %
                 (len(below), len(members), (": " + " ".join(below[:12])) if below else ""))
-        if "default" in modes:
-            per_vertex = [pv for n in members if (n, "default") in results for pv in results[(n, "default")]["per_vertex"]]
-            ece, confident_wrong, _ = calibration(per_vertex)
-            say("default confidence: ECE %.3f, wrong with confidence >= 0.9 on %.3f of %d vertices" %
-                (ece, confident_wrong, len(per_vertex)))
+        for mode in ("default", "previous"):
+            if mode in modes:
+                say(confidence_line(mode, [results[(n, mode)] for n in members if (n, mode) in results]))
     summary = "\n".join(lines)
     with open(os.path.join(args.sweep_dir, "summary.txt"), "w") as f:
         f.write(summary + "\n")

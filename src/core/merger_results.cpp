@@ -60,10 +60,33 @@ std::vector<OverlapSummary> Merger::overlapSummaries() const
       s.new_access_points[grid_models_[m]->name()] = state->new_access_points[m].size();
     for (std::size_t m = 0; m < state->local_access_points.size() && m < grid_models_.size(); ++m)
       s.unheard_rule[grid_models_[m]->name()] = state->local_access_points[m] != 0;
+    const double shift = options_.overlap.heard_shift;
+    for (std::size_t v = 0; v < state->vertices.size(); ++v)
+    {
+      const int label = state->label[v];
+      if (label < 0 || static_cast<std::size_t>(label) >= grid_models_.size()) continue;
+      const auto m = static_cast<std::size_t>(label);
+      if (m < state->local_access_points.size() && state->local_access_points[m] &&
+          state->evidence[v][m].margin - shift <= 0.0)
+        ++s.inside_by_shift[grid_models_[m]->name()];
+    }
     s.mean_confidence = s.vertices ? confidence / static_cast<double>(s.vertices) : 0.0;
     summaries.push_back(s);
   }
   return summaries;
+}
+
+std::vector<std::string> OverlapSummary::restingOnTheShift() const
+{
+  std::vector<std::string> maps;
+  for (const auto& [grid, by_shift] : inside_by_shift)
+  {
+    const auto in = vertices_in.find(grid);
+    if (in != vertices_in.end() && in->second > 0 &&
+        static_cast<double>(by_shift) > kShiftAloneAbove * static_cast<double>(in->second))
+      maps.push_back(grid);
+  }
+  return maps;
 }
 
 std::string OverlapSummary::verdict() const
@@ -71,7 +94,11 @@ std::string OverlapSummary::verdict() const
   if (tooFewToDecide()) return "too few vertices to decide";
   char accuracy[48];
   std::snprintf(accuracy, sizeof accuracy, "expected accuracy %.2f", mean_confidence);
-  return uncertain() ? "uncertain (" + std::string(accuracy) + ")" : std::string(accuracy);
+  std::string why = accuracy;
+  for (const std::string& grid : restingOnTheShift())
+    why += "; the unheard rule alone puts " + std::to_string(inside_by_shift.at(grid)) + " of " +
+           std::to_string(vertices_in.at(grid)) + " inside '" + grid + "'";
+  return uncertain() ? "uncertain (" + why + ")" : why;
 }
 
 std::vector<EvidenceRow> Merger::evidenceRows() const

@@ -480,6 +480,25 @@ TEST(Merger, AClearlySeparatedMergeIsNotReportedUncertain)
   EXPECT_GE(summary.mean_confidence, 0.8);
 }
 
+// An overlap that the unheard rule's shift alone makes (more than half of a map's inside
+// vertices would be outside without it) is reported as uncertain, whatever its confidence.
+TEST(OverlapSummary, AnOverlapMostlyMadeByTheShiftIsUncertain)
+{
+  OverlapSummary s;
+  s.appearance_map = "cam";
+  s.vertices = 40;
+  s.vertices_in = {{"a", 10}, {"b", 0}};
+  s.inside_by_shift = {{"a", 5}};
+  s.mean_confidence = 0.9;
+  EXPECT_FALSE(s.uncertain()) << s.verdict();
+  EXPECT_EQ(s.verdict(), "expected accuracy 0.90");
+  s.inside_by_shift["a"] = 6;
+  EXPECT_TRUE(s.uncertain());
+  EXPECT_EQ(s.restingOnTheShift(), std::vector<std::string>{"a"});
+  EXPECT_EQ(s.verdict(),
+            "uncertain (expected accuracy 0.90; the unheard rule alone puts 6 of 10 inside 'a')");
+}
+
 // An appearance map of one vertex (or none) is no error: its verdict says so.
 TEST(Merger, TooFewVerticesAreReportedNotRefused)
 {

@@ -31,15 +31,28 @@ struct OverlapSummary
   /// grid map -> the robot often hears access points no grid map heard, so the unheard rule
   /// applies to this map (OverlapOptions::unheard_rule)
   std::map<std::string, bool> unheard_rule;
+  /// grid map -> vertices inside it only through the unheard rule's shift (their margin less
+  /// heard_shift is not above 0)
+  std::map<std::string, std::size_t> inside_by_shift;
   /// The expected share of right labels: the confidences are calibrated probabilities.
   double mean_confidence = 0.0;
 
   static constexpr std::size_t kMinVerticesToDecide = 2;
   static constexpr double kUncertainBelow = 0.8;  ///< expected share of right labels
+  /// A map more than this share of whose inside vertices the shift alone put there: on walks
+  /// wholly outside the map the shift makes most of the false overlap (README, "Generalisation";
+  /// chosen on the sweep's tuning part).
+  static constexpr double kShiftAloneAbove = 0.5;
   bool tooFewToDecide() const { return vertices < kMinVerticesToDecide; }
+  /// The grid maps most of whose overlap rests on the unheard rule's shift alone.
+  std::vector<std::string> restingOnTheShift() const;
   /// The decision as a whole is shaky (for instance nearly all vertices inside at low
-  /// margins): report it so, not as a clean success.
-  bool uncertain() const { return tooFewToDecide() || mean_confidence < kUncertainBelow; }
+  /// margins, or an overlap the unheard rule's shift alone makes): report it so, not as a
+  /// clean success.
+  bool uncertain() const
+  {
+    return tooFewToDecide() || mean_confidence < kUncertainBelow || !restingOnTheShift().empty();
+  }
   /// "too few vertices to decide", "uncertain (expected accuracy 0.71)" or
   /// "expected accuracy 0.93".
   std::string verdict() const;
