@@ -133,3 +133,42 @@ TEST(OverlapSummary, AnOverlapMostlyMadeByTheShiftIsUncertain)
   EXPECT_EQ(s.verdict(),
             "uncertain (expected accuracy 0.90; the unheard rule alone puts 6 of 10 inside 'a')");
 }
+
+// The rule's gate is one of the robot's estimates: a walk that reaches the unmapped part only
+// late, vertex by vertex, and a grid map that arrives after the camera robot's vertices end
+// with the batch merge's decisions.
+TEST(Merger, UnheardRuleDecidesLiveAsInTheBatchMerge)
+{
+  test::SyntheticRadio radio(-5, 100, -5, 8, 5.0, 17);
+  const GridWifiMap a = radio.gridMap("a", 0, 20, 0, 3);
+  auto points = segment({2, 1.5}, {18, 1.5}, 30);
+  const auto far = segment({75, 1.5}, {95, 1.5}, 20);
+  points.insert(points.end(), far.begin(), far.end());
+  const AppearanceMap camera = radio.chain("cam", points);
+  Merger batch(fastOptions());
+  batch.setGridMap(a);
+  batch.addAppearanceMap(camera);
+  batch.merge();
+  ASSERT_TRUE(batch.overlapSummaries()[0].unheard_rule.at("a"));
+
+  Merger live(fastOptions());
+  AppearanceMap first = camera;
+  first.vertices.resize(10);
+  first.edges.resize(9);
+  live.addAppearanceMap(first);
+  live.merge();  // no grid map yet
+  live.setGridMap(a);
+  live.merge();
+  EXPECT_FALSE(live.overlapSummaries()[0].unheard_rule.at("a")) << "10 vertices inside so far";
+  for (std::size_t i = 10; i < camera.vertices.size(); ++i)
+  {
+    live.addVertices("cam", {camera.vertices[i]}, {camera.edges[i - 1]});
+    live.merge();
+  }
+  EXPECT_TRUE(live.overlapSummaries()[0].unheard_rule.at("a"));
+  std::map<VertexId, std::string> expected;
+  for (const VertexPlacement& p : batch.placements()) expected[p.id] = p.grid_map;
+  std::size_t same = 0;
+  for (const VertexPlacement& p : live.placements()) same += expected.at(p.id) == p.grid_map;
+  EXPECT_GE(same, camera.vertices.size() - 1) << "of " << camera.vertices.size();
+}
