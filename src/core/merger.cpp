@@ -43,6 +43,18 @@ void Merger::setTrainedGridModel(std::shared_ptr<const GridModel> model, double 
   setGridModel(std::move(model));
 }
 
+namespace
+{
+bool sameAccessPoints(const GridModel& a, const GridModel& b)
+{
+  if (a.accessPoints().size() != b.accessPoints().size()) return false;
+  std::vector<std::string> left = a.accessPoints().names(), right = b.accessPoints().names();
+  std::sort(left.begin(), left.end());
+  std::sort(right.begin(), right.end());
+  return left == right;
+}
+}  // namespace
+
 void Merger::setGridModel(std::shared_ptr<const GridModel> model)
 {
   if (!model) throw std::invalid_argument("setGridModel: null model");
@@ -50,7 +62,11 @@ void Merger::setGridModel(std::shared_ptr<const GridModel> model)
     throw std::invalid_argument("grid map name '" + model->name() + "' is not [a-z0-9_]+");
   const auto same = std::find_if(grid_models_.begin(), grid_models_.end(),
                                  [&](const auto& m) { return m->name() == model->name(); });
-  for (auto& [name, state] : appearance_) state->local_due = true;
+  // Which access points no grid map heard changes only with a map's access points. Each
+  // refresh reads every robot against every map: too much for every growth of a fleet's maps,
+  // which mostly hear no access point new to them.
+  if (same == grid_models_.end() || !sameAccessPoints(**same, *model))
+    for (auto& [name, state] : appearance_) state->local_due = true;
   if (same == grid_models_.end())
   {
     grid_models_.push_back(std::move(model));  // each state appends its column (syncColumns)

@@ -172,3 +172,24 @@ TEST(Merger, UnheardRuleDecidesLiveAsInTheBatchMerge)
   for (const VertexPlacement& p : live.placements()) same += expected.at(p.id) == p.grid_map;
   EXPECT_GE(same, camera.vertices.size() - 1) << "of " << camera.vertices.size();
 }
+
+// The gate follows the grid maps: a map that heard the far access points closes it for the
+// other map when it arrives, and opens it again when it leaves.
+TEST(Merger, UnheardRuleFollowsTheGridMapsThatComeAndGo)
+{
+  test::SyntheticRadio radio(-5, 100, -5, 8, 5.0, 19);
+  auto points = segment({2, 1.5}, {18, 1.5}, 30);
+  const auto far = segment({75, 1.5}, {95, 1.5}, 20);
+  points.insert(points.end(), far.begin(), far.end());
+  Merger merger(fastOptions());
+  merger.setGridMap(radio.gridMap("a", 0, 20, 0, 3));
+  merger.addAppearanceMap(radio.chain("cam", points));
+  merger.merge();
+  EXPECT_TRUE(merger.overlapSummaries()[0].unheard_rule.at("a"));
+  merger.setGridMap(radio.gridMap("b", 70, 100, 0, 3));
+  merger.merge();
+  EXPECT_FALSE(merger.overlapSummaries()[0].unheard_rule.at("a"));
+  merger.removeGridMap("b");
+  merger.merge();
+  EXPECT_TRUE(merger.overlapSummaries()[0].unheard_rule.at("a"));
+}
