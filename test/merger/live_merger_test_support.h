@@ -5,12 +5,14 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <condition_variable>
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -120,6 +122,41 @@ inline void expectSamePlacements(const std::vector<VertexPlacement>& got,
     EXPECT_NEAR((got[i].position - expected[i].position).norm(), 0.0, tolerance)
         << "vertex " << got[i].id;
   }
+}
+
+/// Scans [first, last) of `map`.
+inline std::vector<GridScan> scansOf(const GridWifiMap& map, std::size_t first, std::size_t last)
+{
+  return {map.scans.begin() + static_cast<long>(first),
+          map.scans.begin() + static_cast<long>(last)};
+}
+
+/// `map` with only its first `count` scans.
+inline GridWifiMap firstScans(const GridWifiMap& map, std::size_t count)
+{
+  GridWifiMap head = map;
+  head.scans.resize(count);
+  return head;
+}
+
+/// Waits for `done` (the bound fails a broken test, it is no speed requirement).
+template <class Done>
+bool waitFor(Done done)
+{
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!done() && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  return done();
+}
+
+/// A live merger that extends grown maps: no full training for minutes, no merge from scratch
+/// when idle.
+inline LiveMergerOptions extendingOptions()
+{
+  LiveMergerOptions options;
+  options.idle_full_merge_delay = 0.0;
+  options.min_train_interval = 600.0;
+  return options;
 }
 
 }  // namespace wifi_map_merge::merger::test

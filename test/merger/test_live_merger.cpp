@@ -102,11 +102,8 @@ TEST(LiveMergerTest, ARetrainedMapIsEvaluatedOffTheMergeThreadAndGivesTheBatchMe
                                a.overlap_confidence == b.overlap_confidence;
                       });
   };
-  // Until the retrained model is in (the bound fails a broken test, it is no speed target).
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (!(live.stats().trainings == 2 && same(live.latest()->placements)) &&
-         std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  // Until the retrained model is in.
+  waitFor([&] { return live.stats().trainings == 2 && same(live.latest()->placements); });
   EXPECT_TRUE(same(live.latest()->placements)) << "the batch merge of the final map";
   EXPECT_EQ(live.stats().full_merges, full_merges) << "the swap needs no merge from scratch";
   EXPECT_GE(live.stats().prepared_models, 1u);
@@ -119,29 +116,24 @@ TEST(LiveMergerTest, ARetrainedMapIsEvaluatedOffTheMergeThreadAndGivesTheBatchMe
 TEST(LiveMergerTest, AMapGrownByAFewScansIsExtendedAtOnceNotTrainedAgain)
 {
   Sink sink;
-  LiveMergerOptions options;
-  options.idle_full_merge_delay = 0.0;
-  options.min_train_interval = 600.0;
-  LiveMerger live(options, sink.snapshot(), sink.error());
+  LiveMerger live(extendingOptions(), sink.snapshot(), sink.error());
   const GridWifiMap& full = office().grid_maps.front();
-  GridWifiMap first = full;  // all but its last 5 %: within kExtendShare
-  first.scans.resize(full.scans.size() * 95 / 100);
+  // All but its last 5 %: within kExtendShare.
+  const GridWifiMap first = firstScans(full, full.scans.size() * 95 / 100);
   live.setGridMap(first);
   ASSERT_TRUE(live.waitForFullMerge(60.0));
   feedOneByOne(live, office().appearance_maps.front());
   ASSERT_TRUE(
       sink.waitForSnapshot([](const MergeSnapshot& s) { return s.placements.size() == 250; }));
   live.setGridMap(full);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (live.stats().extensions == 0 && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  waitFor([&] { return live.stats().extensions > 0; });
   ASSERT_EQ(live.stats().extensions, 1u) << "not held back by min_train_interval";
   ASSERT_TRUE(live.waitForFullMerge(120.0));
   EXPECT_EQ(live.stats().trainings, 1u) << "no full training of the grown map";
 
-  const std::vector<GridScan> added(full.scans.begin() + static_cast<long>(first.scans.size()),
-                                    full.scans.end());
-  expectSamePlacements(live.latest()->placements, extendedBatchMerge(first, added), 1e-9);
+  expectSamePlacements(
+      live.latest()->placements,
+      extendedBatchMerge(first, scansOf(full, first.scans.size(), full.scans.size())), 1e-9);
   EXPECT_TRUE(sink.errorList().empty());
 }
 

@@ -1,10 +1,8 @@
 // LiveMerger::appendGridScans: a WiFi map's updates (WifiMapUpdate) carry only its new scans.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <condition_variable>
 #include <mutex>
-#include <thread>
 
 #include "live_merger_test_support.h"
 #include "wifi_map_merge/core/grid_model.h"
@@ -13,42 +11,13 @@ using namespace wifi_map_merge;
 using namespace wifi_map_merge::merger;
 using namespace wifi_map_merge::merger::test;
 
-namespace
-{
-std::vector<GridScan> scansOf(const GridWifiMap& map, std::size_t first, std::size_t last)
-{
-  return {map.scans.begin() + static_cast<long>(first),
-          map.scans.begin() + static_cast<long>(last)};
-}
-
-GridWifiMap firstScans(const GridWifiMap& map, std::size_t count)
-{
-  GridWifiMap head = map;
-  head.scans.resize(count);
-  return head;
-}
-
-/// Waits for `done` (the bound fails a broken test, it is no speed requirement).
-template <class Done>
-bool waitFor(Done done)
-{
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (!done() && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  return done();
-}
-}  // namespace
-
 // Scans appended in two updates give the model and merge of the whole grown map set at once:
 // extended from the trained version (no full training), then the whole map, when it comes,
 // is known and skipped, as is an older whole map that arrives late.
 TEST(LiveMergerAppendTest, AppendedScansExtendTheTrainedMapAsTheWholeGrownMapWould)
 {
   Sink sink;
-  LiveMergerOptions options;
-  options.idle_full_merge_delay = 0.0;
-  options.min_train_interval = 600.0;
-  LiveMerger live(options, sink.snapshot(), sink.error());
+  LiveMerger live(extendingOptions(), sink.snapshot(), sink.error());
   const GridWifiMap& full = office().grid_maps.front();
   const std::size_t n = full.scans.size(), first = n * 95 / 100, middle = n * 97 / 100;
   EXPECT_FALSE(live.appendGridScans(full.name, scansOf(full, first, n))) << "no version yet";
