@@ -45,9 +45,12 @@ void Merger::setTrainedGridModel(std::shared_ptr<const GridModel> model, double 
 
 namespace
 {
+/// Whether `b` hears the access points `a` does. An extension of `a` keeps a's columns and adds
+/// any new ones after them, so there the counts tell.
 bool sameAccessPoints(const GridModel& a, const GridModel& b)
 {
   if (a.accessPoints().size() != b.accessPoints().size()) return false;
+  if (b.growth() && b.growth()->base.lock().get() == &a) return true;
   std::vector<std::string> left = a.accessPoints().names(), right = b.accessPoints().names();
   std::sort(left.begin(), left.end());
   std::sort(right.begin(), right.end());
