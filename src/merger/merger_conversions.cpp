@@ -1,7 +1,9 @@
 // Conversions between the grid robots' ROS messages and the engine's types (free functions,
 // tested alone in test/merger/test_conversions.cpp).
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <optional>
 
 #include "wifi_map_merge/merger/merger_ros.h"
@@ -42,17 +44,29 @@ std::optional<GridScan> toGridScan(const LocatedWifiScan& scan, const std::strin
 }
 }  // namespace
 
-GridWifiMap toGridWifiMap(const WifiMap& message, const std::string& name,
-                          std::vector<std::string>& problems)
+void readStreamedWifiMap(ros::serialization::IStream& stream, StreamedWifiMap& out)
 {
-  GridWifiMap map;
-  map.name = name;
-  map.scans.reserve(message.scans.size());
-  const std::string source = "wifi_map of '" + name + "'";
-  for (std::size_t i = 0; i < message.scans.size(); ++i)
-    if (auto scan = toGridScan(message.scans[i], source, i, problems))
-      map.scans.push_back(std::move(*scan));
-  return map;
+  stream.next(out.header);
+  stream.next(out.map_name);
+  std::uint32_t count = 0;
+  stream.next(count);
+  out.scans_sent = count;
+  out.map = GridWifiMap();
+  out.map.name = out.name;
+  out.problems.clear();
+  out.refused = count > out.max_scans;
+  if (out.refused) return;  // the rest is never read
+  // A count the buffer cannot hold is a short buffer (it throws below), not a huge reserve.
+  constexpr std::size_t kBytesOfAnEmptyScan = 32;  // stamp, x, y, cluster, no access point
+  out.map.scans.reserve(std::min<std::size_t>(count, stream.getLength() / kBytesOfAnEmptyScan));
+  const std::string source = "wifi_map of '" + out.name + "'";
+  LocatedWifiScan scan;  // one at a time, its strings' buffers reused
+  for (std::size_t i = 0; i < count; ++i)
+  {
+    stream.next(scan);
+    if (auto converted = toGridScan(scan, source, i, out.problems))
+      out.map.scans.push_back(std::move(*converted));
+  }
 }
 
 std::vector<GridScan> toGridScans(const WifiMapUpdate& message, std::size_t skip,
@@ -78,9 +92,9 @@ std::string sizeRefusal(std::size_t scans, const GridRobot& robot, std::size_t m
 }
 }  // namespace
 
-std::string checkWifiMapSize(const WifiMap& message, const GridRobot& robot, std::size_t max_scans)
+std::string checkWifiMapSize(const StreamedWifiMap& message, const GridRobot& robot)
 {
-  return sizeRefusal(message.scans.size(), robot, max_scans, "wifi_map", "");
+  return sizeRefusal(message.scans_sent, robot, message.max_scans, "wifi_map", "");
 }
 
 std::string checkWifiMapSize(const WifiMapUpdate& message, const GridRobot& robot,

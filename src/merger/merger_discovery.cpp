@@ -5,6 +5,7 @@
 #include <ros/master.h>
 
 #include <algorithm>
+#include <boost/make_shared.hpp>
 
 #include "wifi_map_merge/merger/merger_ros.h"
 
@@ -49,9 +50,21 @@ void MergerRos::addGridRobot(const GridRobot& robot)
   ros::Subscriber map_sub = nh_.subscribe<nav_msgs::OccupancyGrid>(
       ns + params_.map_topic, 1,
       [this, robot](const nav_msgs::OccupancyGrid::ConstPtr& m) { onGridMap(robot, m); });
-  ros::Subscriber wifi_sub =
-      nh_.subscribe<WifiMap>(ns + params_.wifi_map_topic, 1,
-                             [this, robot](const WifiMap::ConstPtr& m) { onWifiMap(robot, m); });
+  // Read into the engine's map as it is deserialized (streamed_wifi_map.h); non-const, so
+  // the map moves on to the engine instead of being copied.
+  ros::SubscribeOptions wifi_options;
+  const std::size_t max_scans = params_.max_wifi_map_scans;
+  wifi_options.initByFullCallbackType<const StreamedWifiMap::Ptr&>(
+      ns + params_.wifi_map_topic, 1,
+      [this, robot](const StreamedWifiMap::Ptr& m) { onWifiMap(robot, m); },
+      [robot, max_scans]
+      {
+        auto message = boost::make_shared<StreamedWifiMap>();
+        message->name = robot.name;
+        message->max_scans = max_scans;
+        return message;
+      });
+  ros::Subscriber wifi_sub = nh_.subscribe(wifi_options);
   ros::Subscriber updates_sub = nh_.subscribe<WifiMapUpdate>(
       ns + params_.wifi_map_updates_topic, 16,
       [this, robot](const WifiMapUpdate::ConstPtr& m) { onWifiMapUpdate(robot, m); });

@@ -190,21 +190,19 @@ std::string MergerRos::alignmentRoot(const std::string& name)
   return alignment_.root();
 }
 
-void MergerRos::onWifiMap(const GridRobot& robot, const WifiMap::ConstPtr& message)
+void MergerRos::onWifiMap(const GridRobot& robot, const StreamedWifiMap::Ptr& message)
 {
-  if (message->scans.empty())
+  if (message->scans_sent == 0)
   {
     ROS_DEBUG("merger: %s/wifi_map of grid map '%s' has no scan yet", robot.ns.c_str(),
               robot.name.c_str());
     return;
   }
-  const std::string too_big = checkWifiMapSize(*message, robot, params_.max_wifi_map_scans);
-  std::vector<std::string> problems;
-  GridWifiMap map;
-  if (too_big.empty()) map = toGridWifiMap(*message, robot.name, problems);
-  if (!problems.empty() || !too_big.empty()) ++ros_input_errors_;  // one per message
+  const std::string too_big = checkWifiMapSize(*message, robot);
+  GridWifiMap& map = message->map;  // read as it arrived, its bad entries dropped
+  if (!message->problems.empty() || !too_big.empty()) ++ros_input_errors_;  // one per message
   if (!too_big.empty()) ROS_ERROR("merger: %s", too_big.c_str());
-  logProblems(problems, "wifi_map");
+  logProblems(message->problems, "wifi_map");
   if (too_big.empty() && map.scans.empty())
     ROS_ERROR("merger: %s/wifi_map of grid map '%s' has no usable scan; ignored", robot.ns.c_str(),
               robot.name.c_str());
@@ -222,7 +220,7 @@ void MergerRos::onWifiMap(const GridRobot& robot, const WifiMap::ConstPtr& messa
   // already appended (the two topics do not keep each other's order) is ignored.
   const bool taken = live_->setGridMap(std::move(map));
   if (taken && estimator_) estimator_->setWifiMap(std::move(for_estimator), root);  // own thread
-  if (taken || !chain.expected()) applyUpdates(robot, chain.whole(message->scans.size()), root);
+  if (taken || !chain.expected()) applyUpdates(robot, chain.whole(message->scans_sent), root);
 }
 
 void MergerRos::onWifiMapUpdate(const GridRobot& robot, const WifiMapUpdate::ConstPtr& message)

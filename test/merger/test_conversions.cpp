@@ -18,6 +18,21 @@ WifiAccessPoint ap(const std::string& bssid, float rssi)
   return a;
 }
 
+/// `message` as the merger's subscription reads it: serialized, then streamed.
+StreamedWifiMap streamed(const WifiMap& message, const std::string& name, std::size_t max_scans)
+{
+  namespace ser = ros::serialization;
+  std::vector<std::uint8_t> buffer(ser::serializationLength(message));
+  ser::OStream out(buffer.data(), static_cast<std::uint32_t>(buffer.size()));
+  ser::serialize(out, message);
+  StreamedWifiMap read;
+  read.name = name;
+  read.max_scans = max_scans;
+  ser::IStream in(buffer.data(), static_cast<std::uint32_t>(buffer.size()));
+  ser::deserialize(in, read);
+  return read;
+}
+
 LocatedWifiScan scan(double stamp, double x, double y, std::vector<WifiAccessPoint> aps)
 {
   LocatedWifiScan s;
@@ -36,8 +51,13 @@ TEST(ConversionsTest, WifiMapKeepsGoodReadingsAndNamesEveryBadOne)
       scan(12.5, 3.2, -1.05, {ap("a4:2b:8c:01:02:03", -61.0f), ap("a4:2b:8c:01:02:04", 5.0f)}),
       scan(13.0, std::numeric_limits<double>::quiet_NaN(), 0.0, {ap("a4:2b:8c:01:02:03", -60.0f)}),
       scan(14.0, 1.0, 2.0, {ap("", -50.0f), ap("a4:2b:8c:01:02:05", std::nanf(""))})};
-  std::vector<std::string> problems;
-  const GridWifiMap map = toGridWifiMap(message, "a", problems);
+  message.map_name = "grid_a";
+  const StreamedWifiMap read = streamed(message, "a", 10);
+  EXPECT_FALSE(read.refused);
+  EXPECT_EQ(read.map_name, "grid_a");
+  EXPECT_EQ(read.scans_sent, 3u);
+  const GridWifiMap& map = read.map;
+  const std::vector<std::string>& problems = read.problems;
   EXPECT_EQ(map.name, "a");
   ASSERT_EQ(map.scans.size(), 2u);  // the scan at NaN is gone
   EXPECT_DOUBLE_EQ(map.scans[0].stamp, 12.5);
@@ -209,12 +229,37 @@ TEST(ConversionsTest, WifiMapLargerThanTheBoundIsRefusedNamingRobotAndSize)
 {
   WifiMap message;
   for (int i = 0; i < 11; ++i) message.scans.push_back(scan(i, 0.0, 0.0, {}));
+  message.scans[3].access_points = {ap("", -50.0f)};  // never read: no problem reported
   const GridRobot robot{"/robot_a", "a"};
-  EXPECT_EQ(checkWifiMapSize(message, robot, 11), "");
-  const std::string why = checkWifiMapSize(message, robot, 10);
+  const StreamedWifiMap taken = streamed(message, "a", 11);
+  EXPECT_EQ(checkWifiMapSize(taken, robot), "");
+  EXPECT_EQ(taken.map.scans.size(), 11u);
+  const StreamedWifiMap refused = streamed(message, "a", 10);
+  EXPECT_TRUE(refused.refused);
+  EXPECT_EQ(refused.scans_sent, 11u);
+  EXPECT_TRUE(refused.map.scans.empty());
+  EXPECT_TRUE(refused.problems.empty());
+  const std::string why = checkWifiMapSize(refused, robot);
   EXPECT_NE(why.find("/robot_a/wifi_map of grid map 'a'"), std::string::npos) << why;
   EXPECT_NE(why.find("11 scans"), std::string::npos) << why;
   EXPECT_NE(why.find("~max_wifi_map_scans (10)"), std::string::npos) << why;
+}
+
+TEST(ConversionsTest, AWifiMapShorterThanItsCountThrowsAsRoscppExpects)
+{
+  // roscpp drops a message whose deserialization throws, with an error naming its publisher.
+  namespace ser = ros::serialization;
+  WifiMap message;
+  for (int i = 0; i < 4; ++i)
+    message.scans.push_back(scan(i, 0.0, 0.0, {ap("a4:2b:8c:01:02:03", -61.0f)}));
+  std::vector<std::uint8_t> buffer(ser::serializationLength(message));
+  ser::OStream out(buffer.data(), static_cast<std::uint32_t>(buffer.size()));
+  ser::serialize(out, message);
+  StreamedWifiMap read;
+  read.name = "a";
+  read.max_scans = 100;
+  ser::IStream in(buffer.data(), static_cast<std::uint32_t>(buffer.size() - 20));
+  EXPECT_THROW(ser::deserialize(in, read), ser::StreamOverrunException);
 }
 
 TEST(MarkersTest, AGridMapNotAlignedKeepsItsVerticesInItsOwnFrameWithoutEdges)

@@ -31,6 +31,7 @@
 #include "wifi_map_merge/merger/map_output.h"
 #include "wifi_map_merge/merger/merger_diagnostics.h"
 #include "wifi_map_merge/merger/merger_reconfigure.h"
+#include "wifi_map_merge/merger/streamed_wifi_map.h"
 #include "wifi_map_merge/merger/update_chain.h"
 #include "wifi_map_merge/ros_occupancy_grid.h"
 
@@ -105,14 +106,13 @@ struct MergerOptions
 
 /// Conversions (free functions, tested alone). Bad entries are dropped and described in
 /// `problems` (naming the map, the scan and the reason); good ones are kept.
-GridWifiMap toGridWifiMap(const WifiMap& message, const std::string& name,
-                          std::vector<std::string>& problems);
 /// The scans of an update from its `skip`-th on (numbered as the publisher's map numbers them).
 std::vector<GridScan> toGridScans(const WifiMapUpdate& message, std::size_t skip,
                                   const std::string& name, std::vector<std::string>& problems);
-/// Empty when `message` has at most `max_scans` scans; else why it is refused, naming the
-/// grid robot (its namespace and map name) and the size.
-std::string checkWifiMapSize(const WifiMap& message, const GridRobot& robot, std::size_t max_scans);
+/// Empty when `message` was not refused (at most its max_scans scans); else why, naming the
+/// grid robot (its namespace and map name) and the size. (Its scans are converted as it is
+/// read: readStreamedWifiMap.)
+std::string checkWifiMapSize(const StreamedWifiMap& message, const GridRobot& robot);
 /// The same for an update: the map it grows would have first_scan + its scans.
 std::string checkWifiMapSize(const WifiMapUpdate& message, const GridRobot& robot,
                              std::size_t max_scans);
@@ -162,7 +162,7 @@ class MergerRos
   void onDiscoveryTimer(const ros::TimerEvent& event);
   void startReceiver(lcm_link::Transport& transport);
   void onGridMap(const GridRobot& robot, const nav_msgs::OccupancyGrid::ConstPtr& message);
-  void onWifiMap(const GridRobot& robot, const WifiMap::ConstPtr& message);
+  void onWifiMap(const GridRobot& robot, const StreamedWifiMap::Ptr& message);
   void onWifiMapUpdate(const GridRobot& robot, const WifiMapUpdate::ConstPtr& message);
   /// Hands the updates that follow the held map to the engine (updates_mutex_ held).
   void applyUpdates(const GridRobot& robot,
