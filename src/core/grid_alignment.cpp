@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <optional>
 #include <random>
@@ -34,6 +35,26 @@ std::vector<float> samePlaceDistances(const GridWifiMap& map, const SignalIndex&
         distances.push_back(all[b]);
   }
   return distances;
+}
+
+double scanSpacing(const GridWifiMap& map)
+{
+  const std::size_t n = map.scans.size();
+  const std::size_t stride = std::max<std::size_t>(1, n / 300);
+  std::vector<double> nearest;
+  for (std::size_t a = 0; a < n; a += stride)
+  {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t b = 0; b < n; ++b)
+    {
+      const double d = (map.scans[b].position - map.scans[a].position).norm();
+      if (d > 0.05 && d < best) best = d;
+    }
+    if (std::isfinite(best)) nearest.push_back(best);
+  }
+  if (nearest.empty()) return 0.0;
+  std::nth_element(nearest.begin(), nearest.begin() + nearest.size() / 2, nearest.end());
+  return nearest[nearest.size() / 2];
 }
 
 ParentSignals::ParentSignals(const GridWifiMap& parent)
@@ -358,7 +379,7 @@ PairAlignment alignPair(const GridWifiMap& parent, const GridWifiMap& map,
     result.pose = refined->pose;
     result.refined = true;
   }
-  const detail::SignalConsistency consistency(signals, map, rng);
+  const detail::SignalConsistency consistency(signals, map, options.max_inlier_distance, rng);
   result.signal_agreement =
       consistency.agreement(result.pose, options.consistency_distance, result.predicted_overlap);
   result.confidence = alignmentConfidence(result, options);

@@ -24,6 +24,11 @@ struct Correspondence
   double weight = 1.0;
 };
 
+/// The median distance from a scan of `map` to its nearest scan taken elsewhere (more than
+/// 5 cm away; at most 300 scans, evenly strided, so no random draw is taken): a survey of
+/// reference points 5 m apart puts no scan within a metre or two of another.
+double scanSpacing(const GridWifiMap& map);
+
 /// Squared signal distances between scans of one map taken within `radius` of each other:
 /// what "the same place" looks like in signal space, in this map's own log.
 std::vector<float> samePlaceDistances(const GridWifiMap& map, const SignalIndex& index,
@@ -48,14 +53,18 @@ struct ParentSignals
 class SignalConsistency
 {
  public:
-  SignalConsistency(const ParentSignals& parent, const GridWifiMap& map, std::mt19937_64& rng);
-  /// The share of the sampled map scans put within `near` metres of a parent scan whose signal
-  /// is within the parent's same-place distance of one of those; `predicted` receives how
-  /// many were put next to one.
+  /// `max_spacing`: metres, the farthest apart two scans still count as one place.
+  SignalConsistency(const ParentSignals& parent, const GridWifiMap& map, double max_spacing,
+                    std::mt19937_64& rng);
+  /// The share of the sampled map scans put within `near` metres of a parent scan (or within
+  /// the parent's scan spacing, when its scans lie farther apart) whose signal is within the
+  /// parent's same-place distance of one of those; `predicted` receives how many were put next
+  /// to one.
   double agreement(const Pose2D& pose, double near, std::size_t& predicted) const;
 
  private:
   const GridWifiMap& parent_;
+  double spacing_ = 0.0;  ///< metres: scanSpacing of the parent, at most max_spacing
   std::vector<Eigen::Vector2d> positions_;     ///< the sampled map scans, map's frame
   std::vector<std::vector<float>> distances_;  ///< per sampled scan: to every parent scan
   float threshold_ = 0.0f;

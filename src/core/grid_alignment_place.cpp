@@ -13,10 +13,14 @@ namespace wifi_map_merge
 namespace detail
 {
 SignalConsistency::SignalConsistency(const ParentSignals& parent, const GridWifiMap& map,
-                                     std::mt19937_64& rng)
-    : parent_(parent.map)
+                                     double max_spacing, std::mt19937_64& rng)
+    : parent_(parent.map), spacing_(std::min(scanSpacing(parent.map), max_spacing))
 {
-  threshold_ = quantile(samePlaceDistances(parent.map, parent.index, 2.0, 300, rng), 0.95);
+  // Where the parent's scans lie farther apart than two metres (a survey of reference points),
+  // one place is its scans one spacing apart: both how alike they hear and which scans are
+  // put together then follow the spacing, or no scan would ever be put next to another.
+  threshold_ = quantile(
+      samePlaceDistances(parent.map, parent.index, std::max(2.0, spacing_), 300, rng), 0.95);
   std::vector<std::size_t> sample(map.scans.size());
   std::iota(sample.begin(), sample.end(), 0);
   std::shuffle(sample.begin(), sample.end(), rng);
@@ -35,6 +39,7 @@ SignalConsistency::SignalConsistency(const ParentSignals& parent, const GridWifi
 double SignalConsistency::agreement(const Pose2D& pose, double near, std::size_t& predicted) const
 {
   predicted = 0;
+  near = std::max(near, spacing_);
   std::size_t agree = 0;
   for (std::size_t i = 0; i < positions_.size(); ++i)
   {
@@ -126,7 +131,7 @@ void alignOnSharedPlace(PairAlignment& result, const ParentSignals& parent, cons
   const auto place = sharedPlace(all, radius, options.min_inliers);
   if (!place || !refine) return;
   std::mt19937_64 rng(options.seed + 1);
-  const SignalConsistency consistency(parent, map, rng);
+  const SignalConsistency consistency(parent, map, options.max_inlier_distance, rng);
   const std::optional<GridMatch> match =
       headingOnGrids(result.parent, result.map, *place, radius, consistency, options, refine);
   if (!match)

@@ -72,6 +72,36 @@ TEST(GridAlignment, DisjointMapsHaveNoCommonGround)
   EXPECT_FALSE(rows[0].aligned());
 }
 
+/// A survey as the real databases hold one: reference points `spacing` metres apart, three
+/// records at each.
+GridWifiMap survey(test::SyntheticRadio& radio, const std::string& name, double x0, double x1,
+                   double y0, double y1, double spacing)
+{
+  GridWifiMap map;
+  map.name = name;
+  for (double y = y0; y <= y1 + 1e-9; y += spacing)
+    for (double x = x0; x <= x1 + 1e-9; x += spacing)
+      for (int record = 0; record < 3; ++record)
+        map.scans.push_back({static_cast<double>(map.scans.size()), Eigen::Vector2d(x, y),
+                             radio.scan(Eigen::Vector2d(x, y))});
+  return map;
+}
+
+TEST(GridAlignment, ASurveyOfPointsFiveMetresApartStillPutsScansTogether)
+{
+  // Nothing of either survey lies within consistency_distance (1.5 m) of the other's points:
+  // the signal check compares scans one spacing apart instead of finding none to compare.
+  test::SyntheticRadio radio(0.0, 60.0, 0.0, 30.0, 10.0, 3);
+  const Pose2D truth{-6.0, 4.0, 0.4};
+  const GridWifiMap a = survey(radio, "a", 0.0, 40.0, 0.0, 30.0, 5.0);
+  const GridWifiMap b = inFrame(survey(radio, "b", 17.5, 57.5, 2.5, 27.5, 5.0), truth);
+  const PairAlignment pair = alignPair(a, b, GridAlignmentOptions{});
+  ASSERT_GT(pair.predicted_overlap, 0u) << pair.reason;
+  EXPECT_GT(pair.signal_agreement, 0.5);
+  ASSERT_TRUE(pair.aligned) << pair.reason;
+  expectNear(pair.pose, truth, 2.5, 0.1);
+}
+
 TEST(GridAlignment, ChainOfThreeMapsReachesTheRootThroughTheMiddleOne)
 {
   test::SyntheticRadio radio(0.0, 48.0, 0.0, 16.0, 8.0, 5);
