@@ -19,6 +19,8 @@ import numpy as np
 
 CORRECT_T, CORRECT_R = 0.25, 1.5  # metres, degrees: a right simulated alignment
 REAL_T = 3.0  # metres: a right alignment of real records (2-4 m apart on TUT5)
+REAL_R = 5.0  # degrees: with REAL_T, what the confidence of a real pair is a probability of
+CONFIDENCE_BINS = (0.7, 0.8, 0.9, 1.0001)  # published pairs only: 0.7 is the default threshold
 
 
 def fail(path, line, why):
@@ -105,7 +107,9 @@ def case_errors(dataset, transforms):
         moved, true = apply(estimate, centre), apply(truth, centre)
         rows.append({"map": row["map"], "parent": row["parent"], "estimated": True,
                      "t_err": math.hypot(moved[0] - true[0], moved[1] - true[1]),
-                     "r_err_deg": abs(math.degrees(wrap(estimate[2] - truth[2])))})
+                     "r_err_deg": abs(math.degrees(wrap(estimate[2] - truth[2]))),
+                     "confidence": number(transforms, line, row, "confidence")
+                     if row.get("confidence") else None})
     return rows
 
 
@@ -246,8 +250,33 @@ def build_report(rows, warnings):
                     if group:
                         _, right, n = summarise(group, True)
                         out.append(f"  >= 30 % common area, {method}: {right}/{n} within {REAL_T} m")
+    out += calibration(rows)
     out += [f"WARNING {w}" for w in warnings]
     return "\n".join(out) + "\n"
+
+
+def calibration(rows):
+    """Per kind and part: the published WiFi pairs binned by their confidence, against how
+    often they were right (real: within REAL_T and REAL_R; simulated: CORRECT_T, CORRECT_R)."""
+    out = ["## confidence of the published wifi pairs: bin, n, mean confidence, share right"]
+    for kind in ("sim", "real"):
+        for part in ("tuning", "reporting"):
+            published = [r for r in rows if r["kind"] == kind and r["part"] == part and
+                         r["method"] == "wifi" and r["estimated"] and r.get("confidence") is not None]
+            if not published:
+                continue
+            limit_t, limit_r = (REAL_T, REAL_R) if kind == "real" else (CORRECT_T, CORRECT_R)
+            cells = []
+            for low, high in zip(CONFIDENCE_BINS, CONFIDENCE_BINS[1:]):
+                group = [r for r in published if low <= r["confidence"] < high]
+                if group:
+                    mean = np.mean([r["confidence"] for r in group])
+                    ok = np.mean([r["t_err"] <= limit_t and r["r_err_deg"] <= limit_r for r in group])
+                    close = "]" if high > 1.0 else ")"
+                    cells.append(f"[{low:.1f}, {min(high, 1.0):.1f}{close} n {len(group)} "
+                                 f"conf {mean:.3f} right {ok:.0%}")
+            out.append(f"{kind:>5} {part:9s} " + "; ".join(cells))
+    return out
 
 
 if __name__ == "__main__":
