@@ -65,6 +65,8 @@ struct GridAlignmentOptions
   double heading_score_ratio = 1.3;
   /// Metres: a map scan this close to a parent scan under a candidate pose should hear alike;
   /// a heading whose scans put together agree less often than min_agreement is dropped.
+  /// Where the parent's scans lie farther apart (a survey of reference points), its scan
+  /// spacing, at most max_inlier_distance, takes the place of this distance.
   double consistency_distance = 1.5;
   double min_agreement = 0.5;
   std::uint64_t seed = 1;
