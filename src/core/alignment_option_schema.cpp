@@ -44,6 +44,11 @@ std::vector<AlignmentOptionSpec> matchOptions()
                   "quantile of those one-place signal distances: the farthest a match may be",
                   [](O& o) -> double& { return o.same_place_quantile; }),
             0.0, true, 1.0, false),
+      range(field("max_scans", Type::kInt,
+                  "a map of more scans is aligned on every k-th of them, at most this many; "
+                  "0: all",
+                  [](O& o) -> std::size_t& { return o.max_scans; }),
+            0.0, false),
   };
 }
 

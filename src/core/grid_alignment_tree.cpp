@@ -35,6 +35,22 @@ PairAlignment reversed(const PairAlignment& pair)
 
 }  // namespace
 
+std::size_t alignmentStride(std::size_t scans, std::size_t max_scans)
+{
+  if (max_scans == 0 || scans <= max_scans) return 1;
+  return (scans + max_scans - 1) / max_scans;
+}
+
+GridWifiMap alignmentSample(const GridWifiMap& map, std::size_t max_scans)
+{
+  const std::size_t stride = alignmentStride(map.scans.size(), max_scans);
+  GridWifiMap out;
+  out.name = map.name;
+  out.scans.reserve((map.scans.size() + stride - 1) / stride);
+  for (std::size_t i = 0; i < map.scans.size(); i += stride) out.scans.push_back(map.scans[i]);
+  return out;
+}
+
 double alignmentConfidence(const PairAlignment& pair, const GridAlignmentOptions& options)
 {
   if (pair.inliers == 0 || pair.correspondences == 0) return 0.0;
@@ -65,6 +81,11 @@ std::vector<MapTransform> alignGridMaps(const std::vector<const GridWifiMap*>& m
                                         std::vector<PairAlignment>* pairs_out)
 {
   std::vector<const GridWifiMap*> sorted = maps;
+  std::vector<GridWifiMap> samples;  // of the maps too large to align whole
+  samples.reserve(maps.size());      // the pointers into it stay valid
+  for (const GridWifiMap*& map : sorted)
+    if (alignmentStride(map->scans.size(), options.max_scans) > 1)
+      map = &samples.emplace_back(alignmentSample(*map, options.max_scans));
   std::sort(sorted.begin(), sorted.end(),
             [](const GridWifiMap* a, const GridWifiMap* b) { return a->name < b->name; });
   if (sorted.empty()) return {};

@@ -102,6 +102,46 @@ TEST(GridAlignment, ASurveyOfPointsFiveMetresApartStillPutsScansTogether)
   expectNear(pair.pose, truth, 2.5, 0.1);
 }
 
+// A map of more than max_scans scans is aligned on every k-th of them, from its first, k the
+// least that keeps at most max_scans; smaller maps and max_scans 0 keep all of them.
+TEST(GridAlignment, AMapOfMoreThanMaxScansIsAlignedOnEveryKthScan)
+{
+  GridWifiMap map;
+  map.name = "m";
+  for (int i = 0; i < 10; ++i) map.scans.push_back({static_cast<double>(i), {}, {}});
+  const auto stamps = [](const GridWifiMap& m)
+  {
+    std::vector<double> out;
+    for (const GridScan& s : m.scans) out.push_back(s.stamp);
+    return out;
+  };
+  EXPECT_EQ(alignmentStride(10, 4), 3u);
+  EXPECT_EQ(stamps(alignmentSample(map, 4)), (std::vector<double>{0, 3, 6, 9}));
+  EXPECT_EQ(stamps(alignmentSample(map, 5)), (std::vector<double>{0, 2, 4, 6, 8}));
+  EXPECT_EQ(alignmentSample(map, 5).name, "m");
+  EXPECT_EQ(alignmentSample(map, 10).scans.size(), 10u);
+  EXPECT_EQ(alignmentSample(map, 0).scans.size(), 10u);
+}
+
+// Two overlapping maps aligned on samples of a third of their scans still find the transform.
+TEST(GridAlignment, MapsAlignedOnTheirSamplesRecoverTheTrueTransform)
+{
+  test::SyntheticRadio radio(0.0, 40.0, 0.0, 16.0, 8.0, 7);
+  const Pose2D truth{12.0, -5.0, 2.1};
+  const GridWifiMap a = radio.gridMap("a", 0.0, 26.0, 0.0, 16.0);
+  const GridWifiMap b = inFrame(radio.gridMap("b", 14.0, 40.0, 0.0, 16.0), truth);
+  GridAlignmentOptions options;
+  options.max_scans = a.scans.size() / 3;
+  std::vector<PairAlignment> pairs;
+  const std::vector<MapTransform> rows = alignGridMaps({a, b}, options, "a", nullptr, &pairs);
+  ASSERT_EQ(pairs.size(), 1u);
+  const std::size_t whole = alignPair(a, b, GridAlignmentOptions{}).correspondences;
+  EXPECT_LT(pairs[0].correspondences, whole / 2) << "aligned on the whole maps";
+  ASSERT_EQ(rows.size(), 1u);
+  ASSERT_TRUE(rows[0].aligned()) << pairs[0].reason;
+  expectNear(rows[0].pose, truth, 1.0, 0.05);
+}
+
 TEST(GridAlignment, ChainOfThreeMapsReachesTheRootThroughTheMiddleOne)
 {
   test::SyntheticRadio radio(0.0, 48.0, 0.0, 16.0, 8.0, 5);

@@ -69,6 +69,10 @@ struct GridAlignmentOptions
   /// spacing, at most max_inlier_distance, takes the place of this distance.
   double consistency_distance = 1.5;
   double min_agreement = 0.5;
+  /// A map of more scans is aligned on every k-th of them (alignmentSample), k the least that
+  /// keeps at most this many: the pair's cost and a live merger's copy of each map stay those
+  /// of a large floor's survey when a building's map has 100,000 scans. 0: all of them.
+  std::size_t max_scans = 20000;
   std::uint64_t seed = 1;
 };
 
@@ -119,6 +123,12 @@ using GridRefinement = std::function<std::optional<GridMatch>(
 /// The confidence of a pair fitted by RANSAC (GridAlignmentOptions::confidence_*).
 double alignmentConfidence(const PairAlignment& pair, const GridAlignmentOptions& options);
 
+/// The k of alignmentSample: 1 when `scans` is at most `max_scans` or `max_scans` is 0.
+std::size_t alignmentStride(std::size_t scans, std::size_t max_scans);
+/// Every alignmentStride-th scan of `map`, from its first, in their order (a robot's log is a
+/// walk, so the sample still covers all the ground it covers): at most `max_scans` scans.
+GridWifiMap alignmentSample(const GridWifiMap& map, std::size_t max_scans);
+
 PairAlignment alignPair(const GridWifiMap& parent, const GridWifiMap& map,
                         const GridAlignmentOptions& options,
                         const GridRefinement& refine = nullptr);
@@ -126,6 +136,7 @@ PairAlignment alignPair(const GridWifiMap& parent, const GridWifiMap& map,
 /// Every pair of maps, then the spanning tree of the most confident aligned pairs rooted at
 /// `root` (the first map in name order when empty). One row per map except the root.
 /// `pairs` (optional) receives every pair's estimate, with the reason of those not aligned.
+/// Maps of more than options.max_scans scans are aligned on their alignmentSample.
 std::vector<MapTransform> alignGridMaps(const std::vector<GridWifiMap>& maps,
                                         const GridAlignmentOptions& options,
                                         const std::string& root = "",
