@@ -110,6 +110,10 @@ def run(way, options, tail, head_scans, out):
     rospy.set_param(ns + "/journal", str(out / ("%s.journal" % way)))
     rospy.set_param(ns + "/start_fresh", True)
     rospy.set_param(ns + "/align_grid_maps", options.align)
+    if options.align_max_scans is not None:
+        rospy.set_param(ns + "/alignment/max_scans", options.align_max_scans)
+    elif rospy.has_param(ns + "/alignment/max_scans"):
+        rospy.delete_param(ns + "/alignment/max_scans")
     for key, folder in (("/robot/wifi_map_server/directory", out / "head" / options.grid.name),
                         ("/robot/wifi_map_server/map_name", "a")):
         rospy.set_param(key, str(folder))
@@ -156,6 +160,8 @@ def main():
     parser.add_argument("--repeat", type=int, default=1)
     parser.add_argument("--no-align", dest="align", action="store_false",
                         help="~align_grid_maps false (no copy of the map for the WiFi alignment)")
+    parser.add_argument("--align-max-scans", type=int,
+                        help="~alignment/max_scans (0: the alignment holds the whole map)")
     parser.add_argument("--ways", default="update,whole")
     options = parser.parse_args()
     options.out.mkdir(parents=True, exist_ok=True)

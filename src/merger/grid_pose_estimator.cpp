@@ -21,16 +21,28 @@ GridPoseEstimator::~GridPoseEstimator()
   thread_.join();
 }
 
-void GridPoseEstimator::setWifiMap(GridWifiMap map, const std::string& root)
+GridPoseEstimator::WifiMapSample GridPoseEstimator::sample(const GridWifiMap& whole) const
+{
+  return {alignmentSample(whole, options_.max_scans),
+          alignmentStride(whole.scans.size(), options_.max_scans), whole.scans.size()};
+}
+
+void GridPoseEstimator::setWifiMap(WifiMapSample sample, const std::string& root)
 {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    const std::string name = map.name;
-    wifi_maps_[name] = std::make_shared<GridWifiMap>(std::move(map));
+    const std::string name = sample.map.name;
+    wifi_maps_[name] = {std::make_shared<GridWifiMap>(std::move(sample.map)), sample.stride,
+                        sample.scans};
     root_ = root;
     pending_ = true;
   }
   wake_.notify_all();
+}
+
+void GridPoseEstimator::setWifiMap(const GridWifiMap& whole, const std::string& root)
+{
+  setWifiMap(sample(whole), root);
 }
 
 void GridPoseEstimator::appendWifiScans(const std::string& name, const std::vector<GridScan>& scans,
@@ -38,11 +50,22 @@ void GridPoseEstimator::appendWifiScans(const std::string& name, const std::vect
 {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    const auto map = wifi_maps_.find(name);
-    if (map == wifi_maps_.end()) return;  // its whole map comes first
-    std::shared_ptr<GridWifiMap>& held = map->second;
-    if (held.use_count() > 1) held = std::make_shared<GridWifiMap>(*held);  // a run reads it
-    held->scans.insert(held->scans.end(), scans.begin(), scans.end());
+    const auto found = wifi_maps_.find(name);
+    if (found == wifi_maps_.end()) return;  // its whole map comes first
+    HeldMap& held = found->second;
+    if (held.sample.use_count() > 1)  // a run reads it
+      held.sample = std::make_shared<GridWifiMap>(*held.sample);
+    std::vector<GridScan>& kept = held.sample->scans;
+    for (const GridScan& scan : scans)
+      if (held.scans++ % held.stride == 0) kept.push_back(scan);
+    // Kept: the whole's scans at multiples of the stride; every other one of them are those at
+    // multiples of twice the stride.
+    while (options_.max_scans > 0 && kept.size() > options_.max_scans)
+    {
+      for (std::size_t i = 1; 2 * i < kept.size(); ++i) kept[i] = std::move(kept[2 * i]);
+      kept.resize((kept.size() + 1) / 2);
+      held.stride *= 2;
+    }
     root_ = root;
     pending_ = true;
   }
@@ -61,6 +84,13 @@ std::size_t GridPoseEstimator::runs() const
   return runs_;
 }
 
+std::size_t GridPoseEstimator::heldScans(const std::string& name) const
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto found = wifi_maps_.find(name);
+  return found == wifi_maps_.end() ? 0 : found->second.sample->scans.size();
+}
+
 void GridPoseEstimator::loop()
 {
   std::unique_lock<std::mutex> lock(mutex_);
@@ -75,8 +105,8 @@ void GridPoseEstimator::loop()
     std::vector<const GridWifiMap*> maps;
     for (const auto& [name, map] : wifi_maps_)
     {
-      held.push_back(map);
-      maps.push_back(map.get());
+      held.push_back(map.sample);
+      maps.push_back(map.sample.get());
     }
     const std::map<std::string, OccupancyGrid> grids = grids_;
     GridEstimate estimate;

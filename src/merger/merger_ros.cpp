@@ -206,8 +206,10 @@ void MergerRos::onWifiMap(const GridRobot& robot, const StreamedWifiMap::Ptr& me
   if (too_big.empty() && map.scans.empty())
     ROS_ERROR("merger: %s/wifi_map of grid map '%s' has no usable scan; ignored", robot.ns.c_str(),
               robot.name.c_str());
-  // Copied before the lock: the diagnostics and the updates wait on it.
-  GridWifiMap for_estimator = estimator_ && !map.scans.empty() ? map : GridWifiMap();
+  // Copied before the lock (the diagnostics and the updates wait on it): a sample only, at
+  // most max_scans of the map's scans.
+  GridPoseEstimator::WifiMapSample for_estimator;
+  if (estimator_ && !map.scans.empty()) for_estimator = estimator_->sample(map);
   std::lock_guard<std::mutex> lock(updates_mutex_);  // in order with its updates
   UpdateChain<WifiMapUpdate::ConstPtr>& chain = update_chains_[robot.name];
   if (map.scans.empty())

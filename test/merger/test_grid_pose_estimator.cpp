@@ -22,6 +22,17 @@ GridWifiMap inFrame(GridWifiMap map, const Pose2D& pose)
   return map;
 }
 
+/// Grid map a on [0, 26] m, and b in its own frame, first only its part on [60, 90] m (no
+/// common ground with a), then the part on [14, 26] m that overlaps a's.
+struct GrowingMaps
+{
+  test::SyntheticRadio radio{0.0, 90.0, 0.0, 16.0, 8.0, 7};
+  Pose2D truth{12.0, -5.0, 2.1};
+  GridWifiMap a = radio.gridMap("a", 0.0, 26.0, 0.0, 16.0);
+  GridWifiMap b_far = inFrame(radio.gridMap("b", 60.0, 90.0, 0.0, 16.0), truth);
+  GridWifiMap b_near = inFrame(radio.gridMap("b", 14.0, 26.0, 0.0, 16.0), truth);
+};
+
 /// Collects the estimates; waits (without a time limit of its own: the run count decides)
 /// until `runs` have arrived.
 class Collector
@@ -89,11 +100,9 @@ TEST(GridPoseEstimatorTest, AnOverlappingMapIsPlacedAndADisjointOneIsNot)
 // set does nothing.
 TEST(GridPoseEstimatorTest, AppendedScansJoinTheNextRun)
 {
-  test::SyntheticRadio radio(0.0, 90.0, 0.0, 16.0, 8.0, 7);
-  const Pose2D truth{12.0, -5.0, 2.1};
-  const GridWifiMap a = radio.gridMap("a", 0.0, 26.0, 0.0, 16.0);
-  const GridWifiMap b_far = inFrame(radio.gridMap("b", 60.0, 90.0, 0.0, 16.0), truth);
-  const GridWifiMap b_near = inFrame(radio.gridMap("b", 14.0, 26.0, 0.0, 16.0), truth);
+  const GrowingMaps maps;
+  const Pose2D& truth = maps.truth;
+  const GridWifiMap &a = maps.a, &b_far = maps.b_far, &b_near = maps.b_near;
   Collector collector;
   GridPoseEstimator estimator(GridAlignmentOptions(), nullptr,
                               [&](const GridEstimate& e) { collector.add(e); });
@@ -110,4 +119,37 @@ TEST(GridPoseEstimatorTest, AppendedScansJoinTheNextRun)
   const Pose2D& b_pose = last.in_root.at("b");
   EXPECT_NEAR(b_pose.x, truth.x, 1.0);
   EXPECT_NEAR(b_pose.y, truth.y, 1.0);
+}
+
+// A map of more than max_scans scans is held as every k-th of them (alignmentSample), and
+// appended scans keep its sample within max_scans: b, its far part sampled, is still placed
+// once the scans that overlap a's are appended, and a on a sample of half its scans.
+TEST(GridPoseEstimatorTest, ALargeMapIsHeldAsABoundedSampleThatIsStillPlaced)
+{
+  const GrowingMaps maps;
+  const Pose2D& truth = maps.truth;
+  const GridWifiMap &a = maps.a, &b_far = maps.b_far, &b_near = maps.b_near;
+  GridAlignmentOptions options;
+  options.max_scans = (a.scans.size() + 1) / 2;
+  ASSERT_GT(b_far.scans.size(), options.max_scans);
+  Collector collector;
+  GridPoseEstimator estimator(options, nullptr, [&](const GridEstimate& e) { collector.add(e); });
+  const GridPoseEstimator::WifiMapSample sample = estimator.sample(a);
+  EXPECT_EQ(sample.stride, 2u);
+  EXPECT_EQ(sample.scans, a.scans.size());
+  ASSERT_EQ(sample.map.scans.size(), options.max_scans);
+  EXPECT_EQ(sample.map.scans[1].stamp, a.scans[2].stamp);
+  estimator.setWifiMap(sample, "a");
+  estimator.setWifiMap(b_far, "a");
+  EXPECT_LE(estimator.heldScans("b"), options.max_scans);
+  GridEstimate last = collector.waitFor(1);
+  EXPECT_EQ(last.in_root.count("b"), 0u) << "b's far part shares no ground with a";
+  estimator.appendWifiScans("b", b_near.scans, "a");
+  EXPECT_LE(estimator.heldScans("b"), options.max_scans);
+  EXPECT_GT(estimator.heldScans("b"), options.max_scans / 2);
+  last = collector.waitFor(2);
+  ASSERT_TRUE(last.error.empty()) << last.error;
+  ASSERT_EQ(last.in_root.count("b"), 1u);
+  EXPECT_NEAR(last.in_root.at("b").x, truth.x, 1.0);
+  EXPECT_NEAR(last.in_root.at("b").y, truth.y, 1.0);
 }

@@ -48,15 +48,32 @@ class GridPoseEstimator
   GridPoseEstimator(const GridPoseEstimator&) = delete;
   GridPoseEstimator& operator=(const GridPoseEstimator&) = delete;
 
-  /// The newest WiFi map of a grid robot, the root to align against (empty: not yet).
-  void setWifiMap(GridWifiMap map, const std::string& root);
-  /// Scans appended to the WiFi map of `name` (ignored until its whole map came).
+  /// What the estimator keeps of a grid robot's whole WiFi map: its alignmentSample (at most
+  /// the options' max_scans of its scans, every stride-th) and how many scans the whole had.
+  struct WifiMapSample
+  {
+    GridWifiMap map;
+    std::size_t stride = 1;
+    std::size_t scans = 0;
+  };
+  /// Copies only the sample: callable from any thread, before the map is handed on.
+  WifiMapSample sample(const GridWifiMap& whole) const;
+
+  /// The sample of a grid robot's newest whole WiFi map, the root to align against (empty:
+  /// not yet).
+  void setWifiMap(WifiMapSample sample, const std::string& root);
+  /// The same for a map whose sample is not taken yet (copies the sample).
+  void setWifiMap(const GridWifiMap& whole, const std::string& root);
+  /// Scans appended to the WiFi map of `name` (ignored until its whole map came); those the
+  /// stride falls on join its sample, which is halved when it outgrows max_scans.
   void appendWifiScans(const std::string& name, const std::vector<GridScan>& scans,
                        const std::string& root);
   /// The newest occupancy grid of a grid robot (used by the refinement only).
   void setGrid(const OccupancyGrid& grid);
   /// How many alignments have finished (for tests and the status).
   std::size_t runs() const;
+  /// How many scans of grid map `name` are held (its sample; 0: none), for tests.
+  std::size_t heldScans(const std::string& name) const;
 
  private:
   void loop();
@@ -66,9 +83,15 @@ class GridPoseEstimator
   Callback on_estimate_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
-  /// Shared with the run in progress, which copies none; appended to in place when no run
-  /// holds the map, else copied first.
-  std::map<std::string, std::shared_ptr<GridWifiMap>> wifi_maps_;
+  struct HeldMap
+  {
+    /// Shared with the run in progress, which copies none; appended to in place when no run
+    /// holds it, else copied first.
+    std::shared_ptr<GridWifiMap> sample;
+    std::size_t stride = 1;
+    std::size_t scans = 0;  ///< of the whole map, appended ones included
+  };
+  std::map<std::string, HeldMap> wifi_maps_;
   std::map<std::string, OccupancyGrid> grids_;
   std::string root_;
   bool pending_ = false;
