@@ -108,7 +108,8 @@ TEST(GridAlignment, AMapOfMoreThanMaxScansIsAlignedOnEveryKthScan)
 {
   GridWifiMap map;
   map.name = "m";
-  for (int i = 0; i < 10; ++i) map.scans.push_back({static_cast<double>(i), {}, {}});
+  for (int i = 0; i < 10; ++i)
+    map.scans.push_back({static_cast<double>(i), Eigen::Vector2d(i, 0.0), {}});
   const auto stamps = [](const GridWifiMap& m)
   {
     std::vector<double> out;
