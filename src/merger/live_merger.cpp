@@ -183,8 +183,9 @@ void LiveMerger::setOptions(const LiveMergerOptions& options, bool retrain)
     {
       for (const auto& [name, map] : trained_maps_)
       {
-        to_train_.emplace(name, QueuedMap{map});  // a newer map already queued wins
-        last_trained_.erase(name);                // not held back by min_train_interval
+        if (!to_train_.count(name))  // a newer map already queued wins
+          to_train_.emplace(name, QueuedMap{map.unpack()});
+        last_trained_.erase(name);  // not held back by min_train_interval
       }
       // Nor is it extended from a model of the old options (one in training now included):
       // each trains in full first.

@@ -28,12 +28,6 @@ bool sameFirstScans(const GridWifiMap& a, const GridWifiMap& b, std::size_t coun
   return true;
 }
 
-/// Whether `grown` is `map` with scans appended.
-bool appendsTo(const GridWifiMap& map, const GridWifiMap& grown)
-{
-  return grown.scans.size() > map.scans.size() && sameFirstScans(map, grown, map.scans.size());
-}
-
 /// Whether `map` is a prefix of (or equals) `newest`.
 bool isPrefixOf(const GridWifiMap& map, const GridWifiMap& newest)
 {
@@ -45,16 +39,16 @@ bool LiveMerger::knownVersionHolds(const GridWifiMap& map) const
 {
   const auto queued = to_train_.find(map.name);
   const auto known = trained_maps_.find(map.name);
-  const GridWifiMap* base = known != trained_maps_.end() ? &known->second : nullptr;
-  if (queued == to_train_.end()) return base && isPrefixOf(map, *base);
+  const PackedWifiMap* base = known != trained_maps_.end() ? &known->second : nullptr;
+  if (queued == to_train_.end())
+    return base && base->size() >= map.scans.size() && base->sameFirstScans(map, map.scans.size());
   const QueuedMap& newest = queued->second;
   if (!newest.appended) return isPrefixOf(map, newest.map);
   // The newest version is base and the scans appended to it, when base is their base (not a
   // version in training).
-  if (!base || newest.base_scans != base->scans.size() || newest.scans() < map.scans.size())
-    return false;
-  const std::size_t in_base = std::min(base->scans.size(), map.scans.size());
-  if (!sameFirstScans(*base, map, in_base)) return false;
+  if (!base || newest.base_scans != base->size() || newest.scans() < map.scans.size()) return false;
+  const std::size_t in_base = std::min(base->size(), map.scans.size());
+  if (!base->sameFirstScans(map, in_base)) return false;
   for (std::size_t i = in_base; i < map.scans.size(); ++i)
     if (!sameScan(newest.map.scans[i - in_base], map.scans[i])) return false;
   return true;
@@ -103,8 +97,7 @@ bool LiveMerger::appendGridScans(const std::string& name, std::vector<GridScan>&
     QueuedMap appended;
     appended.map.name = name;
     appended.appended = true;
-    appended.base_scans =
-        training != in_training_.end() ? training->second : known->second.scans.size();
+    appended.base_scans = training != in_training_.end() ? training->second : known->second.size();
     queued = to_train_.emplace(name, std::move(appended)).first;
   }
   stats_.scans_appended += scans.size();
@@ -143,25 +136,27 @@ bool LiveMerger::extendable(const std::string& name, std::size_t scans) const
   const auto previous = trained_maps_.find(name);
   const auto full = fully_trained_scans_.find(name);
   if (model == trained_models_.end() || previous == trained_maps_.end() ||
-      full == fully_trained_scans_.end() || scans <= previous->second.scans.size())
+      full == fully_trained_scans_.end() || scans <= previous->second.size())
     return false;
   return static_cast<double>(scans - full->second) <=
          kExtendShare * static_cast<double>(full->second);
 }
 
 std::shared_ptr<const GridModel> LiveMerger::trainOrExtend(
-    QueuedMap& queued, const std::shared_ptr<const GridModel>& base, const GridWifiMap* previous,
+    QueuedMap& queued, const std::shared_ptr<const GridModel>& base, const PackedWifiMap* previous,
     const EngineOptions& engine, bool& extended)
 {
   extended = false;
-  if (base && previous && (queued.appended || appendsTo(*previous, queued.map)))
+  const bool grows = previous && queued.map.scans.size() > previous->size() &&
+                     previous->sameFirstScans(queued.map, previous->size());
+  if (base && previous && (queued.appended || grows))
   {
     // An appended version holds only the scans after its base; a whole one holds them all.
     const std::vector<GridScan> sliced =
-        queued.appended ? std::vector<GridScan>()
-                        : std::vector<GridScan>(
-                              queued.map.scans.begin() + static_cast<long>(previous->scans.size()),
-                              queued.map.scans.end());
+        queued.appended
+            ? std::vector<GridScan>()
+            : std::vector<GridScan>(queued.map.scans.begin() + static_cast<long>(previous->size()),
+                                    queued.map.scans.end());
     if (auto model = GridModel::extend(base, queued.appended ? queued.map.scans : sliced))
     {
       extended = true;
@@ -170,38 +165,38 @@ std::shared_ptr<const GridModel> LiveMerger::trainOrExtend(
   }
   if (queued.appended)  // a full training needs the whole map: its base and the scans after it
   {
-    GridWifiMap whole = *previous;
+    GridWifiMap whole = previous->unpack();
     whole.scans.insert(whole.scans.end(), std::make_move_iterator(queued.map.scans.begin()),
                        std::make_move_iterator(queued.map.scans.end()));
     queued.map = std::move(whole);
     queued.appended = false;
   }
-  const GridWifiMap& map = queued.map;
-  return options_.trainer ? options_.trainer(map, engine) : GridModel::train(map, engine);
+  queued.packed = PackedWifiMap(queued.map);
+  if (options_.trainer) return options_.trainer(queued.map, engine);
+  return GridModel::train(std::move(queued.map), engine);  // its readings freed once indexed
 }
 
 void LiveMerger::keepModel(QueuedMap&& queued, std::shared_ptr<const GridModel> model,
                            bool extended, std::uint64_t generation)
 {
-  const std::string& name = queued.map.name;
+  const std::string name = queued.map.name;
   new_models_[name] = model;
   trained_models_[name] = std::move(model);
   if (extended)
+  {
     ++stats_.extensions;
+    // The trained version is its base, kept in place; an appended version holds only the
+    // scans after it, a whole one all of them.
+    PackedWifiMap& held = trained_maps_.at(name);
+    held.append(queued.map.scans, queued.appended ? 0 : held.size());
+  }
   else
   {
     // A model of options since replaced is not extended (setOptions' retrain).
-    if (generation == options_generation_) fully_trained_scans_[name] = queued.scans();
+    if (generation == options_generation_) fully_trained_scans_[name] = queued.packed.size();
     ++stats_.trainings;
+    trained_maps_[name] = std::move(queued.packed);  // the model emptied queued.map
   }
-  if (queued.appended)  // extended: the trained version is its base, kept in place
-  {
-    std::vector<GridScan>& held = trained_maps_.at(name).scans;
-    held.insert(held.end(), std::make_move_iterator(queued.map.scans.begin()),
-                std::make_move_iterator(queued.map.scans.end()));
-  }
-  else
-    trained_maps_[name] = std::move(queued.map);
   last_input_ = std::chrono::steady_clock::now();
 }
 
@@ -225,8 +220,8 @@ void LiveMerger::trainLoop()
     // Only this thread changes this map's entries while it is in training; std::map keeps
     // the references valid while other maps' entries come and go.
     const auto known = trained_maps_.find(name);
-    const GridWifiMap* previous = known != trained_maps_.end() ? &known->second : nullptr;
-    if (queued.appended && (!previous || previous->scans.size() != queued.base_scans))
+    const PackedWifiMap* previous = known != trained_maps_.end() ? &known->second : nullptr;
+    if (queued.appended && (!previous || previous->size() != queued.base_scans))
     {
       // The version these scans were appended to did not train (an error, reported then).
       stats_.appends_lost += queued.map.scans.size();
@@ -241,12 +236,13 @@ void LiveMerger::trainLoop()
       continue;
     }
     last_trained_[name] = std::chrono::steady_clock::now();
-    in_training_[name] = queued.scans();
+    const std::size_t scans = queued.scans();  // a full training empties queued.map
+    in_training_[name] = scans;
     ++training_;
     const EngineOptions engine = options_.engine;  // setOptions may change them meanwhile
     const std::uint64_t generation = options_generation_;
     std::shared_ptr<const GridModel> base;
-    if (extendable(name, queued.scans())) base = trained_models_.at(name);
+    if (extendable(name, scans)) base = trained_models_.at(name);
     lock.unlock();
     std::shared_ptr<const GridModel> model;
     bool extended = false;
@@ -257,7 +253,7 @@ void LiveMerger::trainLoop()
     }
     catch (const std::exception& e)
     {
-      error = "grid map '" + name + "' (" + std::to_string(queued.scans()) +
+      error = "grid map '" + name + "' (" + std::to_string(scans) +
               " scans) cannot be trained: " + e.what() + "; its previous model, if any, is kept";
     }
     if (!error.empty()) on_error_(error);

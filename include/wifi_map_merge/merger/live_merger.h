@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "wifi_map_merge/core/merger.h"
+#include "wifi_map_merge/merger/packed_wifi_map.h"
 
 namespace wifi_map_merge::merger
 {
@@ -168,6 +169,8 @@ class LiveMerger
     /// that was trained or in training when they came: its whole is built only if a full
     /// training needs it.
     GridWifiMap map;
+    /// A full training's copy of `map`, packed before the model takes and empties it.
+    PackedWifiMap packed{};
     bool appended = false;
     std::size_t base_scans = 0;
     std::size_t scans() const { return (appended ? base_scans : 0) + map.scans.size(); }
@@ -197,7 +200,7 @@ class LiveMerger
   /// `extended` says which.
   std::shared_ptr<const GridModel> trainOrExtend(QueuedMap& queued,
                                                  const std::shared_ptr<const GridModel>& base,
-                                                 const GridWifiMap* previous,
+                                                 const PackedWifiMap* previous,
                                                  const EngineOptions& engine, bool& extended);
   /// Takes a trained or extended model of `queued` in (under the lock).
   void keepModel(QueuedMap&& queued, std::shared_ptr<const GridModel> model, bool extended,
@@ -224,7 +227,8 @@ class LiveMerger
   std::condition_variable idle_;
   bool stopping_ = false;
   std::map<std::string, QueuedMap> to_train_;
-  std::map<std::string, GridWifiMap> trained_maps_;
+  /// The version each model was trained or extended on, packed: its readings are millions.
+  std::map<std::string, PackedWifiMap> trained_maps_;
   std::map<std::string, std::shared_ptr<const GridModel>> trained_models_;  ///< the newest each
   std::map<std::string, std::size_t> fully_trained_scans_;  ///< scans at the last full training
   std::uint64_t options_generation_ = 0;            ///< setOptions with retrain so many times
