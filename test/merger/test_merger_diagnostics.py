@@ -82,6 +82,8 @@ class MergerDiagnosticsTest(unittest.TestCase):
         ns = "/" + NAME
         rospy.set_param(ns + "/grid_robots", ["grid_robot=a", "grid_robot_b=b"])
         rospy.set_param(ns + "/discovery_period", 0.0)
+        # Else the root is the map that comes first, and b's may (a CI run's did).
+        rospy.set_param(ns + "/root_map", "a")
         rospy.set_param(ns + "/lcm_url", live.URL)
         rospy.set_param(ns + "/lcm_channel_prefix", prefix)
         rospy.set_param(ns + "/journal", str(cls.tmp / "merger.journal"))
