@@ -26,6 +26,9 @@ std::optional<GridScan> toGridScan(const LocatedWifiScan& scan, const std::strin
   GridScan out;
   out.stamp = scan.stamp.toSec();
   out.position = {scan.x, scan.y};
+  // Grown by doubling, a scan's readings would hold up to twice their count: a 100x map's
+  // 6.8 million readings came to 240 MB more.
+  out.readings.reserve(scan.access_points.size());
   for (std::size_t j = 0; j < scan.access_points.size(); ++j)
   {
     const WifiAccessPoint& ap = scan.access_points[j];
