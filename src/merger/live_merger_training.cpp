@@ -147,9 +147,13 @@ std::shared_ptr<const GridModel> LiveMerger::trainOrExtend(
     const EngineOptions& engine, bool& extended)
 {
   extended = false;
-  const bool grows = previous && queued.map.scans.size() > previous->size() &&
-                     previous->sameFirstScans(queued.map, previous->size());
-  if (base && previous && (queued.appended || grows))
+  // Compared only when it could be extended: a 100x map's readings are millions.
+  const auto grows = [&]
+  {
+    return queued.map.scans.size() > previous->size() &&
+           previous->sameFirstScans(queued.map, previous->size());
+  };
+  if (base && previous && (queued.appended || grows()))
   {
     // An appended version holds only the scans after its base; a whole one holds them all.
     const std::vector<GridScan> sliced =
