@@ -23,16 +23,16 @@ GridPoseEstimator::~GridPoseEstimator()
 
 GridPoseEstimator::WifiMapSample GridPoseEstimator::sample(const GridWifiMap& whole) const
 {
-  return {alignmentSample(whole, options_.max_scans),
-          alignmentStride(whole.scans.size(), options_.max_scans), whole.scans.size()};
+  const std::size_t stride = alignmentStride(whole.scans.size(), options_.max_scans);
+  return {PackedWifiMap(whole, stride), stride, whole.scans.size()};
 }
 
 void GridPoseEstimator::setWifiMap(WifiMapSample sample, const std::string& root)
 {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    const std::string name = sample.map.name;
-    wifi_maps_[name] = {std::make_shared<GridWifiMap>(std::move(sample.map)), sample.stride,
+    const std::string name = sample.map.name();
+    wifi_maps_[name] = {std::make_shared<PackedWifiMap>(std::move(sample.map)), sample.stride,
                         sample.scans};
     root_ = root;
     pending_ = true;
@@ -54,16 +54,15 @@ void GridPoseEstimator::appendWifiScans(const std::string& name, const std::vect
     if (found == wifi_maps_.end()) return;  // its whole map comes first
     HeldMap& held = found->second;
     if (held.sample.use_count() > 1)  // a run reads it
-      held.sample = std::make_shared<GridWifiMap>(*held.sample);
-    std::vector<GridScan>& kept = held.sample->scans;
-    for (const GridScan& scan : scans)
-      if (held.scans++ % held.stride == 0) kept.push_back(scan);
+      held.sample = std::make_shared<PackedWifiMap>(*held.sample);
     // Kept: the whole's scans at multiples of the stride; every other one of them are those at
     // multiples of twice the stride.
-    while (options_.max_scans > 0 && kept.size() > options_.max_scans)
+    const std::size_t first = (held.stride - held.scans % held.stride) % held.stride;
+    held.sample->append(scans, first, held.stride);
+    held.scans += scans.size();
+    while (options_.max_scans > 0 && held.sample->size() > options_.max_scans)
     {
-      for (std::size_t i = 1; 2 * i < kept.size(); ++i) kept[i] = std::move(kept[2 * i]);
-      kept.resize((kept.size() + 1) / 2);
+      held.sample->keepEveryOtherScan();
       held.stride *= 2;
     }
     root_ = root;
@@ -88,7 +87,7 @@ std::size_t GridPoseEstimator::heldScans(const std::string& name) const
 {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto found = wifi_maps_.find(name);
-  return found == wifi_maps_.end() ? 0 : found->second.sample->scans.size();
+  return found == wifi_maps_.end() ? 0 : found->second.sample->size();
 }
 
 void GridPoseEstimator::loop()
@@ -101,17 +100,17 @@ void GridPoseEstimator::loop()
     pending_ = false;
     // The root must be among the maps, and there must be something to align with it.
     if (root_.empty() || !wifi_maps_.count(root_) || wifi_maps_.size() < 2) continue;
-    std::vector<std::shared_ptr<const GridWifiMap>> held;  // alive until the run ends
-    std::vector<const GridWifiMap*> maps;
-    for (const auto& [name, map] : wifi_maps_)
-    {
-      held.push_back(map.sample);
-      maps.push_back(map.sample.get());
-    }
+    std::vector<std::shared_ptr<const PackedWifiMap>> held;  // alive until unpacked
+    for (const auto& [name, map] : wifi_maps_) held.push_back(map.sample);
     const std::map<std::string, OccupancyGrid> grids = grids_;
     GridEstimate estimate;
     estimate.root = root_;
     lock.unlock();  // inputs arriving meanwhile make the next run
+    std::vector<GridWifiMap> unpacked;
+    for (const auto& sample : held) unpacked.push_back(sample->unpack());
+    held.clear();
+    std::vector<const GridWifiMap*> maps;
+    for (const GridWifiMap& map : unpacked) maps.push_back(&map);
 
     GridRefinement refine;
     if (refiner_)

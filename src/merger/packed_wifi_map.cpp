@@ -3,18 +3,18 @@
 
 namespace wifi_map_merge::merger
 {
-PackedWifiMap::PackedWifiMap(const GridWifiMap& map) : name_(map.name)
+PackedWifiMap::PackedWifiMap(const GridWifiMap& map, std::size_t stride) : name_(map.name)
 {
-  append(map.scans);
+  append(map.scans, 0, stride);
 }
 
-void PackedWifiMap::append(const std::vector<GridScan>& scans, std::size_t from)
+void PackedWifiMap::append(const std::vector<GridScan>& scans, std::size_t from, std::size_t stride)
 {
   std::size_t readings = 0;
-  for (std::size_t i = from; i < scans.size(); ++i) readings += scans[i].readings.size();
+  for (std::size_t i = from; i < scans.size(); i += stride) readings += scans[i].readings.size();
   access_point_.reserve(access_point_.size() + readings);
   rssi_.reserve(rssi_.size() + readings);
-  for (std::size_t i = from; i < scans.size(); ++i)
+  for (std::size_t i = from; i < scans.size(); i += stride)
   {
     const GridScan& scan = scans[i];
     stamps_.push_back(scan.stamp);
@@ -47,6 +47,34 @@ bool PackedWifiMap::sameScans(std::size_t first, const std::vector<GridScan>& sc
         return false;
   }
   return true;
+}
+
+void PackedWifiMap::keepEveryOtherScan()
+{
+  std::size_t kept = 0;
+  std::size_t reading = 0;
+  for (std::size_t i = 0; i < size(); i += 2, ++kept)
+  {
+    // Scan i moves to kept <= i: its entries are read before any is overwritten.
+    const std::size_t begin = first_reading_[i];
+    const std::size_t end = first_reading_[i + 1];
+    stamps_[kept] = stamps_[i];
+    xs_[kept] = xs_[i];
+    ys_[kept] = ys_[i];
+    first_reading_[kept] = reading;
+    for (std::size_t r = begin; r < end; ++r, ++reading)
+    {
+      access_point_[reading] = access_point_[r];
+      rssi_[reading] = rssi_[r];
+    }
+  }
+  stamps_.resize(kept);
+  xs_.resize(kept);
+  ys_.resize(kept);
+  first_reading_.resize(kept + 1);
+  first_reading_[kept] = reading;
+  access_point_.resize(reading);
+  rssi_.resize(reading);
 }
 
 GridWifiMap PackedWifiMap::unpack() const

@@ -137,8 +137,8 @@ TEST(GridPoseEstimatorTest, ALargeMapIsHeldAsABoundedSampleThatIsStillPlaced)
   const GridPoseEstimator::WifiMapSample sample = estimator.sample(a);
   EXPECT_EQ(sample.stride, 2u);
   EXPECT_EQ(sample.scans, a.scans.size());
-  ASSERT_EQ(sample.map.scans.size(), options.max_scans);
-  EXPECT_EQ(sample.map.scans[1].stamp, a.scans[2].stamp);
+  ASSERT_EQ(sample.map.size(), options.max_scans);
+  EXPECT_EQ(sample.map.unpack().scans[1].stamp, a.scans[2].stamp);
   estimator.setWifiMap(sample, "a");
   estimator.setWifiMap(b_far, "a");
   EXPECT_LE(estimator.heldScans("b"), options.max_scans);

@@ -92,3 +92,33 @@ TEST(PackedWifiMap, AppendedScansFollowItsOwn)
   EXPECT_TRUE(packed.sameScans(2, map.scans, 2, 1));
   EXPECT_FALSE(packed.sameScans(1, map.scans, 2, 1));
 }
+
+// A stride packs every k-th scan from the first; keepEveryOtherScan keeps scans 0, 2, 4, ...,
+// their readings with them: a sample at twice the stride.
+TEST(PackedWifiMap, AStrideAndThinningKeepEveryKthScanWithItsReadings)
+{
+  GridWifiMap map = threeScans();
+  for (int i = 0; i < 4; ++i)
+  {
+    GridScan scan = map.scans[static_cast<std::size_t>(i % 3)];
+    scan.stamp = 10.0 + i;
+    map.scans.push_back(scan);
+  }
+  const auto every = [&](std::size_t k)
+  {
+    GridWifiMap out;
+    out.name = map.name;
+    for (std::size_t i = 0; i < map.scans.size(); i += k) out.scans.push_back(map.scans[i]);
+    return out;
+  };
+  const PackedWifiMap by_three(map, 3);
+  expectSameMaps(by_three.unpack(), every(3));
+  PackedWifiMap thinned(map);
+  thinned.keepEveryOtherScan();
+  expectSameMaps(thinned.unpack(), every(2));
+  thinned.keepEveryOtherScan();
+  expectSameMaps(thinned.unpack(), every(4));
+  PackedWifiMap appended(every(2));
+  appended.append(map.scans, 7, 2);  // past the end: nothing
+  expectSameMaps(appended.unpack(), every(2));
+}

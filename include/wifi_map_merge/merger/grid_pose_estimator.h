@@ -18,6 +18,7 @@
 
 #include "wifi_map_merge/core/grid_alignment.h"
 #include "wifi_map_merge/core/occupancy_grid.h"
+#include "wifi_map_merge/merger/packed_wifi_map.h"
 
 namespace wifi_map_merge::merger
 {
@@ -48,11 +49,12 @@ class GridPoseEstimator
   GridPoseEstimator(const GridPoseEstimator&) = delete;
   GridPoseEstimator& operator=(const GridPoseEstimator&) = delete;
 
-  /// What the estimator keeps of a grid robot's whole WiFi map: its alignmentSample (at most
-  /// the options' max_scans of its scans, every stride-th) and how many scans the whole had.
+  /// What the estimator keeps of a grid robot's whole WiFi map: the scans alignmentSample takes
+  /// (at most the options' max_scans, every stride-th), packed (unpacked for each run only),
+  /// and how many scans the whole had.
   struct WifiMapSample
   {
-    GridWifiMap map;
+    PackedWifiMap map;
     std::size_t stride = 1;
     std::size_t scans = 0;
   };
@@ -87,7 +89,7 @@ class GridPoseEstimator
   {
     /// Shared with the run in progress, which copies none; appended to in place when no run
     /// holds it, else copied first.
-    std::shared_ptr<GridWifiMap> sample;
+    std::shared_ptr<PackedWifiMap> sample;
     std::size_t stride = 1;
     std::size_t scans = 0;  ///< of the whole map, appended ones included
   };

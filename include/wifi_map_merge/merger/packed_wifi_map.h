@@ -19,12 +19,15 @@ class PackedWifiMap
 {
  public:
   PackedWifiMap() = default;
-  explicit PackedWifiMap(const GridWifiMap& map);
+  /// Every `stride`-th scan of `map`, from its first.
+  explicit PackedWifiMap(const GridWifiMap& map, std::size_t stride = 1);
 
   const std::string& name() const { return name_; }
   std::size_t size() const { return stamps_.size(); }  ///< scans
-  /// Appends scans[from...].
-  void append(const std::vector<GridScan>& scans, std::size_t from = 0);
+  /// Appends scans[from], scans[from + stride], ...
+  void append(const std::vector<GridScan>& scans, std::size_t from = 0, std::size_t stride = 1);
+  /// Keeps its scans 0, 2, 4, ... (a sample that outgrew its cap, at twice the stride).
+  void keepEveryOtherScan();
   /// Whether scans [first, first + count) equal `scans` [from, from + count) (both hold them).
   bool sameScans(std::size_t first, const std::vector<GridScan>& scans, std::size_t from,
                  std::size_t count) const;
