@@ -10,8 +10,7 @@ find_package(Threads REQUIRED)
 add_library(wmm_merger src/merger/journal.cpp src/merger/journal_writer.cpp
   src/merger/live_merger.cpp src/merger/live_merger_prepare.cpp
   src/merger/live_merger_training.cpp src/merger/map_output.cpp
-  src/merger/fleet_alignment.cpp src/merger/grid_pose_estimator.cpp
-  src/merger/packed_wifi_map.cpp)
+  src/merger/fleet_alignment.cpp src/merger/grid_pose_estimator.cpp)
 target_include_directories(wmm_merger PUBLIC include)
 target_link_libraries(wmm_merger PUBLIC wmm_core opencv_imgcodecs Threads::Threads)
 set_target_properties(wmm_merger PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -11,8 +11,6 @@
 #include <tuple>
 #include <utility>
 
-#include "wifi_map_merge/core/parallel.h"
-
 namespace wifi_map_merge
 {
 namespace
@@ -104,22 +102,41 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map,
                                                   const EngineOptions& options,
                                                   const ProgressSink* progress)
 {
-  return train(map, options, progress, nullptr);
+  if (map.scans.empty()) throw std::invalid_argument("grid map '" + map.name + "' has no scans");
+  return train(
+      map.name, options, progress, [&](GridModel& model) { model.indexScans(map); },
+      [&](GridModel& model) { model.trainOverlapClassifier(map.scans); }, [] {});
 }
 
 std::shared_ptr<const GridModel> GridModel::train(GridWifiMap&& map, const EngineOptions& options,
                                                   const ProgressSink* progress)
 {
-  return train(map, options, progress, &map);
+  if (map.scans.empty()) throw std::invalid_argument("grid map '" + map.name + "' has no scans");
+  const auto release = [&map]
+  {
+    std::size_t readings = 0;
+    for (const GridScan& scan : map.scans) readings += scan.readings.size();
+    map.scans = {};
+#ifdef __GLIBC__
+    // Millions of freed strings stay in glibc's heap, counted in the process's memory, until
+    // it is asked to give back the pages they leave free. Below that, trimming costs more
+    // than it returns (2 ms of a paper-sized merge's 0.1 s, for a few MB).
+    if (readings >= kTrimFromReadings) malloc_trim(0);
+#endif
+  };
+  return train(
+      map.name, options, progress, [&](GridModel& model) { model.indexScans(map); },
+      [&](GridModel& model) { model.trainOverlapClassifier(map.scans); }, release);
 }
 
-std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map,
+std::shared_ptr<const GridModel> GridModel::train(const std::string& name,
                                                   const EngineOptions& options,
                                                   const ProgressSink* progress,
-                                                  GridWifiMap* release)
+                                                  const std::function<void(GridModel&)>& index,
+                                                  const std::function<void(GridModel&)>& classify,
+                                                  const std::function<void()>& read)
 {
   options.validate();
-  if (map.scans.empty()) throw std::invalid_argument("grid map '" + map.name + "' has no scans");
   using Clock = std::chrono::steady_clock;
   auto lap = Clock::now();
   auto seconds = [&lap]
@@ -129,34 +146,23 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map,
     lap = now;
     return elapsed;
   };
-  const std::string stage = "train " + map.name + ": ";
+  const std::string stage = "train " + name + ": ";
   std::shared_ptr<GridModel> model(new GridModel());
-  model->name_ = map.name;
+  model->name_ = name;
   model->options_ = options;
   model->options_.features.rssi_offset_db = 0.0;  // the grid robot's card is the reference
   ProgressStage indexing(progress, stage + "index", 1);
-  model->indexScans(map);
+  index(*model);
   indexing.finish();
   model->training_times_.features = seconds();
   if (options.overlap.method != "calibrated")  // the paper's classifiers read the readings
   {
     ProgressStage classifier(progress, stage + "classifier", 1);
-    model->trainOverlapClassifier(map);
+    classify(*model);
     classifier.finish();
   }
   const double classifier_seconds = seconds();
-  if (release)  // `map` is *release: nothing below reads the scans
-  {
-    std::size_t readings = 0;
-    for (const GridScan& scan : release->scans) readings += scan.readings.size();
-    release->scans = {};
-#ifdef __GLIBC__
-    // Millions of freed strings stay in glibc's heap, counted in the process's memory, until
-    // it is asked to give back the pages they leave free. Below that, trimming costs more
-    // than it returns (2 ms of a paper-sized merge's 0.1 s, for a few MB).
-    if (readings >= kTrimFromReadings) malloc_trim(0);
-#endif
-  }
+  read();  // nothing below reads the scans
 
   ProgressStage clustering(progress, stage + "clusters", 1);
   model->clusters_ = binarySplitClustering(model->positions_, options.clustering);
@@ -187,39 +193,6 @@ std::shared_ptr<const GridModel> GridModel::train(const GridWifiMap& map,
   return model;
 }
 
-void GridModel::indexScans(const GridWifiMap& map)
-{
-  // Each reading's column looked up once for both indexes (the columns are numbered in
-  // reading order, as indexAccessPoints numbers them).
-  access_points_ = AccessPointIndex();
-  std::vector<std::vector<int>> columns_of(map.scans.size());
-  for (std::size_t s = 0; s < map.scans.size(); ++s)
-  {
-    columns_of[s].reserve(map.scans[s].readings.size());
-    for (const WifiReading& reading : map.scans[s].readings)
-      columns_of[s].push_back(access_points_.insert(reading.bssid));
-  }
-  FeatureOptions dbm;
-  dbm.representation = Representation::kDbm;
-  // Sparse only: a dense matrix is 3 GB at 100x the paper's size (100k scans, 7.5k access
-  // points, a few dozen heard by each scan).
-  const int columns = static_cast<int>(access_points_.size());
-  feature_index_ = SignalIndex(columns, unheardFeatureValue(options_.features));
-  rssi_index_ = SignalIndex(columns, static_cast<float>(kUnheardRssi));
-  // The two indexes are independent: one each core.
-  parallelFor(
-      2,
-      [&](std::size_t which)
-      {
-        SignalIndex& index = which == 0 ? feature_index_ : rssi_index_;
-        const FeatureOptions& representation = which == 0 ? options_.features : dbm;
-        for (std::size_t s = 0; s < map.scans.size(); ++s)
-          index.addRow(sparseFeatureRow(map.scans[s].readings, columns_of[s], representation));
-      });
-  findLoudest();
-  for (const GridScan& scan : map.scans) positions_.push_back(scan.position);
-}
-
 void GridModel::findLoudest()
 {
   const int columns = rssi_index_.columns();
@@ -237,7 +210,7 @@ void GridModel::findLoudest()
   }
 }
 
-void GridModel::trainOverlapClassifier(const GridWifiMap& map)
+void GridModel::trainOverlapClassifier(const std::vector<GridScan>& scans)
 {
   auto classifier = makeOneClassClassifier(options_.overlap.method);
   if (!options_.overlap.parameters_file.empty())
@@ -249,7 +222,7 @@ void GridModel::trainOverlapClassifier(const GridWifiMap& map)
                                   options_.overlap.method + "'");
     classifier->setParameters(found->second);
   }
-  classifier->train(featureMatrix(map.scans, access_points_, options_.features));
+  classifier->train(featureMatrix(scans, access_points_, options_.features));
   classifier_ = std::move(classifier);
 }
 

@@ -140,13 +140,17 @@ void SignalIndex::rememberLowNorm(int row)
   if (low_norm_rows_.size() > kLowNormRows) low_norm_rows_.pop_back();
 }
 
-SparseQuery sparseFeatureRow(const std::vector<WifiReading>& readings,
-                             const std::vector<int>& columns, const FeatureOptions& options)
+namespace
+{
+/// sparseFeatureRow of `count` readings, reading i's RSSI rssi_of(i).
+template <typename RssiOf>
+SparseQuery sparseRow(std::size_t count, RssiOf rssi_of, const int* columns,
+                      const FeatureOptions& options)
 {
   std::vector<std::pair<int, float>> heard;  // in reading order: a repeated one's last wins
-  heard.reserve(readings.size());
-  for (std::size_t i = 0; i < readings.size(); ++i)
-    if (columns[i] >= 0) heard.emplace_back(columns[i], featureValue(readings[i].rssi, options));
+  heard.reserve(count);
+  for (std::size_t i = 0; i < count; ++i)
+    if (columns[i] >= 0) heard.emplace_back(columns[i], featureValue(rssi_of(i), options));
   std::stable_sort(heard.begin(), heard.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
   const float unheard = unheardFeatureValue(options);
@@ -160,6 +164,21 @@ SparseQuery sparseFeatureRow(const std::vector<WifiReading>& readings,
     q.squared_norm += value * value;  // in ascending column order, as query() sums
   }
   return q;
+}
+}  // namespace
+
+SparseQuery sparseFeatureRow(const std::vector<WifiReading>& readings,
+                             const std::vector<int>& columns, const FeatureOptions& options)
+{
+  return sparseRow(
+      readings.size(), [&](std::size_t i) { return readings[i].rssi; }, columns.data(), options);
+}
+
+SparseQuery sparseFeatureRow(const double* rssi, const int* columns, std::size_t count,
+                             const FeatureOptions& options)
+{
+  return sparseRow(
+      count, [rssi](std::size_t i) { return rssi[i]; }, columns, options);
 }
 
 SparseQuery SignalIndex::query(const FeatureVector& row) const

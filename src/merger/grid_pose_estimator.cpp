@@ -27,6 +27,12 @@ GridPoseEstimator::WifiMapSample GridPoseEstimator::sample(const GridWifiMap& wh
   return {PackedWifiMap(whole, stride), stride, whole.scans.size()};
 }
 
+GridPoseEstimator::WifiMapSample GridPoseEstimator::sample(const PackedWifiMap& whole) const
+{
+  const std::size_t stride = alignmentStride(whole.size(), options_.max_scans);
+  return {PackedWifiMap(whole, stride), stride, whole.size()};
+}
+
 void GridPoseEstimator::setWifiMap(WifiMapSample sample, const std::string& root)
 {
   {

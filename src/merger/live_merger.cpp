@@ -184,7 +184,12 @@ void LiveMerger::setOptions(const LiveMergerOptions& options, bool retrain)
       for (const auto& [name, map] : trained_maps_)
       {
         if (!to_train_.count(name))  // a newer map already queued wins
-          to_train_.emplace(name, QueuedMap{map.unpack()});
+        {
+          QueuedMap queued;
+          queued.name = name;
+          queued.whole = map;
+          to_train_.emplace(name, std::move(queued));
+        }
         last_trained_.erase(name);  // not held back by min_train_interval
       }
       // Nor is it extended from a model of the old options (one in training now included):

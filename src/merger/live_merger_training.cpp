@@ -8,53 +8,25 @@
 
 namespace wifi_map_merge::merger
 {
-namespace
+bool LiveMerger::knownVersionHolds(const PackedWifiMap& map) const
 {
-bool sameScan(const GridScan& s, const GridScan& t)
-{
-  if (s.stamp != t.stamp || s.position != t.position || s.readings.size() != t.readings.size())
-    return false;
-  for (std::size_t j = 0; j < s.readings.size(); ++j)
-    if (s.readings[j].bssid != t.readings[j].bssid || s.readings[j].rssi != t.readings[j].rssi)
-      return false;
-  return true;
-}
-
-/// Whether the first `count` scans of a and b are equal (both have at least that many).
-bool sameFirstScans(const GridWifiMap& a, const GridWifiMap& b, std::size_t count)
-{
-  for (std::size_t i = 0; i < count; ++i)
-    if (!sameScan(a.scans[i], b.scans[i])) return false;
-  return true;
-}
-
-/// Whether `map` is a prefix of (or equals) `newest`.
-bool isPrefixOf(const GridWifiMap& map, const GridWifiMap& newest)
-{
-  return newest.scans.size() >= map.scans.size() && sameFirstScans(newest, map, map.scans.size());
-}
-}  // namespace
-
-bool LiveMerger::knownVersionHolds(const GridWifiMap& map) const
-{
-  const auto queued = to_train_.find(map.name);
-  const auto known = trained_maps_.find(map.name);
+  const auto queued = to_train_.find(map.name());
+  const auto known = trained_maps_.find(map.name());
   const PackedWifiMap* base = known != trained_maps_.end() ? &known->second : nullptr;
   if (queued == to_train_.end())
-    return base && base->size() >= map.scans.size() && base->sameFirstScans(map, map.scans.size());
+    return base && base->size() >= map.size() && base->sameScans(0, map, 0, map.size());
   const QueuedMap& newest = queued->second;
-  if (!newest.appended) return isPrefixOf(map, newest.map);
+  if (!newest.appended)
+    return newest.whole.size() >= map.size() && newest.whole.sameScans(0, map, 0, map.size());
   // The newest version is base and the scans appended to it, when base is their base (not a
   // version in training).
-  if (!base || newest.base_scans != base->size() || newest.scans() < map.scans.size()) return false;
-  const std::size_t in_base = std::min(base->size(), map.scans.size());
-  if (!base->sameFirstScans(map, in_base)) return false;
-  for (std::size_t i = in_base; i < map.scans.size(); ++i)
-    if (!sameScan(newest.map.scans[i - in_base], map.scans[i])) return false;
-  return true;
+  if (!base || newest.base_scans != base->size() || newest.scans() < map.size()) return false;
+  const std::size_t in_base = std::min(base->size(), map.size());
+  return base->sameScans(0, map, 0, in_base) &&
+         map.sameScans(in_base, newest.appended_scans, 0, map.size() - in_base);
 }
 
-bool LiveMerger::skipUnchanged(const GridWifiMap& map)
+bool LiveMerger::skipUnchanged(const PackedWifiMap& map)
 {
   if (!knownVersionHolds(map)) return false;
   ++stats_.trainings_skipped;
@@ -63,13 +35,17 @@ bool LiveMerger::skipUnchanged(const GridWifiMap& map)
 
 bool LiveMerger::setGridMap(const GridWifiMap& map)
 {
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (skipUnchanged(map)) return false;
-  queueForTraining(GridWifiMap(map));  // no copy of an unchanged map
-  return true;
+  return setGridMap(PackedWifiMap(map));  // packed outside the lock
 }
 
 bool LiveMerger::setGridMap(GridWifiMap&& map)
+{
+  PackedWifiMap packed(map);
+  map = GridWifiMap();  // taken: its strings freed before the training needs memory
+  return setGridMap(std::move(packed));
+}
+
+bool LiveMerger::setGridMap(PackedWifiMap&& map)
 {
   std::lock_guard<std::mutex> lock(mutex_);
   if (skipUnchanged(map)) return false;
@@ -77,10 +53,13 @@ bool LiveMerger::setGridMap(GridWifiMap&& map)
   return true;
 }
 
-void LiveMerger::queueForTraining(GridWifiMap&& map)
+void LiveMerger::queueForTraining(PackedWifiMap&& map)
 {
-  const std::string name = map.name;
-  to_train_[name] = QueuedMap{std::move(map)};
+  const std::string name = map.name();
+  QueuedMap queued;
+  queued.name = name;
+  queued.whole = std::move(map);
+  to_train_[name] = std::move(queued);
   last_input_ = std::chrono::steady_clock::now();
   train_wake_.notify_all();
 }
@@ -95,15 +74,19 @@ bool LiveMerger::appendGridScans(const std::string& name, std::vector<GridScan>&
     const auto known = trained_maps_.find(name);
     if (training == in_training_.end() && known == trained_maps_.end()) return false;
     QueuedMap appended;
-    appended.map.name = name;
+    appended.name = name;
     appended.appended = true;
     appended.base_scans = training != in_training_.end() ? training->second : known->second.size();
     queued = to_train_.emplace(name, std::move(appended)).first;
   }
   stats_.scans_appended += scans.size();
-  std::vector<GridScan>& held = queued->second.map.scans;
-  held.insert(held.end(), std::make_move_iterator(scans.begin()),
-              std::make_move_iterator(scans.end()));
+  QueuedMap& newest = queued->second;
+  if (newest.appended)
+    newest.appended_scans.insert(newest.appended_scans.end(),
+                                 std::make_move_iterator(scans.begin()),
+                                 std::make_move_iterator(scans.end()));
+  else
+    newest.whole.append(scans);
   last_input_ = std::chrono::steady_clock::now();
   train_wake_.notify_all();
   return true;
@@ -150,18 +133,15 @@ std::shared_ptr<const GridModel> LiveMerger::trainOrExtend(
   // Compared only when it could be extended: a 100x map's readings are millions.
   const auto grows = [&]
   {
-    return queued.map.scans.size() > previous->size() &&
-           previous->sameFirstScans(queued.map, previous->size());
+    return queued.whole.size() > previous->size() &&
+           queued.whole.sameScans(0, *previous, 0, previous->size());
   };
   if (base && previous && (queued.appended || grows()))
   {
     // An appended version holds only the scans after its base; a whole one holds them all.
     const std::vector<GridScan> sliced =
-        queued.appended
-            ? std::vector<GridScan>()
-            : std::vector<GridScan>(queued.map.scans.begin() + static_cast<long>(previous->size()),
-                                    queued.map.scans.end());
-    if (auto model = GridModel::extend(base, queued.appended ? queued.map.scans : sliced))
+        queued.appended ? std::vector<GridScan>() : queued.whole.unpackScans(previous->size());
+    if (auto model = GridModel::extend(base, queued.appended ? queued.appended_scans : sliced))
     {
       extended = true;
       return model;
@@ -169,37 +149,38 @@ std::shared_ptr<const GridModel> LiveMerger::trainOrExtend(
   }
   if (queued.appended)  // a full training needs the whole map: its base and the scans after it
   {
-    GridWifiMap whole = previous->unpack();
-    whole.scans.insert(whole.scans.end(), std::make_move_iterator(queued.map.scans.begin()),
-                       std::make_move_iterator(queued.map.scans.end()));
-    queued.map = std::move(whole);
+    queued.whole = *previous;
+    queued.whole.append(queued.appended_scans);
+    queued.appended_scans = {};
     queued.appended = false;
   }
-  queued.packed = PackedWifiMap(queued.map);
-  if (options_.trainer) return options_.trainer(queued.map, engine);
-  return GridModel::train(std::move(queued.map), engine);  // its readings freed once indexed
+  if (options_.trainer) return options_.trainer(queued.whole.unpack(), engine);
+  return GridModel::train(queued.whole, engine);
 }
 
 void LiveMerger::keepModel(QueuedMap&& queued, std::shared_ptr<const GridModel> model,
                            bool extended, std::uint64_t generation)
 {
-  const std::string name = queued.map.name;
+  const std::string name = queued.name;
   new_models_[name] = model;
   trained_models_[name] = std::move(model);
   if (extended)
   {
     ++stats_.extensions;
-    // The trained version is its base, kept in place; an appended version holds only the
-    // scans after it, a whole one all of them.
+    // The trained version is its base: an appended version holds only the scans after it, a
+    // whole one (checked to begin with it) all of them.
     PackedWifiMap& held = trained_maps_.at(name);
-    held.append(queued.map.scans, queued.appended ? 0 : held.size());
+    if (queued.appended)
+      held.append(queued.appended_scans);
+    else
+      held = std::move(queued.whole);
   }
   else
   {
     // A model of options since replaced is not extended (setOptions' retrain).
-    if (generation == options_generation_) fully_trained_scans_[name] = queued.packed.size();
+    if (generation == options_generation_) fully_trained_scans_[name] = queued.whole.size();
     ++stats_.trainings;
-    trained_maps_[name] = std::move(queued.packed);  // the model emptied queued.map
+    trained_maps_[name] = std::move(queued.whole);
   }
   last_input_ = std::chrono::steady_clock::now();
 }
@@ -220,7 +201,7 @@ void LiveMerger::trainLoop()
     const auto next = nextToTrain(due);
     QueuedMap queued = std::move(next->second);
     to_train_.erase(next);
-    const std::string name = queued.map.name;
+    const std::string name = queued.name;
     // Only this thread changes this map's entries while it is in training; std::map keeps
     // the references valid while other maps' entries come and go.
     const auto known = trained_maps_.find(name);
@@ -228,9 +209,9 @@ void LiveMerger::trainLoop()
     if (queued.appended && (!previous || previous->size() != queued.base_scans))
     {
       // The version these scans were appended to did not train (an error, reported then).
-      stats_.appends_lost += queued.map.scans.size();
+      stats_.appends_lost += queued.appended_scans.size();
       const std::string error = "grid map '" + name +
-                                "': " + std::to_string(queued.map.scans.size()) +
+                                "': " + std::to_string(queued.appended_scans.size()) +
                                 " appended scans lost (the version they extend did not train); "
                                 "the next whole map brings them";
       lock.unlock();
@@ -240,7 +221,7 @@ void LiveMerger::trainLoop()
       continue;
     }
     last_trained_[name] = std::chrono::steady_clock::now();
-    const std::size_t scans = queued.scans();  // a full training empties queued.map
+    const std::size_t scans = queued.scans();
     in_training_[name] = scans;
     ++training_;
     const EngineOptions engine = options_.engine;  // setOptions may change them meanwhile

@@ -1,7 +1,6 @@
 // Conversions between the grid robots' ROS messages and the engine's types (free functions,
 // tested alone in test/merger/test_conversions.cpp).
 
-#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -14,18 +13,20 @@ namespace
 {
 /// The engine's scan of a message's, its bad readings dropped and described ("<source>, scan
 /// <index>"); none when its position is not finite.
-std::optional<GridScan> toGridScan(const LocatedWifiScan& scan, const std::string& source,
-                                   std::size_t index, std::vector<std::string>& problems)
+/// Converts `scan` into `out` (its buffers reused), its bad readings dropped and described
+/// ("<source>, scan <index>"); false when its position is not finite (scan dropped).
+bool toGridScan(const LocatedWifiScan& scan, const std::string& source, std::size_t index,
+                std::vector<std::string>& problems, GridScan& out)
 {
   const auto where = [&] { return source + ", scan " + std::to_string(index); };
   if (!std::isfinite(scan.x) || !std::isfinite(scan.y))
   {
     problems.push_back(where() + ": position is not finite; scan dropped");
-    return std::nullopt;
+    return false;
   }
-  GridScan out;
   out.stamp = scan.stamp.toSec();
   out.position = {scan.x, scan.y};
+  out.readings.clear();
   // Grown by doubling, a scan's readings would hold up to twice their count: a 100x map's
   // 6.8 million readings came to 240 MB more.
   out.readings.reserve(scan.access_points.size());
@@ -43,6 +44,15 @@ std::optional<GridScan> toGridScan(const LocatedWifiScan& scan, const std::strin
     }
     out.readings.push_back({ap.bssid, ap.rssi});
   }
+  return true;
+}
+
+/// The engine's scan of a message's (see above); none when its position is not finite.
+std::optional<GridScan> toGridScan(const LocatedWifiScan& scan, const std::string& source,
+                                   std::size_t index, std::vector<std::string>& problems)
+{
+  GridScan out;
+  if (!toGridScan(scan, source, index, problems, out)) return std::nullopt;
   return out;
 }
 }  // namespace
@@ -54,22 +64,19 @@ void readStreamedWifiMap(ros::serialization::IStream& stream, StreamedWifiMap& o
   std::uint32_t count = 0;
   stream.next(count);
   out.scans_sent = count;
-  out.map = GridWifiMap();
-  out.map.name = out.name;
+  out.map = PackedWifiMap(out.name);
   out.problems.clear();
   out.refused = count > out.max_scans;
   if (out.refused) return;  // the rest is never read
-  // A count the buffer cannot hold is a short buffer (it throws below), not a huge reserve.
-  constexpr std::size_t kBytesOfAnEmptyScan = 32;  // stamp, x, y, cluster, no access point
-  out.map.scans.reserve(std::min<std::size_t>(count, stream.getLength() / kBytesOfAnEmptyScan));
   const std::string source = "wifi_map of '" + out.name + "'";
   LocatedWifiScan scan;  // one at a time, its strings' buffers reused
+  GridScan converted;    // the same
   for (std::size_t i = 0; i < count; ++i)
   {
     stream.next(scan);
-    if (auto converted = toGridScan(scan, source, i, out.problems))
-      out.map.scans.push_back(std::move(*converted));
+    if (toGridScan(scan, source, i, out.problems, converted)) out.map.append(converted);
   }
+  out.map.shrinkToFit();
 }
 
 std::vector<GridScan> toGridScans(const WifiMapUpdate& message, std::size_t skip,

@@ -199,20 +199,20 @@ void MergerRos::onWifiMap(const GridRobot& robot, const StreamedWifiMap::Ptr& me
     return;
   }
   const std::string too_big = checkWifiMapSize(*message, robot);
-  GridWifiMap& map = message->map;  // read as it arrived, its bad entries dropped
+  PackedWifiMap& map = message->map;  // read as it arrived, its bad entries dropped
   if (!message->problems.empty() || !too_big.empty()) ++ros_input_errors_;  // one per message
   if (!too_big.empty()) ROS_ERROR("merger: %s", too_big.c_str());
   logProblems(message->problems, "wifi_map");
-  if (too_big.empty() && map.scans.empty())
+  if (too_big.empty() && map.empty())
     ROS_ERROR("merger: %s/wifi_map of grid map '%s' has no usable scan; ignored", robot.ns.c_str(),
               robot.name.c_str());
   // Copied before the lock (the diagnostics and the updates wait on it): a sample only, at
   // most max_scans of the map's scans.
   GridPoseEstimator::WifiMapSample for_estimator;
-  if (estimator_ && !map.scans.empty()) for_estimator = estimator_->sample(map);
+  if (estimator_ && !map.empty()) for_estimator = estimator_->sample(map);
   std::lock_guard<std::mutex> lock(updates_mutex_);  // in order with its updates
   UpdateChain<WifiMapUpdate::ConstPtr>& chain = update_chains_[robot.name];
-  if (map.scans.empty())
+  if (map.empty())
   {
     chain.forget();  // its updates wait for a whole map that is taken
     return;

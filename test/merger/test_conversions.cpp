@@ -56,7 +56,7 @@ TEST(ConversionsTest, WifiMapKeepsGoodReadingsAndNamesEveryBadOne)
   EXPECT_FALSE(read.refused);
   EXPECT_EQ(read.map_name, "grid_a");
   EXPECT_EQ(read.scans_sent, 3u);
-  const GridWifiMap& map = read.map;
+  const GridWifiMap map = read.map.unpack();
   const std::vector<std::string>& problems = read.problems;
   EXPECT_EQ(map.name, "a");
   ASSERT_EQ(map.scans.size(), 2u);  // the scan at NaN is gone
@@ -233,11 +233,11 @@ TEST(ConversionsTest, WifiMapLargerThanTheBoundIsRefusedNamingRobotAndSize)
   const GridRobot robot{"/robot_a", "a"};
   const StreamedWifiMap taken = streamed(message, "a", 11);
   EXPECT_EQ(checkWifiMapSize(taken, robot), "");
-  EXPECT_EQ(taken.map.scans.size(), 11u);
+  EXPECT_EQ(taken.map.size(), 11u);
   const StreamedWifiMap refused = streamed(message, "a", 10);
   EXPECT_TRUE(refused.refused);
   EXPECT_EQ(refused.scans_sent, 11u);
-  EXPECT_TRUE(refused.map.scans.empty());
+  EXPECT_TRUE(refused.map.empty());
   EXPECT_TRUE(refused.problems.empty());
   const std::string why = checkWifiMapSize(refused, robot);
   EXPECT_NE(why.find("/robot_a/wifi_map of grid map 'a'"), std::string::npos) << why;

@@ -2,6 +2,7 @@
 // position clusters, the forest over cluster labels, the overlap model and its calibration.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -181,6 +182,7 @@ struct OverlapParts
 };
 
 class GridModel;
+class PackedWifiMap;
 
 /// What an extended model (GridModel::extend) added to the model it grew from: enough for a
 /// merger holding that model to re-read only the vertices the new scans can change.
@@ -208,6 +210,11 @@ class GridModel
   /// The same model; the map's readings are released once indexed, before the forest grows
   /// (at 100x the paper's size they are 0.6 GB, the forest's peak with them).
   static std::shared_ptr<const GridModel> train(GridWifiMap&& map, const EngineOptions& options,
+                                                const ProgressSink* progress = nullptr);
+  /// The same model from the map packed (the live merger receives and keeps maps packed: at
+  /// 100x the paper's size 80 MB where the GridWifiMap is 0.5 GB).
+  static std::shared_ptr<const GridModel> train(const PackedWifiMap& map,
+                                                const EngineOptions& options,
                                                 const ProgressSink* progress = nullptr);
 
   /// `base` with `scans` appended, without training anything again: the scans join both signal
@@ -307,17 +314,23 @@ class GridModel
     double score = -1.0, deficit = -1.0, dispersion = -1.0;
   };
   BoundarySample boundarySample(std::size_t scan) const;
-  /// The signal indexes of the map's scans, the loudest reading per access point, positions.
-  /// train()'s body; `release` (may be null): the map to empty once its scans are indexed.
-  static std::shared_ptr<const GridModel> train(const GridWifiMap& map,
+  /// train()'s body, whatever holds the map: `index` fills the signal indexes, the loudest
+  /// readings and the positions; `classify` trains the paper's classifier (only for a classifier
+  /// method); `read` is called once neither is needed, before the clusters and the forest.
+  static std::shared_ptr<const GridModel> train(const std::string& name,
                                                 const EngineOptions& options,
-                                                const ProgressSink* progress, GridWifiMap* release);
+                                                const ProgressSink* progress,
+                                                const std::function<void(GridModel&)>& index,
+                                                const std::function<void(GridModel&)>& classify,
+                                                const std::function<void()>& read);
+  /// The signal indexes of the map's scans, the loudest reading per access point, positions.
   void indexScans(const GridWifiMap& map);
+  void indexScans(const PackedWifiMap& map);
   /// loudest_ from the dBm index's postings.
   void findLoudest();
   /// Both indexes' rows of one scan (each reading's column in access_points_).
   void addScanRows(const GridScan& scan, const std::vector<int>& columns);
-  void trainOverlapClassifier(const GridWifiMap& map);
+  void trainOverlapClassifier(const std::vector<GridScan>& scans);
   void calibrateExcess(const std::vector<std::size_t>& samples, ProgressStage& progress);
   /// deficitStrength for readings given as (column, dBm shifted by 100), sorted by column.
   double deficitOf(RowEntries heard, const std::vector<int>& scans) const;

@@ -38,6 +38,9 @@ struct SparseQuery
 /// was most of indexing a large map.
 SparseQuery sparseFeatureRow(const std::vector<WifiReading>& readings,
                              const std::vector<int>& columns, const FeatureOptions& options);
+/// The same of `count` readings given as their RSSI and columns (a PackedWifiMap's arrays).
+SparseQuery sparseFeatureRow(const double* rssi, const int* columns, std::size_t count,
+                             const FeatureOptions& options);
 
 /// One row's (column, value) entries where the index keeps them (all rows in one array: a
 /// building's 100,000 rows as as many vectors cost an allocation each to build and to copy).

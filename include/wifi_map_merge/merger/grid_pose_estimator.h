@@ -18,7 +18,7 @@
 
 #include "wifi_map_merge/core/grid_alignment.h"
 #include "wifi_map_merge/core/occupancy_grid.h"
-#include "wifi_map_merge/merger/packed_wifi_map.h"
+#include "wifi_map_merge/core/packed_wifi_map.h"
 
 namespace wifi_map_merge::merger
 {
@@ -60,6 +60,7 @@ class GridPoseEstimator
   };
   /// Copies only the sample: callable from any thread, before the map is handed on.
   WifiMapSample sample(const GridWifiMap& whole) const;
+  WifiMapSample sample(const PackedWifiMap& whole) const;
 
   /// The sample of a grid robot's newest whole WiFi map, the root to align against (empty:
   /// not yet).

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "wifi_map_merge/core/merger.h"
-#include "wifi_map_merge/merger/packed_wifi_map.h"
+#include "wifi_map_merge/core/packed_wifi_map.h"
 
 namespace wifi_map_merge::merger
 {
@@ -106,6 +106,8 @@ class LiveMerger
   /// return false when the map was ignored: equal to its newest version, or a prefix of it (an
   /// older whole map that arrived after scans appended to it, appendGridScans).
   bool setGridMap(GridWifiMap&& map);
+  /// The same for a map received packed (StreamedWifiMap): held and trained as it is.
+  bool setGridMap(PackedWifiMap&& map);
   /// Appends `scans` to the newest version of grid map `name` (queued, in training or trained)
   /// without copying it, as setGridMap of that version with them appended would: a WiFi map's
   /// update topic (WifiMapUpdate) carries only its new scans. False when no version of `name`
@@ -165,24 +167,27 @@ class LiveMerger
   /// A version of a grid map waiting for a training thread.
   struct QueuedMap
   {
-    /// The whole map, or (appended) only the scans appended to the version of base_scans scans
-    /// that was trained or in training when they came: its whole is built only if a full
-    /// training needs it.
-    GridWifiMap map;
-    /// A full training's copy of `map`, packed before the model takes and empties it.
-    PackedWifiMap packed{};
+    /// The whole map, packed (the model trains from it and it is kept as trained_maps_'), or
+    /// (appended) only the scans appended to the version of base_scans scans that was trained
+    /// or in training when they came: its whole is built only if a full training needs it.
+    std::string name;
+    PackedWifiMap whole{};
+    std::vector<GridScan> appended_scans{};
     bool appended = false;
     std::size_t base_scans = 0;
-    std::size_t scans() const { return (appended ? base_scans : 0) + map.scans.size(); }
+    std::size_t scans() const
+    {
+      return appended ? base_scans + appended_scans.size() : whole.size();
+    }
   };
 
   void trainLoop();
   /// Counts and says so when knownVersionHolds(map) (under the lock).
-  bool skipUnchanged(const GridWifiMap& map);
+  bool skipUnchanged(const PackedWifiMap& map);
   /// Whether `map` equals the newest version of its name or is a prefix of it (under the lock).
-  bool knownVersionHolds(const GridWifiMap& map) const;
+  bool knownVersionHolds(const PackedWifiMap& map) const;
   /// Queues `map` as its name's newest version and wakes a training thread (under the lock).
-  void queueForTraining(GridWifiMap&& map);
+  void queueForTraining(PackedWifiMap&& map);
   /// Evaluates queued retrained models against their snapshots and hands them to the merge
   /// thread (prepared_), which meanwhile merges on with the old models.
   void prepareLoop();

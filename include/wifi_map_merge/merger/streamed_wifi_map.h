@@ -1,9 +1,9 @@
-// A wifi_map_merge/WifiMap read straight into the engine's map while roscpp deserializes it.
+// A wifi_map_merge/WifiMap read straight into a packed map while roscpp deserializes it.
 // The merger subscribes to `<ns>/wifi_map` with this type (the same datatype, MD5 and
 // definition, so publishers see a WifiMap subscriber): a grid robot's map of 100,000 scans
 // otherwise exists twice, as the message (about 120 bytes a reading, two strings each) and as
-// the engine's copy, and a map larger than ~max_wifi_map_scans is refused before any scan of
-// it is allocated.
+// the engine's copy (70 as a GridWifiMap, 12 packed, and the model trains from it packed), and
+// a map larger than ~max_wifi_map_scans is refused before any scan of it is allocated.
 #pragma once
 
 #include <ros/message_traits.h>
@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "wifi_map_merge/WifiMap.h"
-#include "wifi_map_merge/core/wifi_types.h"
+#include "wifi_map_merge/core/packed_wifi_map.h"
 
 namespace wifi_map_merge::merger
 {
@@ -30,7 +30,7 @@ struct StreamedWifiMap
   std::string map_name;               ///< as the publisher named it
   std::size_t scans_sent = 0;         ///< the message's scans, good or bad
   bool refused = false;               ///< scans_sent > max_scans: `map` holds no scan
-  GridWifiMap map;                    ///< the good scans and readings
+  PackedWifiMap map;                  ///< the good scans and readings
   std::vector<std::string> problems;  ///< every entry dropped: map, scan, access point, why
 
   using Ptr = boost::shared_ptr<StreamedWifiMap>;
