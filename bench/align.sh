@@ -3,7 +3,7 @@
 # dealt between two grid robots, aligned through WiFi (`wmm align --method wifi`) and, where
 # the maps have occupancy grids, by their images (m-explore's way, `--method features`);
 # `wmm eval --transforms` and bench/align_report.py score them per overlap, method and part.
-# Tuning part: seeds 1-4; reporting part: seeds 5-12 (never tune on them).
+# Tuning part: seeds 1-4 (and 13 and up); reporting part: seeds 5-12 (never tune on them).
 # usage: bench/align.sh [--quick]   (quick: seeds 1 2 | 5 6, real DSI1 TUT5 at seeds 1 | 5)
 # Environment: ALIGN_OVERLAPS, ALIGN_SEEDS, ALIGN_WORLD, ALIGN_DBS, ALIGN_COMMON, ALIGN_REAL_SEEDS,
 # ALIGN_METHODS, WMM (the wmm binary), WMM_DATA (the databases), BENCH_OUT.
@@ -32,7 +32,8 @@ fi
 mkdir -p "$out"
 echo "case,kind,part,bucket,method,status" > "$out/cases.csv"
 
-part_of() { [ "$1" -le 4 ] && echo tuning || echo reporting; }
+# Seeds 13 and up are tuning seeds too (heading_candidates was chosen on 1-4 and 13-24).
+part_of() { { [ "$1" -le 4 ] || [ "$1" -ge 13 ]; } && echo tuning || echo reporting; }
 
 # One dataset: align and evaluate with each method that applies; a failing command is
 # recorded (its stderr kept) and counts as a wrong alignment, the bench goes on.

@@ -365,7 +365,11 @@ PairAlignment alignPair(const GridWifiMap& parent, const GridWifiMap& map,
   {
     PairAlignment on_grids = result;
     detail::alignOnSharedPlace(on_grids, signals, map, inliers, radius, options, refine);
-    if (on_grids.aligned) return on_grids;
+    // An estimate the grids confirm stands against a pose elsewhere that they match less
+    // well: along one corridor a heading tried on the grids can slide down its length.
+    const bool worse_elsewhere = grids_confirm && on_grids.confidence < refined->score &&
+                                 detail::distinctPoses(on_grids.pose, refined->pose);
+    if (on_grids.aligned && !worse_elsewhere) return on_grids;
   }
   if (refined && !grids_confirm)
   {

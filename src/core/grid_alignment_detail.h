@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <optional>
 #include <random>
 #include <vector>
@@ -35,6 +36,13 @@ std::vector<float> samePlaceDistances(const GridWifiMap& map, const SignalIndex&
                                       double radius, std::size_t max_anchors, std::mt19937_64& rng);
 
 float quantile(std::vector<float> values, double q);
+
+/// Whether two poses of a map are more than a metre or 10 degrees apart: one pose to the
+/// search for a heading on the grids, which tries them from several starts.
+inline bool distinctPoses(const Pose2D& a, const Pose2D& b)
+{
+  return std::hypot(a.x - b.x, a.y - b.y) > 1.0 || std::abs(wrapAngle(a.yaw - b.yaw)) > 0.17;
+}
 
 /// The parent map's scans in signal space, built once per pair and shared by the matching, the
 /// positioning error and the consistency checks.

@@ -115,9 +115,7 @@ std::optional<GridMatch> headingOnGrids(const std::string& parent, const std::st
                        [](const GridMatch& a, const GridMatch& b) { return a.score < b.score; });
   double second = 0.0;
   for (const GridMatch& m : matches)
-    if (std::hypot(m.pose.x - best->pose.x, m.pose.y - best->pose.y) > 1.0 ||
-        std::abs(wrapAngle(m.pose.yaw - best->pose.yaw)) > 0.17)
-      second = std::max(second, m.score);
+    if (distinctPoses(m.pose, best->pose)) second = std::max(second, m.score);
   if (best->score < options.heading_score_ratio * second) return std::nullopt;
   return *best;
 }

@@ -213,6 +213,35 @@ TEST(GridAlignment, SharedPlaceTooSmallForAHeadingTakesTheGridsBestHeading)
   }
 }
 
+// Maps that share one corridor: the WiFi fit finds the pose and the grids confirm it, but the
+// matches lie along one line, so headings are tried on the grids too. One that slides 2 m
+// down the corridor to a pose the grids match less well must not replace the confirmed one.
+TEST(GridAlignment, AConfirmedEstimateAlongACorridorStandsAgainstAWorseMatchElsewhere)
+{
+  test::SyntheticRadio radio(0.0, 40.0, 0.0, 16.0, 8.0, 5);
+  const Pose2D truth{3.0, 1.0, 0.4};
+  const GridWifiMap a = radio.gridMap("a", 0.0, 24.0, 7.0, 7.0, 0.25);
+  const GridWifiMap b = inFrame(radio.gridMap("b", 8.0, 40.0, 7.0, 7.0, 0.25), truth);
+  const Pose2D slid = compose(Pose2D{2.0, 0.0, 0.0}, truth);  // 2 m down the corridor (x)
+  for (const bool confirmed_first : {true, false})
+  {
+    int calls = 0;
+    const GridRefinement grids = [&](const std::string&, const std::string&, const Pose2D& start)
+    {
+      if (calls++ == 0)  // the WiFi estimate
+        return std::optional<GridMatch>(GridMatch{truth, confirmed_first ? 1.0 : 0.3});
+      const bool near_truth = std::abs(wrapAngle(start.yaw - truth.yaw)) < M_PI / 12.0;
+      return std::optional<GridMatch>(
+          GridMatch{near_truth ? slid : start, near_truth ? 0.95 : 0.1});
+    };
+    const PairAlignment pair = alignPair(a, b, GridAlignmentOptions{}, grids);
+    EXPECT_GT(calls, 1) << "no heading was tried on the grids: not the case tested";
+    ASSERT_TRUE(pair.aligned) << pair.reason;
+    // Grids that contradict the WiFi estimate (0.3) leave the heading search's pose standing.
+    expectNear(pair.pose, confirmed_first ? truth : slid, 1e-9, 1e-9);
+  }
+}
+
 TEST(TransformsCsv, RoundTripAndBadInputNamesTheLine)
 {
   test::TempDir dir("transforms");

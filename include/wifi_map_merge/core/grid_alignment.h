@@ -55,8 +55,11 @@ struct GridAlignmentOptions
   double confidence_log_together = 1.273;
   /// Where the shared ground is too small for a heading (RANSAC finds no pair of matches far
   /// enough apart) and grids exist: this many headings tried on the grids around the shared
-  /// place, the best kept when its score is this many times any other pose's.
-  int heading_candidates = 12;
+  /// place, the best kept when its score is this many times any other pose's. 24 (15 degrees
+  /// apart), chosen on the alignment bench's tuning seeds: the grid match converges from
+  /// within about 10 degrees, and with 12 it missed the heading of a third of the pairs at
+  /// 5-15 % overlap (office at 15 %: 15 of 16 pairs right against 10; 18 headings 14).
+  int heading_candidates = 24;
   /// The grid score (GridMatch::score) that confirms a pose; below it the grids contradict it.
   double min_grid_agreement = 0.5;
   /// Metres: matches whose spread across their main direction is smaller (one corridor) take
