@@ -2,11 +2,13 @@
 // on the grids all the way round, checked against both WiFi logs.
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <numeric>
 #include <set>
 
 #include "grid_alignment_detail.h"
 #include "wifi_map_merge/core/features.h"
+#include "wifi_map_merge/core/parallel.h"
 
 namespace wifi_map_merge
 {
@@ -90,10 +92,10 @@ std::optional<GridMatch> headingOnGrids(const std::string& parent, const std::st
                                         const GridAlignmentOptions& options,
                                         const GridRefinement& refine)
 {
-  std::vector<GridMatch> matches;
-  for (int k = 0; k < options.heading_candidates; ++k)
+  const auto tryHeading = [&](std::size_t k) -> std::optional<GridMatch>
   {
-    const double yaw = wrapAngle(2.0 * M_PI * k / options.heading_candidates);
+    const double yaw = wrapAngle(2.0 * M_PI * static_cast<double>(k) /
+                                 static_cast<double>(options.heading_candidates));
     Pose2D start{0.0, 0.0, yaw};
     const Eigen::Vector2d t = place.second - start.apply(place.first);
     // The grids may fold a self-similar building onto itself far from where the WiFi logs
@@ -101,14 +103,36 @@ std::optional<GridMatch> headingOnGrids(const std::string& parent, const std::st
     std::optional<GridMatch> m = refine(parent, map, {t.x(), t.y(), yaw});
     if (!m || m->score < options.min_grid_agreement ||
         (m->pose.apply(place.first) - place.second).norm() > radius)
-      continue;
+      return std::nullopt;
     std::size_t predicted = 0;
     const double agreement =
         consistency.agreement(m->pose, options.consistency_distance, predicted);
-    if (agreement < options.min_agreement) continue;
+    if (agreement < options.min_agreement) return std::nullopt;
     m->score *= agreement;
-    matches.push_back(*m);
-  }
+    return m;
+  };
+  // Each heading is a match on the grids (MRPT's ICP, a tenth of a second or more): on every
+  // core, kept in heading order so the choice is the same as one after the other.
+  std::vector<std::optional<GridMatch>> tried(
+      static_cast<std::size_t>(std::max(0, options.heading_candidates)));
+  std::vector<std::exception_ptr> failures(tried.size());
+  parallelFor(tried.size(),
+              [&](std::size_t k)
+              {
+                try
+                {
+                  tried[k] = tryHeading(k);
+                }
+                catch (...)
+                {
+                  failures[k] = std::current_exception();
+                }
+              });
+  for (const std::exception_ptr& failure : failures)
+    if (failure) std::rethrow_exception(failure);
+  std::vector<GridMatch> matches;
+  for (const std::optional<GridMatch>& m : tried)
+    if (m) matches.push_back(*m);
   if (matches.empty()) return std::nullopt;
   const auto best =
       std::max_element(matches.begin(), matches.end(),

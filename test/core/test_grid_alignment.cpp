@@ -225,10 +225,10 @@ TEST(GridAlignment, AConfirmedEstimateAlongACorridorStandsAgainstAWorseMatchElse
   const Pose2D slid = compose(Pose2D{2.0, 0.0, 0.0}, truth);  // 2 m down the corridor (x)
   for (const bool confirmed_first : {true, false})
   {
-    int calls = 0;
+    std::atomic<int> calls{0};  // the headings are tried on several threads at once
     const GridRefinement grids = [&](const std::string&, const std::string&, const Pose2D& start)
     {
-      if (calls++ == 0)  // the WiFi estimate
+      if (calls++ == 0)  // the WiFi estimate, tried first and alone
         return std::optional<GridMatch>(GridMatch{truth, confirmed_first ? 1.0 : 0.3});
       const bool near_truth = std::abs(wrapAngle(start.yaw - truth.yaw)) < M_PI / 12.0;
       return std::optional<GridMatch>(
