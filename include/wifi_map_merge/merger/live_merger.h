@@ -102,9 +102,10 @@ class LiveMerger
   /// back by min_train_interval) and only the vertices the new scans can change are merged
   /// again; past that share it is trained again in full, in the background as before.
   bool setGridMap(const GridWifiMap& map);
-  /// The same, taking the map (a building's WiFi log is millions of readings to copy). Both
-  /// return false when the map was ignored: equal to its newest version, or a prefix of it (an
-  /// older whole map that arrived after scans appended to it, appendGridScans).
+  /// The same, taking the map: its readings are freed once packed (the merger holds and trains
+  /// every map packed). All return false when the map was ignored: equal to its newest
+  /// version, or a prefix of it (an older whole map that arrived after scans appended to it,
+  /// appendGridScans).
   bool setGridMap(GridWifiMap&& map);
   /// The same for a map received packed (StreamedWifiMap): held and trained as it is.
   bool setGridMap(PackedWifiMap&& map);
