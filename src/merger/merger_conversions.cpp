@@ -11,8 +11,6 @@ namespace wifi_map_merge::merger
 {
 namespace
 {
-/// The engine's scan of a message's, its bad readings dropped and described ("<source>, scan
-/// <index>"); none when its position is not finite.
 /// Converts `scan` into `out` (its buffers reused), its bad readings dropped and described
 /// ("<source>, scan <index>"); false when its position is not finite (scan dropped).
 bool toGridScan(const LocatedWifiScan& scan, const std::string& source, std::size_t index,
