@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -165,30 +164,22 @@ Dataset readMapFolders(const std::string& directory, bool grids_only)
   }
   std::vector<GridWifiMap> grids(folders.size());
   std::vector<AppearanceMap> appearances(folders.size());
-  std::vector<std::exception_ptr> errors(folders.size());
+  // The first folder's error, in folder order, is the one reported (parallelFor's rethrow).
   parallelFor(folders.size(),
               [&](std::size_t i)
               {
                 const Folder& f = folders[i];
-                try
-                {
-                  if (!isValidMapName(f.name))
-                    throw InputError(f.path.string(), 0,
-                                     "map name '" + f.name + "' is not [a-z0-9_]+");
-                  if (f.grid)
-                    grids[i] = readGridWifiCsv((f.path / "wifi.csv").string(), f.name);
-                  else
-                    appearances[i] = readAppearanceMap(f.path.string(), f.name);
-                }
-                catch (...)
-                {
-                  errors[i] = std::current_exception();
-                }
+                if (!isValidMapName(f.name))
+                  throw InputError(f.path.string(), 0,
+                                   "map name '" + f.name + "' is not [a-z0-9_]+");
+                if (f.grid)
+                  grids[i] = readGridWifiCsv((f.path / "wifi.csv").string(), f.name);
+                else
+                  appearances[i] = readAppearanceMap(f.path.string(), f.name);
               });
   Dataset dataset;
   for (std::size_t i = 0; i < folders.size(); ++i)
   {
-    if (errors[i]) std::rethrow_exception(errors[i]);
     if (folders[i].grid)
       dataset.grid_maps.push_back(std::move(grids[i]));
     else

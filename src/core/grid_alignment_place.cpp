@@ -2,7 +2,6 @@
 // on the grids all the way round, checked against both WiFi logs.
 #include <algorithm>
 #include <cmath>
-#include <exception>
 #include <numeric>
 #include <set>
 
@@ -115,21 +114,7 @@ std::optional<GridMatch> headingOnGrids(const std::string& parent, const std::st
   // core, kept in heading order so the choice is the same as one after the other.
   std::vector<std::optional<GridMatch>> tried(
       static_cast<std::size_t>(std::max(0, options.heading_candidates)));
-  std::vector<std::exception_ptr> failures(tried.size());
-  parallelFor(tried.size(),
-              [&](std::size_t k)
-              {
-                try
-                {
-                  tried[k] = tryHeading(k);
-                }
-                catch (...)
-                {
-                  failures[k] = std::current_exception();
-                }
-              });
-  for (const std::exception_ptr& failure : failures)
-    if (failure) std::rethrow_exception(failure);
+  parallelFor(tried.size(), [&](std::size_t k) { tried[k] = tryHeading(k); });
   std::vector<GridMatch> matches;
   for (const std::optional<GridMatch>& m : tried)
     if (m) matches.push_back(*m);

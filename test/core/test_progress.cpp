@@ -2,8 +2,11 @@
 // the engine's stages as a merge reports them, without changing what it computes.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <map>
 #include <mutex>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "synthetic_radio.h"
@@ -173,4 +176,25 @@ TEST(ProgressStage, TuningReportsOneItemACandidate)
   tuneOneClass(*classifier, split, &sink);
   EXPECT_EQ(checkedStages(counting.reports), std::vector<std::string>{"tune gaussian"});
   EXPECT_EQ(counting.reports.back().total, candidates + 1) << "and the final training";
+}
+
+// Items that throw do not stop the others, and the lowest item's exception is the one rethrown.
+TEST(ParallelFor, TheLowestThrowingItemsExceptionIsRethrownAfterAllRan)
+{
+  std::atomic<int> ran{0};
+  try
+  {
+    parallelFor(100,
+                [&](std::size_t i)
+                {
+                  ++ran;
+                  if (i == 37 || i == 90) throw std::runtime_error("item " + std::to_string(i));
+                });
+    FAIL() << "nothing rethrown";
+  }
+  catch (const std::runtime_error& error)
+  {
+    EXPECT_STREQ(error.what(), "item 37");
+  }
+  EXPECT_EQ(ran, 100);
 }
