@@ -138,7 +138,7 @@ namespace
 /// The dataset's map folders; only grid_ ones when `grids_only`. The folders are read in
 /// parallel (a building's WiFi log and a camera robot's vertices are tens of MB each); an
 /// error is the first folder's in name order, as when they were read one after another.
-Dataset readMapFolders(const std::string& directory, bool grids_only)
+PackedDataset readMapFolders(const std::string& directory, bool grids_only)
 {
   if (!fs::is_directory(directory)) throw InputError(directory, 0, "not a dataset directory");
   std::vector<fs::path> entries;
@@ -162,7 +162,7 @@ Dataset readMapFolders(const std::string& directory, bool grids_only)
       folders.push_back(Folder{path, folder.substr(prefix.size()), prefix == "grid_"});
     }
   }
-  std::vector<GridWifiMap> grids(folders.size());
+  std::vector<PackedWifiMap> grids(folders.size());
   std::vector<AppearanceMap> appearances(folders.size());
   // The first folder's error, in folder order, is the one reported (parallelFor's rethrow).
   parallelFor(folders.size(),
@@ -173,11 +173,11 @@ Dataset readMapFolders(const std::string& directory, bool grids_only)
                   throw InputError(f.path.string(), 0,
                                    "map name '" + f.name + "' is not [a-z0-9_]+");
                 if (f.grid)
-                  grids[i] = readGridWifiCsv((f.path / "wifi.csv").string(), f.name);
+                  grids[i] = readPackedGridWifiCsv((f.path / "wifi.csv").string(), f.name);
                 else
                   appearances[i] = readAppearanceMap(f.path.string(), f.name);
               });
-  Dataset dataset;
+  PackedDataset dataset;
   for (std::size_t i = 0; i < folders.size(); ++i)
   {
     if (folders[i].grid)
@@ -188,18 +188,36 @@ Dataset readMapFolders(const std::string& directory, bool grids_only)
   if (dataset.grid_maps.empty()) throw InputError(directory, 0, "no grid_<name>/ map");
   return dataset;
 }
+
+/// Each map unpacked, its packed form released as soon as it is.
+std::vector<GridWifiMap> unpack(std::vector<PackedWifiMap>&& packed)
+{
+  std::vector<GridWifiMap> maps;
+  for (PackedWifiMap& map : packed)
+  {
+    maps.push_back(map.unpack());
+    map = PackedWifiMap();
+  }
+  return maps;
+}
 }  // namespace
 
-Dataset readDataset(const std::string& directory)
+PackedDataset readPackedDataset(const std::string& directory)
 {
-  Dataset dataset = readMapFolders(directory, false);
+  PackedDataset dataset = readMapFolders(directory, false);
   if (dataset.appearance_maps.empty()) throw InputError(directory, 0, "no appearance_<name>/ map");
   return dataset;
 }
 
+Dataset readDataset(const std::string& directory)
+{
+  PackedDataset packed = readPackedDataset(directory);
+  return Dataset{unpack(std::move(packed.grid_maps)), std::move(packed.appearance_maps)};
+}
+
 std::vector<GridWifiMap> readGridMaps(const std::string& directory)
 {
-  return readMapFolders(directory, true).grid_maps;
+  return unpack(readMapFolders(directory, true).grid_maps);
 }
 
 void writeGridWifiCsv(const GridWifiMap& map, const std::string& path)

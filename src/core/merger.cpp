@@ -36,6 +36,13 @@ void Merger::setGridMap(GridWifiMap&& map)
   setTrainedGridModel(std::move(model), secondsSince(start));
 }
 
+void Merger::setGridMap(const PackedWifiMap& map)
+{
+  const auto start = Clock::now();
+  auto model = GridModel::train(map, options_, &progress_);
+  setTrainedGridModel(std::move(model), secondsSince(start));
+}
+
 void Merger::setTrainedGridModel(std::shared_ptr<const GridModel> model, double seconds)
 {
   times_.train += seconds;

@@ -30,6 +30,38 @@ void PackedWifiMap::append(const GridScan& scan)
   first_reading_.push_back(access_point_.size());
 }
 
+void PackedWifiMap::append(const PackedWifiMap& other)
+{
+  std::vector<std::uint32_t> column_of;
+  column_of.reserve(other.access_points_.size());
+  for (const std::string& bssid : other.access_points_.names())
+    column_of.push_back(insertAccessPoint(bssid));
+  stamps_.insert(stamps_.end(), other.stamps_.begin(), other.stamps_.end());
+  xs_.insert(xs_.end(), other.xs_.begin(), other.xs_.end());
+  ys_.insert(ys_.end(), other.ys_.begin(), other.ys_.end());
+  const std::size_t base = access_point_.size();
+  for (std::size_t i = 1; i < other.first_reading_.size(); ++i)
+    first_reading_.push_back(base + other.first_reading_[i]);
+  access_point_.reserve(base + other.access_point_.size());
+  for (const std::uint32_t column : other.access_point_) access_point_.push_back(column_of[column]);
+  rssi_.insert(rssi_.end(), other.rssi_.begin(), other.rssi_.end());
+}
+
+void PackedWifiMap::beginScan(double stamp, const Eigen::Vector2d& position)
+{
+  stamps_.push_back(stamp);
+  xs_.push_back(position.x());
+  ys_.push_back(position.y());
+  first_reading_.push_back(access_point_.size());
+}
+
+void PackedWifiMap::appendReading(std::uint32_t access_point, double rssi)
+{
+  access_point_.push_back(access_point);
+  rssi_.push_back(rssi);
+  first_reading_.back() = access_point_.size();
+}
+
 PackedWifiMap::PackedWifiMap(const PackedWifiMap& map, std::size_t stride) : name_(map.name_)
 {
   const std::vector<std::string>& names = map.access_points_.names();

@@ -92,10 +92,10 @@ int runMerge(const CommandArgs& args)
   const EngineOptions engine = engine_arguments.options();
   if (cli.given("--seed")) alignment.useSeed(engine.forest.seed);
   ProgressReporter progress(std::cerr, progress_arguments.mode());
-  Dataset loaded;
+  PackedDataset loaded;
   try
   {
-    loaded = asStage(progress, "read " + dataset, [&] { return readDataset(dataset); });
+    loaded = asStage(progress, "read " + dataset, [&] { return readPackedDataset(dataset); });
   }
   catch (const InputError& error)
   {
@@ -106,10 +106,15 @@ int runMerge(const CommandArgs& args)
   Merger merger(engine);
   merger.setProgress(progress.sink());
   // Without --transforms nothing reads the grid maps' readings again: each is released once
-  // indexed (a building's WiFi log is most of a large merge's memory).
+  // trained (a building's WiFi log is most of a large merge's memory).
   const bool align = cli.given("--transforms");
-  for (GridWifiMap& map : loaded.grid_maps)
-    align ? merger.setGridMap(map) : merger.setGridMap(std::move(map));
+  std::vector<GridWifiMap> grid_maps;
+  for (PackedWifiMap& map : loaded.grid_maps)
+  {
+    merger.setGridMap(map);
+    if (align) grid_maps.push_back(map.unpack());
+    map = PackedWifiMap();
+  }
   for (const AppearanceMap& map : loaded.appearance_maps) merger.addAppearanceMap(map);
   merger.merge();
   asStage(progress, "write " + out,
@@ -117,10 +122,8 @@ int runMerge(const CommandArgs& args)
   if (cli.given("--evidence")) writeEvidenceCsv(merger.evidenceRows(), evidence);
   if (cli.given("--transforms"))
     asStage(progress, "align the grid maps",
-            [&] {
-              writeTransformsCsv(alignDatasetGrids(loaded.grid_maps, dataset, alignment),
-                                 transforms);
-            });
+            [&]
+            { writeTransformsCsv(alignDatasetGrids(grid_maps, dataset, alignment), transforms); });
   printOverlapSummaries(merger);
   if (times)
     printTimes(merger.stageTimes(), std::chrono::duration<double>(read - start).count(),

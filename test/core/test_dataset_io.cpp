@@ -179,6 +179,12 @@ TEST_F(DatasetIoTest, ALargeWifiLogReadInTwoPartsGivesEveryScanWholeAndTheFilesL
     EXPECT_EQ(read[s].readings[per_scan - 1].bssid, bssid(s % 50 + per_scan - 1));
     EXPECT_DOUBLE_EQ(read[s].readings[0].rssi, -40 - s % 50);
   }
+  // Packed, as merging reads it: the same scans (its two parts' access points numbered as one).
+  const PackedDataset packed = readPackedDataset(dir_.string());
+  ASSERT_EQ(packed.grid_maps.size(), 1u);
+  EXPECT_EQ(packed.grid_maps[0].name(), "a");
+  ASSERT_EQ(packed.grid_maps[0].size(), read.size());
+  EXPECT_TRUE(packed.grid_maps[0].sameFirstScans(dataset.grid_maps[0], read.size()));
   // An error in the second part names its line in the file, in the first part its own line.
   for (const int bad_line : {2 + per_scan * (scans - 3) + 4, 2 + per_scan * 10 + 1})
   {

@@ -107,6 +107,32 @@ TEST(PackedWifiMap, AppendedScansFollowItsOwn)
   EXPECT_FALSE(packed.sameScans(1, map.scans, 2, 1));
 }
 
+// A map built row by row (as the WiFi log reader builds it) and maps joined whose access points
+// are numbered apart are the scans they were given, every BSSID its own.
+TEST(PackedWifiMap, AMapBuiltRowByRowAndJoinedToAnotherKeepsEveryReadingsAccessPoint)
+{
+  const GridWifiMap map = sevenScans();
+  PackedWifiMap first("a");
+  for (std::size_t i = 0; i < 3; ++i)
+  {
+    first.beginScan(map.scans[i].stamp, map.scans[i].position);
+    for (const WifiReading& reading : map.scans[i].readings)
+      first.appendReading(first.insertAccessPoint(reading.bssid), reading.rssi);
+  }
+  expectSameMaps(first.unpack(), threeScans());
+  GridWifiMap rest = map;
+  rest.scans.erase(rest.scans.begin(), rest.scans.begin() + 3);
+  std::swap(rest.scans[0], rest.scans[2]);  // ...:02 is the rest's access point 0, first's 1
+  PackedWifiMap second(rest);
+  ASSERT_EQ(second.accessPoints().names().at(0), "aa:bb:cc:dd:ee:02");
+  first.append(second);
+  GridWifiMap joined = threeScans();
+  joined.scans.insert(joined.scans.end(), rest.scans.begin(), rest.scans.end());
+  expectSameMaps(first.unpack(), joined);
+  EXPECT_EQ(first.accessPoints().size(), 2u);
+  EXPECT_TRUE(first.sameScans(3, second, 0, 4));
+}
+
 // A stride packs every k-th scan from the first; keepEveryOtherScan keeps scans 0, 2, 4, ...,
 // their readings with them: a sample at twice the stride.
 TEST(PackedWifiMap, AStrideAndThinningKeepEveryKthScanWithItsReadings)

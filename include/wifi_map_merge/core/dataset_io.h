@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "wifi_map_merge/core/packed_wifi_map.h"
 #include "wifi_map_merge/core/wifi_types.h"
 
 namespace wifi_map_merge
@@ -24,9 +25,18 @@ class InputError : public std::runtime_error
 
 /// Reads grid_<name>/wifi.csv and appearance_<name>/{vertices,edges}.csv of a dataset directory.
 Dataset readDataset(const std::string& directory);
+/// The same with the grid maps packed, as merging takes them (a WifiReading's BSSID string is a
+/// heap block per reading: making and freeing them was a sixth of a paper-sized merge).
+struct PackedDataset
+{
+  std::vector<PackedWifiMap> grid_maps;
+  std::vector<AppearanceMap> appearance_maps;
+};
+PackedDataset readPackedDataset(const std::string& directory);
 /// Only the grid_<name>/wifi.csv logs (a dataset for aligning grid maps needs no appearance map).
 std::vector<GridWifiMap> readGridMaps(const std::string& directory);
 GridWifiMap readGridWifiCsv(const std::string& path, const std::string& name);
+PackedWifiMap readPackedGridWifiCsv(const std::string& path, const std::string& name);
 AppearanceMap readAppearanceMap(const std::string& directory, const std::string& name);
 
 /// Writes a dataset in the contract layout (creates the directories).

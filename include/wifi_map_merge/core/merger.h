@@ -143,6 +143,8 @@ class Merger
   /// The same, releasing the map's readings as soon as they are indexed (a building's WiFi log
   /// is most of a large merge's memory until then).
   void setGridMap(GridWifiMap&& map);
+  /// The same from a packed map (GridModel::train gives it the unpacked map's model).
+  void setGridMap(const PackedWifiMap& map);
   /// Adds or replaces a grid map whose model was trained elsewhere (e.g. in a worker thread).
   /// A model GridModel::extend() grew from the one it replaces keeps the estimates (card
   /// offset, ...) and the evidence of every vertex the new scans cannot change: only vertices

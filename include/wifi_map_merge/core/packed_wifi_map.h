@@ -36,6 +36,18 @@ class PackedWifiMap
   /// Appends scans[from], scans[from + stride], ...
   void append(const std::vector<GridScan>& scans, std::size_t from = 0, std::size_t stride = 1);
   void append(const GridScan& scan);
+  /// Appends `other`'s scans, its access points renumbered into this map's.
+  void append(const PackedWifiMap& other);
+  /// Starts scan size() (a reader that builds the map row by row needs no GridScan);
+  /// appendReading() adds its readings.
+  void beginScan(double stamp, const Eigen::Vector2d& position);
+  /// A reading of the last scan begun; `access_point` is a column of accessPoints().
+  void appendReading(std::uint32_t access_point, double rssi);
+  /// The column of `bssid` in accessPoints(), added when new.
+  std::uint32_t insertAccessPoint(const std::string& bssid)
+  {
+    return static_cast<std::uint32_t>(access_points_.insert(bssid));
+  }
   /// Gives back what its arrays hold beyond their size (read scan by scan, they grew by
   /// doubling: up to twice the map).
   void shrinkToFit();
