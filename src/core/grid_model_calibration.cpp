@@ -3,6 +3,7 @@
 // against the scans farther than boundary_radius), turned into thresholds and spreads.
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <tuple>
 #include <utility>
@@ -133,11 +134,59 @@ GridModel::BoundarySample GridModel::boundarySample(std::size_t i) const
   return sample;
 }
 
+namespace
+{
+/// Of each access point's readings, the loudest kept by loudestReadings(): the loudest reading
+/// far from a scan is nearly always among them, so most scans need not walk all of its readings.
+constexpr std::size_t kLoudestKept = 32;
+
+/// The loudest reading of `postings` (shifted: 0 is unheard) among the scans marked `far`;
+/// `loudest` is its kLoudestKept loudest readings, loudest first.
+float loudestFar(const std::vector<std::pair<float, int>>& loudest,
+                 const std::vector<std::pair<int, float>>& postings, const std::vector<char>& far)
+{
+  for (const auto& [value, scan] : loudest)
+    if (far[static_cast<std::size_t>(scan)]) return std::max(0.0f, value);
+  if (loudest.size() == postings.size()) return 0.0f;  // every reading was near
+  float loudest_far = 0.0f;
+  for (const auto& [j, other] : postings)
+    if (far[static_cast<std::size_t>(j)]) loudest_far = std::max(loudest_far, other);
+  return loudest_far;
+}
+
+/// Of each access point the `samples` heard, its kLoudestKept loudest readings (shifted value,
+/// scan), loudest first.
+std::vector<std::vector<std::pair<float, int>>> loudestReadings(
+    const SignalIndex& rssi_index, const std::vector<std::size_t>& samples)
+{
+  std::vector<char> heard(static_cast<std::size_t>(rssi_index.columns()), 0);
+  for (const std::size_t i : samples)
+    for (const auto& entry : rssi_index.row(static_cast<int>(i)))
+      heard[static_cast<std::size_t>(entry.first)] = 1;
+  std::vector<std::vector<std::pair<float, int>>> loudest(heard.size());
+  parallelFor(heard.size(),
+              [&](std::size_t c)
+              {
+                if (!heard[c]) return;
+                std::vector<std::pair<float, int>>& kept = loudest[c];
+                for (const auto& [scan, value] : rssi_index.postings(static_cast<int>(c)))
+                  kept.emplace_back(value, scan);
+                const std::size_t count = std::min(kLoudestKept, kept.size());
+                std::partial_sort(kept.begin(), kept.begin() + static_cast<long>(count), kept.end(),
+                                  std::greater<>());
+                kept.resize(count);
+              });
+  return loudest;
+}
+}  // namespace
+
 void GridModel::calibrateExcess(const std::vector<std::size_t>& samples, ProgressStage& progress)
 {
   // As for the distance: a scan of the map against the loudest readings of the scans farther
   // than boundary_radius from it is what a vertex just outside the map's log looks like.
   const double radius2 = options_.overlap.boundary_radius * options_.overlap.boundary_radius;
+  const std::vector<std::vector<std::pair<float, int>>> loudest =
+      loudestReadings(rssi_index_, samples);
   std::vector<double> sample_excesses(samples.size(), -1.0);  // -1: no scan that far
   parallelFor(samples.size(),
               [&](std::size_t s)
@@ -151,13 +200,9 @@ void GridModel::calibrateExcess(const std::vector<std::size_t>& samples, Progres
                 if (!any_far) return;
                 double excess = 0.0;
                 for (const auto& [column, value] : rssi_index_.row(static_cast<int>(i)))
-                {
-                  float loudest_far = 0.0f;  // shifted: 0 is unheard
-                  for (const auto& [j, other] : rssi_index_.postings(column))
-                    if (far[static_cast<std::size_t>(j)])
-                      loudest_far = std::max(loudest_far, other);
-                  excess += excessTerm(static_cast<double>(value - loudest_far));
-                }
+                  excess += excessTerm(static_cast<double>(
+                      value - loudestFar(loudest[static_cast<std::size_t>(column)],
+                                         rssi_index_.postings(column), far)));
                 sample_excesses[s] = excess;
               });
   std::vector<double> excesses;
