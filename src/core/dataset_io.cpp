@@ -99,7 +99,9 @@ AppearanceMap readAppearanceMap(const std::string& directory, const std::string&
       index_of.emplace(id, map.vertices.size());
       const std::size_t previous = map.vertices.empty() ? 0 : map.vertices.back().readings.size();
       map.vertices.push_back(AppearanceVertex{id, stamp, {}});
-      map.vertices.back().readings.reserve(previous);  // as readScans (grid_wifi_csv.cpp)
+      // A robot's vertices hear about as many access points each: room for the last one's
+      // count spares most of the growth (and check()'s trim) a reading at a time.
+      map.vertices.back().readings.reserve(previous);
       repeated.open("vertex " + std::string(f[0]));
     }
     AppearanceVertex& vertex = map.vertices.back();
