@@ -59,20 +59,21 @@ set_target_properties(wmm_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The offline command behind scripts/wmm: the engine's commands here, each component's
 # commands (src/tools/cmd_*.cpp, listed below) only when that component is built.
 add_library(wmm_engine_commands OBJECT src/tools/wmm_main.cpp src/tools/cmd_options.cpp
-  src/tools/cmd_merge.cpp src/tools/cmd_align.cpp src/tools/cmd_tune.cpp src/tools/cmd_bench.cpp
-  src/tools/feature_alignment.cpp)
+  src/tools/cmd_merge.cpp src/tools/cmd_align.cpp src/tools/cmd_tune.cpp src/tools/cmd_bench.cpp)
 target_link_libraries(wmm_engine_commands PUBLIC wmm_cli)
-# The image-feature baseline of `wmm align --method features` (feature_alignment.cpp).
-set(WMM_ENGINE_COMMAND_LIBS wmm_cli opencv_features2d opencv_calib3d)
 target_compile_definitions(wmm_engine_commands PRIVATE WMM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-add_executable(wmm $<TARGET_OBJECTS:wmm_engine_commands>)
-target_link_libraries(wmm ${WMM_ENGINE_COMMAND_LIBS})
+# The image-feature baseline of `wmm align --method features` (feature_alignment.cpp), in `wmm`
+# only: OpenCV's features2d and calib3d take 3 ms of every engine process's start.
+set(WMM_FEATURE_BASELINE_LIBS opencv_features2d opencv_calib3d)
+add_executable(wmm $<TARGET_OBJECTS:wmm_engine_commands> src/tools/feature_alignment.cpp
+  src/tools/feature_alignment_tool.cpp)
+target_link_libraries(wmm wmm_cli ${WMM_FEATURE_BASELINE_LIBS})
 target_compile_definitions(wmm PRIVATE WMM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 # The engine's commands alone (merge, eval, tune, tile, incremental), which scripts/wmm runs:
 # without the components' libraries (MRPT, ROS, rosbag, LCM) the process starts in
 # milliseconds instead of ~0.3 s.
 add_executable(wmm_engine $<TARGET_OBJECTS:wmm_engine_commands>)
-target_link_libraries(wmm_engine ${WMM_ENGINE_COMMAND_LIBS})
+target_link_libraries(wmm_engine wmm_cli)
 
 # ---------------------------------------------------------------------------
 # Components around the engine; each owns one fragment under cmake/.
@@ -110,7 +111,7 @@ if(CATKIN_ENABLE_TESTING)
   file(GLOB WMM_CORE_TESTS CONFIGURE_DEPENDS test/core/*.cpp)
   catkin_add_gtest(wmm_core_test test/test_main.cpp ${WMM_CORE_TESTS}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(wmm_core_test ${WMM_ENGINE_COMMAND_LIBS})
+  target_link_libraries(wmm_core_test wmm_cli ${WMM_FEATURE_BASELINE_LIBS})
   # The grid-image baseline of the alignment benchmark lives with the tools.
   target_sources(wmm_core_test PRIVATE src/tools/feature_alignment.cpp)
   target_compile_definitions(wmm_core_test PRIVATE

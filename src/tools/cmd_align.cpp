@@ -2,10 +2,10 @@
 #include <cmath>
 #include <iostream>
 #include <stdexcept>
+#include <utility>
 
 #include "wifi_map_merge/core/dataset_io.h"
 #include "wifi_map_merge/core/occupancy_grid.h"
-#include "wifi_map_merge/tools/feature_alignment.h"
 #include "wifi_map_merge/tools/grid_alignment_tool.h"
 
 namespace wifi_map_merge
@@ -16,6 +16,12 @@ GridRefinementFactory& gridRefinementFactory()
 {
   static GridRefinementFactory factory;
   return factory;
+}
+
+GridFeatureAligner& gridFeatureAligner()
+{
+  static GridFeatureAligner aligner;
+  return aligner;
 }
 
 std::vector<MapTransform> alignDatasetGrids(const std::vector<GridWifiMap>& maps,
@@ -71,7 +77,10 @@ std::vector<MapTransform> alignByFeatures(const std::vector<GridWifiMap>& maps,
                                " (--method features needs every grid map's map.yaml)");
     }
   }
-  return alignGridMapsByFeatures(grids, root);
+  if (!gridFeatureAligner())
+    throw std::runtime_error(
+        "--method features is in `wmm`, not in wmm_engine (scripts/wmm runs align with wmm)");
+  return gridFeatureAligner()(std::move(grids), root);
 }
 
 int runAlign(const CommandArgs& args)

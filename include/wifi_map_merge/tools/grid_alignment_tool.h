@@ -1,6 +1,7 @@
 // The alignment of a dataset's grid maps, shared by `wmm align` and `wmm merge --transforms`.
 // The grid refinement needs MRPT, which the engine-only binary does not load: the grid_mapper
-// component registers a factory for it (src/tools/grid_refinement_tool.cpp) when built in.
+// component registers a factory for it (src/tools/grid_refinement_tool.cpp) when built in. The
+// image-feature baseline is registered the same way, in `wmm` only.
 #pragma once
 
 #include <functional>
@@ -9,6 +10,7 @@
 
 #include "wifi_map_merge/core/alignment_option_schema.h"
 #include "wifi_map_merge/core/grid_alignment.h"
+#include "wifi_map_merge/core/occupancy_grid.h"
 #include "wifi_map_merge/tools/command.h"
 #include "wifi_map_merge/tools/option_arguments.h"
 
@@ -19,6 +21,12 @@ namespace tools
 /// Makes the refinement on a dataset directory's grid_<name>/map.yaml grids.
 using GridRefinementFactory = std::function<GridRefinement(const std::string& dataset_directory)>;
 GridRefinementFactory& gridRefinementFactory();
+/// The grids aligned by image features alone (`wmm align --method features`, tools/
+/// feature_alignment.h): registered by src/tools/feature_alignment_tool.cpp in `wmm`; empty in
+/// the engine-only binary, which does not load OpenCV's features2d.
+using GridFeatureAligner = std::function<std::vector<MapTransform>(std::vector<OccupancyGrid> grids,
+                                                                   const std::string& root)>;
+GridFeatureAligner& gridFeatureAligner();
 
 /// The alignment's options on a command line: --root NAME, --no-grid-refine, --align-<name> for
 /// each option of core/alignment_option_schema.h, and --seed unless the command line has one
