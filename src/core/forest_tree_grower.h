@@ -40,7 +40,6 @@ class TreeGrower
       : ranked_(ranked),
         y_(y),
         position_of_(position_of),
-        labels_(label_count),
         options_(options),
         active_(active),
         rng_(seed),
@@ -371,7 +370,6 @@ class TreeGrower
   const Ranks& ranked_;
   const std::vector<int>& y_;
   const std::vector<int>& position_of_;
-  int labels_;
   const ForestOptions& options_;
   int active_;  ///< features tried per split; 0: sqrt of the node's non-constant ones
   std::mt19937 rng_;
