@@ -68,6 +68,11 @@ std::vector<AlignmentOptionSpec> fitOptions()
       range(field("fit_scale", Type::kReal, "Cauchy loss scale, share of the inlier distance",
                   [](O& o) -> double& { return o.fit_scale; }),
             0.0, true),
+      range(field("fine_inlier", Type::kReal,
+                  "metres: after the fit, the inlier distance halved down to this while "
+                  "min_inliers matches stay within it, the pose refit each time; 0: no narrowing",
+                  [](O& o) -> double& { return o.fine_inlier_distance; }),
+            0.0, false),
       range(field("min_span", Type::kReal, "metres between a RANSAC sample's two scans",
                   [](O& o) -> double& { return o.min_sample_span; }),
             0.0, false),

@@ -321,6 +321,43 @@ std::vector<Correspondence> inliersOf(const std::vector<Correspondence>& all, co
   for (std::size_t i : chosen) out.push_back(all[i]);
   return out;
 }
+
+/// Where the data's inlier distance is wider than min_inlier_distance (WiFi positioning off by
+/// metres), the consensus again at min_inlier_distance: the coarse count takes a match 9 m off
+/// for as good as one 1 m off, and the matches of a map's scans beyond the common ground,
+/// placed at its edge, outvote the exact ones. Kept when min_inliers agree that closely and
+/// it keeps kFineKeptShare of the coarse consensus (a tight look-alike cluster elsewhere does
+/// not).
+std::optional<RansacResult> fineConsensus(const std::vector<Correspondence>& all,
+                                          const RansacResult& coarse, double radius,
+                                          const GridAlignmentOptions& options, std::mt19937_64& rng)
+{
+  constexpr double kFineKeptShare = 0.8;  // 0.5 and 0.8 alike on the tuning splits, 0.95 worse
+  const double fine = options.min_inlier_distance;
+  if (fine >= radius) return std::nullopt;
+  const RansacResult tight = ransac(all, options, fine, rng);
+  if (tight.inliers < options.min_inliers ||
+      static_cast<double>(countInliers(all, tight.pose, radius)) <
+          kFineKeptShare * static_cast<double>(coarse.inliers))
+    return std::nullopt;
+  return tight;
+}
+
+/// The fit narrowed: the inlier distance halved from `radius` down to `floor` while at least
+/// min_inliers matches stay within it, refit on those each time.
+std::pair<Pose2D, Eigen::Matrix3d> narrowedFit(const std::vector<Correspondence>& all,
+                                               std::pair<Pose2D, Eigen::Matrix3d> fit,
+                                               double radius, double floor,
+                                               const GridAlignmentOptions& options)
+{
+  for (double r = 0.5 * radius; floor > 0.0 && r >= floor; r *= 0.5)
+  {
+    const std::vector<Correspondence> within = inliersOf(all, fit.first, r);
+    if (within.size() < options.min_inliers) break;
+    fit = robustFit(within, fit.first, options.fit_scale * r);
+  }
+  return fit;
+}
 }  // namespace
 
 PairAlignment alignPair(const GridWifiMap& parent, const GridWifiMap& map,
@@ -350,8 +387,12 @@ PairAlignment alignPair(const GridWifiMap& parent, const GridWifiMap& map,
     detail::alignOnSharedPlace(result, signals, map, all, radius, options, refine);
     return result;
   }
-  const auto [pose, covariance] =
-      robustFit(inliersOf(all, consensus.pose, radius), consensus.pose, options.fit_scale * radius);
+  const std::optional<RansacResult> fine = fineConsensus(all, consensus, radius, options, rng);
+  const double fit_radius = fine ? options.min_inlier_distance : radius;
+  const Pose2D start = fine ? fine->pose : consensus.pose;
+  const auto [pose, covariance] = narrowedFit(
+      all, robustFit(inliersOf(all, start, fit_radius), start, options.fit_scale * fit_radius),
+      fit_radius, options.fine_inlier_distance, options);
   result.pose = pose;
   result.covariance = covariance;
   const std::vector<Correspondence> inliers = inliersOf(all, pose, radius);

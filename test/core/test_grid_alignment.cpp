@@ -102,6 +102,31 @@ TEST(GridAlignment, ASurveyOfPointsFiveMetresApartStillPutsScansTogether)
   expectNear(pair.pose, truth, 2.5, 0.1);
 }
 
+// Two surveys of the same reference points in a band, on a radio whose access points lie far
+// apart (WiFi positions off by metres, so the data's inlier distance is wide): the scans beyond
+// the band match the other survey's edge and, counted at the wide distance, pull the fit;
+// the consensus at min_inlier_distance and the narrowed fit keep the exact matches.
+TEST(GridAlignment, SharedReferencePointsOutvoteTheMatchesOfScansBeyondTheCommonGround)
+{
+  test::SyntheticRadio radio(0.0, 70.0, 0.0, 24.0, 24.0, 5);
+  const Pose2D truth{8.0, -3.0, 0.7};
+  const GridWifiMap a = survey(radio, "a", 0.0, 40.0, 0.0, 20.0, 2.0);
+  const GridWifiMap b = inFrame(survey(radio, "b", 26.0, 66.0, 0.0, 20.0, 2.0), truth);
+  const PairAlignment pair = alignPair(a, b, GridAlignmentOptions{});
+  ASSERT_TRUE(pair.aligned) << pair.reason;
+  EXPECT_GT(pair.inlier_distance, 3.0);  // the case this is about
+  GridAlignmentOptions coarse;           // the inlier distance of the data throughout
+  coarse.fine_inlier_distance = 0.0;
+  coarse.min_inlier_distance = coarse.max_inlier_distance;
+  coarse.inlier_distance = pair.inlier_distance;
+  const PairAlignment wide = alignPair(a, b, coarse);
+  const Eigen::Vector2d corner = b.scans.front().position;
+  const auto error = [&](const Pose2D& pose)
+  { return (pose.apply(corner) - truth.apply(corner)).norm(); };
+  EXPECT_LT(error(pair.pose), 0.5);                     // 0.11 m here
+  EXPECT_LT(error(pair.pose), 0.5 * error(wide.pose));  // 0.32 m
+}
+
 // A map of more than max_scans scans is aligned on every k-th of them, from its first, k the
 // least that keeps at most max_scans; smaller maps and max_scans 0 keep all of them.
 TEST(GridAlignment, AMapOfMoreThanMaxScansIsAlignedOnEveryKthScan)

@@ -38,7 +38,10 @@ struct GridAlignmentOptions
   double inlier_scale = 2.5;
   double min_inlier_distance = 3.0;
   double max_inlier_distance = 10.0;
-  double fit_scale = 0.5;        ///< the Cauchy loss's scale, as a share of the inlier distance
+  double fit_scale = 0.5;  ///< the Cauchy loss's scale, as a share of the inlier distance
+  /// Metres: after the fit, the inlier distance is halved down to this while at least
+  /// min_inliers matches stay within it, and the pose refit on those; 0: no narrowing.
+  double fine_inlier_distance = 0.75;
   double min_sample_span = 4.0;  ///< metres between a RANSAC sample's two scans (for a heading)
   std::size_t min_inliers = 12;  ///< fewer consistent correspondences: no common ground
   /// Below: no common ground, never published. Chosen on the tuning set, where estimates at
