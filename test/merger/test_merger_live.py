@@ -204,7 +204,9 @@ class MergerLiveTest(unittest.TestCase):
             wait_for(lambda: journal.exists() and len(journal.read_text().splitlines()) >= 60, 30,
                      "60 journaled vertices")
             merger.kill()
-            journaled = len(journal.read_text().splitlines())
+            # Complete lines only: a line the kill tore has no newline, was never
+            # acknowledged, and the restarted merger cuts it (VertexJournal::load).
+            journaled = journal.read_text().count("\n")
             self.assertLess(journaled, 250)  # killed mid-stream
             status_topic.message = None
             merger.start()
