@@ -93,6 +93,11 @@ std::vector<AlignmentOptionSpec> gridOptions()
                   "0: none",
                   [](O& o) -> int& { return o.heading_candidates; }),
             0.0, false),
+      range(field("min_place_matches", Type::kInt,
+                  "matches at the one small place two maps share needed to try headings there "
+                  "on the grids",
+                  [](O& o) -> std::size_t& { return o.min_place_matches; }),
+            1.0, false),
       range(field("min_grid_agreement", Type::kReal,
                   "share of a map's occupied cells the grids must match to confirm a pose",
                   [](O& o) -> double& { return o.min_grid_agreement; }),

@@ -61,10 +61,10 @@ double SignalConsistency::agreement(const Pose2D& pose, double near, std::size_t
 namespace
 {
 /// The place both maps share, when it is too small for a heading (one stretch of corridor, a
-/// doorway): the medians of the matched scans on both sides, if at least `min_inliers` of
+/// doorway): the medians of the matched scans on both sides, if at least `min_matches` of
 /// them lie within `radius` of them.
 std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>> sharedPlace(
-    const std::vector<Correspondence>& all, double radius, std::size_t min_inliers)
+    const std::vector<Correspondence>& all, double radius, std::size_t min_matches)
 {
   const auto median = [&](bool to, int axis)
   {
@@ -73,13 +73,13 @@ std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>> sharedPlace(
     std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
     return v[v.size() / 2];
   };
-  if (all.size() < min_inliers) return std::nullopt;
+  if (all.size() < min_matches) return std::nullopt;
   const Eigen::Vector2d from(median(false, 0), median(false, 1)),
       to(median(true, 0), median(true, 1));
   std::set<std::size_t> near;
   for (const Correspondence& c : all)
     if ((c.from - from).norm() <= radius && (c.to - to).norm() <= radius) near.insert(c.scan);
-  if (near.size() < min_inliers) return std::nullopt;
+  if (near.size() < min_matches) return std::nullopt;
   return std::make_pair(from, to);
 }
 
@@ -135,7 +135,7 @@ void alignOnSharedPlace(PairAlignment& result, const ParentSignals& parent, cons
                         const std::vector<Correspondence>& all, double radius,
                         const GridAlignmentOptions& options, const GridRefinement& refine)
 {
-  const auto place = sharedPlace(all, radius, options.min_inliers);
+  const auto place = sharedPlace(all, radius, options.min_place_matches);
   if (!place || !refine) return;
   std::mt19937_64 rng(options.seed + 1);
   const SignalConsistency consistency(parent, map, options.max_inlier_distance, rng);
