@@ -238,6 +238,31 @@ TEST(GridAlignment, SharedPlaceTooSmallForAHeadingTakesTheGridsBestHeading)
   }
 }
 
+// The same spot with the default options: RANSAC's min_inliers (12) is not what decides whether
+// the headings are tried there, min_place_matches (3) is.
+TEST(GridAlignment, AFewMatchesAtTheSharedPlaceAreEnoughToTryTheHeadings)
+{
+  test::SyntheticRadio radio(0.0, 40.0, 0.0, 16.0, 8.0, 3);
+  const Pose2D truth{4.0, -6.0, 1.2};
+  const GridWifiMap a = radio.gridMap("a", 0.0, 20.0, 0.0, 16.0);
+  const GridWifiMap b = inFrame(radio.gridMap("b", 20.0, 40.0, 6.0, 8.0), truth);
+  const GridRefinement grids = [&](const std::string&, const std::string&, const Pose2D& start)
+  {
+    const bool near_truth = std::abs(wrapAngle(start.yaw - truth.yaw)) < M_PI / 12.0;
+    return std::optional<GridMatch>(GridMatch{near_truth ? truth : start, near_truth ? 0.8 : 0.2});
+  };
+  GridAlignmentOptions options;
+  const PairAlignment pair = alignPair(a, b, options, grids);
+  ASSERT_LT(pair.inliers, options.min_inliers) << "RANSAC found a heading: not the case tested";
+  ASSERT_GE(pair.correspondences, options.min_place_matches);
+  ASSERT_TRUE(pair.aligned) << pair.reason;
+  expectNear(pair.pose, truth, 1e-9, 1e-9);
+  options.min_place_matches = pair.correspondences + 1;  // more than there are
+  const PairAlignment refused = alignPair(a, b, options, grids);
+  EXPECT_FALSE(refused.aligned);
+  EXPECT_EQ(refused.reason.rfind("no common ground", 0), 0u) << refused.reason;
+}
+
 // Maps that share one corridor: the WiFi fit finds the pose and the grids confirm it, but the
 // matches lie along one line, so headings are tried on the grids too. One that slides 2 m
 // down the corridor to a pose the grids match less well must not replace the confirmed one.
