@@ -216,6 +216,7 @@ TEST(GridAlignment, SharedPlaceTooSmallForAHeadingTakesTheGridsBestHeading)
   const GridWifiMap b = inFrame(radio.gridMap("b", 20.0, 40.0, 6.0, 8.0), truth);
   GridAlignmentOptions options;
   options.min_inliers = 4;
+  options.min_place_matches = 4;  // the 10 matches at the spot are enough
   // A grid score that peaks at the true heading and is flat elsewhere: the search must pick it
   // from the candidates, and the refusal must follow when the peak is not clear.
   for (const double peak : {0.8, 0.25})
@@ -238,9 +239,9 @@ TEST(GridAlignment, SharedPlaceTooSmallForAHeadingTakesTheGridsBestHeading)
   }
 }
 
-// The same spot with the default options: RANSAC's min_inliers (12) is not what decides whether
-// the headings are tried there, min_place_matches (3) is.
-TEST(GridAlignment, AFewMatchesAtTheSharedPlaceAreEnoughToTryTheHeadings)
+// The same spot: RANSAC's min_inliers (12) is not what decides whether the headings are tried
+// there, min_place_matches is (here 3, fewer matches than there are).
+TEST(GridAlignment, AFewMatchesAtTheSharedPlaceAreEnoughToTryTheHeadingsWhenAllowed)
 {
   test::SyntheticRadio radio(0.0, 40.0, 0.0, 16.0, 8.0, 3);
   const Pose2D truth{4.0, -6.0, 1.2};
@@ -252,6 +253,7 @@ TEST(GridAlignment, AFewMatchesAtTheSharedPlaceAreEnoughToTryTheHeadings)
     return std::optional<GridMatch>(GridMatch{near_truth ? truth : start, near_truth ? 0.8 : 0.2});
   };
   GridAlignmentOptions options;
+  options.min_place_matches = 3;
   const PairAlignment pair = alignPair(a, b, options, grids);
   ASSERT_LT(pair.inliers, options.min_inliers) << "RANSAC found a heading: not the case tested";
   ASSERT_GE(pair.correspondences, options.min_place_matches);

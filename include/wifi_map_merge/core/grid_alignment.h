@@ -63,12 +63,12 @@ struct GridAlignmentOptions
   /// within about 10 degrees, and with 12 it missed the heading of a third of the pairs at
   /// 5-15 % overlap (office at 15 %: 15 of 16 pairs right against 10; 18 headings 14).
   int heading_candidates = 24;
-  /// Matches at that one place needed to try the headings: the grids, both WiFi logs' signal
-  /// agreement and the heading's lead over any other pose decide, so a few suffice. 3, chosen
-  /// on the alignment bench's tuning seeds (min_inliers, 12, before): office teams at 5 %
-  /// overlap 15 of 16 right against 12, no transform at 0 % on the office, hall and two-wing
-  /// teams.
-  std::size_t min_place_matches = 3;
+  /// Matches at that one place needed to try the headings there. 12, as min_inliers: 3 gained
+  /// office teams at 5 % overlap on the bench's tuning seeds (15 of 16 right against 12), but
+  /// on its reporting seeds it published two two-wing teams at 0 % overlap 2.8 m off with
+  /// confidences of 0.87 and 0.89 (4 and 8 matches, the grids folding one corridor onto
+  /// another) and gained one office team of 8.
+  std::size_t min_place_matches = 12;
   /// The grid score (GridMatch::score) that confirms a pose; below it the grids contradict it.
   double min_grid_agreement = 0.5;
   /// Metres: matches whose spread across their main direction is smaller (one corridor) take
