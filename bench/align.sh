@@ -5,8 +5,9 @@
 # `wmm eval --transforms` and bench/align_report.py score them per overlap, method and part.
 # Tuning part: seeds 1-4 (and 13 and up); reporting part: seeds 5-12 (never tune on them).
 # usage: bench/align.sh [--quick]   (quick: seeds 1 2 | 5 6, real DSI1 TUT5 at seeds 1 | 5)
-# Environment: ALIGN_OVERLAPS, ALIGN_SEEDS, ALIGN_WORLD, ALIGN_DBS, ALIGN_COMMON, ALIGN_REAL_SEEDS,
-# ALIGN_METHODS, WMM (the wmm binary), WMM_DATA (the databases), BENCH_OUT.
+# Environment: ALIGN_OVERLAPS, ALIGN_SEEDS, ALIGN_WORLDS (or ALIGN_WORLD; quick: office only),
+# ALIGN_DBS, ALIGN_COMMON, ALIGN_REAL_SEEDS, ALIGN_METHODS, WMM (the wmm binary), WMM_DATA (the
+# databases), BENCH_OUT.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 wmm=${WMM:-$root/.ws/devel/lib/wifi_map_merge/wmm}
@@ -16,7 +17,8 @@ quick=0
 [ "${1:-}" = "--quick" ] && quick=1
 
 overlaps=${ALIGN_OVERLAPS:-"0 0.05 0.15 0.30 0.60"}
-world=${ALIGN_WORLD:-office}
+# Every simulated world: the office alone hid a false transform on two-wing teams at 0 %.
+worlds=${ALIGN_WORLDS:-${ALIGN_WORLD:-"office hall two_wing"}}
 seeds=${ALIGN_SEEDS:-"1 2 3 4 5 6 7 8 9 10 11 12"}
 # LIB1/LIB2 are left out: 48 record positions on 4 m steps cannot be dealt to 30 % or 50 %.
 dbs=${ALIGN_DBS:-"DSI1 DSI2 TUT1 TUT2 TUT3 TUT4 TUT5 TUT6 TUT7"}
@@ -25,6 +27,7 @@ real_seeds=${ALIGN_REAL_SEEDS:-"1 2 3 4 5 6 7 8"}
 methods=${ALIGN_METHODS:-"wifi features"}
 if [ "$quick" = 1 ]; then
   seeds=${ALIGN_SEEDS:-"1 2 5 6"}
+  worlds=${ALIGN_WORLDS:-${ALIGN_WORLD:-office}}
   dbs=${ALIGN_DBS:-"DSI1 TUT5"}
   real_seeds=${ALIGN_REAL_SEEDS:-"1 5"}
 fi
@@ -53,13 +56,15 @@ run_case() {  # name kind part bucket
   done
 }
 
-for overlap in $overlaps; do
-  for seed in $seeds; do
-    name=sim_${world}_o${overlap}_s${seed}
-    [ -f "$out/$name/truth/frames.csv" ] ||
-      "$wmm" gen --world "$world" --seed "$seed" --grid-robots 2 --grid-overlap "$overlap" \
-        --out "$out/$name" > /dev/null
-    run_case "$name" sim "$(part_of "$seed")" "$overlap"
+for world in $worlds; do
+  for overlap in $overlaps; do
+    for seed in $seeds; do
+      name=sim_${world}_o${overlap}_s${seed}
+      [ -f "$out/$name/truth/frames.csv" ] ||
+        "$wmm" gen --world "$world" --seed "$seed" --grid-robots 2 --grid-overlap "$overlap" \
+          --out "$out/$name" > /dev/null
+      run_case "$name" sim "$(part_of "$seed")" "$overlap"
+    done
   done
 done
 
