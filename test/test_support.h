@@ -1,12 +1,16 @@
 // Small helpers shared by the package's gtests.
 #pragma once
 
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 
 namespace wifi_map_merge
 {
@@ -41,6 +45,18 @@ inline std::string readBytes(const std::filesystem::path& path)
   std::ostringstream out;
   out << in.rdbuf();
   return out.str();
+}
+
+/// Runs a shell command line: its exit status (-1 when it did not exit) and its output, stderr
+/// included.
+inline std::pair<int, std::string> runCommand(const std::string& command_line)
+{
+  FILE* pipe = ::popen((command_line + " 2>&1").c_str(), "r");
+  std::array<char, 512> buffer{};
+  std::string output;
+  while (pipe && std::fgets(buffer.data(), buffer.size(), pipe)) output += buffer.data();
+  const int raw = pipe ? ::pclose(pipe) : -1;
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, output};
 }
 
 }  // namespace test

@@ -1,14 +1,13 @@
 // `wmm align --method features` as a user runs it: a grid map that is another one moved by a
 // known offset is found there; a missing map.yaml or an unknown method is refused, named.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "../test_support.h"
 #include "wifi_map_merge/core/grid_alignment.h"
 
 namespace fs = std::filesystem;
@@ -18,13 +17,7 @@ namespace
 {
 std::pair<int, std::string> run(const std::string& arguments)
 {
-  const std::string command = std::string(WMM_TOOL_PATH) + " " + arguments + " 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  std::array<char, 512> buffer{};
-  std::string output;
-  while (pipe && std::fgets(buffer.data(), buffer.size(), pipe)) output += buffer.data();
-  const int raw = pipe ? ::pclose(pipe) : -1;
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, output};
+  return test::runCommand(std::string(WMM_TOOL_PATH) + " " + arguments);
 }
 
 class AlignFeaturesCli : public ::testing::Test
