@@ -1,16 +1,15 @@
 // `wmm merge` and `wmm eval` as a user runs them: bad input of each kind is refused with the
 // file, the line and the reason, a non-zero exit and no result file; good input merges.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <vector>
 
+#include "../test_support.h"
 #include "synthetic_radio.h"
 #include "wifi_map_merge/core/dataset_io.h"
 
@@ -28,12 +27,8 @@ struct CommandRun
 CommandRun run(const std::string& arguments)
 {
   CommandRun result;
-  const std::string command = std::string(WMM_TOOL_PATH) + " " + arguments + " 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  std::array<char, 512> buffer{};
-  while (pipe && std::fgets(buffer.data(), buffer.size(), pipe)) result.output += buffer.data();
-  const int raw = pipe ? ::pclose(pipe) : -1;
-  result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  std::tie(result.status, result.output) =
+      test::runCommand(std::string(WMM_TOOL_PATH) + " " + arguments);
   return result;
 }
 
