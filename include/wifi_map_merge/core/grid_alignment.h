@@ -66,8 +66,8 @@ struct GridAlignmentOptions
   /// Matches at that one place needed to try the headings there. 12, as min_inliers: 3 gained
   /// office teams at 5 % overlap on the bench's tuning seeds (15 of 16 right against 12), but
   /// on its reporting seeds it published two two-wing teams at 0 % overlap 2.8 m off with
-  /// confidences of 0.87 and 0.89 (4 and 8 matches, the grids folding one corridor onto
-  /// another) and gained one office team of 8.
+  /// confidences of 0.87 and 0.89 (4 and 8 false matches; the grids matched at that pose and
+  /// the 7 and 8 scans it put together heard alike) and gained one office team of 8.
   std::size_t min_place_matches = 12;
   /// The grid score (GridMatch::score) that confirms a pose; below it the grids contradict it.
   double min_grid_agreement = 0.5;
